@@ -1,0 +1,57 @@
+//! The crate's error type: every rejected input names the parameter and the accepted range.
+
+use thiserror::Error;
+
+/// Errors returned by foadrc. Bad input never panics: it becomes one of these.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Error {
+    /// A parameter is outside its accepted range (or is NaN / infinite).
+    #[error("invalid {name} = {value}: expected {expected}")]
+    InvalidParameter {
+        /// Parameter name as the user spells it (`mu`, `omega_o`, `q_max` ...).
+        name: &'static str,
+        /// The offending value, as given.
+        value: String,
+        /// The accepted range, in words.
+        expected: &'static str,
+    },
+    /// A value could not be parsed.
+    #[error("cannot parse {name} from {input:?}: {reason}")]
+    Parse {
+        /// What was being parsed.
+        name: &'static str,
+        /// The text given.
+        input: String,
+        /// Why it failed.
+        reason: String,
+    },
+    /// A block-equation system is not well formed (wrong number of equations, singular ...).
+    #[error("block system: {0}")]
+    System(String),
+    /// A numerical procedure could not deliver a trustworthy answer.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}
+
+/// Result alias used throughout the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(name: &'static str, value: impl ToString, expected: &'static str) -> Self {
+        Error::InvalidParameter {
+            name,
+            value: value.to_string(),
+            expected,
+        }
+    }
+}
+
+/// Check that `value` is finite, naming the parameter otherwise.
+pub fn require_finite(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::invalid(name, value, "a finite number"))
+    }
+}
