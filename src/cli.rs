@@ -1,6 +1,8 @@
 //! Command-line interface: argument parsing and output formatting only; all work is in the library.
 
-use crate::charpoly::CharPoly;
+use crate::charpoly::{validate_omega_o, CharPoly, Params};
+use crate::roots::Method;
+use crate::stability::{self, StabilityReport};
 use crate::error::{Error, Result};
 use crate::model::Controller;
 use crate::order::{Order, DEFAULT_Q_MAX};
@@ -42,6 +44,82 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Roots of the characteristic polynomial, Matignon verdict and margin, poles in s.
+    Stability {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        #[command(flatten)]
+        loop_args: LoopArgs,
+        /// Root finder: companion (faer eigenvalues, the reference) or sparse (fast path).
+        #[arg(long, value_enum, default_value_t = RootMethod::Companion)]
+        method: RootMethod,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+}
+
+/// Root finder choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RootMethod {
+    /// Companion-matrix eigenvalues with faer.
+    Companion,
+    /// Newton-polygon + Newton/Aberth on the sparse polynomial.
+    Sparse,
+}
+
+/// Plant and controller parameters shared by the analysis commands (defaults: Section V).
+#[derive(Debug, Clone, clap::Args)]
+pub struct LoopArgs {
+    /// Fractional order of the plant, decimal (0.8) or fraction (4/5).
+    #[arg(long, default_value = "0.8")]
+    pub mu: String,
+    /// Plant pole parameter a0 in b0/(s^mu + a0).
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub a0: f64,
+    /// Plant gain b0.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub b0: f64,
+    /// Controller's gain estimate b (default: b0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub b: Option<f64>,
+    /// Proportional gain K.
+    #[arg(long = "k", alias = "K", default_value_t = 150.0, allow_negative_numbers = true)]
+    pub k: f64,
+    /// Observer bandwidth omega_o in rad/s (beta1 = 2 omega_o, beta2 = omega_o^2).
+    #[arg(long = "omega-o", alias = "omega_o", default_value_t = 400.0, allow_negative_numbers = true)]
+    pub omega_o: f64,
+    /// Observer gain beta1 (overrides 2 omega_o).
+    #[arg(long, allow_negative_numbers = true)]
+    pub beta1: Option<f64>,
+    /// Observer gain beta2 (overrides omega_o^2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub beta2: Option<f64>,
+    /// Bound on the denominator q of the rational approximation of mu.
+    #[arg(long, default_value_t = DEFAULT_Q_MAX)]
+    pub q_max: u32,
+}
+
+impl LoopArgs {
+    /// The validated order and parameters.
+    pub fn resolve(&self) -> Result<(Order, Params)> {
+        let order = Order::parse_with_bound(&self.mu, self.q_max)?;
+        let omega_o = if self.beta1.is_some() && self.beta2.is_some() {
+            self.omega_o
+        } else {
+            validate_omega_o(self.omega_o)?
+        };
+        let mut params = Params::with_omega_o(self.a0, self.b0, self.b.unwrap_or(self.b0), self.k, omega_o);
+        if let Some(b1) = self.beta1 {
+            params.beta1 = b1;
+        }
+        if let Some(b2) = self.beta2 {
+            params.beta2 = b2;
+        }
+        params.validate()?;
+        Ok((order, params))
+    }
 }
 
 fn parse_controller(s: &str) -> std::result::Result<Controller, String> {
@@ -78,7 +156,108 @@ fn execute(cli: Cli) -> Result<String> {
             q_max,
             format,
         } => derive(controller, &mu, q_max, format),
+        Command::Stability {
+            controller,
+            loop_args,
+            method,
+            format,
+        } => {
+            let (order, params) = loop_args.resolve()?;
+            let method = match method {
+                RootMethod::Companion => Method::Companion,
+                RootMethod::Sparse => Method::Sparse,
+            };
+            let cp = CharPoly::derive(controller, order);
+            let report = stability::analyze_with(&cp, &params, method)?;
+            Ok(match format {
+                Format::Json => to_json(&report)?,
+                Format::Text => stability_text(&report),
+            })
+        }
     }
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> Result<String> {
+    serde_json::to_string_pretty(value)
+        .map(|s| s + "\n")
+        .map_err(|e| Error::Numerical(format!("JSON output: {e}")))
+}
+
+fn stability_text(r: &StabilityReport) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let p = &r.params;
+    let _ = writeln!(
+        out,
+        "{} with mu = {} ~ {}/{} (|mu - p/q| = {:.2e}), a0 = {}, b0 = {}, b = {}, K = {}, beta1 = {}, beta2 = {}",
+        r.controller.name().to_uppercase(),
+        r.mu,
+        r.p,
+        r.q,
+        r.mu_error,
+        p.a0,
+        p.b0,
+        p.b,
+        p.k,
+        p.beta1,
+        p.beta2
+    );
+    let poly: Vec<String> = r
+        .polynomial
+        .iter()
+        .map(|t| format!("{:+.6e} w^{}", t.coef, t.power))
+        .collect();
+    let _ = writeln!(out, "P(w) = {}", poly.join(" "));
+    let _ = writeln!(
+        out,
+        "degree {} (nominal {}), exponent gcd {}, roots at w = 0: {}",
+        r.degree, r.nominal_degree, r.exponent_gcd, r.zero_roots
+    );
+    let margin = r
+        .margin
+        .map(|m| format!("{m:+.6e} rad"))
+        .unwrap_or_else(|| "n/a".into());
+    let _ = writeln!(
+        out,
+        "verdict: {} (margin {margin}; sector |arg w| < pi/(2q) = {:.6} rad; {})",
+        r.verdict.to_string().to_uppercase(),
+        r.threshold,
+        if r.certified { "roots certified" } else { "roots NOT certified" }
+    );
+    let winding = r
+        .unstable_count_winding
+        .map(|c| c.to_string())
+        .unwrap_or_else(|| "undecided".into());
+    let _ = writeln!(
+        out,
+        "roots inside the sector: {} (eigenvalues), {} (argument principle)",
+        r.unstable_count_eig, winding
+    );
+    for n in &r.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    let _ = writeln!(out, "\n{:>4} {:>22} {:>22} {:>12} {:>10} {:>9}", "#", "re w", "im w", "|arg w|", "bound", "sector");
+    for (i, root) in r.roots.iter().enumerate() {
+        let side = if root.abs_arg > r.threshold { "outside" } else { "INSIDE" };
+        let _ = writeln!(
+            out,
+            "{:>4} {:>22.15e} {:>22.15e} {:>12.8} {:>10.2e} {:>9}",
+            i + 1,
+            root.re,
+            root.im,
+            root.abs_arg,
+            root.error_bound,
+            side
+        );
+    }
+    let _ = writeln!(out, "\npoles on the principal sheet (|arg w| < pi/q), s = w^q:");
+    if r.poles_s.is_empty() {
+        let _ = writeln!(out, "  none");
+    }
+    for pole in &r.poles_s {
+        let _ = writeln!(out, "  s = {:+.10e} {:+.10e} j", pole.re, pole.im);
+    }
+    out
 }
 
 fn derive(controller: Controller, mu: &str, q_max: u32, format: Format) -> Result<String> {

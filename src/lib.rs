@@ -35,6 +35,8 @@ pub mod cli;
 pub mod error;
 pub mod model;
 pub mod order;
+pub mod roots;
+pub mod stability;
 pub mod symbolic;
 pub mod wpoly;
 

@@ -72,7 +72,7 @@ impl SparsePoly {
     }
 
     /// `(exponent, coefficient)` pairs, ascending.
-    pub fn terms(&self) -> impl Iterator<Item = (u32, f64)> + '_ {
+    pub fn terms(&self) -> impl DoubleEndedIterator<Item = (u32, f64)> + '_ {
         self.exps.iter().copied().zip(self.coefs.iter().copied())
     }
 

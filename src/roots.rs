@@ -1,0 +1,443 @@
+//! Certified roots of sparse polynomials.
+//!
+//! Two root finders share one certificate:
+//! - [`Method::Companion`]: eigenvalues of the balanced companion matrix with faer (the reference);
+//! - [`Method::Sparse`]: Newton-polygon starting points refined by Newton's method on the sparse
+//!   polynomial, then Aberth–Ehrlich iterations if needed (the fast path for sweeps).
+//!
+//! Both work on the *scaled* polynomial `P(c y)` with `c` a power of two (exact scaling) near
+//! the geometric mean of the root moduli, and both polish on the original sparse coefficients.
+//!
+//! **Certificate.** For an approximation `z` of a root of a degree-`n` polynomial, the disc
+//! `|x - z| <= n |P(z)| / |P'(z)|` contains at least one root (from `P'/P = sum 1/(z - x_k)`).
+//! Rounding is accounted for: `|P(z)|` is replaced by `|P~(z)| + E` and `|P'(z)|` by
+//! `|P~'(z)| - E'` with `E = kappa u sum mag_k |z|^k` ([`SparsePoly::rounding_factor`]). When all
+//! `n` discs are pairwise disjoint, each holds exactly one root: the whole root set is certified.
+
+use crate::wpoly::SparsePoly;
+use num_complex::Complex64;
+
+type C = Complex64;
+
+/// Which root finder to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Companion-matrix eigenvalues with faer (balanced), Newton-polished.
+    Companion,
+    /// Newton-polygon starts + Newton + Aberth on the sparse polynomial.
+    Sparse,
+}
+
+/// Roots of a polynomial with nonzero constant term, with inclusion radii.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RootSet {
+    /// Root approximations.
+    pub roots: Vec<C>,
+    /// Inclusion radius of each root (`f64::INFINITY` when no bound could be proven).
+    pub radii: Vec<f64>,
+    /// True when all discs are pairwise disjoint: each holds exactly one root.
+    pub certified: bool,
+    /// The method that produced the roots.
+    pub method: Method,
+}
+
+/// A root finder that keeps its buffers between calls (for sweeps).
+#[derive(Debug, Default, Clone)]
+pub struct RootFinder {
+    work: Vec<C>,
+    order: Vec<usize>,
+}
+
+/// Choose `c = 2^k` near `(|a_0| / |a_n|)^(1/n)`, and return `P(c y)` (exact: powers of two).
+pub fn scale_polynomial(p: &SparsePoly) -> (f64, SparsePoly) {
+    let n = p.degree();
+    if n == 0 {
+        return (1.0, p.clone());
+    }
+    let coefs = p.coefficients();
+    let (a0, an) = (coefs[0].abs(), coefs[coefs.len() - 1].abs());
+    let log2c = ((a0.log2() - an.log2()) / n as f64).round();
+    let log2c = log2c.clamp(-900.0, 900.0) as i32;
+    // Normalise the largest scaled coefficient to ~1 (again a power of two).
+    let mut max_log2 = f64::NEG_INFINITY;
+    for (e, c) in p.terms() {
+        max_log2 = max_log2.max(c.abs().log2() + e as f64 * log2c as f64);
+    }
+    let norm = -(max_log2.round() as i32);
+    let scaled = SparsePoly::with_magnitudes(p.terms().zip(p.magnitudes()).map(|((e, c), &m)| {
+        let k = e as i32 * log2c + norm;
+        (e, ldexp(c, k), ldexp(m, k))
+    }));
+    (ldexp(1.0, log2c), scaled)
+}
+
+/// `x * 2^k` without intermediate overflow for moderate `k`.
+fn ldexp(x: f64, k: i32) -> f64 {
+    let mut x = x;
+    let mut k = k;
+    while k > 1000 {
+        x *= 2f64.powi(1000);
+        k -= 1000;
+    }
+    while k < -1000 {
+        x *= 2f64.powi(-1000);
+        k += 1000;
+    }
+    x * 2f64.powi(k)
+}
+
+/// Inclusion radius `n (|P| + E) / (|P'| - E')` at `z`.
+pub fn inclusion_radius(p: &SparsePoly, z: C) -> f64 {
+    let n = p.degree() as f64;
+    let ev = p.evaluate(z);
+    let kappa = p.rounding_factor();
+    let num = ev.value.norm() + kappa * ev.abs_sum;
+    let den = ev.derivative.norm() - kappa * ev.abs_sum_derivative;
+    if !(num.is_finite() && den.is_finite()) || den <= 0.0 {
+        return f64::INFINITY;
+    }
+    n * num / den
+}
+
+impl RootFinder {
+    /// A new finder with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// All roots of `p` (nonzero constant term required) by the given method.
+    ///
+    /// [`Method::Sparse`] falls back to [`Method::Companion`] when it cannot certify its roots;
+    /// the returned [`RootSet::method`] says which one produced them.
+    pub fn roots(&mut self, p: &SparsePoly, method: Method) -> RootSet {
+        assert!(p.low_degree() == 0, "divide out w = 0 roots first");
+        let n = p.degree() as usize;
+        if n == 0 {
+            return RootSet {
+                roots: vec![],
+                radii: vec![],
+                certified: true,
+                method,
+            };
+        }
+        let (c, scaled) = scale_polynomial(p);
+        if method == Method::Sparse {
+            if let Some(set) = self.sparse(&scaled, c) {
+                return set;
+            }
+        }
+        let mut roots = companion_eigenvalues(&scaled);
+        for z in roots.iter_mut() {
+            *z = polish(&scaled, *z, 4);
+        }
+        self.finish(&scaled, c, roots, Method::Companion)
+    }
+
+    fn finish(&mut self, scaled: &SparsePoly, c: f64, roots: Vec<C>, method: Method) -> RootSet {
+        let radii: Vec<f64> = roots.iter().map(|&z| inclusion_radius(scaled, z)).collect();
+        let certified = self.disjoint(&roots, &radii);
+        RootSet {
+            roots: roots.iter().map(|z| z * c).collect(),
+            radii: radii.iter().map(|r| r * c).collect(),
+            certified,
+            method,
+        }
+    }
+
+    /// Are the discs pairwise disjoint? Sweep over real parts: `O(n log n)` for small radii.
+    fn disjoint(&mut self, roots: &[C], radii: &[f64]) -> bool {
+        if radii.iter().any(|r| !r.is_finite()) {
+            return false;
+        }
+        let rmax = radii.iter().cloned().fold(0.0, f64::max);
+        self.order.clear();
+        self.order.extend(0..roots.len());
+        self.order
+            .sort_unstable_by(|&a, &b| roots[a].re.total_cmp(&roots[b].re));
+        for (k, &i) in self.order.iter().enumerate() {
+            for &j in &self.order[k + 1..] {
+                if roots[j].re - roots[i].re > radii[i] + rmax {
+                    break;
+                }
+                let d = (roots[i] - roots[j]).norm();
+                if d <= radii[i] + radii[j] {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// The fast path; `None` when its roots cannot be certified.
+    fn sparse(&mut self, scaled: &SparsePoly, c: f64) -> Option<RootSet> {
+        let n = scaled.degree() as usize;
+        newton_polygon_starts(scaled, &mut self.work);
+        if self.work.len() != n {
+            return None;
+        }
+        let eps = 4.0 * f64::EPSILON;
+        for z in self.work.iter_mut() {
+            for _ in 0..60 {
+                let ev = scaled.evaluate(*z);
+                if ev.value.norm() <= scaled.rounding_factor() * ev.abs_sum {
+                    break;
+                }
+                let step = ev.value / ev.derivative;
+                if !step.re.is_finite() || !step.im.is_finite() {
+                    return None;
+                }
+                *z -= step;
+                if step.norm() <= eps * z.norm() {
+                    break;
+                }
+            }
+        }
+        let roots = std::mem::take(&mut self.work);
+        let set = self.finish(scaled, c, roots.clone(), Method::Sparse);
+        if set.certified {
+            self.work = roots;
+            return Some(set);
+        }
+        // Newton may have sent two starts to one root: Aberth keeps them apart.
+        let mut roots = roots;
+        separate_duplicates(&mut roots);
+        aberth(scaled, &mut roots, 100);
+        let set = self.finish(scaled, c, roots.clone(), Method::Sparse);
+        self.work = roots;
+        set.certified.then_some(set)
+    }
+}
+
+/// Newton steps while they reduce `|P|`.
+fn polish(p: &SparsePoly, z: C, steps: usize) -> C {
+    let mut z = z;
+    let mut best = p.evaluate(z);
+    for _ in 0..steps {
+        if best.value.norm() == 0.0 {
+            break;
+        }
+        let cand = z - best.value / best.derivative;
+        let ev = p.evaluate(cand);
+        if !(ev.value.norm() < best.value.norm()) {
+            break;
+        }
+        z = cand;
+        best = ev;
+    }
+    z
+}
+
+fn separate_duplicates(roots: &mut [C]) {
+    for i in 0..roots.len() {
+        for j in 0..i {
+            if (roots[i] - roots[j]).norm() <= 1e-10 * roots[i].norm().max(1e-300) {
+                roots[i] *= C::from_polar(1.0 + 1e-3, 1e-2);
+            }
+        }
+    }
+}
+
+/// Aberth–Ehrlich iteration (Gauss–Seidel form) in place.
+pub fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
+    let n = roots.len();
+    let kappa = p.rounding_factor();
+    for _ in 0..max_iter {
+        let mut moved = false;
+        for i in 0..n {
+            let ev = p.evaluate(roots[i]);
+            if ev.value.norm() <= kappa * ev.abs_sum {
+                continue;
+            }
+            let newton = ev.value / ev.derivative;
+            let zi = roots[i];
+            let mut sum = C::new(0.0, 0.0);
+            for (j, &zj) in roots.iter().enumerate() {
+                if j != i {
+                    sum += (zi - zj).inv();
+                }
+            }
+            let step = newton / (C::new(1.0, 0.0) - newton * sum);
+            if step.re.is_finite() && step.im.is_finite() {
+                roots[i] = zi - step;
+                if step.norm() > 4.0 * f64::EPSILON * zi.norm() {
+                    moved = true;
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+}
+
+/// Starting points from the upper convex hull of `(k, log|a_k|)`: each hull edge `(i, j)` gives
+/// `j - i` points on a circle, the roots of the two-term polynomial `a_i w^i + a_j w^j`.
+pub fn newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
+    out.clear();
+    let pts: Vec<(f64, f64, f64)> = p
+        .terms()
+        .map(|(e, c)| (e as f64, c.abs().ln(), c))
+        .collect();
+    // Upper hull by monotone chain (points already sorted by exponent).
+    let mut hull: Vec<usize> = Vec::with_capacity(pts.len());
+    for k in 0..pts.len() {
+        while hull.len() >= 2 {
+            let (a, b) = (pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]]);
+            let cross = (b.0 - a.0) * (pts[k].1 - a.1) - (b.1 - a.1) * (pts[k].0 - a.0);
+            if cross >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(k);
+    }
+    for w in hull.windows(2) {
+        let (i, j) = (pts[w[0]], pts[w[1]]);
+        let d = (j.0 - i.0) as usize;
+        let radius = ((i.1 - j.1) / d as f64).exp();
+        let base = -i.2 / j.2; // w^d = base
+        let phase0 = if base > 0.0 { 0.0 } else { std::f64::consts::PI };
+        // A small rotation keeps starts off the real axis where roots may be complex.
+        let offset = 0.25 / d as f64;
+        for k in 0..d {
+            let angle = (phase0 + 2.0 * std::f64::consts::PI * k as f64) / d as f64 + offset;
+            out.push(C::from_polar(radius, angle));
+        }
+    }
+}
+
+/// Eigenvalues of the balanced companion matrix of `p` (monic-normalised) with faer.
+pub fn companion_eigenvalues(p: &SparsePoly) -> Vec<C> {
+    let dense = p.to_dense();
+    let n = dense.len() - 1;
+    if n == 1 {
+        return vec![C::new(-dense[0] / dense[1], 0.0)];
+    }
+    let lead = dense[n];
+    let mut a = vec![0.0; n * n]; // row-major
+    for j in 0..n {
+        a[j] = -dense[n - 1 - j] / lead;
+    }
+    for i in 1..n {
+        a[i * n + i - 1] = 1.0;
+    }
+    balance(&mut a, n);
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
+    match m.eigenvalues() {
+        Ok(ev) => ev.into_iter().map(|z| C::new(z.re, z.im)).collect(),
+        Err(_) => vec![C::new(f64::NAN, f64::NAN); n],
+    }
+}
+
+/// Parlett–Reinsch balancing (EISPACK `balanc`, radix 2, no permutations), in place.
+pub fn balance(a: &mut [f64], n: usize) {
+    const RADIX: f64 = 2.0;
+    let mut converged = false;
+    let mut sweeps = 0;
+    while !converged && sweeps < 100 {
+        converged = true;
+        sweeps += 1;
+        for i in 0..n {
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += a[j * n + i].abs();
+                    r += a[i * n + j].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut g = r / RADIX;
+            while c < g {
+                f *= RADIX;
+                c *= RADIX * RADIX;
+            }
+            g = r * RADIX;
+            while c >= g {
+                f /= RADIX;
+                c /= RADIX * RADIX;
+            }
+            if (c + r) / f < 0.95 * s {
+                converged = false;
+                let ginv = 1.0 / f;
+                for j in 0..n {
+                    a[i * n + j] *= ginv;
+                    a[j * n + i] *= f;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn from_roots(roots: &[C]) -> SparsePoly {
+        // Real polynomial from conjugate-closed roots.
+        let mut coefs = vec![C::new(1.0, 0.0)];
+        for &r in roots {
+            let mut next = vec![C::new(0.0, 0.0); coefs.len() + 1];
+            for (k, &c) in coefs.iter().enumerate() {
+                next[k + 1] += c;
+                next[k] -= c * r;
+            }
+            coefs = next;
+        }
+        SparsePoly::from_dense(&coefs.iter().map(|c| c.re).collect::<Vec<_>>())
+    }
+
+    #[test]
+    fn known_roots_are_found_and_certified_by_both_methods() {
+        let truth = [
+            C::new(-1.0, 2.0),
+            C::new(-1.0, -2.0),
+            C::new(3.0, 0.0),
+            C::new(0.5, 0.25),
+            C::new(0.5, -0.25),
+            C::new(-7.0, 0.0),
+        ];
+        let p = from_roots(&truth);
+        let mut f = RootFinder::new();
+        for m in [Method::Companion, Method::Sparse] {
+            let set = f.roots(&p, m);
+            assert!(set.certified, "{m:?}");
+            for t in truth {
+                let (k, d) = set
+                    .roots
+                    .iter()
+                    .enumerate()
+                    .map(|(k, z)| (k, (z - t).norm()))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                assert!(d <= set.radii[k], "{m:?}: root {t} off by {d} > radius {}", set.radii[k]);
+                assert!(d < 1e-12 * t.norm().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn double_root_is_not_certified() {
+        let p = from_roots(&[C::new(2.0, 0.0), C::new(2.0, 0.0), C::new(-1.0, 0.0)]);
+        let set = RootFinder::new().roots(&p, Method::Companion);
+        assert!(!set.certified);
+    }
+
+    #[test]
+    fn balancing_preserves_eigenvalues_and_scales_is_exact() {
+        let p = SparsePoly::new([(0, 1e-8), (3, 1e4), (7, 1.0)]);
+        let (c, s) = scale_polynomial(&p);
+        assert_eq!(c.log2().fract(), 0.0);
+        let z = C::new(0.3, 0.2);
+        let direct = p.eval(z * c);
+        let via = s.eval(z);
+        let ratio = direct / via;
+        assert!((ratio - C::new(ratio.re, 0.0)).norm() < 1e-15 * ratio.norm());
+    }
+}

@@ -1,0 +1,556 @@
+//! Matignon stability of the closed loop from the roots of its characteristic polynomial in `w`.
+//!
+//! With `mu = p/q` and `w = s^(1/q)`, the loop is BIBO stable iff every root satisfies
+//! `|arg w| > pi / (2q)`. The polynomial is first reduced: `P(w) = w^m R(w^g)` (`m` roots at
+//! `w = 0`, `g` the exponent gcd), and `R` is solved in `x = w^g`. A root `x` maps to `g` roots
+//! `w`; the one closest to the sector is the principal branch, `|arg w| = |arg x| / g`, so the
+//! test on `x` is `|arg x| > g pi / (2q)`.
+//!
+//! **Verdict.** `unstable` if some root's inclusion disc lies inside the sector (each disc holds a
+//! root, certified or not); `stable` if the whole root set is certified (disjoint discs), every
+//! disc lies outside the sector, `m = 0` and no end coefficient is zero within rounding;
+//! `marginal` otherwise, with the reason in `notes`. The margin is `min |arg w| - pi/(2q)` in
+//! radians over the nonzero roots.
+//!
+//! **Cross-check.** The number of roots inside the sector is also counted by the argument
+//! principle on its boundary ([`winding_count`]); the rays `arg w = +-pi/(2q)` are the imaginary
+//! `s` axis. Disagreement is reported in `notes`, not hidden.
+
+use crate::charpoly::{CharPoly, Params};
+use crate::error::Result;
+use crate::model::Controller;
+use crate::order::Order;
+use crate::roots::{scale_polynomial, Method, RootFinder, RootSet};
+use crate::wpoly::SparsePoly;
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// The stability verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Every root certified outside the sector.
+    Stable,
+    /// Some root certified inside the sector.
+    Unstable,
+    /// A root at `w = 0`, or a root that cannot be separated from the sector boundary.
+    Marginal,
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Verdict::Stable => "stable",
+            Verdict::Unstable => "unstable",
+            Verdict::Marginal => "marginal",
+        })
+    }
+}
+
+/// One root in `w`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RootInfo {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+    /// `|arg w|` in radians.
+    pub abs_arg: f64,
+    /// Radius of a disc around `(re, im)` proven to contain this root (infinite if unproven).
+    pub error_bound: f64,
+}
+
+/// A pole in the `s` plane (a root on the principal sheet, `|arg w| < pi/q`, mapped by `s = w^q`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Pole {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+/// One numeric term of the polynomial.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Term {
+    /// Power of `w`.
+    pub power: u32,
+    /// Coefficient.
+    pub coef: f64,
+}
+
+/// Classification of a root set against the sector.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Classification {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// `min |arg w| - pi/(2q)` over nonzero roots (radians); `None` without nonzero roots.
+    pub margin: Option<f64>,
+    /// Roots `w` inside the sector, counted from the eigenvalues (by their centres).
+    pub unstable_count: u32,
+    /// Multiplicity of the root `w = 0`.
+    pub zero_roots: u32,
+    /// True when the root set is certified (disjoint inclusion discs).
+    pub certified: bool,
+    /// Why a verdict is what it is, when it is not plainly `stable`.
+    pub notes: Vec<String>,
+}
+
+/// Everything `foadrc stability` reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StabilityReport {
+    /// Controller name.
+    pub controller: Controller,
+    /// The order as given.
+    pub mu: f64,
+    /// Numerator of `mu ~ p/q`.
+    pub p: u32,
+    /// Denominator of `mu ~ p/q`.
+    pub q: u32,
+    /// `|mu - p/q|`.
+    pub mu_error: f64,
+    /// The parameters used.
+    pub params: Params,
+    /// Numeric characteristic polynomial, highest power first.
+    pub polynomial: Vec<Term>,
+    /// Degree for generic parameters.
+    pub nominal_degree: u32,
+    /// Degree at these parameters.
+    pub degree: u32,
+    /// `nominal_degree - degree` (roots gone to infinity).
+    pub degree_drop: u32,
+    /// Exponent gcd `g` used in the reduction `w^m R(w^g)`.
+    pub exponent_gcd: u32,
+    /// All roots in `w`, sorted by `|arg w|`.
+    pub roots: Vec<RootInfo>,
+    /// Sector half-angle `lambda pi / 2 = pi/(2q)`.
+    pub threshold: f64,
+    /// Stability margin in radians (`None` without nonzero roots).
+    pub margin: Option<f64>,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// True when all roots are certified by disjoint inclusion discs.
+    pub certified: bool,
+    /// Multiplicity of the root `w = 0`.
+    pub zero_roots: u32,
+    /// Roots inside the sector, from the eigenvalues.
+    pub unstable_count_eig: u32,
+    /// Roots inside the sector, from the argument principle (`None` if it could not decide).
+    pub unstable_count_winding: Option<u32>,
+    /// Poles on the principal sheet in the `s` plane.
+    pub poles_s: Vec<Pole>,
+    /// Root finder used.
+    pub method: Method,
+    /// Remarks: degree drops, roots at zero, boundary roots, count disagreements.
+    pub notes: Vec<String>,
+}
+
+/// Classify a reduced root set (`x = w^g`) with `zero_roots` roots at `w = 0`.
+pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_doubtful: bool) -> Classification {
+    let theta = PI / (2.0 * q as f64);
+    let threshold_x = g as f64 * theta;
+    let mut notes = Vec::new();
+    let mut margin = f64::INFINITY;
+    let mut unstable_count = 0;
+    let mut any_certified_inside = false;
+    let mut all_certified_outside = set.certified;
+    for (z, &radius) in set.roots.iter().zip(&set.radii) {
+        let phi = z.arg().abs();
+        margin = margin.min(phi / g as f64 - theta);
+        unstable_count += branches_inside(z.arg(), g, theta);
+        let delta = if radius < z.norm() {
+            (radius / z.norm()).asin()
+        } else {
+            PI
+        };
+        if phi + delta < threshold_x {
+            any_certified_inside = true;
+        }
+        if phi - delta <= threshold_x {
+            all_certified_outside = false;
+        }
+    }
+    if !set.certified {
+        notes.push("root inclusion discs overlap (clustered or multiple roots): root set not certified".into());
+    }
+    if zero_roots > 0 {
+        notes.push(format!(
+            "root w = 0 of multiplicity {zero_roots}: a pole at s = 0, not BIBO stable"
+        ));
+    }
+    if end_coefficient_doubtful {
+        notes.push("an end coefficient is zero within rounding: a root may sit at w = 0 or infinity".into());
+    }
+    let verdict = if any_certified_inside {
+        Verdict::Unstable
+    } else if zero_roots == 0 && all_certified_outside && !end_coefficient_doubtful {
+        Verdict::Stable
+    } else {
+        if set.certified && zero_roots == 0 && !end_coefficient_doubtful {
+            notes.push("a root cannot be separated from the sector boundary by its error bound".into());
+        }
+        Verdict::Marginal
+    };
+    Classification {
+        verdict,
+        margin: margin.is_finite().then_some(margin),
+        unstable_count,
+        zero_roots,
+        certified: set.certified,
+        notes,
+    }
+}
+
+/// Number of the `g` roots `w` of `w^g = x` (with `arg x = phi`) inside `|arg w| < theta`.
+fn branches_inside(phi: f64, g: u32, theta: f64) -> u32 {
+    if g as f64 * theta <= PI {
+        // Branches are 2 pi / g >= 2 theta apart: only the principal one can be inside.
+        return ((phi.abs() / g as f64) < theta) as u32;
+    }
+    (0..g)
+        .filter(|&k| {
+            let a = wrap((phi + 2.0 * PI * k as f64) / g as f64);
+            a.abs() < theta
+        })
+        .count() as u32
+}
+
+fn wrap(a: f64) -> f64 {
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// Is an end coefficient (constant or leading) zero within its rounding error?
+fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
+    let coefs = p.coefficients();
+    let mags = p.magnitudes();
+    if coefs.is_empty() {
+        return true;
+    }
+    let tol = 8.0 * f64::EPSILON * (p.len() as f64 + 4.0);
+    let last = coefs.len() - 1;
+    coefs[0].abs() <= tol * mags[0] || coefs[last].abs() <= tol * mags[last]
+}
+
+/// Count the roots of `p` (nonzero constant term) with `|arg x| < phi` by the argument principle.
+///
+/// Along the ray `x = t e^{i phi}` the step from `t1` to `t2` is accepted only when
+/// `sum |a_k| (t2^k - t1^k)` plus rounding is below `|P(t1)|`, which keeps `P` in a disc that
+/// excludes 0 (so the argument change is the principal one). Ends are closed analytically where
+/// one term dominates all others. Returns `None` when a root lies on the ray within rounding,
+/// or the count is not an integer (which would be a bug) or the step budget runs out.
+pub fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
+    if p.low_degree() != 0 || !(phi > 0.0 && phi < PI) {
+        return None;
+    }
+    let (_, sp) = scale_polynomial(p);
+    let n = sp.degree();
+    if n == 0 {
+        return Some(0);
+    }
+    let coefs = sp.coefficients().to_vec();
+    let exps = sp.exponents().to_vec();
+    let kappa = sp.rounding_factor();
+    let dir = C::from_polar(1.0, phi);
+    let eval = |t: f64| -> (C, f64) {
+        let ev = sp.evaluate(dir * t);
+        (ev.value, kappa * ev.abs_sum)
+    };
+    // |sum_{k} a_k t^k| bounds for the ends.
+    let sum_abs = |t: f64, skip: usize| -> f64 {
+        exps.iter()
+            .zip(&coefs)
+            .enumerate()
+            .filter(|(i, _)| *i != skip)
+            .map(|(_, (&e, c))| c.abs() * t.powi(e as i32))
+            .sum()
+    };
+    let last = exps.len() - 1;
+    let mut t_lo: f64 = 1.0;
+    while coefs[0].abs() <= 2.0 * sum_abs(t_lo, 0) {
+        t_lo *= 0.5;
+        if t_lo < 1e-300 {
+            return None;
+        }
+    }
+    let mut t_hi: f64 = 1.0;
+    while coefs[last].abs() * t_hi.powi(n as i32) <= 2.0 * sum_abs(t_hi, last) {
+        t_hi *= 2.0;
+        if t_hi > 1e300 {
+            return None;
+        }
+    }
+    let (p_lo, _) = eval(t_lo);
+    // From 0 to t_lo: P stays within |a_0|/2 of a_0.
+    let mut total = (p_lo / coefs[0]).arg();
+    let lipschitz = |t1: f64, t2: f64| -> f64 {
+        exps.iter()
+            .zip(&coefs)
+            .map(|(&e, c)| c.abs() * (t2.powi(e as i32) - t1.powi(e as i32)))
+            .sum()
+    };
+    let mut t = t_lo;
+    let (mut pt, mut et) = (p_lo, 0.0);
+    let mut h: f64 = 0.05;
+    let mut steps = 0usize;
+    while t < t_hi {
+        steps += 1;
+        if steps > 2_000_000 {
+            return None;
+        }
+        if pt.norm() <= et {
+            return None; // a root on the ray, within rounding
+        }
+        let t2 = (t * (1.0 + h)).min(t_hi);
+        let (p2, e2) = eval(t2);
+        if lipschitz(t, t2) + et + e2 < pt.norm() {
+            total += (p2 / pt).arg();
+            t = t2;
+            pt = p2;
+            et = e2;
+            h = (h * 2.0).min(1.0);
+        } else {
+            h *= 0.5;
+            if h < 1e-14 {
+                return None;
+            }
+        }
+    }
+    // From t_hi to infinity: P stays within half of its leading term, whose argument is fixed.
+    let lead = C::from_polar(1.0, n as f64 * phi) * coefs[last];
+    total += (lead / pt).arg();
+    let count = (n as f64 * phi - total) / PI;
+    let rounded = count.round();
+    if (count - rounded).abs() > 1e-6 || rounded < 0.0 {
+        return None;
+    }
+    Some(rounded as u32)
+}
+
+/// Roots `w` and principal-sheet poles `s` from the reduced roots `x = w^g`.
+fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
+    let mut roots = Vec::with_capacity(set.roots.len() * g as usize);
+    let mut poles = Vec::new();
+    let gf = g as f64;
+    for (x, &radius) in set.roots.iter().zip(&set.radii) {
+        let modulus = x.norm().powf(1.0 / gf);
+        let rel = radius / x.norm();
+        let bound = if g == 1 {
+            radius
+        } else if rel < 1.0 {
+            modulus * (1.0 - (1.0 - rel).powf(1.0 / gf)) + modulus * (1.0 + rel).powf(1.0 / gf) * rel.asin() / gf
+        } else {
+            f64::INFINITY
+        };
+        for k in 0..g {
+            let a = wrap((x.arg() + 2.0 * PI * k as f64) / gf);
+            let w = C::from_polar(modulus, a);
+            roots.push(RootInfo {
+                re: w.re,
+                im: w.im,
+                abs_arg: a.abs(),
+                error_bound: bound,
+            });
+            if a.abs() < PI / q as f64 {
+                let s = C::from_polar(modulus.powi(q as i32), a * q as f64);
+                poles.push(Pole { re: s.re, im: s.im });
+            }
+        }
+    }
+    roots.sort_by(|a, b| {
+        a.abs_arg
+            .total_cmp(&b.abs_arg)
+            .then(b.im.total_cmp(&a.im))
+            .then((a.re * a.re + a.im * a.im).total_cmp(&(b.re * b.re + b.im * b.im)))
+    });
+    poles.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    (roots, poles)
+}
+
+/// Full stability analysis of a controller at `params` (companion-matrix roots with faer).
+///
+/// ```
+/// use foadrc::{stability, Controller, Order, Params};
+/// let rep = stability::analyze(Controller::Ifadrc, Order::parse("0.8").unwrap(), &Params::paper()).unwrap();
+/// assert_eq!(rep.verdict, stability::Verdict::Stable);
+/// assert_eq!(rep.roots.len(), 14);
+/// assert_eq!(rep.unstable_count_winding, Some(0));
+/// ```
+pub fn analyze(controller: Controller, order: Order, params: &Params) -> Result<StabilityReport> {
+    analyze_with(&CharPoly::derive(controller, order), params, Method::Companion)
+}
+
+/// Like [`analyze`] for an already derived polynomial and a chosen root finder.
+pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<StabilityReport> {
+    params.validate()?;
+    let order = cp.order;
+    let poly = cp.numeric(params);
+    let mut notes = Vec::new();
+    if poly.is_empty() {
+        return Err(crate::Error::Numerical(
+            "the characteristic polynomial vanishes identically at these parameters".into(),
+        ));
+    }
+    let nominal_degree = cp.nominal_degree();
+    let degree = poly.degree();
+    let degree_drop = nominal_degree - degree;
+    if degree_drop > 0 {
+        notes.push(format!(
+            "degree drop: the coefficient of w^{nominal_degree} vanishes, degree {degree} instead of \
+             {nominal_degree} ({degree_drop} roots at infinity)"
+        ));
+    }
+    let (zero_roots, g, reduced) = poly.reduce();
+    let mut finder = RootFinder::new();
+    let set = finder.roots(&reduced, method);
+    let mut class = classify(&set, g, order.q, zero_roots, end_coefficients_doubtful(&poly));
+    notes.append(&mut class.notes);
+    let theta = order.sector_threshold();
+    let phi = g as f64 * theta;
+    let winding = if phi < PI { winding_count(&reduced, phi) } else { None };
+    match winding {
+        Some(wc) if wc != class.unstable_count => notes.push(format!(
+            "DISAGREEMENT: argument principle counts {wc} roots inside the sector, eigenvalues {}",
+            class.unstable_count
+        )),
+        None => notes.push(
+            "argument-principle count undecided (a root on or within rounding of the sector boundary)"
+                .into(),
+        ),
+        _ => {}
+    }
+    let (roots, poles_s) = expand_roots(&set, g, order.q);
+    Ok(StabilityReport {
+        controller: cp.controller,
+        mu: order.mu,
+        p: order.p,
+        q: order.q,
+        mu_error: order.error,
+        params: *params,
+        polynomial: poly
+            .terms()
+            .rev()
+            .map(|(power, coef)| Term { power, coef })
+            .collect(),
+        nominal_degree,
+        degree,
+        degree_drop,
+        exponent_gcd: g,
+        roots,
+        threshold: theta,
+        margin: class.margin,
+        verdict: class.verdict,
+        certified: class.certified,
+        zero_roots,
+        unstable_count_eig: class.unstable_count,
+        unstable_count_winding: winding,
+        poles_s,
+        method: set.method,
+        notes,
+    })
+}
+
+/// A verdict without the report, for sweeps.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QuickVerdict {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Margin in radians (`None` without nonzero roots).
+    pub margin: Option<f64>,
+    /// Roots inside the sector.
+    pub unstable_count: u32,
+    /// Roots at `w = 0`.
+    pub zero_roots: u32,
+    /// Whether the root set was certified.
+    pub certified: bool,
+    /// Which root finder produced the roots.
+    pub method: Method,
+}
+
+/// Verdict-only analysis that reuses its polynomial and buffers across calls.
+///
+/// ```
+/// use foadrc::{stability::{VerdictSolver, Verdict}, Controller, Order, Params};
+/// let mut solver = VerdictSolver::new(Controller::Ifadrc, Order::parse("0.8").unwrap());
+/// let v = solver.verdict(&Params::paper()).unwrap();
+/// assert_eq!(v.verdict, Verdict::Stable);
+/// ```
+#[derive(Debug, Clone)]
+pub struct VerdictSolver {
+    charpoly: CharPoly,
+    finder: RootFinder,
+    method: Method,
+}
+
+impl VerdictSolver {
+    /// Derive the polynomial once; roots by the fast sparse path (falls back to faer).
+    pub fn new(controller: Controller, order: Order) -> VerdictSolver {
+        Self::with_method(CharPoly::derive(controller, order), Method::Sparse)
+    }
+
+    /// With an explicit root finder.
+    pub fn with_method(charpoly: CharPoly, method: Method) -> VerdictSolver {
+        VerdictSolver {
+            charpoly,
+            finder: RootFinder::new(),
+            method,
+        }
+    }
+
+    /// The polynomial this solver evaluates.
+    pub fn charpoly(&self) -> &CharPoly {
+        &self.charpoly
+    }
+
+    /// Verdict, margin and unstable count at `params`.
+    pub fn verdict(&mut self, params: &Params) -> Result<QuickVerdict> {
+        params.validate()?;
+        let poly = self.charpoly.numeric(params);
+        if poly.is_empty() {
+            return Err(crate::Error::Numerical(
+                "the characteristic polynomial vanishes identically at these parameters".into(),
+            ));
+        }
+        let (zero_roots, g, reduced) = poly.reduce();
+        let set = self.finder.roots(&reduced, self.method);
+        let class = classify(&set, g, self.charpoly.order.q, zero_roots, end_coefficients_doubtful(&poly));
+        Ok(QuickVerdict {
+            verdict: class.verdict,
+            margin: class.margin,
+            unstable_count: class.unstable_count,
+            zero_roots,
+            certified: class.certified,
+            method: set.method,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn winding_counts_simple_cases() {
+        // x - 1: root at angle 0, inside any sector.
+        assert_eq!(winding_count(&SparsePoly::new([(0, -1.0), (1, 1.0)]), 0.3), Some(1));
+        assert_eq!(winding_count(&SparsePoly::new([(0, 1.0), (1, 1.0)]), 0.3), Some(0));
+        // x^2 + 1: roots at +-pi/2; inside for phi > pi/2.
+        let p = SparsePoly::new([(0, 1.0), (2, 1.0)]);
+        assert_eq!(winding_count(&p, 1.0), Some(0));
+        assert_eq!(winding_count(&p, 2.0), Some(2));
+    }
+
+    #[test]
+    fn branch_counting() {
+        assert_eq!(branches_inside(0.1, 1, 0.2), 1);
+        assert_eq!(branches_inside(0.5, 4, 0.2), 1);
+        assert_eq!(branches_inside(1.0, 4, 0.2), 0);
+    }
+}
