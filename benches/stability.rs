@@ -12,7 +12,8 @@ fn bench(c: &mut Criterion) {
     for (label, mu) in [("deg14", "0.8"), ("deg273", "0.73")] {
         let order = Order::parse(mu).unwrap();
         for (mname, method) in [("sparse", Method::Sparse), ("faer", Method::Companion)] {
-            let mut solver = VerdictSolver::with_method(CharPoly::derive(Controller::Ifadrc, order), method);
+            let mut solver =
+                VerdictSolver::with_method(CharPoly::derive(Controller::Ifadrc, order), method);
             c.bench_function(&format!("verdict/ifadrc/{label}/{mname}"), |b| {
                 b.iter(|| solver.verdict(black_box(&params)).unwrap())
             });

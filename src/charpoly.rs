@@ -161,6 +161,13 @@ impl CharPoly {
 
     /// The numeric polynomial at `params`, with coefficient magnitude bounds for rounding.
     pub fn numeric(&self, params: &Params) -> SparsePoly {
+        let mut out = SparsePoly::default();
+        self.numeric_into(params, &mut out);
+        out
+    }
+
+    /// Like [`Self::numeric`], reusing the buffers of `out`.
+    pub fn numeric_into(&self, params: &Params, out: &mut SparsePoly) {
         let v = [
             params.a0,
             params.b0,
@@ -169,7 +176,8 @@ impl CharPoly {
             params.beta1,
             params.beta2,
         ];
-        SparsePoly::with_magnitudes(self.compiled.iter().map(|cc| {
+        out.clear();
+        for cc in &self.compiled {
             let mut sum = 0.0;
             let mut mag = 0.0;
             for (c, e) in &cc.monomials {
@@ -182,8 +190,8 @@ impl CharPoly {
                 sum += t;
                 mag += t.abs();
             }
-            (cc.power, sum, mag)
-        }))
+            out.push_term(cc.power, sum, mag);
+        }
     }
 
     /// Human-readable form, grouped by power of `w` (highest first).

@@ -1,11 +1,11 @@
 //! Command-line interface: argument parsing and output formatting only; all work is in the library.
 
 use crate::charpoly::{validate_omega_o, CharPoly, Params};
-use crate::roots::Method;
-use crate::stability::{self, StabilityReport};
 use crate::error::{Error, Result};
 use crate::model::Controller;
 use crate::order::{Order, DEFAULT_Q_MAX};
+use crate::roots::Method;
+use crate::stability::{self, StabilityReport};
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
 use std::ffi::OsString;
@@ -85,10 +85,20 @@ pub struct LoopArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub b: Option<f64>,
     /// Proportional gain K.
-    #[arg(long = "k", alias = "K", default_value_t = 150.0, allow_negative_numbers = true)]
+    #[arg(
+        long = "k",
+        alias = "K",
+        default_value_t = 150.0,
+        allow_negative_numbers = true
+    )]
     pub k: f64,
     /// Observer bandwidth omega_o in rad/s (beta1 = 2 omega_o, beta2 = omega_o^2).
-    #[arg(long = "omega-o", alias = "omega_o", default_value_t = 400.0, allow_negative_numbers = true)]
+    #[arg(
+        long = "omega-o",
+        alias = "omega_o",
+        default_value_t = 400.0,
+        allow_negative_numbers = true
+    )]
     pub omega_o: f64,
     /// Observer gain beta1 (overrides 2 omega_o).
     #[arg(long, allow_negative_numbers = true)]
@@ -110,7 +120,8 @@ impl LoopArgs {
         } else {
             validate_omega_o(self.omega_o)?
         };
-        let mut params = Params::with_omega_o(self.a0, self.b0, self.b.unwrap_or(self.b0), self.k, omega_o);
+        let mut params =
+            Params::with_omega_o(self.a0, self.b0, self.b.unwrap_or(self.b0), self.k, omega_o);
         if let Some(b1) = self.beta1 {
             params.beta1 = b1;
         }
@@ -222,7 +233,11 @@ fn stability_text(r: &StabilityReport) -> String {
         "verdict: {} (margin {margin}; sector |arg w| < pi/(2q) = {:.6} rad; {})",
         r.verdict.to_string().to_uppercase(),
         r.threshold,
-        if r.certified { "roots certified" } else { "roots NOT certified" }
+        if r.certified {
+            "roots certified"
+        } else {
+            "roots NOT certified"
+        }
     );
     let winding = r
         .unstable_count_winding
@@ -236,9 +251,17 @@ fn stability_text(r: &StabilityReport) -> String {
     for n in &r.notes {
         let _ = writeln!(out, "note: {n}");
     }
-    let _ = writeln!(out, "\n{:>4} {:>22} {:>22} {:>12} {:>10} {:>9}", "#", "re w", "im w", "|arg w|", "bound", "sector");
+    let _ = writeln!(
+        out,
+        "\n{:>4} {:>22} {:>22} {:>12} {:>10} {:>9}",
+        "#", "re w", "im w", "|arg w|", "bound", "sector"
+    );
     for (i, root) in r.roots.iter().enumerate() {
-        let side = if root.abs_arg > r.threshold { "outside" } else { "INSIDE" };
+        let side = if root.abs_arg > r.threshold {
+            "outside"
+        } else {
+            "INSIDE"
+        };
         let _ = writeln!(
             out,
             "{:>4} {:>22.15e} {:>22.15e} {:>12.8} {:>10.2e} {:>9}",
@@ -250,7 +273,10 @@ fn stability_text(r: &StabilityReport) -> String {
             side
         );
     }
-    let _ = writeln!(out, "\npoles on the principal sheet (|arg w| < pi/q), s = w^q:");
+    let _ = writeln!(
+        out,
+        "\npoles on the principal sheet (|arg w| < pi/q), s = w^q:"
+    );
     if r.poles_s.is_empty() {
         let _ = writeln!(out, "  none");
     }

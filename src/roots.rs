@@ -2,7 +2,7 @@
 //!
 //! Two root finders share one certificate:
 //! - [`Method::Companion`]: eigenvalues of the balanced companion matrix with faer (the reference);
-//! - [`Method::Sparse`]: Newton-polygon starting points refined by Newton's method on the sparse
+//! - [`Method::Sparse`]: Newton-polygon starting points refined by Halley's method on the sparse
 //!   polynomial, then Aberth–Ehrlich iterations if needed (the fast path for sweeps).
 //!
 //! Both work on the *scaled* polynomial `P(c y)` with `c` a power of two (exact scaling) near
@@ -43,17 +43,46 @@ pub struct RootSet {
 }
 
 /// A root finder that keeps its buffers between calls (for sweeps).
-#[derive(Debug, Default, Clone)]
+#[derive(Debug, Clone)]
 pub struct RootFinder {
-    work: Vec<C>,
+    scaled: SparsePoly,
+    set: RootSet,
+    starts: Vec<C>,
     order: Vec<usize>,
+}
+
+impl Default for RootFinder {
+    fn default() -> Self {
+        RootFinder {
+            scaled: SparsePoly::default(),
+            set: RootSet {
+                roots: vec![],
+                radii: vec![],
+                certified: true,
+                method: Method::Sparse,
+            },
+            starts: vec![],
+            order: vec![],
+        }
+    }
 }
 
 /// Choose `c = 2^k` near `(|a_0| / |a_n|)^(1/n)`, and return `P(c y)` (exact: powers of two).
 pub fn scale_polynomial(p: &SparsePoly) -> (f64, SparsePoly) {
+    let mut out = SparsePoly::default();
+    let c = scale_polynomial_into(p, &mut out);
+    (c, out)
+}
+
+/// Like [`scale_polynomial`], writing into `out`; returns `c`.
+pub fn scale_polynomial_into(p: &SparsePoly, out: &mut SparsePoly) -> f64 {
     let n = p.degree();
+    out.clear();
     if n == 0 {
-        return (1.0, p.clone());
+        for ((e, c), &m) in p.terms().zip(p.magnitudes()) {
+            out.push_term(e, c, m);
+        }
+        return 1.0;
     }
     let coefs = p.coefficients();
     let (a0, an) = (coefs[0].abs(), coefs[coefs.len() - 1].abs());
@@ -65,11 +94,11 @@ pub fn scale_polynomial(p: &SparsePoly) -> (f64, SparsePoly) {
         max_log2 = max_log2.max(c.abs().log2() + e as f64 * log2c as f64);
     }
     let norm = -(max_log2.round() as i32);
-    let scaled = SparsePoly::with_magnitudes(p.terms().zip(p.magnitudes()).map(|((e, c), &m)| {
+    for ((e, c), &m) in p.terms().zip(p.magnitudes()) {
         let k = e as i32 * log2c + norm;
-        (e, ldexp(c, k), ldexp(m, k))
-    }));
-    (ldexp(1.0, log2c), scaled)
+        out.push_term(e, ldexp(c, k), ldexp(m, k));
+    }
+    ldexp(1.0, log2c)
 }
 
 /// `x * 2^k` without intermediate overflow for moderate `k`.
@@ -89,9 +118,13 @@ fn ldexp(x: f64, k: i32) -> f64 {
 
 /// Inclusion radius `n (|P| + E) / (|P'| - E')` at `z`.
 pub fn inclusion_radius(p: &SparsePoly, z: C) -> f64 {
+    inclusion_radius_with(p, z, p.rounding_factor())
+}
+
+/// [`inclusion_radius`] with the rounding factor `kappa` computed by the caller.
+fn inclusion_radius_with(p: &SparsePoly, z: C, kappa: f64) -> f64 {
     let n = p.degree() as f64;
     let ev = p.evaluate(z);
-    let kappa = p.rounding_factor();
     let num = ev.value.norm() + kappa * ev.abs_sum;
     let den = ev.derivative.norm() - kappa * ev.abs_sum_derivative;
     if !(num.is_finite() && den.is_finite()) || den <= 0.0 {
@@ -109,104 +142,157 @@ impl RootFinder {
     /// All roots of `p` (nonzero constant term required) by the given method.
     ///
     /// [`Method::Sparse`] falls back to [`Method::Companion`] when it cannot certify its roots;
-    /// the returned [`RootSet::method`] says which one produced them.
-    pub fn roots(&mut self, p: &SparsePoly, method: Method) -> RootSet {
+    /// the returned [`RootSet::method`] says which one produced them. The set lives in the
+    /// finder's buffers until the next call.
+    pub fn roots(&mut self, p: &SparsePoly, method: Method) -> &RootSet {
         assert!(p.low_degree() == 0, "divide out w = 0 roots first");
         let n = p.degree() as usize;
+        self.set.roots.clear();
+        self.set.radii.clear();
+        self.set.certified = true;
+        self.set.method = method;
         if n == 0 {
-            return RootSet {
-                roots: vec![],
-                radii: vec![],
-                certified: true,
-                method,
-            };
+            return &self.set;
         }
-        let (c, scaled) = scale_polynomial(p);
-        if method == Method::Sparse {
-            if let Some(set) = self.sparse(&scaled, c) {
-                return set;
+        let c = scale_polynomial_into(p, &mut self.scaled);
+        if method == Method::Sparse && self.sparse(c) {
+            return &self.set;
+        }
+        let scaled = &self.scaled;
+        self.set.roots = companion_eigenvalues(scaled)
+            .into_iter()
+            .map(|z| polish(scaled, z, 4))
+            .collect();
+        self.set.method = Method::Companion;
+        self.certify(c, None);
+        &self.set
+    }
+
+    /// Compute radii of `set.roots` (in the scaled variable), check disjointness, then unscale.
+    /// `conjugate_pairs`: the roots are `[real..., complex (im > 0)..., their conjugates...]`
+    /// with this many complex ones, so each conjugate reuses its partner's radius.
+    fn certify(&mut self, c: f64, conjugate_pairs: Option<usize>) {
+        let n = self.set.roots.len();
+        let kappa = self.scaled.rounding_factor();
+        self.set.radii.clear();
+        match conjugate_pairs {
+            Some(m) => {
+                let first_conj = n - m;
+                for k in 0..first_conj {
+                    let r = inclusion_radius_with(&self.scaled, self.set.roots[k], kappa);
+                    self.set.radii.push(r);
+                }
+                for k in first_conj..n {
+                    let r = self.set.radii[k - m];
+                    self.set.radii.push(r);
+                }
+            }
+            None => {
+                for k in 0..n {
+                    let r = inclusion_radius_with(&self.scaled, self.set.roots[k], kappa);
+                    self.set.radii.push(r);
+                }
             }
         }
-        let mut roots = companion_eigenvalues(&scaled);
-        for z in roots.iter_mut() {
-            *z = polish(&scaled, *z, 4);
+        self.set.certified = disjoint(&self.set.roots, &self.set.radii, &mut self.order);
+        for z in self.set.roots.iter_mut() {
+            *z *= c;
         }
-        self.finish(&scaled, c, roots, Method::Companion)
-    }
-
-    fn finish(&mut self, scaled: &SparsePoly, c: f64, roots: Vec<C>, method: Method) -> RootSet {
-        let radii: Vec<f64> = roots.iter().map(|&z| inclusion_radius(scaled, z)).collect();
-        let certified = self.disjoint(&roots, &radii);
-        RootSet {
-            roots: roots.iter().map(|z| z * c).collect(),
-            radii: radii.iter().map(|r| r * c).collect(),
-            certified,
-            method,
+        for r in self.set.radii.iter_mut() {
+            *r *= c;
         }
     }
 
-    /// Are the discs pairwise disjoint? Sweep over real parts: `O(n log n)` for small radii.
-    fn disjoint(&mut self, roots: &[C], radii: &[f64]) -> bool {
-        if radii.iter().any(|r| !r.is_finite()) {
+    /// The fast path: `true` when it produced a certified root set.
+    fn sparse(&mut self, c: f64) -> bool {
+        const CONVERGED: f64 = 1e-6;
+        let n = self.scaled.degree() as usize;
+        upper_newton_polygon_starts(&self.scaled, &mut self.starts);
+        // Real starts first (imaginary part exactly 0), then the upper half plane.
+        let roots = &mut self.set.roots;
+        roots.clear();
+        let mut complex = 0usize;
+        for &z0 in &self.starts {
+            if z0.im == 0.0 {
+                let mut x = z0.re;
+                for _ in 0..60 {
+                    let step = self.scaled.halley_correction_real(x);
+                    if !step.is_finite() {
+                        return false;
+                    }
+                    x -= step;
+                    // Cubic convergence: after a step of 1e-6 relative the error is at rounding
+                    // level (and the inclusion radius, computed honestly, says so either way).
+                    if step.abs() <= CONVERGED * x.abs() {
+                        break;
+                    }
+                }
+                roots.push(C::new(x, 0.0));
+            }
+        }
+        for &z0 in &self.starts {
+            if z0.im != 0.0 {
+                let mut z = z0;
+                for _ in 0..60 {
+                    let step = self.scaled.halley_correction(z);
+                    if !(step.re.is_finite() && step.im.is_finite()) {
+                        return false;
+                    }
+                    z -= step;
+                    if step.norm_sqr() <= CONVERGED * CONVERGED * z.norm_sqr() {
+                        break;
+                    }
+                }
+                roots.push(z);
+                complex += 1;
+            }
+        }
+        if roots.len() + complex != n {
             return false;
         }
-        let rmax = radii.iter().cloned().fold(0.0, f64::max);
-        self.order.clear();
-        self.order.extend(0..roots.len());
-        self.order
-            .sort_unstable_by(|&a, &b| roots[a].re.total_cmp(&roots[b].re));
-        for (k, &i) in self.order.iter().enumerate() {
-            for &j in &self.order[k + 1..] {
-                if roots[j].re - roots[i].re > radii[i] + rmax {
-                    break;
-                }
-                let d = (roots[i] - roots[j]).norm();
-                if d <= radii[i] + radii[j] {
-                    return false;
-                }
+        let first_complex = roots.len() - complex;
+        for k in first_complex..first_complex + complex {
+            let conj = roots[k].conj();
+            roots.push(conj);
+        }
+        self.certify(1.0, Some(complex));
+        if self.set.certified {
+            for z in self.set.roots.iter_mut() {
+                *z *= c;
             }
-        }
-        true
-    }
-
-    /// The fast path; `None` when its roots cannot be certified.
-    fn sparse(&mut self, scaled: &SparsePoly, c: f64) -> Option<RootSet> {
-        let n = scaled.degree() as usize;
-        newton_polygon_starts(scaled, &mut self.work);
-        if self.work.len() != n {
-            return None;
-        }
-        let eps = 4.0 * f64::EPSILON;
-        for z in self.work.iter_mut() {
-            for _ in 0..60 {
-                let ev = scaled.evaluate(*z);
-                if ev.value.norm() <= scaled.rounding_factor() * ev.abs_sum {
-                    break;
-                }
-                let step = ev.value / ev.derivative;
-                if !step.re.is_finite() || !step.im.is_finite() {
-                    return None;
-                }
-                *z -= step;
-                if step.norm() <= eps * z.norm() {
-                    break;
-                }
+            for r in self.set.radii.iter_mut() {
+                *r *= c;
             }
-        }
-        let roots = std::mem::take(&mut self.work);
-        let set = self.finish(scaled, c, roots.clone(), Method::Sparse);
-        if set.certified {
-            self.work = roots;
-            return Some(set);
+            return true;
         }
         // Newton may have sent two starts to one root: Aberth keeps them apart.
-        let mut roots = roots;
-        separate_duplicates(&mut roots);
-        aberth(scaled, &mut roots, 100);
-        let set = self.finish(scaled, c, roots.clone(), Method::Sparse);
-        self.work = roots;
-        set.certified.then_some(set)
+        separate_duplicates(&mut self.set.roots);
+        aberth(&self.scaled, &mut self.set.roots, 100);
+        self.certify(c, None);
+        self.set.certified
     }
+}
+
+/// Are the discs pairwise disjoint? Sweep over real parts: `O(n log n)` for small radii.
+fn disjoint(roots: &[C], radii: &[f64], order: &mut Vec<usize>) -> bool {
+    if radii.iter().any(|r| !r.is_finite()) {
+        return false;
+    }
+    let rmax = radii.iter().cloned().fold(0.0, f64::max);
+    order.clear();
+    order.extend(0..roots.len());
+    order.sort_unstable_by(|&a, &b| roots[a].re.total_cmp(&roots[b].re));
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if roots[j].re - roots[i].re > radii[i] + rmax {
+                break;
+            }
+            if (roots[i] - roots[j]).norm() <= radii[i] + radii[j] {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Newton steps while they reduce `|P|`.
@@ -274,6 +360,18 @@ pub fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
 /// Starting points from the upper convex hull of `(k, log|a_k|)`: each hull edge `(i, j)` gives
 /// `j - i` points on a circle, the roots of the two-term polynomial `a_i w^i + a_j w^j`.
 pub fn newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
+    upper_newton_polygon_starts(p, out);
+    let m = out.len();
+    for k in 0..m {
+        if out[k].im != 0.0 {
+            let c = out[k].conj();
+            out.push(c);
+        }
+    }
+}
+
+/// The starts of [`newton_polygon_starts`] with `im >= 0` (real ones have `im` exactly 0).
+pub fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
     out.clear();
     let pts: Vec<(f64, f64, f64)> = p
         .terms()
@@ -298,12 +396,22 @@ pub fn newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
         let d = (j.0 - i.0) as usize;
         let radius = ((i.1 - j.1) / d as f64).exp();
         let base = -i.2 / j.2; // w^d = base
-        let phase0 = if base > 0.0 { 0.0 } else { std::f64::consts::PI };
-        // A small rotation keeps starts off the real axis where roots may be complex.
-        let offset = 0.25 / d as f64;
-        for k in 0..d {
-            let angle = (phase0 + 2.0 * std::f64::consts::PI * k as f64) / d as f64 + offset;
-            out.push(C::from_polar(radius, angle));
+                               // Angles (phase0 + 2 pi k) / d in [0, pi]: phase0 = 0 (base > 0) or pi (base < 0).
+                               // As multiples of pi/d: 2k or 2k + 1, up to d.
+        let odd = base < 0.0;
+        let mut j = odd as usize;
+        while j <= d {
+            if j == 0 {
+                out.push(C::new(radius, 0.0));
+            } else if j == d {
+                out.push(C::new(-radius, 0.0));
+            } else {
+                out.push(C::from_polar(
+                    radius,
+                    std::f64::consts::PI * j as f64 / d as f64,
+                ));
+            }
+            j += 2;
         }
     }
 }
@@ -408,6 +516,10 @@ mod tests {
         for m in [Method::Companion, Method::Sparse] {
             let set = f.roots(&p, m);
             assert!(set.certified, "{m:?}");
+            assert_eq!(
+                set.method, m,
+                "the fast path must not need its fallback here"
+            );
             for t in truth {
                 let (k, d) = set
                     .roots
@@ -416,7 +528,11 @@ mod tests {
                     .map(|(k, z)| (k, (z - t).norm()))
                     .min_by(|a, b| a.1.total_cmp(&b.1))
                     .unwrap();
-                assert!(d <= set.radii[k], "{m:?}: root {t} off by {d} > radius {}", set.radii[k]);
+                assert!(
+                    d <= set.radii[k],
+                    "{m:?}: root {t} off by {d} > radius {}",
+                    set.radii[k]
+                );
                 assert!(d < 1e-12 * t.norm().max(1.0));
             }
         }
@@ -425,7 +541,8 @@ mod tests {
     #[test]
     fn double_root_is_not_certified() {
         let p = from_roots(&[C::new(2.0, 0.0), C::new(2.0, 0.0), C::new(-1.0, 0.0)]);
-        let set = RootFinder::new().roots(&p, Method::Companion);
+        let mut finder = RootFinder::new();
+        let set = finder.roots(&p, Method::Companion);
         assert!(!set.certified);
     }
 

@@ -98,7 +98,44 @@ pub struct Classification {
     pub notes: Vec<String>,
 }
 
-/// Everything `foadrc stability` reports.
+/// The root analysis of one numeric polynomial in `w` (what does not depend on the loop).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RootAnalysis {
+    /// Numeric characteristic polynomial, highest power first.
+    pub polynomial: Vec<Term>,
+    /// Degree for generic parameters.
+    pub nominal_degree: u32,
+    /// Degree at these parameters.
+    pub degree: u32,
+    /// `nominal_degree - degree` (roots gone to infinity).
+    pub degree_drop: u32,
+    /// Exponent gcd `g` used in the reduction `w^m R(w^g)`.
+    pub exponent_gcd: u32,
+    /// All roots in `w`, sorted by `|arg w|` (a root whose disc meets the real axis is shown real).
+    pub roots: Vec<RootInfo>,
+    /// Sector half-angle `lambda pi / 2 = pi/(2q)`.
+    pub threshold: f64,
+    /// Stability margin `min |arg w| - pi/(2q)` in radians (`None` without nonzero roots).
+    pub margin: Option<f64>,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// True when all roots are certified by disjoint inclusion discs.
+    pub certified: bool,
+    /// Multiplicity of the root `w = 0`.
+    pub zero_roots: u32,
+    /// Roots inside the sector, from the eigenvalues.
+    pub unstable_count_eig: u32,
+    /// Roots inside the sector, from the argument principle (`None` if it could not decide).
+    pub unstable_count_winding: Option<u32>,
+    /// Poles on the principal sheet in the `s` plane, `s = w^q` for `|arg w| < pi/q`.
+    pub poles_s: Vec<Pole>,
+    /// Root finder used.
+    pub method: Method,
+    /// Remarks: degree drops, roots at zero, boundary roots, count disagreements.
+    pub notes: Vec<String>,
+}
+
+/// Everything `foadrc stability` reports: the loop, its order and parameters, and the analysis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StabilityReport {
     /// Controller name.
@@ -113,42 +150,26 @@ pub struct StabilityReport {
     pub mu_error: f64,
     /// The parameters used.
     pub params: Params,
-    /// Numeric characteristic polynomial, highest power first.
-    pub polynomial: Vec<Term>,
-    /// Degree for generic parameters.
-    pub nominal_degree: u32,
-    /// Degree at these parameters.
-    pub degree: u32,
-    /// `nominal_degree - degree` (roots gone to infinity).
-    pub degree_drop: u32,
-    /// Exponent gcd `g` used in the reduction `w^m R(w^g)`.
-    pub exponent_gcd: u32,
-    /// All roots in `w`, sorted by `|arg w|`.
-    pub roots: Vec<RootInfo>,
-    /// Sector half-angle `lambda pi / 2 = pi/(2q)`.
-    pub threshold: f64,
-    /// Stability margin in radians (`None` without nonzero roots).
-    pub margin: Option<f64>,
-    /// The verdict.
-    pub verdict: Verdict,
-    /// True when all roots are certified by disjoint inclusion discs.
-    pub certified: bool,
-    /// Multiplicity of the root `w = 0`.
-    pub zero_roots: u32,
-    /// Roots inside the sector, from the eigenvalues.
-    pub unstable_count_eig: u32,
-    /// Roots inside the sector, from the argument principle (`None` if it could not decide).
-    pub unstable_count_winding: Option<u32>,
-    /// Poles on the principal sheet in the `s` plane.
-    pub poles_s: Vec<Pole>,
-    /// Root finder used.
-    pub method: Method,
-    /// Remarks: degree drops, roots at zero, boundary roots, count disagreements.
-    pub notes: Vec<String>,
+    /// Roots, verdict, margin, cross-check.
+    #[serde(flatten)]
+    pub analysis: RootAnalysis,
+}
+
+impl std::ops::Deref for StabilityReport {
+    type Target = RootAnalysis;
+    fn deref(&self) -> &RootAnalysis {
+        &self.analysis
+    }
 }
 
 /// Classify a reduced root set (`x = w^g`) with `zero_roots` roots at `w = 0`.
-pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_doubtful: bool) -> Classification {
+pub fn classify(
+    set: &RootSet,
+    g: u32,
+    q: u32,
+    zero_roots: u32,
+    end_coefficient_doubtful: bool,
+) -> Classification {
     let theta = PI / (2.0 * q as f64);
     let threshold_x = g as f64 * theta;
     let mut notes = Vec::new();
@@ -160,11 +181,7 @@ pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_
         let phi = z.arg().abs();
         margin = margin.min(phi / g as f64 - theta);
         unstable_count += branches_inside(z.arg(), g, theta);
-        let delta = if radius < z.norm() {
-            (radius / z.norm()).asin()
-        } else {
-            PI
-        };
+        let delta = angular_radius(radius, z.norm());
         if phi + delta < threshold_x {
             any_certified_inside = true;
         }
@@ -173,7 +190,10 @@ pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_
         }
     }
     if !set.certified {
-        notes.push("root inclusion discs overlap (clustered or multiple roots): root set not certified".into());
+        notes.push(
+            "root inclusion discs overlap (clustered or multiple roots): root set not certified"
+                .into(),
+        );
     }
     if zero_roots > 0 {
         notes.push(format!(
@@ -181,7 +201,10 @@ pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_
         ));
     }
     if end_coefficient_doubtful {
-        notes.push("an end coefficient is zero within rounding: a root may sit at w = 0 or infinity".into());
+        notes.push(
+            "an end coefficient is zero within rounding: a root may sit at w = 0 or infinity"
+                .into(),
+        );
     }
     let verdict = if any_certified_inside {
         Verdict::Unstable
@@ -189,7 +212,9 @@ pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_
         Verdict::Stable
     } else {
         if set.certified && zero_roots == 0 && !end_coefficient_doubtful {
-            notes.push("a root cannot be separated from the sector boundary by its error bound".into());
+            notes.push(
+                "a root cannot be separated from the sector boundary by its error bound".into(),
+            );
         }
         Verdict::Marginal
     };
@@ -200,6 +225,20 @@ pub fn classify(set: &RootSet, g: u32, q: u32, zero_roots: u32, end_coefficient_
         zero_roots,
         certified: set.certified,
         notes,
+    }
+}
+
+/// An upper bound on the half-angle under which a disc of `radius` around a point at distance
+/// `modulus` from 0 is seen: `asin(radius / modulus)`, or `pi` if the disc contains 0.
+/// For ratios below 1/2 the chord bound `asin(x) <= x asin(1/2) / (1/2)` (convexity) avoids `asin`.
+fn angular_radius(radius: f64, modulus: f64) -> f64 {
+    let x = radius / modulus;
+    if x < 0.5 {
+        x * (std::f64::consts::FRAC_PI_6 * 2.0) * (1.0 + 4.0 * f64::EPSILON)
+    } else if x < 1.0 {
+        x.asin()
+    } else {
+        PI
     }
 }
 
@@ -334,6 +373,23 @@ pub fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
     Some(rounded as u32)
 }
 
+/// Is the root in the disc `D(x, radius)` of a certified set real?
+///
+/// When `|Im x| <= radius`, the disc `D' = D(Re x, 2 radius)` is symmetric about the real axis
+/// and contains `D`. If `D'` is disjoint from every other disc of the certified set, it holds
+/// exactly one root (the `n` discs each hold at least one), so that root equals its conjugate.
+fn proven_real(set: &RootSet, x: &C, radius: f64) -> bool {
+    if !set.certified || x.im.abs() > radius || x.im == 0.0 {
+        return x.im == 0.0 && set.certified;
+    }
+    let centre = C::new(x.re, 0.0);
+    set.roots
+        .iter()
+        .zip(&set.radii)
+        .filter(|(z, _)| *z != x)
+        .all(|(z, &r)| (z - centre).norm() > 2.0 * radius + r)
+}
+
 /// Roots `w` and principal-sheet poles `s` from the reduced roots `x = w^g`.
 fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
     let mut roots = Vec::with_capacity(set.roots.len() * g as usize);
@@ -345,13 +401,27 @@ fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
         let bound = if g == 1 {
             radius
         } else if rel < 1.0 {
-            modulus * (1.0 - (1.0 - rel).powf(1.0 / gf)) + modulus * (1.0 + rel).powf(1.0 / gf) * rel.asin() / gf
+            modulus * (1.0 - (1.0 - rel).powf(1.0 / gf))
+                + modulus * (1.0 + rel).powf(1.0 / gf) * rel.asin() / gf
         } else {
             f64::INFINITY
         };
+        let x_arg = if proven_real(set, x, radius) {
+            if x.re < 0.0 {
+                PI
+            } else {
+                0.0
+            }
+        } else {
+            x.arg()
+        };
         for k in 0..g {
-            let a = wrap((x.arg() + 2.0 * PI * k as f64) / gf);
-            let w = C::from_polar(modulus, a);
+            let a = wrap((x_arg + 2.0 * PI * k as f64) / gf);
+            let w = if a == 0.0 || a == PI {
+                C::new(modulus * a.cos().signum(), 0.0)
+            } else {
+                C::from_polar(modulus, a)
+            };
             roots.push(RootInfo {
                 re: w.re,
                 im: w.im,
@@ -364,9 +434,11 @@ fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
             }
         }
     }
+    // Conjugates may differ in the last bits of |arg|: compare angles to 1e-12 rad first.
+    let key = |r: &RootInfo| (r.abs_arg * 1e12).round();
     roots.sort_by(|a, b| {
-        a.abs_arg
-            .total_cmp(&b.abs_arg)
+        key(a)
+            .total_cmp(&key(b))
             .then(b.im.total_cmp(&a.im))
             .then((a.re * a.re + a.im * a.im).total_cmp(&(b.re * b.re + b.im * b.im)))
     });
@@ -384,23 +456,64 @@ fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
 /// assert_eq!(rep.unstable_count_winding, Some(0));
 /// ```
 pub fn analyze(controller: Controller, order: Order, params: &Params) -> Result<StabilityReport> {
-    analyze_with(&CharPoly::derive(controller, order), params, Method::Companion)
+    analyze_with(
+        &CharPoly::derive(controller, order),
+        params,
+        Method::Companion,
+    )
 }
 
 /// Like [`analyze`] for an already derived polynomial and a chosen root finder.
 pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<StabilityReport> {
     params.validate()?;
     let order = cp.order;
-    let poly = cp.numeric(params);
+    let analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), order.q, method)?;
+    Ok(StabilityReport {
+        controller: cp.controller,
+        mu: order.mu,
+        p: order.p,
+        q: order.q,
+        mu_error: order.error,
+        params: *params,
+        analysis,
+    })
+}
+
+/// Matignon analysis of any real polynomial in `w = s^(1/q)`.
+///
+/// `nominal_degree` is the degree for generic parameters (to report a degree drop).
+///
+/// ```
+/// use foadrc::{stability::{analyze_polynomial, Verdict}, roots::Method, SparsePoly};
+/// // w^2 - 2 w cos(0.1) + 1: roots at angle +-0.1, inside the sector pi/(2q) = 0.157 for q = 10.
+/// let p = SparsePoly::new([(0, 1.0), (1, -2.0 * 0.1f64.cos()), (2, 1.0)]);
+/// let a = analyze_polynomial(&p, 2, 10, Method::Companion).unwrap();
+/// assert_eq!(a.verdict, Verdict::Unstable);
+/// assert!((a.margin.unwrap() - (0.1 - std::f64::consts::PI / 20.0)).abs() < 1e-12);
+/// ```
+pub fn analyze_polynomial(
+    poly: &SparsePoly,
+    nominal_degree: u32,
+    q: u32,
+    method: Method,
+) -> Result<RootAnalysis> {
     let mut notes = Vec::new();
     if poly.is_empty() {
         return Err(crate::Error::Numerical(
             "the characteristic polynomial vanishes identically at these parameters".into(),
         ));
     }
-    let nominal_degree = cp.nominal_degree();
+    if q == 0 {
+        return Err(crate::Error::invalid("q", q, "a positive integer"));
+    }
+    if poly.coefficients().iter().any(|c| !c.is_finite()) {
+        return Err(crate::Error::Numerical(
+            "a coefficient of the characteristic polynomial is not finite (parameters too large?)"
+                .into(),
+        ));
+    }
     let degree = poly.degree();
-    let degree_drop = nominal_degree - degree;
+    let degree_drop = nominal_degree.saturating_sub(degree);
     if degree_drop > 0 {
         notes.push(format!(
             "degree drop: the coefficient of w^{nominal_degree} vanishes, degree {degree} instead of \
@@ -410,11 +523,15 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
     let (zero_roots, g, reduced) = poly.reduce();
     let mut finder = RootFinder::new();
     let set = finder.roots(&reduced, method);
-    let mut class = classify(&set, g, order.q, zero_roots, end_coefficients_doubtful(&poly));
+    let mut class = classify(set, g, q, zero_roots, end_coefficients_doubtful(poly));
     notes.append(&mut class.notes);
-    let theta = order.sector_threshold();
+    let theta = PI / (2.0 * q as f64);
     let phi = g as f64 * theta;
-    let winding = if phi < PI { winding_count(&reduced, phi) } else { None };
+    let winding = if phi < PI {
+        winding_count(&reduced, phi)
+    } else {
+        None
+    };
     match winding {
         Some(wc) if wc != class.unstable_count => notes.push(format!(
             "DISAGREEMENT: argument principle counts {wc} roots inside the sector, eigenvalues {}",
@@ -426,14 +543,8 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
         ),
         _ => {}
     }
-    let (roots, poles_s) = expand_roots(&set, g, order.q);
-    Ok(StabilityReport {
-        controller: cp.controller,
-        mu: order.mu,
-        p: order.p,
-        q: order.q,
-        mu_error: order.error,
-        params: *params,
+    let (roots, poles_s) = expand_roots(set, g, q);
+    Ok(RootAnalysis {
         polynomial: poly
             .terms()
             .rev()
@@ -487,6 +598,8 @@ pub struct VerdictSolver {
     charpoly: CharPoly,
     finder: RootFinder,
     method: Method,
+    poly: SparsePoly,
+    reduced: SparsePoly,
 }
 
 impl VerdictSolver {
@@ -501,6 +614,8 @@ impl VerdictSolver {
             charpoly,
             finder: RootFinder::new(),
             method,
+            poly: SparsePoly::default(),
+            reduced: SparsePoly::default(),
         }
     }
 
@@ -512,15 +627,16 @@ impl VerdictSolver {
     /// Verdict, margin and unstable count at `params`.
     pub fn verdict(&mut self, params: &Params) -> Result<QuickVerdict> {
         params.validate()?;
-        let poly = self.charpoly.numeric(params);
-        if poly.is_empty() {
+        self.charpoly.numeric_into(params, &mut self.poly);
+        if self.poly.is_empty() {
             return Err(crate::Error::Numerical(
                 "the characteristic polynomial vanishes identically at these parameters".into(),
             ));
         }
-        let (zero_roots, g, reduced) = poly.reduce();
-        let set = self.finder.roots(&reduced, self.method);
-        let class = classify(&set, g, self.charpoly.order.q, zero_roots, end_coefficients_doubtful(&poly));
+        let (zero_roots, g) = self.poly.reduce_into(&mut self.reduced);
+        let doubtful = end_coefficients_doubtful(&self.poly);
+        let set = self.finder.roots(&self.reduced, self.method);
+        let class = classify(set, g, self.charpoly.order.q, zero_roots, doubtful);
         Ok(QuickVerdict {
             verdict: class.verdict,
             margin: class.margin,
@@ -539,8 +655,14 @@ mod tests {
     #[test]
     fn winding_counts_simple_cases() {
         // x - 1: root at angle 0, inside any sector.
-        assert_eq!(winding_count(&SparsePoly::new([(0, -1.0), (1, 1.0)]), 0.3), Some(1));
-        assert_eq!(winding_count(&SparsePoly::new([(0, 1.0), (1, 1.0)]), 0.3), Some(0));
+        assert_eq!(
+            winding_count(&SparsePoly::new([(0, -1.0), (1, 1.0)]), 0.3),
+            Some(1)
+        );
+        assert_eq!(
+            winding_count(&SparsePoly::new([(0, 1.0), (1, 1.0)]), 0.3),
+            Some(0)
+        );
         // x^2 + 1: roots at +-pi/2; inside for phi > pi/2.
         let p = SparsePoly::new([(0, 1.0), (2, 1.0)]);
         assert_eq!(winding_count(&p, 1.0), Some(0));

@@ -8,7 +8,10 @@ use num_complex::Complex64;
 use std::ops::{Add, Mul, Neg};
 
 /// A sparse real polynomial `sum_k c_k w^(e_k)`.
+type C = Complex64;
+
 #[derive(Debug, Clone, PartialEq, Default)]
+/// (Exponents ascend, coefficients are nonzero.)
 pub struct SparsePoly {
     exps: Vec<u32>,
     coefs: Vec<f64>,
@@ -51,6 +54,128 @@ impl SparsePoly {
         }
         out.drop_zeros();
         out
+    }
+
+    /// Empty the polynomial, keeping its buffers.
+    pub fn clear(&mut self) {
+        self.exps.clear();
+        self.coefs.clear();
+        self.mags.clear();
+    }
+
+    /// Append a term with an exponent above all present ones (zero coefficients are skipped).
+    ///
+    /// # Panics
+    /// If `e` does not exceed the current degree (a programming error, not bad input).
+    pub fn push_term(&mut self, e: u32, c: f64, mag: f64) {
+        assert!(
+            self.exps.last().is_none_or(|&last| e > last),
+            "push_term: exponents must ascend"
+        );
+        if c != 0.0 {
+            self.exps.push(e);
+            self.coefs.push(c);
+            self.mags.push(mag.max(c.abs()));
+        }
+    }
+
+    /// Like [`Self::reduce`], writing the reduced polynomial into `out` (buffer reuse).
+    pub fn reduce_into(&self, out: &mut SparsePoly) -> (u32, u32) {
+        let low = self.low_degree();
+        let g = self.exponent_gcd();
+        out.clear();
+        for k in 0..self.exps.len() {
+            out.exps.push((self.exps[k] - low) / g);
+            out.coefs.push(self.coefs[k]);
+            out.mags.push(self.mags[k]);
+        }
+        (low, g)
+    }
+
+    /// The Newton correction `p(z) / p'(z)` (no rounding bounds: the lean inner-loop version).
+    #[inline]
+    pub fn newton_correction(&self, z: C) -> C {
+        let mut value = C::new(0.0, 0.0);
+        let mut zdp = C::new(0.0, 0.0);
+        let mut power = C::new(1.0, 0.0);
+        let mut prev = 0u32;
+        for k in 0..self.exps.len() {
+            let e = self.exps[k];
+            if e > prev {
+                power *= z.powu(e - prev);
+                prev = e;
+            }
+            let t = power * self.coefs[k];
+            value += t;
+            zdp += t * e as f64;
+        }
+        value * z / zdp
+    }
+
+    /// Halley's correction `2 p p' / (2 p'^2 - p p'')` (cubic convergence near simple roots).
+    #[inline]
+    pub fn halley_correction(&self, z: C) -> C {
+        let mut value = C::new(0.0, 0.0);
+        let mut d1 = C::new(0.0, 0.0); // z p'
+        let mut d2 = C::new(0.0, 0.0); // z^2 p''
+        let mut power = C::new(1.0, 0.0);
+        let mut prev = 0u32;
+        for k in 0..self.exps.len() {
+            let e = self.exps[k];
+            if e > prev {
+                power *= z.powu(e - prev);
+                prev = e;
+            }
+            let t = power * self.coefs[k];
+            let ef = e as f64;
+            value += t;
+            d1 += t * ef;
+            d2 += t * (ef * (ef - 1.0));
+        }
+        value * d1 * z * 2.0 / (d1 * d1 * 2.0 - value * d2)
+    }
+
+    /// Halley's correction at real `x`.
+    #[inline]
+    pub fn halley_correction_real(&self, x: f64) -> f64 {
+        let mut value = 0.0;
+        let mut d1 = 0.0;
+        let mut d2 = 0.0;
+        let mut power = 1.0;
+        let mut prev = 0u32;
+        for k in 0..self.exps.len() {
+            let e = self.exps[k];
+            if e > prev {
+                power *= x.powi((e - prev) as i32);
+                prev = e;
+            }
+            let t = power * self.coefs[k];
+            let ef = e as f64;
+            value += t;
+            d1 += t * ef;
+            d2 += t * (ef * (ef - 1.0));
+        }
+        2.0 * value * d1 * x / (2.0 * d1 * d1 - value * d2)
+    }
+
+    /// The Newton correction at real `x`.
+    #[inline]
+    pub fn newton_correction_real(&self, x: f64) -> f64 {
+        let mut value = 0.0;
+        let mut xdp = 0.0;
+        let mut power = 1.0;
+        let mut prev = 0u32;
+        for k in 0..self.exps.len() {
+            let e = self.exps[k];
+            if e > prev {
+                power *= x.powi((e - prev) as i32);
+                prev = e;
+            }
+            let t = power * self.coefs[k];
+            value += t;
+            xdp += t * e as f64;
+        }
+        value * x / xdp
     }
 
     /// From dense coefficients `a_0 + a_1 w + ...`.
