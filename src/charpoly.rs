@@ -75,11 +75,11 @@ impl Params {
 
 /// Check `omega_o` for the bandwidth parametrisation.
 pub fn validate_omega_o(omega_o: f64) -> Result<f64> {
-    if !omega_o.is_finite() || omega_o <= 0.0 {
+    if !omega_o.is_finite() || omega_o <= 0.0 || !(omega_o * omega_o).is_finite() {
         return Err(Error::invalid(
             "omega_o",
             omega_o,
-            "a finite number > 0 (rad/s)",
+            "a number > 0 (rad/s) whose square beta2 = omega_o^2 is finite",
         ));
     }
     Ok(omega_o)

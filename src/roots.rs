@@ -305,7 +305,9 @@ fn polish(p: &SparsePoly, z: C, steps: usize) -> C {
         }
         let cand = z - best.value / best.derivative;
         let ev = p.evaluate(cand);
-        if !(ev.value.norm() < best.value.norm()) {
+        // (NaN compares false: a non-finite candidate is rejected too.)
+        let improved = ev.value.norm() < best.value.norm();
+        if !improved {
             break;
         }
         z = cand;

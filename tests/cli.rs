@@ -1,0 +1,203 @@
+//! The command line: output schemas, exit codes and messages for bad input.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn foadrc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(args)
+        .output()
+        .expect("run foadrc")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = foadrc(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn derive_json_has_the_documented_schema() {
+    let mut text = String::new();
+    for c in ["iadrc", "fadrc", "ifadrc"] {
+        let v = json(&[
+            "derive",
+            "--controller",
+            c,
+            "--mu",
+            "0.8",
+            "--format",
+            "json",
+        ]);
+        assert_eq!(v["controller"], c);
+        assert_eq!((v["p"].as_u64(), v["q"].as_u64()), (Some(4), Some(5)));
+        let terms = v["terms"].as_array().unwrap();
+        let powers: Vec<u64> = terms.iter().map(|t| t["power"].as_u64().unwrap()).collect();
+        assert!(
+            powers.windows(2).all(|w| w[0] > w[1]),
+            "powers descend: {powers:?}"
+        );
+        for t in terms {
+            let expr = t["coefficient"].as_str().unwrap();
+            // Only the documented names, integers and + - * ( ) ^.
+            let mut rest = expr.to_string();
+            for name in ["beta1", "beta2", "a0", "b0", "b", "K"] {
+                rest = rest.replace(name, "");
+            }
+            assert!(
+                rest.chars()
+                    .all(|ch| ch.is_ascii_digit() || " +-*()^".contains(ch)),
+                "{expr}"
+            );
+            foadrc::symbolic::SymPoly::parse(expr).unwrap();
+            text.push_str(&format!("{c} w^{}: {expr}\n", t["power"]));
+        }
+    }
+    insta::assert_snapshot!("derived_polynomials_mu_0_8", text);
+}
+
+#[test]
+fn derive_text_is_grouped_by_power() {
+    let out = foadrc(&["derive", "--controller", "ifadrc"]);
+    assert!(out.status.success());
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("(b) * w^14"), "{s}");
+    assert!(s.contains("(b0*K*beta2) * w^0"), "{s}");
+}
+
+#[test]
+fn stability_json_carries_the_documented_fields() {
+    let v = json(&[
+        "stability",
+        "--controller",
+        "ifadrc",
+        "--mu",
+        "0.8",
+        "--a0",
+        "10",
+        "--b0",
+        "1",
+        "--b",
+        "1",
+        "--k",
+        "150",
+        "--omega-o",
+        "400",
+        "--format",
+        "json",
+    ]);
+    for key in [
+        "controller",
+        "mu",
+        "p",
+        "q",
+        "mu_error",
+        "polynomial",
+        "roots",
+        "threshold",
+        "margin",
+        "verdict",
+        "unstable_count_eig",
+        "unstable_count_winding",
+        "poles_s",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["verdict"], "stable");
+    assert_eq!(v["roots"].as_array().unwrap().len(), 14);
+    for r in v["roots"].as_array().unwrap() {
+        for k in ["re", "im", "abs_arg", "error_bound"] {
+            assert!(r[k].is_f64(), "root field {k}");
+        }
+    }
+    assert!(v["polynomial"][0]["coef"].is_f64() && v["polynomial"][0]["power"] == 14);
+    assert!((v["threshold"].as_f64().unwrap() - std::f64::consts::PI / 10.0).abs() < 1e-15);
+    // Defaults are the paper's Section V values: the same answer without flags.
+    let d = json(&["stability", "--format", "json"]);
+    assert_eq!(d["margin"], v["margin"]);
+}
+
+#[test]
+fn negative_values_and_aliases_are_accepted() {
+    let v = json(&[
+        "stability",
+        "--controller",
+        "iadrc",
+        "--a0",
+        "-10",
+        "--b",
+        "10",
+        "--omega-o",
+        "20",
+        "--mu",
+        "3/5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["verdict"], "unstable");
+    let v = json(&[
+        "stability",
+        "--K",
+        "150",
+        "--omega_o",
+        "400",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["verdict"], "stable");
+}
+
+#[test]
+fn bad_input_gets_a_clear_message_and_nonzero_exit() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["derive", "--controller", "pid"], "controller"),
+        (
+            &["derive", "--controller", "ifadrc", "--mu", "2.5"],
+            "(0, 2)",
+        ),
+        (&["derive", "--controller", "ifadrc", "--mu", "abc"], "mu"),
+        (
+            &["derive", "--controller", "ifadrc", "--q-max", "0"],
+            "q_max",
+        ),
+        (
+            &[
+                "derive",
+                "--controller",
+                "ifadrc",
+                "--mu",
+                "0.001",
+                "--q-max",
+                "10",
+            ],
+            "q_max",
+        ),
+        (&["stability", "--omega-o", "-1"], "omega_o"),
+        (&["stability", "--omega-o", "0"], "omega_o"),
+        (&["stability", "--b", "0"], "b = 0"),
+        (&["stability", "--k", "nan"], "K"),
+        (&["stability", "--a0", "inf"], "a0"),
+        (&["stability", "--a0", "ten"], "a0"),
+        (&["stability", "--beta2", "nan", "--beta1", "1"], "beta2"),
+        (&["stability", "--omega-o", "1e200"], "omega_o"),
+        (
+            &["stability", "--k", "1e300", "--omega-o", "1e150"],
+            "not finite",
+        ),
+        (&["stability", "--format", "xml"], "format"),
+    ];
+    for (args, needle) in cases {
+        let out = foadrc(args);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(needle),
+            "{args:?}: message {err:?} should mention {needle:?}"
+        );
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
