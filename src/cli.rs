@@ -2,13 +2,16 @@
 
 use crate::charpoly::{validate_omega_o, CharPoly, Params};
 use crate::error::{Error, Result};
+use crate::frequency::{self, Grid, Object, Target};
 use crate::model::Controller;
 use crate::order::{Order, DEFAULT_Q_MAX};
+use crate::plot::{csv_string, Figure, Panel, Series};
 use crate::roots::Method;
 use crate::stability::{self, StabilityReport};
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
 use std::ffi::OsString;
+use std::path::PathBuf;
 
 /// foadrc: stability and frequency analysis of fractional-order ADRC.
 #[derive(Debug, Parser)]
@@ -58,6 +61,100 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Frequency response (magnitude in dB, unwrapped phase in degrees) of a derived transfer function.
+    Bode {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        /// plant, compensated (Y/U0), closed-loop (Y/V), disturbance (Y/W) or observer-<z1|z2|qhat>-<y|u>.
+        #[arg(long, default_value = "compensated")]
+        object: String,
+        #[command(flatten)]
+        loop_args: LoopArgs,
+        #[command(flatten)]
+        grid: GridArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+        format: TableFormat,
+        /// Also draw the Bode diagram as PNG.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Also draw the Bode diagram as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+    /// Mismatch Delta = 1 - j w G_o(j w) of the compensated object against 1/s and its MSE |Delta|^2.
+    Mse {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        /// Target: integrator (1/s, eq. 20) or fractional (1/s^mu, FADRC's own target).
+        #[arg(long, value_enum, default_value_t = TargetArg::Integrator)]
+        target: TargetArg,
+        #[command(flatten)]
+        loop_args: LoopArgs,
+        #[command(flatten)]
+        grid: GridArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+        format: TableFormat,
+        /// Also draw the MSE curve as PNG.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Also draw the MSE curve as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+    /// Audit the paper's printed closed forms (eq. 15-19, 22-25) against the derivation.
+    Audit {
+        /// Output format (text is a Markdown table).
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Write the paper's frequency-domain figures (Fig. 4-9) as CSV, PNG and SVG.
+    Figures {
+        /// Output directory.
+        #[arg(long, default_value = "reports/figures")]
+        out: PathBuf,
+    },
+}
+
+/// Tabular output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TableFormat {
+    /// Aligned columns.
+    Text,
+    /// JSON object of arrays.
+    Json,
+    /// CSV with a header line.
+    Csv,
+}
+
+/// Mismatch target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TargetArg {
+    /// 1/s.
+    Integrator,
+    /// 1/s^mu.
+    Fractional,
+}
+
+/// Frequency grid flags.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GridArgs {
+    /// Frequencies in rad/s: lo:hi:n (logarithmic) or a comma-separated list (default: two
+    /// decades beyond the loop's characteristic frequencies).
+    #[arg(long)]
+    pub omega: Option<String>,
+}
+
+impl GridArgs {
+    fn points(&self, params: &Params, mu: f64) -> Result<Vec<f64>> {
+        Ok(match &self.omega {
+            Some(text) => Grid::parse(text)?.points(),
+            None => Grid::default_for(params, mu).points(),
+        })
+    }
 }
 
 /// Root finder choice on the command line.
@@ -187,7 +284,175 @@ fn execute(cli: Cli) -> Result<String> {
                 Format::Text => stability_text(&report),
             })
         }
+        Command::Bode {
+            controller,
+            object,
+            loop_args,
+            grid,
+            format,
+            png,
+            svg,
+        } => {
+            let object: Object = object.parse()?;
+            let (order, params) = loop_args.resolve()?;
+            let omega = grid.points(&params, order.mu)?;
+            let r = frequency::response(controller, object, order.mu, &params, &omega)?;
+            let title = format!(
+                "{} {}, mu = {}",
+                controller.name().to_uppercase(),
+                object_name(&object),
+                order.mu
+            );
+            let mag = Panel {
+                title,
+                x_label: "omega (rad/s)".into(),
+                y_label: "magnitude (dB)".into(),
+                log_x: true,
+                series: vec![Series::new("", omega.clone(), r.magnitude_db.clone())],
+                ..Panel::default()
+            };
+            let phase = Panel {
+                x_label: "omega (rad/s)".into(),
+                y_label: "phase (deg)".into(),
+                log_x: true,
+                series: vec![Series::new("", omega.clone(), r.phase_deg.clone())],
+                ..Panel::default()
+            };
+            draw(
+                &Figure {
+                    panels: vec![mag, phase],
+                    width: 1000,
+                    height: 900,
+                },
+                &png,
+                &svg,
+            )?;
+            columns_out(
+                format,
+                &["omega", "magnitude_db", "phase_deg"],
+                &[&r.omega, &r.magnitude_db, &r.phase_deg],
+            )
+        }
+        Command::Mse {
+            controller,
+            target,
+            loop_args,
+            grid,
+            format,
+            png,
+            svg,
+        } => {
+            let (order, params) = loop_args.resolve()?;
+            let omega = grid.points(&params, order.mu)?;
+            let target = match target {
+                TargetArg::Integrator => Target::Integrator,
+                TargetArg::Fractional => Target::FractionalIntegrator,
+            };
+            let m = frequency::mismatch(controller, order.mu, &params, &omega, target)?;
+            let panel = Panel {
+                title: format!(
+                    "{} MSE |Delta|^2, mu = {}",
+                    controller.name().to_uppercase(),
+                    order.mu
+                ),
+                x_label: "omega (rad/s)".into(),
+                y_label: "e = |Delta|^2".into(),
+                log_x: true,
+                log_y: true,
+                series: vec![Series::new("", omega.clone(), m.mse.clone())],
+            };
+            draw(
+                &Figure {
+                    panels: vec![panel],
+                    width: 1000,
+                    height: 650,
+                },
+                &png,
+                &svg,
+            )?;
+            columns_out(
+                format,
+                &["omega", "delta_re", "delta_im", "mse"],
+                &[&m.omega, &m.delta_re, &m.delta_im, &m.mse],
+            )
+        }
+        Command::Audit { format } => {
+            let rows = crate::audit::run();
+            Ok(match format {
+                Format::Json => to_json(&rows)?,
+                Format::Text => crate::audit::to_markdown(&rows),
+            })
+        }
+        Command::Figures { out } => {
+            let files = crate::figures::frequency_figures(&out)?;
+            Ok(files
+                .iter()
+                .map(|f| {
+                    format!(
+                        "{}: {}/{{{}, {}, {}}}\n",
+                        f.id,
+                        out.display(),
+                        f.csv,
+                        f.png,
+                        f.svg
+                    )
+                })
+                .collect())
+        }
     }
+}
+
+fn object_name(object: &Object) -> String {
+    match object {
+        Object::Plant => "plant Y/U".into(),
+        Object::Compensated => "compensated object Y/U0".into(),
+        Object::ClosedLoop => "closed loop Y/V".into(),
+        Object::Disturbance => "disturbance response Y/W".into(),
+        Object::Observer { from, to } => format!("observer {to}/{from}"),
+    }
+}
+
+fn columns_out(format: TableFormat, names: &[&str], cols: &[&[f64]]) -> Result<String> {
+    Ok(match format {
+        TableFormat::Json => {
+            let mut map = serde_json::Map::new();
+            for (n, c) in names.iter().zip(cols) {
+                map.insert(n.to_string(), json!(c));
+            }
+            to_json(&serde_json::Value::Object(map))?
+        }
+        TableFormat::Csv => csv_string(names, cols)
+            .ok_or_else(|| Error::Numerical("CSV columns of unequal length".into()))?,
+        TableFormat::Text => {
+            let mut out = names
+                .iter()
+                .map(|n| format!("{n:>18}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+                + "\n";
+            for i in 0..cols.first().map(|c| c.len()).unwrap_or(0) {
+                out.push_str(
+                    &cols
+                        .iter()
+                        .map(|c| format!("{:>18.10e}", c[i]))
+                        .collect::<Vec<_>>()
+                        .join(" "),
+                );
+                out.push('\n');
+            }
+            out
+        }
+    })
+}
+
+fn draw(figure: &Figure, png: &Option<PathBuf>, svg: &Option<PathBuf>) -> Result<()> {
+    if let Some(p) = png {
+        figure.write_png(p)?;
+    }
+    if let Some(p) = svg {
+        figure.write_svg(p)?;
+    }
+    Ok(())
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String> {

@@ -28,6 +28,14 @@ pub enum Error {
     /// A block-equation system is not well formed (wrong number of equations, singular ...).
     #[error("block system: {0}")]
     System(String),
+    /// Reading or writing a file failed.
+    #[error("{path}: {reason}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        reason: String,
+    },
     /// A numerical procedure could not deliver a trustworthy answer.
     #[error("numerical failure: {0}")]
     Numerical(String),

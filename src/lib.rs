@@ -30,11 +30,15 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod audit;
 pub mod charpoly;
 pub mod cli;
 pub mod error;
+pub mod figures;
+pub mod frequency;
 pub mod model;
 pub mod order;
+pub mod plot;
 pub mod roots;
 pub mod stability;
 pub mod symbolic;

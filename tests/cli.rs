@@ -201,3 +201,104 @@ fn bad_input_gets_a_clear_message_and_nonzero_exit() {
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
 }
+
+#[test]
+fn bode_and_mse_outputs() {
+    let v = json(&[
+        "bode",
+        "--controller",
+        "iadrc",
+        "--object",
+        "plant",
+        "--omega",
+        "1,10,100",
+        "--format",
+        "json",
+    ]);
+    let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["omega", "magnitude_db", "phase_deg"]);
+    assert_eq!(v["omega"].as_array().unwrap().len(), 3);
+    let v = json(&[
+        "mse",
+        "--controller",
+        "ifadrc",
+        "--omega",
+        "1e-1:1e5:61",
+        "--format",
+        "json",
+    ]);
+    let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["omega", "delta_re", "delta_im", "mse"]);
+    assert_eq!(v["mse"].as_array().unwrap().len(), 61);
+    let out = foadrc(&["bode", "--omega", "1,2", "--format", "csv"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().next(), Some("omega,magnitude_db,phase_deg"));
+    assert_eq!(text.lines().count(), 3);
+    // Default grid: two decades beyond the characteristic frequencies.
+    let v = json(&["bode", "--format", "json"]);
+    let w = v["omega"].as_array().unwrap();
+    assert!(w[0].as_f64().unwrap() <= 0.1 && w[w.len() - 1].as_f64().unwrap() >= 1e5);
+}
+
+#[test]
+fn bode_draws_png_and_svg() {
+    let dir = std::env::temp_dir().join(format!("foadrc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (png, svg) = (dir.join("b.png"), dir.join("b.svg"));
+    let out = foadrc(&[
+        "bode",
+        "--omega",
+        "1:1e4:50",
+        "--png",
+        png.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    // An unwritable path is an error naming the file, not a panic.
+    let out = foadrc(&["bode", "--png", "/nonexistent-dir/x.png"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent-dir/x.png"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn audit_lists_the_disagreements() {
+    let v = json(&["audit", "--format", "json"]);
+    let bad: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["agrees"] == false)
+        .map(|r| r["equation"].as_str().unwrap())
+        .collect();
+    assert_eq!(bad, ["eq. 17", "eq. 22-23", "eq. 24-25"]);
+}
+
+#[test]
+fn bad_frequency_input() {
+    for (args, needle) in [
+        (&["bode", "--omega", "0:10:5"][..], "omega"),
+        (&["bode", "--omega", "1:10:1"][..], "omega"),
+        (&["bode", "--omega", "1,x"][..], "omega"),
+        (&["bode", "--object", "nyquist"][..], "object"),
+        (&["mse", "--target", "half"][..], "target"),
+        (
+            &[
+                "bode",
+                "--controller",
+                "iadrc",
+                "--object",
+                "observer-qhat-y",
+            ][..],
+            "q_hat only for ifadrc",
+        ),
+    ] {
+        let out = foadrc(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

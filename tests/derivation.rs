@@ -3,7 +3,8 @@
 use foadrc::model::{closed_loop, compensated_object, observer_alone, principal_pow};
 use foadrc::symbolic::{ParamValues, SymPoly};
 use foadrc::{CharPoly, Controller, Order, Params, Signal};
-use nalgebra::{DMatrix, DVector};
+mod common;
+use common::hand_matrix;
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 
@@ -22,54 +23,6 @@ fn random_params(rng: &mut impl Rng) -> ParamValues {
 
 fn random_s(rng: &mut impl Rng) -> C {
     C::from_polar(rng.gen_range(0.1..50.0), rng.gen_range(-3.0..3.0))
-}
-
-/// The closed loop written out by hand from the paper (not from the library's equations).
-/// Unknowns: y, u, u0, z1, z2 [, q_hat]; inputs v, w. Returns (M, B_v, B_w) with M x = B_v v + B_w w.
-fn hand_matrix(c: Controller, s: C, r: C, p: &ParamValues) -> (DMatrix<C>, DVector<C>, DVector<C>) {
-    let n = if c == Controller::Ifadrc { 6 } else { 5 };
-    let z = C::new(0.0, 0.0);
-    let one = C::new(1.0, 0.0);
-    let re = |x: f64| C::new(x, 0.0);
-    let mut m = DMatrix::from_element(n, n, z);
-    let mut bv = DVector::from_element(n, z);
-    let mut bw = DVector::from_element(n, z);
-    let (y, u, u0, z1, z2, qh) = (0, 1, 2, 3, 4, 5);
-    // plant (eq. 2): (r + a0) y - b0 u = w
-    m[(0, y)] = r + p.a0;
-    m[(0, u)] = re(-p.b0);
-    bw[0] = one;
-    // proportional law: u0 + K z1 = K v
-    m[(1, u0)] = one;
-    m[(1, z1)] = re(p.k);
-    bv[1] = re(p.k);
-    // compensation (eq. 6): b u - u0 + z2 [+ q_hat] = 0
-    m[(2, u)] = re(p.b);
-    m[(2, u0)] = -one;
-    m[(2, z2)] = one;
-    // observer operator on z1 and z2
-    let (d1, d2) = match c {
-        Controller::Iadrc => (s, s),
-        Controller::Fadrc => (r, r),
-        Controller::Ifadrc => (s, s),
-    };
-    // d1 z1 - z2 - b u - beta1 (y - z1) [- q_hat] = 0
-    m[(3, z1)] = d1 + p.beta1;
-    m[(3, z2)] = -one;
-    m[(3, u)] = re(-p.b);
-    m[(3, y)] = re(-p.beta1);
-    // d2 z2 - beta2 (y - z1) = 0
-    m[(4, z2)] = d2;
-    m[(4, y)] = re(-p.beta2);
-    m[(4, z1)] = re(p.beta2);
-    if c == Controller::Ifadrc {
-        m[(2, qh)] = one;
-        m[(3, qh)] = -one;
-        // q_hat - (s - r) z1 = 0
-        m[(5, qh)] = one;
-        m[(5, z1)] = -(s - r);
-    }
-    (m, bv, bw)
 }
 
 #[test]

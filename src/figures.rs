@@ -1,0 +1,293 @@
+//! The paper's figures as data (CSV) and pictures (PNG, SVG): an edge module over the analyses.
+
+use crate::charpoly::Params;
+use crate::error::{Error, Result};
+use crate::frequency::{mismatch, response, Grid, Object, Target};
+use crate::model::Controller;
+use crate::plot::{write_csv, Figure, Panel, Series};
+use serde::Serialize;
+use std::path::Path;
+
+/// One written figure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FigureFiles {
+    /// Short id (`"fig4"`).
+    pub id: String,
+    /// Caption, with the parameters used.
+    pub caption: String,
+    /// File names (relative to the output directory).
+    pub csv: String,
+    /// PNG file name.
+    pub png: String,
+    /// SVG file name.
+    pub svg: String,
+}
+
+/// The frequency grid of the figures: 1e-2 to 1e6 rad/s, 50 points per decade.
+pub fn figure_grid() -> Vec<f64> {
+    Grid::Log {
+        lo: 1e-2,
+        hi: 1e6,
+        n: 401,
+    }
+    .points()
+}
+
+fn write_figure(
+    dir: &Path,
+    id: &str,
+    caption: &str,
+    figure: &Figure,
+    header: &[&str],
+    columns: &[&[f64]],
+) -> Result<FigureFiles> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let files = FigureFiles {
+        id: id.into(),
+        caption: caption.into(),
+        csv: format!("{id}.csv"),
+        png: format!("{id}.png"),
+        svg: format!("{id}.svg"),
+    };
+    write_csv(&dir.join(&files.csv), header, columns)?;
+    figure.write_png(&dir.join(&files.png))?;
+    figure.write_svg(&dir.join(&files.svg))?;
+    Ok(files)
+}
+
+/// Parameters of Fig. 4-9 (the paper gives a0 = 10, omega_o = 1600; K does not enter G_o).
+fn fig_params(a0: f64, omega_o: f64) -> Params {
+    Params::with_omega_o(a0, 1.0, 1.0, 150.0, omega_o)
+}
+
+fn mse_panel(title: &str) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "e = |Delta|^2".into(),
+        log_x: true,
+        log_y: true,
+        series: vec![],
+    }
+}
+
+/// A family of MSE curves for IADRC and IFADRC over one varied parameter.
+fn mse_family(
+    dir: &Path,
+    id: &str,
+    caption: &str,
+    cases: &[(String, f64, f64, f64)],
+) -> Result<FigureFiles> {
+    let omega = figure_grid();
+    let mut panel = mse_panel(caption);
+    let mut header = vec!["omega".to_string()];
+    let mut columns: Vec<Vec<f64>> = vec![omega.clone()];
+    for (label, mu, a0, omega_o) in cases {
+        let p = fig_params(*a0, *omega_o);
+        for (c, name) in [(Controller::Iadrc, "e_io"), (Controller::Ifadrc, "e_ifo")] {
+            let m = mismatch(c, *mu, &p, &omega, Target::Integrator)?;
+            let series_name = if label.is_empty() {
+                name.to_string()
+            } else {
+                format!("{name}, {label}")
+            };
+            header.push(series_name.replace(", ", "_").replace(' ', ""));
+            panel.series.push(if c == Controller::Iadrc {
+                Series::new(series_name, omega.clone(), m.mse.clone())
+            } else {
+                Series::dashed(series_name, omega.clone(), m.mse.clone())
+            });
+            columns.push(m.mse);
+        }
+    }
+    let fig = Figure {
+        panels: vec![panel],
+        width: 1000,
+        height: 650,
+    };
+    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+    write_figure(dir, id, caption, &fig, &header, &cols)
+}
+
+fn bode(
+    dir: &Path,
+    id: &str,
+    caption: &str,
+    controller: Controller,
+    name: &str,
+    mus: &[f64],
+) -> Result<FigureFiles> {
+    let omega = figure_grid();
+    let mut mag = Panel {
+        title: caption.into(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "magnitude (dB)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    let mut phase = Panel {
+        title: String::new(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "phase (deg)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    let mut header = vec!["omega".to_string()];
+    let mut columns = vec![omega.clone()];
+    let p = fig_params(10.0, 1600.0);
+    for &mu in mus {
+        let r = response(controller, Object::Compensated, mu, &p, &omega)?;
+        let label = format!("{name}, mu = {mu}");
+        mag.series.push(Series::new(
+            label.clone(),
+            omega.clone(),
+            r.magnitude_db.clone(),
+        ));
+        phase
+            .series
+            .push(Series::new(label, omega.clone(), r.phase_deg.clone()));
+        header.push(format!("{name}_mu{mu}_db"));
+        header.push(format!("{name}_mu{mu}_deg"));
+        columns.push(r.magnitude_db);
+        columns.push(r.phase_deg);
+    }
+    let ideal_db: Vec<f64> = omega.iter().map(|w| -20.0 * w.log10()).collect();
+    let ideal_deg = vec![-90.0; omega.len()];
+    mag.series
+        .push(Series::dashed("1/s", omega.clone(), ideal_db.clone()));
+    phase
+        .series
+        .push(Series::dashed("1/s", omega.clone(), ideal_deg.clone()));
+    header.push("integrator_db".into());
+    header.push("integrator_deg".into());
+    columns.push(ideal_db);
+    columns.push(ideal_deg);
+    let fig = Figure {
+        panels: vec![mag, phase],
+        width: 1000,
+        height: 900,
+    };
+    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+    write_figure(dir, id, caption, &fig, &header, &cols)
+}
+
+/// Fig. 4-9: MSE families and Bode diagrams of the compensated objects.
+pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
+    let mut out = Vec::new();
+    // Fig. 4, plus the FADRC against 1/s and against its own target 1/s^mu.
+    {
+        let omega = figure_grid();
+        let p = fig_params(10.0, 1600.0);
+        let caption = "Fig. 4: MSE e = |Delta|^2 for a0 = 10, omega_o = 1600, mu = 0.6";
+        let mut panel = mse_panel(caption);
+        let mut columns = vec![omega.clone()];
+        let curves = [
+            (
+                "e_io (IADRC vs 1/s)",
+                Controller::Iadrc,
+                Target::Integrator,
+                false,
+            ),
+            (
+                "e_ifo (IFADRC vs 1/s)",
+                Controller::Ifadrc,
+                Target::Integrator,
+                true,
+            ),
+            (
+                "e_fo (FADRC vs 1/s)",
+                Controller::Fadrc,
+                Target::Integrator,
+                false,
+            ),
+            (
+                "e_fo (FADRC vs 1/s^mu)",
+                Controller::Fadrc,
+                Target::FractionalIntegrator,
+                true,
+            ),
+        ];
+        for (name, c, t, dashed) in curves {
+            let m = mismatch(c, 0.6, &p, &omega, t)?;
+            panel.series.push(Series {
+                name: name.into(),
+                x: omega.clone(),
+                y: m.mse.clone(),
+                dashed,
+            });
+            columns.push(m.mse);
+        }
+        let fig = Figure {
+            panels: vec![panel],
+            width: 1000,
+            height: 650,
+        };
+        let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+        out.push(write_figure(
+            dir,
+            "fig4",
+            caption,
+            &fig,
+            &[
+                "omega",
+                "e_io",
+                "e_ifo",
+                "e_fo_vs_integrator",
+                "e_fo_vs_fractional",
+            ],
+            &cols,
+        )?);
+    }
+    let mus: Vec<(String, f64, f64, f64)> = [0.2, 0.4, 0.6, 0.8]
+        .iter()
+        .map(|&m| (format!("mu = {m}"), m, 10.0, 1600.0))
+        .collect();
+    out.push(mse_family(
+        dir,
+        "fig5",
+        "Fig. 5: MSE under different mu (a0 = 10, omega_o = 1600)",
+        &mus,
+    )?);
+    let a0s: Vec<(String, f64, f64, f64)> = [1.0, 10.0, 100.0]
+        .iter()
+        .map(|&a| (format!("a0 = {a}"), 0.6, a, 1600.0))
+        .collect();
+    out.push(mse_family(
+        dir,
+        "fig6",
+        "Fig. 6: MSE under different a0 (mu = 0.6, omega_o = 1600)",
+        &a0s,
+    )?);
+    let oms: Vec<(String, f64, f64, f64)> = [400.0, 800.0, 1600.0, 3200.0]
+        .iter()
+        .map(|&o| (format!("omega_o = {o}"), 0.6, 10.0, o))
+        .collect();
+    out.push(mse_family(
+        dir,
+        "fig7",
+        "Fig. 7: MSE under different omega_o (mu = 0.6, a0 = 10)",
+        &oms,
+    )?);
+    out.push(bode(
+        dir,
+        "fig8",
+        "Fig. 8: Bode diagram of G_io (a0 = 10, omega_o = 1600) against 1/s",
+        Controller::Iadrc,
+        "G_io",
+        &[0.6],
+    )?);
+    out.push(bode(
+        dir,
+        "fig9",
+        "Fig. 9: Bode diagram of G_ifo (a0 = 10, omega_o = 1600) against 1/s",
+        Controller::Ifadrc,
+        "G_ifo",
+        &[0.9],
+    )?);
+    Ok(out)
+}
