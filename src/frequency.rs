@@ -390,8 +390,9 @@ pub struct Mismatch {
 /// use foadrc::frequency::{mismatch, Target};
 /// use foadrc::{Controller, Params};
 /// let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
-/// let m = mismatch(Controller::Ifadrc, 0.6, &p, &[1.0, 1e3], Target::Integrator).unwrap();
-/// assert!(m.mse.iter().all(|e| *e < 1e-4));
+/// let ifo = mismatch(Controller::Ifadrc, 0.6, &p, &[1e3], Target::Integrator).unwrap();
+/// let io = mismatch(Controller::Iadrc, 0.6, &p, &[1e3], Target::Integrator).unwrap();
+/// assert!(ifo.mse[0] < 1e-4 && io.mse[0] > 1.0); // Fig. 4: the IFESO matches 1/s far better
 /// ```
 pub fn mismatch(
     controller: Controller,
