@@ -8,6 +8,7 @@ use crate::order::{Order, DEFAULT_Q_MAX};
 use crate::plot::{csv_string, Figure, Panel, Series};
 use crate::roots::Method;
 use crate::stability::{self, StabilityReport};
+use crate::sweep::{self, Axis, Base, Param, RunOptions, Shard, SweepSpec, UncertaintyBox};
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
 use std::ffi::OsString;
@@ -111,12 +112,178 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Sweep parameters into a stability table (and maps for two axes), in parallel and in chunks.
+    Sweep {
+        /// A TOML sweep spec (see analysis/); flags below override or extend it.
+        spec: Option<PathBuf>,
+        /// Controllers (repeat or comma-separate; default: the spec's, else all three).
+        #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
+        controller: Vec<Controller>,
+        /// An axis: NAME=lin:FROM:TO:N, NAME=log:FROM:TO:N or NAME=V1,V2,... (NAME: mu a0 b0 b K omega_o).
+        #[arg(long, allow_hyphen_values = true)]
+        axis: Vec<String>,
+        #[command(flatten)]
+        base: BaseArgs,
+        /// Output directory (chunks, spec.json, sweep.csv, sweep.json, maps). Without it the table goes to stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Table format on stdout.
+        #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
+        format: SweepFormat,
+        /// Keep the chunks already in --out and compute only the missing ones.
+        #[arg(long)]
+        resume: bool,
+        /// Compute only shard i of n (0-based, i/n); default from SLURM_ARRAY_TASK_ID/COUNT if set.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Worker threads (0: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Rows per chunk.
+        #[arg(long)]
+        chunk_size: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join shard directories of one sweep into the table an unsharded run gives.
+    Merge {
+        /// Shard directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Critical values of one parameter: every change of verdict, bisected to 1e-9 relative.
+    Boundary {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        /// The parameter to vary: mu a0 b0 b K omega_o.
+        #[arg(long)]
+        vary: String,
+        /// Lower end of the search interval.
+        #[arg(long, allow_negative_numbers = true)]
+        from: f64,
+        /// Upper end of the search interval.
+        #[arg(long, allow_negative_numbers = true)]
+        to: f64,
+        /// Initial samples of the interval (crossings closer than a sample step can be missed).
+        #[arg(long, default_value_t = 400)]
+        samples: usize,
+        #[command(flatten)]
+        base: BaseArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Choose K and omega_o maximising the worst-case margin over an uncertainty box.
+    Tune {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        /// An uncertain parameter: NAME=LO:HI (NAME: mu a0 b0 b), e.g. b0=0.5:2 (repeatable).
+        #[arg(long = "uncertain", allow_hyphen_values = true)]
+        uncertain: Vec<String>,
+        /// Points per uncertain range (corners always included).
+        #[arg(long, default_value_t = 3)]
+        box_points: usize,
+        /// Search range of K, LO:HI.
+        #[arg(long, default_value = "1:1000")]
+        k_range: String,
+        /// Search range of omega_o, LO:HI.
+        #[arg(long, default_value = "1:10000")]
+        omega_o_range: String,
+        /// Grid points per design axis (log spaced) before the local refinement.
+        #[arg(long, default_value_t = 24)]
+        grid: usize,
+        /// omega_o at which to report the stable K range (default: the best omega_o).
+        #[arg(long = "at-omega-o")]
+        at_omega_o: Option<f64>,
+        #[command(flatten)]
+        base: BaseArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Write the paper's frequency-domain figures (Fig. 4-9) as CSV, PNG and SVG.
     Figures {
         /// Output directory.
         #[arg(long, default_value = "reports/figures")]
         out: PathBuf,
     },
+}
+
+/// Sweep table format on stdout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweepFormat {
+    /// CSV with a header line.
+    Csv,
+    /// JSON array of row objects.
+    Json,
+}
+
+/// Optional parameter flags (override a spec's base; unset ones keep it).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct BaseArgs {
+    /// Fractional order mu.
+    #[arg(long)]
+    pub mu: Option<String>,
+    /// a0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub a0: Option<f64>,
+    /// b0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub b0: Option<f64>,
+    /// b (default: b0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub b: Option<f64>,
+    /// K.
+    #[arg(long = "k", alias = "K", allow_negative_numbers = true)]
+    pub k: Option<f64>,
+    /// omega_o (rad/s).
+    #[arg(long = "omega-o", alias = "omega_o", allow_negative_numbers = true)]
+    pub omega_o: Option<f64>,
+    /// Bound on q.
+    #[arg(long)]
+    pub q_max: Option<u32>,
+}
+
+impl BaseArgs {
+    /// Apply the given flags to `base` and validate.
+    pub fn apply(&self, mut base: Base) -> Result<Base> {
+        if let Some(m) = &self.mu {
+            base.mu = Order::parse_with_bound(m, self.q_max.unwrap_or(base.q_max))?.mu;
+        }
+        for (v, slot) in [
+            (self.a0, &mut base.a0),
+            (self.b0, &mut base.b0),
+            (self.k, &mut base.k),
+            (self.omega_o, &mut base.omega_o),
+        ] {
+            if let Some(v) = v {
+                *slot = v;
+            }
+        }
+        if self.b.is_some() {
+            base.b = self.b;
+        }
+        if let Some(q) = self.q_max {
+            base.q_max = q;
+        }
+        base.resolve()?;
+        Ok(base)
+    }
+}
+
+fn range_arg(name: &'static str, text: &str) -> Result<(f64, f64)> {
+    let bad = || Error::invalid(name, text, "LO:HI with finite numbers");
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    Ok((
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ))
 }
 
 /// Tabular output formats.
@@ -381,6 +548,228 @@ fn execute(cli: Cli) -> Result<String> {
             Ok(match format {
                 Format::Json => to_json(&rows)?,
                 Format::Text => crate::audit::to_markdown(&rows),
+            })
+        }
+        Command::Sweep {
+            spec,
+            controller,
+            axis,
+            base,
+            out,
+            format,
+            resume,
+            shard,
+            threads,
+            chunk_size,
+            quiet,
+        } => {
+            let mut sp = match &spec {
+                Some(path) => {
+                    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+                        path: path.display().to_string(),
+                        reason: e.to_string(),
+                    })?;
+                    SweepSpec::from_toml(&text, &path.display().to_string())?
+                }
+                None => SweepSpec::new(Base::default()),
+            };
+            sp.base = base.apply(sp.base)?;
+            if !controller.is_empty() {
+                sp.controllers = controller;
+            }
+            for a in &axis {
+                let a = Axis::parse(a)?;
+                sp.axes.retain(|b| b.param != a.param);
+                sp.axes.push(a);
+            }
+            if let Some(c) = chunk_size {
+                sp.chunk_size = c;
+            }
+            sp.validate()?;
+            let shard = match shard {
+                Some(t) => Shard::parse(&t)?,
+                None => Shard::from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::ALL),
+            };
+            if shard != Shard::ALL && out.is_none() {
+                return Err(Error::invalid(
+                    "shard",
+                    format!("{}/{}", shard.index, shard.count),
+                    "a sharded sweep needs --out DIR (merge the shard directories afterwards)",
+                ));
+            }
+            if resume && out.is_none() {
+                return Err(Error::invalid(
+                    "resume",
+                    "--resume",
+                    "an --out DIR holding the earlier run",
+                ));
+            }
+            let opts = RunOptions {
+                out_dir: out.clone(),
+                shard,
+                resume,
+                threads,
+                progress: !quiet,
+                max_chunks: None,
+            };
+            let summary = sweep::run(&sp, &opts)?;
+            if let (Some(dir), Some(csv)) = (&out, &summary.csv) {
+                if sp.axes.len() == 2
+                    && sp.outputs.iter().any(|o| o == "margin")
+                    && sp.outputs.iter().any(|o| o == "verdict")
+                {
+                    crate::figures::sweep_maps(&sp, csv, dir)?;
+                }
+            }
+            match (&out, summary.csv) {
+                (None, Some(csv)) => Ok(match format {
+                    SweepFormat::Csv => csv,
+                    SweepFormat::Json => sweep::csv_to_json(&csv),
+                }),
+                (Some(dir), csv) => Ok(format!(
+                    "{} rows in {} chunks: {} computed now, {} kept from before; {}\n",
+                    summary.total_rows,
+                    summary.chunks,
+                    summary.computed_chunks,
+                    summary.reused_chunks,
+                    if csv.is_some() {
+                        format!("table {}", dir.join("sweep.csv").display())
+                    } else {
+                        "incomplete (other shards pending: foadrc merge)".into()
+                    }
+                )),
+                (None, None) => Err(Error::Numerical("sweep incomplete".into())),
+            }
+        }
+        Command::Merge { dirs, out } => {
+            let summary = sweep::merge(&dirs, &out)?;
+            let spec_text =
+                std::fs::read_to_string(out.join("spec.json")).map_err(|e| Error::Io {
+                    path: out.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+            let sp: SweepSpec =
+                serde_json::from_str(&spec_text).map_err(|e| Error::Numerical(e.to_string()))?;
+            if let Some(csv) = &summary.csv {
+                if sp.axes.len() == 2
+                    && sp.outputs.iter().any(|o| o == "margin")
+                    && sp.outputs.iter().any(|o| o == "verdict")
+                {
+                    crate::figures::sweep_maps(&sp, csv, &out)?;
+                }
+            }
+            Ok(format!(
+                "{} rows from {} chunks -> {}\n",
+                summary.total_rows,
+                summary.chunks,
+                out.join("sweep.csv").display()
+            ))
+        }
+        Command::Boundary {
+            controller,
+            vary,
+            from,
+            to,
+            samples,
+            base,
+            format,
+        } => {
+            let param: Param = vary.parse()?;
+            let b = base.apply(Base::default())?;
+            let crossings = sweep::boundaries(controller, &b, param, from, to, samples)?;
+            Ok(match format {
+                Format::Json => {
+                    let first = crossings.first();
+                    to_json(&json!({
+                        "parameter": param.name(),
+                        "critical": first.map(|c| c.critical),
+                        "lower": first.map(|c| c.lower),
+                        "upper": first.map(|c| c.upper),
+                        "verdict_below": first.map(|c| c.verdict_below),
+                        "verdict_above": first.map(|c| c.verdict_above),
+                        "crossings": crossings,
+                    }))?
+                }
+                Format::Text => {
+                    if crossings.is_empty() {
+                        format!(
+                            "no change of stability for {} in [{from}, {to}] ({samples} samples)\n",
+                            param.name()
+                        )
+                    } else {
+                        crossings
+                            .iter()
+                            .map(|c| format!("{} = {:.12e} (bracket [{:.12e}, {:.12e}]): {} below, {} above\n", c.parameter, c.critical, c.lower, c.upper, c.verdict_below, c.verdict_above))
+                            .collect()
+                    }
+                }
+            })
+        }
+        Command::Tune {
+            controller,
+            uncertain,
+            box_points,
+            k_range,
+            omega_o_range,
+            grid,
+            at_omega_o,
+            base,
+            format,
+        } => {
+            let b = base.apply(Base::default())?;
+            let mut ranges = Vec::new();
+            for u in &uncertain {
+                let (name, r) = u
+                    .split_once('=')
+                    .ok_or_else(|| Error::invalid("uncertain", u, "NAME=LO:HI, e.g. b0=0.5:2"))?;
+                let p: Param = name.parse()?;
+                if matches!(p, Param::K | Param::OmegaO) {
+                    return Err(Error::invalid("uncertain", u, "a plant or model parameter (mu a0 b0 b); K and omega_o are the design variables"));
+                }
+                let (lo, hi) = range_arg("uncertain", r)?;
+                ranges.push((p, lo, hi));
+            }
+            if box_points < 2 {
+                return Err(Error::invalid(
+                    "box_points",
+                    box_points,
+                    "at least 2 (the corners)",
+                ));
+            }
+            let ub = UncertaintyBox {
+                ranges,
+                points: box_points,
+            };
+            let t = sweep::tune(
+                controller,
+                &b,
+                &ub,
+                range_arg("k_range", &k_range)?,
+                range_arg("omega_o_range", &omega_o_range)?,
+                grid,
+                at_omega_o,
+            )?;
+            Ok(match format {
+                Format::Json => to_json(&t)?,
+                Format::Text => {
+                    let w = &t.best.worst_point;
+                    let mut s = format!(
+                        "{}: best K = {:.6}, omega_o = {:.6} rad/s, worst-case margin {:+.6e} rad ({} at mu = {}, a0 = {}, b0 = {}, b = {})\n",
+                        controller.name().to_uppercase(), t.best.k, t.best.omega_o, t.best.worst_margin, t.best.worst_verdict, w.mu, w.a0, w.b0, w.b.unwrap_or(w.b0)
+                    );
+                    s.push_str(&format!(
+                        "stable K over the whole box at omega_o = {}:",
+                        t.omega_o_for_k_range
+                    ));
+                    if t.stable_k_ranges.is_empty() {
+                        s.push_str(" none in the search range");
+                    }
+                    for (lo, hi) in &t.stable_k_ranges {
+                        s.push_str(&format!(" [{lo:.6}, {hi:.6}]"));
+                    }
+                    s.push_str(&format!("\n({} verdicts)\n", t.evaluations));
+                    s
+                }
             })
         }
         Command::Figures { out } => {

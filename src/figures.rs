@@ -291,3 +291,108 @@ pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
     )?);
     Ok(out)
 }
+
+/// Stability maps of a two-axis sweep: the margin as a colour map with the stability boundary,
+/// one map per controller, and an overlay of all boundaries. `csv` is the sweep table.
+pub fn sweep_maps(
+    spec: &crate::sweep::SweepSpec,
+    csv: &str,
+    dir: &Path,
+) -> Result<Vec<FigureFiles>> {
+    use crate::plot::HeatMap;
+    if spec.axes.len() != 2 {
+        return Err(Error::invalid(
+            "axis",
+            spec.axes.len(),
+            "exactly two axes for a stability map",
+        ));
+    }
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| {
+        header.iter().position(|h| *h == name).ok_or_else(|| {
+            Error::invalid(
+                "outputs",
+                name,
+                "verdict and margin among the sweep outputs for a map",
+            )
+        })
+    };
+    let (ci, vi, mi) = (col("controller")?, col("verdict")?, col("margin")?);
+    let ys = spec.axes[0].values()?;
+    let xs = spec.axes[1].values()?;
+    let n = xs.len() * ys.len();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    std::fs::create_dir_all(dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let mut out = Vec::new();
+    let mut overlay = Vec::new();
+    let (xname, yname) = (spec.axes[1].param.name(), spec.axes[0].param.name());
+    for (k, c) in spec.controllers.iter().enumerate() {
+        let block = rows
+            .get(k * n..(k + 1) * n)
+            .ok_or_else(|| Error::Numerical("sweep table shorter than its spec".into()))?;
+        if block.iter().any(|r| r[ci] != c.name()) {
+            return Err(Error::Numerical("sweep table rows out of order".into()));
+        }
+        let z: Vec<Option<f64>> = block.iter().map(|r| r[mi].parse::<f64>().ok()).collect();
+        let stable: Vec<bool> = block.iter().map(|r| r[vi] == "stable").collect();
+        let scale = z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        let title = format!(
+            "{}: stability margin min|arg w| - pi/(2q) over {yname} and {xname}",
+            c.name().to_uppercase()
+        );
+        let map = HeatMap {
+            title: title.clone(),
+            x_label: xname.into(),
+            y_label: yname.into(),
+            log_x: spec.axes[1].is_log(),
+            log_y: spec.axes[0].is_log(),
+            x: xs.clone(),
+            y: ys.clone(),
+            z,
+            scale,
+            z_label: "margin (rad)".into(),
+            boundaries: vec![("stability boundary".into(), stable.clone())],
+            width: 1000,
+            height: 750,
+        };
+        let id = format!("map_{}", c.name());
+        map.write_png(&dir.join(format!("{id}.png")))?;
+        map.write_svg(&dir.join(format!("{id}.svg")))?;
+        out.push(FigureFiles {
+            id: id.clone(),
+            caption: format!("{title} (blue: stable, red: unstable, black: boundary)"),
+            csv: "sweep.csv".into(),
+            png: format!("{id}.png"),
+            svg: format!("{id}.svg"),
+        });
+        overlay.push((c.name().to_uppercase(), stable));
+    }
+    let title = format!("Stability boundaries over {yname} and {xname}");
+    let map = HeatMap {
+        title: title.clone(),
+        x_label: xname.into(),
+        y_label: yname.into(),
+        log_x: spec.axes[1].is_log(),
+        log_y: spec.axes[0].is_log(),
+        x: xs,
+        y: ys,
+        boundaries: overlay,
+        width: 900,
+        height: 750,
+        ..HeatMap::default()
+    };
+    map.write_png(&dir.join("map_boundaries.png"))?;
+    map.write_svg(&dir.join("map_boundaries.svg"))?;
+    out.push(FigureFiles {
+        id: "map_boundaries".into(),
+        caption: title,
+        csv: "sweep.csv".into(),
+        png: "map_boundaries.png".into(),
+        svg: "map_boundaries.svg".into(),
+    });
+    Ok(out)
+}

@@ -41,6 +41,7 @@ pub mod order;
 pub mod plot;
 pub mod roots;
 pub mod stability;
+pub mod sweep;
 pub mod symbolic;
 pub mod wpoly;
 

@@ -273,3 +273,193 @@ pub fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()>
         .ok_or_else(|| io_error(path, "CSV columns of unequal length"))?;
     std::fs::write(path, text).map_err(|e| io_error(path, e))
 }
+
+/// A colour map of a scalar on a 2-D grid, with boundary lines between cells of different class.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HeatMap {
+    /// Title.
+    pub title: String,
+    /// X axis label.
+    pub x_label: String,
+    /// Y axis label.
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// Cell centres along x.
+    pub x: Vec<f64>,
+    /// Cell centres along y.
+    pub y: Vec<f64>,
+    /// Values, row-major `z[iy * nx + ix]`; `None` is drawn grey. Empty: no cells (overlay only).
+    pub z: Vec<Option<f64>>,
+    /// `|z|` drawn in full colour (blue positive, red negative, white at 0).
+    pub scale: f64,
+    /// Label of the colour bar.
+    pub z_label: String,
+    /// Boundary lines: name and a class per cell (row-major); drawn where neighbours differ.
+    pub boundaries: Vec<(String, Vec<bool>)>,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(-1.0, 1.0);
+    let (end, a) = if t >= 0.0 {
+        ((33.0, 102.0, 172.0), t)
+    } else {
+        ((178.0, 24.0, 43.0), -t)
+    };
+    let mix = |e: f64| (255.0 + (e - 255.0) * a).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+/// Cell edges in transformed coordinates: midpoints, extended by half a step at the ends.
+fn edges(c: &[f64]) -> Vec<f64> {
+    let n = c.len();
+    if n == 1 {
+        return vec![c[0] - 0.5, c[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(c[0] - 0.5 * (c[1] - c[0]));
+    for i in 1..n {
+        e.push(0.5 * (c[i - 1] + c[i]));
+    }
+    e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+    e
+}
+
+impl HeatMap {
+    /// Write a PNG.
+    pub fn write_png(&self, path: &Path) -> Result<()> {
+        register_fonts();
+        let root = BitMapBackend::new(path, (self.width, self.height)).into_drawing_area();
+        self.draw(&root).map_err(|e| io_error(path, e))?;
+        root.present().map_err(|e| io_error(path, e))
+    }
+
+    /// Write an SVG.
+    pub fn write_svg(&self, path: &Path) -> Result<()> {
+        register_fonts();
+        let root = SVGBackend::new(path, (self.width, self.height)).into_drawing_area();
+        self.draw(&root).map_err(|e| io_error(path, e))?;
+        root.present().map_err(|e| io_error(path, e))
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let with_cells = !self.z.is_empty();
+        let (main, bar) = if with_cells {
+            root.split_horizontally(self.width * 86 / 100)
+        } else {
+            root.split_horizontally(self.width)
+        };
+        let xs: Vec<f64> = self.x.iter().map(|&v| transform(v, self.log_x)).collect();
+        let ys: Vec<f64> = self.y.iter().map(|&v| transform(v, self.log_y)).collect();
+        let (ex, ey) = (edges(&xs), edges(&ys));
+        let (nx, ny) = (xs.len(), ys.len());
+        let mut chart = ChartBuilder::on(&main)
+            .caption(&self.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(70)
+            .build_cartesian_2d(ex[0]..ex[nx], ey[0]..ey[ny])?;
+        let (log_x, log_y) = (self.log_x, self.log_y);
+        let xf = move |v: &f64| tick_label(*v, log_x);
+        let yf = move |v: &f64| tick_label(*v, log_y);
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .x_label_formatter(&xf)
+            .y_label_formatter(&yf)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()?;
+        if with_cells {
+            let scale = if self.scale > 0.0 { self.scale } else { 1.0 };
+            chart.draw_series((0..ny).flat_map(|iy| (0..nx).map(move |ix| (ix, iy))).map(
+                |(ix, iy)| {
+                    let color = match self.z.get(iy * nx + ix).copied().flatten() {
+                        Some(v) => diverging(v / scale),
+                        None => RGBColor(190, 190, 190),
+                    };
+                    Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], color.filled())
+                },
+            ))?;
+        }
+        for (k, (name, class)) in self.boundaries.iter().enumerate() {
+            let color = if with_cells && self.boundaries.len() == 1 {
+                BLACK.to_rgba()
+            } else {
+                PALETTE[k % PALETTE.len()].to_rgba()
+            };
+            let style = ShapeStyle {
+                color,
+                filled: false,
+                stroke_width: 2,
+            };
+            let mut segments = Vec::new();
+            for iy in 0..ny {
+                for ix in 0..nx {
+                    let c = class[iy * nx + ix];
+                    if ix + 1 < nx && class[iy * nx + ix + 1] != c {
+                        segments.push(vec![(ex[ix + 1], ey[iy]), (ex[ix + 1], ey[iy + 1])]);
+                    }
+                    if iy + 1 < ny && class[(iy + 1) * nx + ix] != c {
+                        segments.push(vec![(ex[ix], ey[iy + 1]), (ex[ix + 1], ey[iy + 1])]);
+                    }
+                }
+            }
+            chart
+                .draw_series(
+                    segments
+                        .into_iter()
+                        .map(move |s| PathElement::new(s, style)),
+                )?
+                .label(name.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        if !self.boundaries.is_empty() {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()?;
+        }
+        if with_cells {
+            let scale = if self.scale > 0.0 { self.scale } else { 1.0 };
+            let mut cb = ChartBuilder::on(&bar)
+                .margin_top(40)
+                .margin_bottom(54)
+                .margin_right(8)
+                .y_label_area_size(60)
+                .caption(self.z_label.as_str(), ("sans-serif", 13))
+                .build_cartesian_2d(0.0..1.0, -scale..scale)?;
+            cb.configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_label_formatter(&|v: &f64| format!("{v:.3}"))
+                .label_style(("sans-serif", 12))
+                .draw()?;
+            let steps = 100;
+            cb.draw_series((0..steps).map(|i| {
+                let a = -scale + 2.0 * scale * i as f64 / steps as f64;
+                let b = -scale + 2.0 * scale * (i + 1) as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, a), (1.0, b)],
+                    diverging(0.5 * (a + b) / scale).filled(),
+                )
+            }))?;
+        }
+        Ok(())
+    }
+}

@@ -373,6 +373,35 @@ pub fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
     Some(rounded as u32)
 }
 
+/// The pole `s = w^q` of the root `w = modulus e^{i a}` if it lies on the principal sheet
+/// (`|arg w| < pi/q`).
+fn sheet_pole(modulus: f64, a: f64, q: u32) -> Option<C> {
+    (a.abs() < PI / q as f64).then(|| C::from_polar(modulus.powi(q as i32), a * q as f64))
+}
+
+/// The rightmost pole on the principal sheet, from reduced roots `x = w^g`.
+fn dominant_pole(set: &RootSet, g: u32, q: u32) -> Option<C> {
+    let gf = g as f64;
+    let mut best: Option<C> = None;
+    for x in &set.roots {
+        let modulus = x.norm().powf(1.0 / gf);
+        // Branches 2 pi / g apart; only those within pi/q of the real axis matter.
+        for k in 0..g {
+            let a = wrap((x.arg() + 2.0 * PI * k as f64) / gf);
+            if let Some(s) = sheet_pole(modulus, a, q) {
+                if best.is_none_or(|b| s.re > b.re || (s.re == b.re && s.im > b.im)) {
+                    best = Some(s);
+                }
+            }
+            if g as f64 * (PI / q as f64) <= PI {
+                // At most the principal branch can be on the sheet.
+                break;
+            }
+        }
+    }
+    best
+}
+
 /// Is the root in the disc `D(x, radius)` of a certified set real?
 ///
 /// When `|Im x| <= radius`, the disc `D' = D(Re x, 2 radius)` is symmetric about the real axis
@@ -428,8 +457,7 @@ fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
                 abs_arg: a.abs(),
                 error_bound: bound,
             });
-            if a.abs() < PI / q as f64 {
-                let s = C::from_polar(modulus.powi(q as i32), a * q as f64);
+            if let Some(s) = sheet_pole(modulus, a, q) {
                 poles.push(Pole { re: s.re, im: s.im });
             }
         }
@@ -583,6 +611,10 @@ pub struct QuickVerdict {
     pub certified: bool,
     /// Which root finder produced the roots.
     pub method: Method,
+    /// The rightmost pole on the principal sheet (`s = w^q`, `|arg w| < pi/q`), if any.
+    pub dominant_pole: Option<Pole>,
+    /// Its damping ratio `-Re s / |s|` (1 for a real stable pole, negative when unstable).
+    pub damping: Option<f64>,
 }
 
 /// Verdict-only analysis that reuses its polynomial and buffers across calls.
@@ -637,7 +669,10 @@ impl VerdictSolver {
         let doubtful = end_coefficients_doubtful(&self.poly);
         let set = self.finder.roots(&self.reduced, self.method);
         let class = classify(set, g, self.charpoly.order.q, zero_roots, doubtful);
+        let pole = dominant_pole(set, g, self.charpoly.order.q);
         Ok(QuickVerdict {
+            dominant_pole: pole.map(|s| Pole { re: s.re, im: s.im }),
+            damping: pole.map(|s| -s.re / s.norm()),
             verdict: class.verdict,
             margin: class.margin,
             unstable_count: class.unstable_count,

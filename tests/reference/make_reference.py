@@ -121,6 +121,7 @@ def boundary(controller, mu, make, lo, hi):
 
 def main():
     cases = []
+    boundaries = []
     for c in ("iadrc", "fadrc", "ifadrc"):
         base = [
             ("0.8", params_of()),
@@ -149,20 +150,24 @@ def main():
         for mu, prm in base:
             cases.append(analyse(c, mu, prm))
         # Near-boundary cases: the critical b for an unstable plant, and the critical omega_o.
-        for mu, make, lo, hi in [
-            ("0.8", lambda x: params_of(a0_=-10, b_=x, omega_o=20), 1, 1000),
-            ("0.6", lambda x: params_of(a0_=-20, omega_o=x), 0.5, 400),
+        for mu, make, lo, hi, vary, fixed in [
+            ("0.8", lambda x: params_of(a0_=-10, b_=x, omega_o=20), 1, 1000, "b",
+             {"a0": -10.0, "b0": 1.0, "K": 150.0, "omega_o": 20.0}),
+            ("0.6", lambda x: params_of(a0_=-20, omega_o=x), 0.5, 400, "omega_o",
+             {"a0": -20.0, "b0": 1.0, "b": 1.0, "K": 150.0}),
         ]:
             xc = boundary(c, mu, make, mp.mpf(lo), mp.mpf(hi))
             if xc is None:
                 continue
+            boundaries.append({"controller": c, "mu": mu, "vary": vary, "from": lo, "to": hi,
+                               "fixed": fixed, "critical": mp.nstr(xc, 20)})
             for rel in (mp.mpf("-1e-6"), mp.mpf("1e-6")):
                 x = xc * (1 + rel)
                 case = analyse(c, mu, make(float(x)))
                 case["near_boundary"] = True
                 cases.append(case)
     print(json.dumps({"generator": "tests/reference/make_reference.py (sympy det + mpmath.polyroots, 60 digits)",
-                      "cases": cases}, indent=1))
+                      "cases": cases, "boundaries": boundaries}, indent=1))
 
 
 if __name__ == "__main__":
