@@ -292,6 +292,9 @@ pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
     Ok(out)
 }
 
+/// Most cells per axis drawn in a stability map.
+pub const MAX_MAP_CELLS: usize = 300;
+
 /// Stability maps of a two-axis sweep: the margin as a colour map with the stability boundary,
 /// one map per controller, and an overlay of all boundaries. `csv` is the sweep table.
 pub fn sweep_maps(
@@ -319,9 +322,24 @@ pub fn sweep_maps(
         })
     };
     let (ci, vi, mi) = (col("controller")?, col("verdict")?, col("margin")?);
-    let ys = spec.axes[0].values()?;
-    let xs = spec.axes[1].values()?;
-    let n = xs.len() * ys.len();
+    let ys_all = spec.axes[0].values()?;
+    let xs_all = spec.axes[1].values()?;
+    let n = xs_all.len() * ys_all.len();
+    // Pictures show at most MAX_MAP_CELLS per axis (every k-th row/column); the CSV has all.
+    let (sx, sy) = (
+        xs_all.len().div_ceil(MAX_MAP_CELLS),
+        ys_all.len().div_ceil(MAX_MAP_CELLS),
+    );
+    let xs: Vec<f64> = xs_all.iter().copied().step_by(sx).collect();
+    let ys: Vec<f64> = ys_all.iter().copied().step_by(sy).collect();
+    let (nx_all, ny_all) = (xs_all.len(), ys_all.len());
+    let pick = |block: &[Vec<&str>], col: usize| -> Vec<String> {
+        (0..ny_all)
+            .step_by(sy)
+            .flat_map(|iy| (0..nx_all).step_by(sx).map(move |ix| iy * nx_all + ix))
+            .map(|i| block[i][col].to_string())
+            .collect()
+    };
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     std::fs::create_dir_all(dir).map_err(|e| Error::Io {
         path: dir.display().to_string(),
@@ -337,8 +355,11 @@ pub fn sweep_maps(
         if block.iter().any(|r| r[ci] != c.name()) {
             return Err(Error::Numerical("sweep table rows out of order".into()));
         }
-        let z: Vec<Option<f64>> = block.iter().map(|r| r[mi].parse::<f64>().ok()).collect();
-        let stable: Vec<bool> = block.iter().map(|r| r[vi] == "stable").collect();
+        let z: Vec<Option<f64>> = pick(block, mi)
+            .iter()
+            .map(|v| v.parse::<f64>().ok())
+            .collect();
+        let stable: Vec<bool> = pick(block, vi).iter().map(|v| v == "stable").collect();
         let scale = z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         let title = format!(
             "{}: stability margin min|arg w| - pi/(2q) over {yname} and {xname}",

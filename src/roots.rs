@@ -38,6 +38,10 @@ pub struct RootSet {
     pub radii: Vec<f64>,
     /// True when all discs are pairwise disjoint: each holds exactly one root.
     pub certified: bool,
+    /// Clusters of overlapping discs certified as a whole: `(centre, radius, roots inside)`, the
+    /// count proven by the argument principle on the circle. Their members' radii are widened to
+    /// `radius + |z_i - centre|`, so each member's disc contains the whole cluster.
+    pub clusters: Vec<(C, f64, u32)>,
     /// The method that produced the roots.
     pub method: Method,
 }
@@ -59,6 +63,7 @@ impl Default for RootFinder {
                 roots: vec![],
                 radii: vec![],
                 certified: true,
+                clusters: vec![],
                 method: Method::Sparse,
             },
             starts: vec![],
@@ -164,14 +169,14 @@ impl RootFinder {
             .map(|z| polish(scaled, z, 4))
             .collect();
         self.set.method = Method::Companion;
-        self.certify(c, None);
+        self.certify(c, None, true);
         &self.set
     }
 
     /// Compute radii of `set.roots` (in the scaled variable), check disjointness, then unscale.
     /// `conjugate_pairs`: the roots are `[real..., complex (im > 0)..., their conjugates...]`
     /// with this many complex ones, so each conjugate reuses its partner's radius.
-    fn certify(&mut self, c: f64, conjugate_pairs: Option<usize>) {
+    fn certify(&mut self, c: f64, conjugate_pairs: Option<usize>, allow_clusters: bool) {
         let n = self.set.roots.len();
         let kappa = self.scaled.rounding_factor();
         self.set.radii.clear();
@@ -194,7 +199,20 @@ impl RootFinder {
                 }
             }
         }
+        self.set.clusters.clear();
         self.set.certified = disjoint(&self.set.roots, &self.set.radii, &mut self.order);
+        if !self.set.certified && allow_clusters {
+            self.set.certified = certify_clusters(
+                &self.scaled,
+                &self.set.roots,
+                &mut self.set.radii,
+                &mut self.set.clusters,
+            );
+            for cl in self.set.clusters.iter_mut() {
+                cl.0 *= c;
+                cl.1 *= c;
+            }
+        }
         for z in self.set.roots.iter_mut() {
             *z *= c;
         }
@@ -255,7 +273,8 @@ impl RootFinder {
             let conj = roots[k].conj();
             roots.push(conj);
         }
-        self.certify(1.0, Some(complex));
+        // The fast path accepts only a fully separated root set; clusters go to the reference.
+        self.certify(1.0, Some(complex), false);
         if self.set.certified {
             for z in self.set.roots.iter_mut() {
                 *z *= c;
@@ -268,9 +287,171 @@ impl RootFinder {
         // Newton may have sent two starts to one root: Aberth keeps them apart.
         separate_duplicates(&mut self.set.roots);
         aberth(&self.scaled, &mut self.set.roots, 100);
-        self.certify(c, None);
+        self.certify(c, None, false);
         self.set.certified
     }
+}
+
+/// Largest cluster circle accepted, relative to the distance of its centre from 0.
+pub const MAX_CLUSTER_RELATIVE_RADIUS: f64 = 1e-3;
+
+/// Certify clusters of overlapping discs: for each connected component of `k >= 2` discs, a
+/// circle around it must hold exactly `k` roots (argument principle, [`count_in_circle`]) and be
+/// disjoint from every other disc and circle. Then, with the `n - (cluster members)` singleton
+/// discs holding at least one root each, every region holds exactly its count. On success the
+/// members' radii are widened to cover their circle and `true` is returned.
+fn certify_clusters(
+    p: &SparsePoly,
+    roots: &[C],
+    radii: &mut [f64],
+    clusters: &mut Vec<(C, f64, u32)>,
+) -> bool {
+    let n = roots.len();
+    if radii.iter().any(|r| !r.is_finite()) {
+        return false;
+    }
+    // Union-find over overlapping pairs.
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], i: usize) -> usize {
+        let mut i = i;
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if (roots[i] - roots[j]).norm() <= radii[i] + radii[j] {
+                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                parent[a] = b;
+            }
+        }
+    }
+    let mut members: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for i in 0..n {
+        let r = find(&mut parent, i);
+        members.entry(r).or_default().push(i);
+    }
+    // Regions: (centre, radius, members).
+    let mut regions: Vec<(C, f64, Vec<usize>)> = Vec::new();
+    for (_, m) in members {
+        if m.len() == 1 {
+            regions.push((roots[m[0]], radii[m[0]], m));
+            continue;
+        }
+        let centre = m.iter().map(|&i| roots[i]).sum::<C>() / m.len() as f64;
+        let r0 = m
+            .iter()
+            .map(|&i| (roots[i] - centre).norm() + radii[i])
+            .fold(0.0, f64::max);
+        let radius = 2.0 * r0;
+        // A cluster must be tight (a multiple or nearly multiple root), not a cloud of poor
+        // approximations: larger ones are left uncertified.
+        if radius > MAX_CLUSTER_RELATIVE_RADIUS * centre.norm() {
+            return false;
+        }
+        match count_in_circle(p, centre, radius) {
+            Some(k) if k as usize == m.len() => regions.push((centre, radius, m)),
+            _ => return false,
+        }
+    }
+    for a in 0..regions.len() {
+        for b in a + 1..regions.len() {
+            if (regions[a].0 - regions[b].0).norm() <= regions[a].1 + regions[b].1 {
+                return false;
+            }
+        }
+    }
+    for (centre, radius, m) in regions {
+        if m.len() > 1 {
+            for &i in &m {
+                radii[i] = radius + (roots[i] - centre).norm();
+            }
+            clusters.push((centre, radius, m.len() as u32));
+        }
+    }
+    true
+}
+
+/// The number of roots of `p` inside the circle `|z - centre| = radius`, by the argument
+/// principle on the Taylor expansion `Q(u) = sum_j b_j u^j = P(centre + u)`.
+///
+/// The shift is computed in floating point; its error (and that of evaluating `Q`) is bounded by
+/// `S = 8 (n + 2) u sum_j |b|_j R^j`, where `|b|_j` is the same shift applied to the coefficient
+/// magnitudes and `|centre|`. A step from `u1` to `u2` on the circle is taken only when
+/// `sum_j j |b_j| R^(j-1) |u2 - u1| + 2 S < |Q(u1)|`: then `Q` and `P` stay in a disc excluding 0
+/// on that arc, so (Rouché) both wind alike and the summed principal arguments are exact.
+/// Expanding about the centre keeps the step bound tight near clustered roots, where `P'` nearly
+/// vanishes. `None` if a root is (within rounding) on the circle or the step budget runs out.
+pub fn count_in_circle(p: &SparsePoly, centre: C, radius: f64) -> Option<u32> {
+    if !(radius > 0.0 && radius.is_finite()) || p.is_empty() {
+        return None;
+    }
+    let n = p.degree() as usize;
+    let mut b: Vec<C> = vec![C::new(0.0, 0.0); n + 1];
+    let mut bm: Vec<f64> = vec![0.0; n + 1];
+    for ((e, c), &m) in p.terms().zip(p.magnitudes()) {
+        b[e as usize] = C::new(c, 0.0);
+        bm[e as usize] = m;
+    }
+    let cabs = centre.norm();
+    for i in 0..n {
+        for k in (i..n).rev() {
+            let next = b[k + 1];
+            b[k] += centre * next;
+            bm[k] += cabs * bm[k + 1];
+        }
+    }
+    let mut slack = 0.0;
+    let mut lipschitz = 0.0;
+    let mut rj = 1.0;
+    for j in 0..=n {
+        slack += bm[j] * rj;
+        if j < n {
+            lipschitz += (j + 1) as f64 * b[j + 1].norm() * rj;
+        }
+        rj *= radius;
+    }
+    let slack = 8.0 * (n as f64 + 2.0) * f64::EPSILON * slack;
+    if !(slack.is_finite() && lipschitz.is_finite()) {
+        return None;
+    }
+    let q_at = |t: f64| -> (C, C) {
+        let u = C::from_polar(radius, t);
+        let mut acc = C::new(0.0, 0.0);
+        for coef in b.iter().rev() {
+            acc = acc * u + coef;
+        }
+        (u, acc)
+    };
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let (mut u1, mut q1) = q_at(0.0);
+    let mut t = 0.0;
+    let mut h = two_pi / 64.0;
+    let mut total = 0.0;
+    let mut steps = 0;
+    while t < two_pi {
+        steps += 1;
+        if steps > 1_000_000 || q1.norm() <= 2.0 * slack {
+            return None;
+        }
+        let t2 = (t + h).min(two_pi);
+        let (u2, q2) = q_at(t2);
+        if lipschitz * (u2 - u1).norm() + 2.0 * slack < q1.norm() {
+            total += (q2 / q1).arg();
+            (t, u1, q1) = (t2, u2, q2);
+            h = (h * 2.0).min(two_pi / 16.0);
+        } else {
+            h *= 0.5;
+            if h < 1e-12 {
+                return None;
+            }
+        }
+    }
+    let count = total / two_pi;
+    let rounded = count.round();
+    ((count - rounded).abs() < 1e-6 && rounded >= 0.0).then_some(rounded as u32)
 }
 
 /// Are the discs pairwise disjoint? Sweep over real parts: `O(n log n)` for small radii.
@@ -541,11 +722,31 @@ mod tests {
     }
 
     #[test]
-    fn double_root_is_not_certified() {
+    fn double_root_is_certified_as_a_cluster() {
         let p = from_roots(&[C::new(2.0, 0.0), C::new(2.0, 0.0), C::new(-1.0, 0.0)]);
         let mut finder = RootFinder::new();
         let set = finder.roots(&p, Method::Companion);
-        assert!(!set.certified);
+        assert!(set.certified);
+        assert_eq!(set.clusters.len(), 1);
+        let (centre, radius, k) = set.clusters[0];
+        assert_eq!(k, 2);
+        assert!((centre - C::new(2.0, 0.0)).norm() <= radius && radius < 1e-5);
+    }
+
+    #[test]
+    fn circle_counts_match_known_roots() {
+        let p = from_roots(&[
+            C::new(1.0, 1.0),
+            C::new(1.0, -1.0),
+            C::new(3.0, 0.0),
+            C::new(-2.0, 0.0),
+        ]);
+        assert_eq!(count_in_circle(&p, C::new(0.0, 0.0), 2.5), Some(3));
+        assert_eq!(count_in_circle(&p, C::new(0.0, 0.0), 1.0), Some(0));
+        assert_eq!(count_in_circle(&p, C::new(3.0, 0.0), 0.5), Some(1));
+        assert_eq!(count_in_circle(&p, C::new(0.0, 0.0), 10.0), Some(4));
+        // A root on the circle: undecided, not a wrong count.
+        assert_eq!(count_in_circle(&p, C::new(0.0, 0.0), 3.0), None);
     }
 
     #[test]

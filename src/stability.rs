@@ -195,6 +195,13 @@ pub fn classify(
                 .into(),
         );
     }
+    for (c, r, k) in &set.clusters {
+        notes.push(format!(
+            "{k} roots in a cluster at {:.6e}{:+.6e}i (radius {r:.1e}), counted by the argument principle",
+            c.re, c.im
+        ));
+    }
+
     if zero_roots > 0 {
         notes.push(format!(
             "root w = 0 of multiplicity {zero_roots}: a pole at s = 0, not BIBO stable"

@@ -81,7 +81,8 @@ pub struct Base {
     pub a0: f64,
     /// `b0`.
     pub b0: f64,
-    /// `b` (`None`: follows `b0`, also when `b0` is swept).
+    /// `b` (`None`: the base `b0`; it stays fixed when `b0` is swept or uncertain, since `b` is
+    /// the controller's estimate chosen at design time).
     pub b: Option<f64>,
     /// `K`.
     #[serde(rename = "K")]
@@ -107,6 +108,12 @@ impl Default for Base {
 }
 
 impl Base {
+    /// `b` fixed at its value (the base `b0` if unset), so later changes of `b0` leave it alone.
+    pub fn with_b_fixed(mut self) -> Base {
+        self.b = Some(self.b.unwrap_or(self.b0));
+        self
+    }
+
     fn set(&mut self, p: Param, v: f64) {
         match p {
             Param::Mu => self.mu = v,
@@ -430,12 +437,22 @@ impl SweepSpec {
                 )),
             };
             let axis = Axis { param, spacing };
-            axis.values()
+            let values = axis
+                .values()
                 .map_err(|e| spec_error(line, param.name(), e.to_string()))?;
+            for v in values {
+                spec.base
+                    .with_b_fixed()
+                    .check(param, v)
+                    .map_err(|e| spec_error(line, param.name(), e.to_string()))?;
+            }
             spec.axes.push(axis);
         }
-        spec.validate()
-            .map_err(|e| spec_error(0, "spec", e.to_string()))?;
+        spec.validate().map_err(|e| Error::Parse {
+            name: "sweep spec",
+            input: file.to_string(),
+            reason: e.to_string(),
+        })?;
         Ok(spec)
     }
 
@@ -464,7 +481,7 @@ impl SweepSpec {
                 ));
             }
             for v in a.values()? {
-                self.base.check(a.param, v)?;
+                self.base.with_b_fixed().check(a.param, v)?;
             }
         }
         let total = self.total_rows();
@@ -527,28 +544,31 @@ impl Plan {
         })
     }
 
-    /// Controller and axis values of row `index`.
-    fn point(&self, index: u64) -> (Controller, Vec<f64>, Base) {
+    /// Controller and point of row `index`; the axis values go to `vals`.
+    fn point(&self, index: u64, vals: &mut Vec<f64>) -> (Controller, Base) {
         let c = self.spec.controllers[(index / self.per_controller) as usize];
         let mut rest = index % self.per_controller;
-        let mut vals = vec![0.0; self.values.len()];
+        vals.clear();
+        vals.resize(self.values.len(), 0.0);
         for k in (0..self.values.len()).rev() {
             let n = self.values[k].len() as u64;
             vals[k] = self.values[k][(rest % n) as usize];
             rest /= n;
         }
-        let mut base = self.spec.base;
-        for (a, &v) in self.spec.axes.iter().zip(&vals) {
+        let mut base = self.spec.base.with_b_fixed();
+        for (a, &v) in self.spec.axes.iter().zip(vals.iter()) {
             base.set(a.param, v);
         }
-        (c, vals, base)
+        (c, base)
     }
 }
 
-/// Per-thread cache of derived polynomials and solver buffers, keyed by controller and order.
+/// Per-thread cache of derived polynomials, solver buffers and rational orders.
 #[derive(Default)]
 struct SolverCache {
     solvers: HashMap<(Controller, u32, u32), VerdictSolver>,
+    orders: HashMap<(u64, u32), Order>,
+    values: Vec<f64>,
 }
 
 impl SolverCache {
@@ -559,49 +579,78 @@ impl SolverCache {
             .or_insert_with(|| VerdictSolver::new(c, order));
         solver.verdict(params)
     }
+
+    /// [`Base::resolve`] with the continued-fraction approximation of `mu` cached.
+    fn resolve(&mut self, base: &Base) -> Result<(Order, Params)> {
+        let key = (base.mu.to_bits(), base.q_max);
+        let order = match self.orders.get(&key) {
+            Some(o) => *o,
+            None => {
+                let o = Order::from_f64(base.mu, base.q_max)?;
+                self.orders.insert(key, o);
+                o
+            }
+        };
+        let omega_o = validate_omega_o(base.omega_o)?;
+        let params =
+            Params::with_omega_o(base.a0, base.b0, base.b.unwrap_or(base.b0), base.k, omega_o);
+        params.validate()?;
+        Ok((order, params))
+    }
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
-}
-
-/// Evaluate one row as a CSV line (without newline).
-fn row_line(plan: &Plan, cache: &mut SolverCache, index: u64) -> String {
-    let (c, vals, base) = plan.point(index);
-    let mut line = format!("{index},{}", c.name());
+/// Evaluate row `index` and append it to `line` as CSV (with newline).
+fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String) {
+    let mut vals = std::mem::take(&mut cache.values);
+    let (c, base) = plan.point(index, &mut vals);
+    let _ = write!(line, "{index},{}", c.name());
     for v in &vals {
         let _ = write!(line, ",{v}");
     }
-    let resolved = base.resolve();
-    let (p, q) = resolved
-        .as_ref()
-        .map(|(o, _)| (o.p.to_string(), o.q.to_string()))
-        .unwrap_or_default();
-    let _ = write!(line, ",{p},{q}");
+    cache.values = vals;
+    let resolved = cache.resolve(&base);
+    match &resolved {
+        Ok((o, _)) => {
+            let _ = write!(line, ",{},{}", o.p, o.q);
+        }
+        Err(_) => line.push_str(",,"),
+    }
     let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &params));
     for out in &plan.spec.outputs {
-        let field = match &result {
-            Err(_) => match out.as_str() {
-                "verdict" => "error".to_string(),
-                _ => String::new(),
-            },
-            Ok(v) => match out.as_str() {
-                "verdict" => v.verdict.to_string(),
-                "margin" => opt(v.margin),
-                "unstable_count" => v.unstable_count.to_string(),
-                "zero_roots" => v.zero_roots.to_string(),
-                "certified" => v.certified.to_string(),
-                "pole_re" => opt(v.dominant_pole.map(|p| p.re)),
-                "pole_im" => opt(v.dominant_pole.map(|p| p.im)),
-                "damping" => opt(v.damping),
-                _ => String::new(),
-            },
-        };
         line.push(',');
-        line.push_str(&field);
+        match &result {
+            Err(_) => {
+                if out == "verdict" {
+                    line.push_str("error");
+                }
+            }
+            Ok(v) => {
+                let _ = match out.as_str() {
+                    "verdict" => write!(line, "{}", v.verdict),
+                    "margin" => write_opt(line, v.margin),
+                    "unstable_count" => write!(line, "{}", v.unstable_count),
+                    "zero_roots" => write!(line, "{}", v.zero_roots),
+                    "certified" => write!(line, "{}", v.certified),
+                    "pole_re" => write_opt(line, v.dominant_pole.map(|p| p.re)),
+                    "pole_im" => write_opt(line, v.dominant_pole.map(|p| p.im)),
+                    "damping" => write_opt(line, v.damping),
+                    _ => Ok(()),
+                };
+            }
+        }
     }
-    line
+    line.push('\n');
 }
+
+fn write_opt(line: &mut String, v: Option<f64>) -> std::fmt::Result {
+    match v {
+        Some(x) => write!(line, "{x}"),
+        None => Ok(()),
+    }
+}
+
+/// Rows evaluated together by one worker inside a chunk.
+const ROW_BLOCK: u64 = 16;
 
 /// Which part of a sweep this process computes: chunks with `chunk % count == index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -763,22 +812,28 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         .map_err(|e| Error::Numerical(format!("thread pool: {e}")))?;
     let in_memory: Vec<(u64, String)> = pool.install(|| {
         todo.par_iter()
-            .map_init(
-                SolverCache::default,
-                |cache, &chunk| -> Result<(u64, String)> {
-                    let mut text = String::new();
-                    for i in chunk_rows(spec, chunk) {
-                        text.push_str(&row_line(&plan, cache, i));
-                        text.push('\n');
-                    }
-                    if let Some(dir) = &opts.out_dir {
-                        write_atomic(&chunk_path(dir, chunk), &text)?;
-                        text.clear();
-                    }
-                    bar.inc(1);
-                    Ok((chunk, text))
-                },
-            )
+            .map(|&chunk| -> Result<(u64, String)> {
+                // Rows of a chunk in blocks, also in parallel, joined in order.
+                let rows = chunk_rows(spec, chunk);
+                let starts: Vec<u64> = (rows.start..rows.end).step_by(ROW_BLOCK as usize).collect();
+                let blocks: Vec<String> = starts
+                    .into_par_iter()
+                    .map_init(SolverCache::default, |cache, start| {
+                        let mut text = String::with_capacity(160 * ROW_BLOCK as usize);
+                        for i in start..(start + ROW_BLOCK).min(rows.end) {
+                            write_row(&plan, cache, i, &mut text);
+                        }
+                        text
+                    })
+                    .collect();
+                let mut text = blocks.concat();
+                if let Some(dir) = &opts.out_dir {
+                    write_atomic(&chunk_path(dir, chunk), &text)?;
+                    text.clear();
+                }
+                bar.inc(1);
+                Ok((chunk, text))
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     bar.finish_and_clear();
@@ -795,7 +850,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
             let csv = assemble(dir, spec)?;
             write_atomic(&dir.join("sweep.csv"), &csv)?;
-            write_atomic(&dir.join("sweep.json"), &csv_to_json(&csv))?;
+            write_json_table(dir, &csv, spec.total_rows())?;
             summary.complete = true;
             summary.csv = Some(csv);
         }
@@ -879,6 +934,20 @@ fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
     Ok(csv)
 }
 
+/// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, CSV only).
+pub const MAX_JSON_ROWS: u64 = 200_000;
+
+fn write_json_table(dir: &Path, csv: &str, rows: u64) -> Result<()> {
+    let path = dir.join("sweep.json");
+    if rows <= MAX_JSON_ROWS {
+        write_atomic(&path, &csv_to_json(csv))
+    } else {
+        // A stale JSON of an earlier, smaller sweep must not stay next to this table.
+        let _ = std::fs::remove_file(&path);
+        Ok(())
+    }
+}
+
 /// The sweep table as a JSON array of row objects (numbers as numbers, empty fields as null).
 pub fn csv_to_json(csv: &str) -> String {
     let mut lines = csv.lines();
@@ -940,7 +1009,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
     write_atomic(&out.join("spec.json"), &spec_text)?;
     write_atomic(&out.join("sweep.csv"), &csv)?;
-    write_atomic(&out.join("sweep.json"), &csv_to_json(&csv))?;
+    write_json_table(out, &csv, spec.total_rows())?;
     Ok(RunSummary {
         total_rows: spec.total_rows(),
         chunks: spec.chunk_count(),
@@ -999,10 +1068,11 @@ pub fn boundaries(
         return Err(Error::invalid("samples", samples, "at least 2"));
     }
     let mut cache = SolverCache::default();
+    let base = &base.with_b_fixed();
     let mut verdict_at = |x: f64| -> Result<Verdict> {
         let mut b = *base;
         b.set(param, x);
-        let (order, params) = b.resolve()?;
+        let (order, params) = cache.resolve(&b)?;
         Ok(cache.verdict(controller, order, &params)?.verdict)
     };
     let axis = Axis {
@@ -1121,7 +1191,7 @@ fn worst_case(
         let mut b = *p;
         b.k = k;
         b.omega_o = omega_o;
-        let (order, params) = b.resolve()?;
+        let (order, params) = cache.resolve(&b)?;
         let v = cache.verdict(controller, order, &params)?;
         let m = match (v.verdict, v.margin) {
             (Verdict::Marginal, Some(m)) => m.min(0.0),
@@ -1182,7 +1252,7 @@ pub fn tune(
         base.check(p, lo)?;
         base.check(p, hi)?;
     }
-    let points = uncertainty.corners(base);
+    let points = uncertainty.corners(&base.with_b_fixed());
     let ks = Axis {
         param: Param::K,
         spacing: Spacing::Log(k_range.0, k_range.1, grid),

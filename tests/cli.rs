@@ -302,3 +302,151 @@ fn bad_frequency_input() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn sweep_boundary_tune_merge_from_the_command_line() {
+    let out = foadrc(&[
+        "sweep",
+        "--axis",
+        "K=lin:1:100:3",
+        "--controller",
+        "ifadrc,iadrc",
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(csv.lines().count(), 7);
+    assert!(csv.starts_with("index,controller,K,p,q,verdict,margin"));
+    let v = json(&[
+        "sweep",
+        "--axis",
+        "a0=-20,0,20",
+        "--format",
+        "json",
+        "--quiet",
+    ]);
+    assert_eq!(v.as_array().unwrap().len(), 9);
+    let v = json(&[
+        "boundary",
+        "--controller",
+        "ifadrc",
+        "--vary",
+        "b",
+        "--from",
+        "1",
+        "--to",
+        "1000",
+        "--a0",
+        "-10",
+        "--omega-o",
+        "20",
+        "--format",
+        "json",
+    ]);
+    for k in [
+        "parameter",
+        "critical",
+        "lower",
+        "upper",
+        "verdict_below",
+        "verdict_above",
+        "crossings",
+    ] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+    assert_eq!(v["verdict_below"], "stable");
+    let v = json(&[
+        "tune",
+        "--uncertain",
+        "b0=0.5:1.5",
+        "--uncertain",
+        "a0=-20:20",
+        "--grid",
+        "6",
+        "--format",
+        "json",
+    ]);
+    assert!(v["best"]["worst_margin"].as_f64().unwrap() > 0.0);
+    // Shards and merge through the CLI, against an unsharded run.
+    let base = std::env::temp_dir().join(format!("foadrc-cli-sweep-{}", std::process::id()));
+    let d = |n: &str| base.join(n).to_str().unwrap().to_string();
+    let args = [
+        "sweep",
+        "--axis",
+        "b=log:0.5:20:9",
+        "--axis",
+        "omega_o=log:5:500:8",
+        "--a0",
+        "-10",
+        "--chunk-size",
+        "16",
+        "--quiet",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a = args.to_vec();
+        a.extend_from_slice(extra);
+        let o = foadrc(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run(&["--out", &d("whole")]);
+    run(&["--out", &d("s0"), "--shard", "0/2"]);
+    run(&["--out", &d("s1"), "--shard", "1/2"]);
+    let m = foadrc(&["merge", &d("s0"), &d("s1"), "--out", &d("merged")]);
+    assert!(m.status.success());
+    assert_eq!(
+        std::fs::read(base.join("merged/sweep.csv")).unwrap(),
+        std::fs::read(base.join("whole/sweep.csv")).unwrap()
+    );
+    for f in [
+        "map_iadrc.png",
+        "map_fadrc.svg",
+        "map_ifadrc.png",
+        "map_boundaries.png",
+    ] {
+        assert!(
+            base.join("whole").join(f).exists() && base.join("merged").join(f).exists(),
+            "{f}"
+        );
+    }
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
+#[test]
+fn bad_sweep_input() {
+    for (args, needle) in [
+        (&["sweep", "--axis", "Q=lin:1:2:3"][..], "parameter"),
+        (&["sweep", "--axis", "K=lin:1:2"][..], "axis"),
+        (&["sweep", "--axis", "omega_o=log:-1:2:3"][..], "axis"),
+        (&["sweep", "--axis", "b=0,1"][..], "b = 0"),
+        (&["sweep", "--shard", "0/2"][..], "--out"),
+        (&["sweep", "--resume"][..], "--out"),
+        (
+            &["sweep", "/nonexistent/spec.toml"][..],
+            "/nonexistent/spec.toml",
+        ),
+        (
+            &["boundary", "--vary", "zeta", "--from", "1", "--to", "2"][..],
+            "parameter",
+        ),
+        (
+            &["boundary", "--vary", "K", "--from", "2", "--to", "1"][..],
+            "from/to",
+        ),
+        (&["tune", "--uncertain", "K=1:2"][..], "design variables"),
+        (&["tune", "--k-range", "5"][..], "k_range"),
+        (
+            &["merge", "/nonexistent-shard", "--out", "/tmp/x"][..],
+            "/nonexistent-shard",
+        ),
+    ] {
+        let out = foadrc(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
