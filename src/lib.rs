@@ -32,9 +32,11 @@
 
 pub mod audit;
 pub mod charpoly;
+pub mod convolution;
 pub mod cli;
 pub mod error;
 pub mod figures;
+pub mod fractional;
 pub mod frequency;
 pub mod model;
 pub mod order;
