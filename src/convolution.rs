@@ -19,7 +19,11 @@ const DIRECT_WORK: usize = 1 << 14;
 ///
 /// `step(n, past, x_new)` receives `past[c] = sum_{k<n} x_c[k] kernels[c][n-k]` and must write
 /// the channel inputs of step `n` into `x_new`. Kernels need `n_steps` entries (index 0 unused).
-pub fn run_online(n_steps: usize, kernels: &[Vec<f64>], mut step: impl FnMut(usize, &[f64], &mut [f64])) -> Vec<Vec<f64>> {
+pub fn run_online(
+    n_steps: usize,
+    kernels: &[Vec<f64>],
+    mut step: impl FnMut(usize, &[f64], &mut [f64]),
+) -> Vec<Vec<f64>> {
     let m = kernels.len();
     for k in kernels {
         assert!(k.len() >= n_steps, "kernel shorter than the horizon");
@@ -121,7 +125,9 @@ mod tests {
         // x[n] depends on the past sums (a feedback loop), as in a simulation.
         let n = 5000;
         let k1: Vec<f64> = (0..n).map(|j| 1.0 / (1.0 + j as f64).powf(1.3)).collect();
-        let k2: Vec<f64> = (0..n).map(|j| (-(j as f64) * 1e-3).exp() * (j as f64 * 0.01).sin()).collect();
+        let k2: Vec<f64> = (0..n)
+            .map(|j| (-(j as f64) * 1e-3).exp() * (j as f64 * 0.01).sin())
+            .collect();
         let f = |n: usize, p: &[f64], out: &mut [f64]| {
             out[0] = (n as f64 * 0.37).sin() - 0.5 * p[0] + 0.1 * p[1];
             out[1] = 0.3 * p[0] - 0.2 * p[1] + if n == 0 { 1.0 } else { 0.0 };
@@ -142,7 +148,10 @@ mod tests {
         for c in 0..2 {
             let scale = x[c].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for i in 0..n {
-                assert!((fast[c][i] - x[c][i]).abs() <= 1e-11 * scale, "channel {c} step {i}");
+                assert!(
+                    (fast[c][i] - x[c][i]).abs() <= 1e-11 * scale,
+                    "channel {c} step {i}"
+                );
             }
         }
     }

@@ -42,10 +42,18 @@ impl FracMethod {
             FracMethod::Gl => Ok(()),
             FracMethod::Oustaloup { order, lo, hi } => {
                 if !(1..=20).contains(&order) {
-                    return Err(Error::invalid("order", order, "an Oustaloup order N in [1, 20]"));
+                    return Err(Error::invalid(
+                        "order",
+                        order,
+                        "an Oustaloup order N in [1, 20]",
+                    ));
                 }
                 if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
-                    return Err(Error::invalid("band", format!("{lo}:{hi}"), "0 < lo < hi (rad/s)"));
+                    return Err(Error::invalid(
+                        "band",
+                        format!("{lo}:{hi}"),
+                        "0 < lo < hi (rad/s)",
+                    ));
                 }
                 Ok(())
             }
@@ -110,7 +118,10 @@ impl FracFilter {
                 y1: C::new(0.0, 0.0),
             });
         }
-        FracFilter { gain: hi.powf(alpha), sections }
+        FracFilter {
+            gain: hi.powf(alpha),
+            sections,
+        }
     }
 
     /// The `[n/n]` Padé (CFE) approximant of `((2/dt) (1 - x)/(1 + x))^alpha`, `x = z^-1`.
@@ -125,7 +136,9 @@ impl FracFilter {
             v
         };
         let (s1, s2) = (series(alpha, -1.0), series(-alpha, 1.0));
-        let c: Vec<f64> = (0..=2 * n).map(|k| (0..=k).map(|j| s1[j] * s2[k - j]).sum()).collect();
+        let c: Vec<f64> = (0..=2 * n)
+            .map(|k| (0..=k).map(|j| s1[j] * s2[k - j]).sum())
+            .collect();
         // Denominator q (q0 = 1): sum_{j=1..n} q_j c_{k-j} = -c_k, k = n+1..2n.
         let mat = nalgebra::DMatrix::from_fn(n, n, |i, j| {
             let k = n + 1 + i;
@@ -137,24 +150,37 @@ impl FracFilter {
             }
         });
         let rhs = nalgebra::DVector::from_fn(n, |i, _| -c[n + 1 + i]);
-        let sol = mat.lu().solve(&rhs).ok_or_else(|| Error::Numerical(format!("CFE order {n}: singular Padé system")))?;
+        let sol = mat
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::Numerical(format!("CFE order {n}: singular Padé system")))?;
         let mut q = vec![1.0];
         q.extend(sol.iter().copied());
-        let p: Vec<f64> = (0..=n).map(|i| (0..=i).map(|j| q[j] * c[i - j]).sum()).collect();
+        let p: Vec<f64> = (0..=n)
+            .map(|i| (0..=i).map(|j| q[j] * c[i - j]).sum())
+            .collect();
         // Factor: P(x)/Q(x) = (p0/q0) prod (1 - x/rho) / prod (1 - x/sigma).
         let roots = |coefs: &[f64]| -> Result<Vec<C>> {
             let poly = SparsePoly::from_dense(coefs);
             if poly.low_degree() != 0 {
                 return Err(Error::Numerical("CFE: zero root".into()));
             }
-            Ok(RootFinder::new().roots(&poly, Method::Companion).roots.clone())
+            Ok(RootFinder::new()
+                .roots(&poly, Method::Companion)
+                .roots
+                .clone())
         };
         let (zeros, poles) = (roots(&p)?, roots(&q)?);
         if zeros.len() != poles.len() {
-            return Err(Error::Numerical(format!("CFE order {n}: degree of the approximant dropped")));
+            return Err(Error::Numerical(format!(
+                "CFE order {n}: degree of the approximant dropped"
+            )));
         }
         if let Some(bad) = poles.iter().find(|s| s.norm() <= 1.0) {
-            return Err(Error::Numerical(format!("CFE order {n}: unstable pole z = {:.4}", bad.inv())));
+            return Err(Error::Numerical(format!(
+                "CFE order {n}: unstable pole z = {:.4}",
+                bad.inv()
+            )));
         }
         let sections = zeros
             .iter()
@@ -167,7 +193,10 @@ impl FracFilter {
                 y1: C::new(0.0, 0.0),
             })
             .collect();
-        Ok(FracFilter { gain: (2.0 / dt).powf(alpha) * p[0] / q[0], sections })
+        Ok(FracFilter {
+            gain: (2.0 / dt).powf(alpha) * p[0] / q[0],
+            sections,
+        })
     }
 
     /// Build the filter for `method` (not for GL, which is a convolution).
@@ -175,7 +204,9 @@ impl FracFilter {
         method.validate()?;
         Ok(match method {
             FracMethod::Gl => None,
-            FracMethod::Oustaloup { order, lo, hi } => Some(FracFilter::oustaloup(alpha, order, lo, hi, dt)),
+            FracMethod::Oustaloup { order, lo, hi } => {
+                Some(FracFilter::oustaloup(alpha, order, lo, hi, dt))
+            }
             FracMethod::Cfe { order } => Some(FracFilter::cfe_tustin(alpha, order, dt)?),
         })
     }
@@ -195,7 +226,9 @@ impl FracFilter {
     /// The frequency response at `z = e^{j omega dt}`.
     pub fn response(&self, omega: f64, dt: f64) -> C {
         let x = C::from_polar(1.0, -omega * dt); // z^-1
-        self.sections.iter().fold(C::new(self.gain, 0.0), |acc, s| acc * (s.b0 + s.b1 * x) / (C::new(1.0, 0.0) + s.a1 * x))
+        self.sections.iter().fold(C::new(self.gain, 0.0), |acc, s| {
+            acc * (s.b0 + s.b1 * x) / (C::new(1.0, 0.0) + s.a1 * x)
+        })
     }
 
     /// Number of first-order sections.
@@ -216,7 +249,11 @@ mod tests {
     fn gl_weights_are_binomials() {
         let g = gl_weights(0.5, 4);
         assert_eq!(g[0], 1.0);
-        assert!((g[1] + 0.5).abs() < 1e-15 && (g[2] + 0.125).abs() < 1e-15 && (g[3] + 0.0625).abs() < 1e-15);
+        assert!(
+            (g[1] + 0.5).abs() < 1e-15
+                && (g[2] + 0.125).abs() < 1e-15
+                && (g[3] + 0.0625).abs() < 1e-15
+        );
         // alpha = 1: the backward difference 1, -1, 0, 0.
         assert_eq!(gl_weights(1.0, 4), vec![1.0, -1.0, 0.0, 0.0]);
     }
@@ -231,7 +268,10 @@ mod tests {
                 let h = f.response(w, dt);
                 let exact = jw_pow(w, alpha);
                 // Ripple of an order-5 Oustaloup over 7 decades, plus Tustin warping at 1e3: ~3 %.
-                assert!((h - exact).norm() <= 0.05 * exact.norm(), "alpha {alpha} w {w}: {h} vs {exact}");
+                assert!(
+                    (h - exact).norm() <= 0.05 * exact.norm(),
+                    "alpha {alpha} w {w}: {h} vs {exact}"
+                );
             }
         }
     }
@@ -250,8 +290,14 @@ mod tests {
         };
         for alpha in [0.8, 0.3, -0.8] {
             for wt in [0.5, 1.0, 1.57, 2.5] {
-                assert!(err(alpha, 5, wt) < 2e-3, "alpha {alpha} wt {wt}: {}", err(alpha, 5, wt));
-                assert!(err(alpha, 8, wt) < err(alpha, 5, wt) && err(alpha, 5, wt) < err(alpha, 3, wt));
+                assert!(
+                    err(alpha, 5, wt) < 2e-3,
+                    "alpha {alpha} wt {wt}: {}",
+                    err(alpha, 5, wt)
+                );
+                assert!(
+                    err(alpha, 8, wt) < err(alpha, 5, wt) && err(alpha, 5, wt) < err(alpha, 3, wt)
+                );
             }
             // Near z = 1 (the paper's observer band at 8 kHz: 400 rad/s, omega dt = 0.05) order 5
             // is off by ~12 %: a property of the method, reported, not hidden.
@@ -259,7 +305,13 @@ mod tests {
             assert!(low > 0.05 && low < 0.2, "alpha {alpha}: {low}");
         }
         assert!(FracMethod::Cfe { order: 0 }.validate().is_err());
-        assert!(FracMethod::Oustaloup { order: 5, lo: 10.0, hi: 1.0 }.validate().is_err());
+        assert!(FracMethod::Oustaloup {
+            order: 5,
+            lo: 10.0,
+            hi: 1.0
+        }
+        .validate()
+        .is_err());
     }
 
     #[test]
@@ -276,6 +328,9 @@ mod tests {
         }
         let t = (n - 1) as f64 * dt;
         let expected = h.norm() * (w * t + h.arg()).sin();
-        assert!((last - expected).abs() < 1e-3 * h.norm(), "{last} vs {expected}");
+        assert!(
+            (last - expected).abs() < 1e-3 * h.norm(),
+            "{last} vs {expected}"
+        );
     }
 }

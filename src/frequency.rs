@@ -268,6 +268,15 @@ impl CompiledTf {
     pub fn at(&self, omega: f64) -> C {
         let s = C::new(0.0, omega);
         let r = C::from_polar(omega.powf(self.mu), self.mu * std::f64::consts::FRAC_PI_2);
+        self.ratio(s, r)
+    }
+
+    /// The value at any complex `s` (principal branch of `s^mu`).
+    pub fn at_complex(&self, s: C) -> C {
+        self.ratio(s, crate::model::principal_pow(s, self.mu))
+    }
+
+    fn ratio(&self, s: C, r: C) -> C {
         let eval = |terms: &[(i32, i32, f64)]| -> C {
             terms
                 .iter()

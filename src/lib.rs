@@ -32,16 +32,18 @@
 
 pub mod audit;
 pub mod charpoly;
-pub mod convolution;
 pub mod cli;
+pub mod convolution;
 pub mod error;
 pub mod figures;
 pub mod fractional;
 pub mod frequency;
+pub mod laplace;
 pub mod model;
 pub mod order;
 pub mod plot;
 pub mod roots;
+pub mod simulate;
 pub mod stability;
 pub mod sweep;
 pub mod symbolic;
