@@ -77,6 +77,19 @@ pub fn residue(f: &impl Fn(C) -> C, p: C, rho: f64) -> C {
 /// Errors if a time is not positive or the poles are too close to each other or to the branch cut
 /// for a residue circle.
 pub fn invert_with_poles(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Result<Vec<f64>> {
+    let (residues, mut values) = invert_smooth(f, poles, times)?;
+    for (v, &t) in values.iter_mut().zip(times) {
+        for (&p, &r) in poles.iter().zip(&residues) {
+            *v += (r * (p * t).exp()).re;
+        }
+    }
+    Ok(values)
+}
+
+/// The residues `R_p` of `F` at `poles` and the inverse of the pole-free part
+/// `F - sum R_p / (s - p)` at `times` (so `f(t) = smooth(t) + sum R_p e^{p t}`). Keeping the two
+/// apart lets a caller handle growing modes `e^{p t}` exactly (e.g. by a recursion).
+pub fn invert_smooth(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Result<(Vec<C>, Vec<f64>)> {
     let mut residues = Vec::with_capacity(poles.len());
     for (i, &p) in poles.iter().enumerate() {
         let mut gap = if p.re < 0.0 { p.im.abs() } else { p.norm() };
@@ -99,19 +112,16 @@ pub fn invert_with_poles(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Resu
         }
         v
     };
-    times
+    let values = times
         .iter()
         .map(|&t| {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(Error::invalid("t", t, "times > 0"));
             }
-            let mut v = invert(smooth, t, NODES);
-            for (&p, &r) in poles.iter().zip(&residues) {
-                v += (r * (p * t).exp()).re;
-            }
-            Ok(v)
+            Ok(invert(smooth, t, NODES))
         })
-        .collect()
+        .collect::<Result<Vec<f64>>>()?;
+    Ok((residues, values))
 }
 
 #[cfg(test)]

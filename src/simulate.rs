@@ -353,28 +353,38 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
     let p = cfg.params;
     let mu = cfg.mu;
     let mut notes = Vec::new();
-    // Plant kernel.
-    let mut s_prev = 0.0;
+    // Plant kernel. A stable plant: increments of S(t) from the Mittag-Leffler function. An
+    // unstable one (a0 < 0) has the real pole lambda = |a0|^(1/mu) on the principal sheet with
+    // residue R = 1/(mu |a0|) in S(s) = 1/(s (s^mu + a0)): its mode R e^{lambda t} is run as an
+    // exact recursion and only the bounded rest S - R e^{lambda t} (inverted from the pole-free
+    // transform) goes through the convolution, so no digits are lost to a growing kernel.
+    let unstable_mode = (p.a0 < 0.0).then(|| ((-p.a0).powf(1.0 / mu), 1.0 / (mu * -p.a0)));
     let mut h = vec![0.0; n];
-    let mut s_max = 0.0f64;
-    for (m, hm) in h.iter_mut().enumerate().skip(1) {
-        let s = plant_step(mu, p.a0, m as f64 * dt)?;
-        *hm = s - s_prev;
-        s_prev = s;
-        s_max = s_max.max(s.abs());
-    }
-    if !s_max.is_finite() {
-        return Err(Error::invalid(
-            "t_end",
-            cfg.t_end,
-            "a horizon over which the (unstable) plant's step response stays finite",
-        ));
-    }
-    if p.a0 < 0.0 && s_max > 1e6 {
-        notes.push(format!(
-            "unstable plant: its open-loop step response reaches {s_max:.1e} over the horizon; the convolution loses about {:.0} digits",
-            s_max.log10()
-        ));
+    match unstable_mode {
+        None => {
+            let mut s_prev = 0.0;
+            for (m, hm) in h.iter_mut().enumerate().skip(1) {
+                let s = plant_step(mu, p.a0, m as f64 * dt)?;
+                *hm = s - s_prev;
+                s_prev = s;
+            }
+        }
+        Some((lambda, residue)) => {
+            let times: Vec<f64> = (1..n).map(|m| m as f64 * dt).collect();
+            let plant = |s: C| (s * (crate::model::principal_pow(s, mu) + p.a0)).inv();
+            let (_, rest) = crate::laplace::invert_smooth(plant, &[C::new(lambda, 0.0)], &times)?;
+            let mut prev = -residue; // S_rest(0) = S(0) - R = -R
+            for (m, hm) in h.iter_mut().enumerate().skip(1) {
+                *hm = rest[m - 1] - prev;
+                prev = rest[m - 1];
+            }
+            if !(lambda * cfg.t_end).is_finite() || lambda * cfg.t_end > 700.0 {
+                return Err(Error::invalid("t_end", cfg.t_end, "a horizon with |a0|^(1/mu) t_end <= 700 for an unstable plant (e^(lambda t) must stay finite)"));
+            }
+            notes.push(format!(
+                "unstable plant: its mode e^({lambda:.4} t) is simulated by an exact recursion, the rest by convolution"
+            ));
+        }
     }
     let gl = gl_weights(mu, n);
     let uses_gl = cfg.method == FracMethod::Gl && cfg.controller != Controller::Iadrc;
@@ -406,11 +416,16 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
     let (mut rhs1, mut rhs2) = (0.0, 0.0); // fractional right-hand sides of the previous step (FADRC)
     let mut y_prev = 0.0;
     let v = cfg.reference;
+    // Exact recursion of the unstable mode: E_(n+1) = e^{lambda T} E_n + R (e^{lambda T} - 1) x_n.
+    let (grow, gain) = unstable_mode
+        .map(|(l, r)| ((l * dt).exp(), r * ((l * dt).exp() - 1.0)))
+        .unwrap_or((0.0, 0.0));
+    let mut mode = 0.0;
     let controller = cfg.controller;
     let mut bad: Option<usize> = None;
     run_online(n, &kernels, |k, past, x| {
         let t = k as f64 * dt;
-        let y = past[0];
+        let y = past[0] + mode;
         let w = cfg.disturbance.at(k, t);
         let u;
         match controller {
@@ -481,6 +496,7 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         };
         y_prev = y;
         x[0] = if u.is_finite() { p.b0 * u + w } else { 0.0 };
+        mode = grow * mode + gain * x[0];
     });
     if let Some(k) = bad {
         notes.push(format!(

@@ -1,0 +1,281 @@
+//! Time domain: the plant against exact step responses, the sampled loops against the continuous
+//! closed loop (with the convergence order), and simulated behaviour against stability verdicts.
+
+use foadrc::fractional::FracMethod;
+use foadrc::laplace::invert_with_poles;
+use foadrc::simulate::{continuous_step, metrics, plant_step, simulate, Disturbance, SimConfig};
+use foadrc::stability::{analyze, Verdict};
+use foadrc::{Controller, Order, Params};
+use num_complex::Complex64 as C;
+
+#[test]
+fn plant_step_response_matches_closed_forms_and_laplace_inversion() {
+    for a in [10.0f64, 2.5, -3.0] {
+        for t in [1e-4f64, 1e-2, 0.3, 1.0] {
+            // mu = 1: (1 - e^{-a t}) / a.
+            let exact1 = (1.0 - (-a * t).exp()) / a;
+            assert!(
+                (plant_step(1.0, a, t).unwrap() - exact1).abs()
+                    <= 1e-13 * exact1.abs().max(1e-300) + 1e-15
+            );
+            // mu = 1/2: (1 - e^{a^2 t} erfc(a sqrt t)) / a.
+            let exact_half = (1.0 - (a * a * t).exp() * libm::erfc(a * t.sqrt())) / a;
+            let got = plant_step(0.5, a, t).unwrap();
+            assert!(
+                (got - exact_half).abs() <= 1e-11 * exact_half.abs(),
+                "a {a} t {t}: {got} vs {exact_half}"
+            );
+        }
+    }
+    // Other orders: against the Laplace inversion of 1/(s (s^mu + a)) (an independent method).
+    for mu in [0.3, 0.8, 0.95] {
+        let ts = [1e-3, 0.05, 0.5, 2.0];
+        let inv = invert_with_poles(|s: C| (s * (s.powf(mu) + 10.0)).inv(), &[], &ts).unwrap();
+        for (t, v) in ts.iter().zip(inv) {
+            let ml = plant_step(mu, 10.0, *t).unwrap();
+            assert!(
+                (ml - v).abs() <= 1e-10 * v.abs(),
+                "mu {mu} t {t}: {ml} vs {v}"
+            );
+        }
+    }
+}
+
+#[test]
+fn open_loop_plant_simulation_is_exact_for_held_inputs() {
+    // K = 0 and huge b make u ~ 0 from the controller; instead drive the plant by the disturbance
+    // w (which enters like b0 u) with a held sine and compare with the direct convolution of the
+    // independently evaluated step response.
+    let mut cfg = SimConfig::paper(Controller::Iadrc);
+    cfg.params.k = 0.0;
+    cfg.params.beta1 = 0.0;
+    cfg.params.beta2 = 0.0;
+    cfg.t_end = 0.05;
+    let omega = 300.0;
+    cfg.disturbance = Disturbance::Sine {
+        amplitude: 1.0,
+        omega,
+    };
+    let r = simulate(&cfg).unwrap();
+    assert!(
+        r.u.iter().all(|u| *u == 0.0),
+        "no control action with K = 0 and beta = 0"
+    );
+    let dt = 1.0 / cfg.fs;
+    let s: Vec<f64> = (0..r.t.len())
+        .map(|m| plant_step(0.8, 10.0, m as f64 * dt).unwrap())
+        .collect();
+    for n in [1, 10, 100, 400] {
+        let direct: f64 = (0..n)
+            .map(|k| (omega * k as f64 * dt).sin() * (s[n - k] - s[n - k - 1]))
+            .sum();
+        assert!(
+            (r.y[n] - direct).abs() <= 1e-12,
+            "n {n}: {} vs {direct}",
+            r.y[n]
+        );
+    }
+    // An unstable plant (a0 = -3): its growing mode is a recursion, the rest a convolution; the
+    // step response still comes out as the Mittag-Leffler value.
+    let mut unstable = cfg.clone();
+    unstable.params.a0 = -3.0;
+    unstable.t_end = 0.5;
+    unstable.disturbance = Disturbance::Step {
+        t0: 0.0,
+        amplitude: 1.0,
+    };
+    let r = simulate(&unstable).unwrap();
+    assert!(r.notes.iter().any(|n| n.contains("unstable plant")));
+    for n in [1, 50, 1000, 4000] {
+        let exact = plant_step(0.8, -3.0, n as f64 * dt).unwrap();
+        assert!(
+            (r.y[n] - exact).abs() <= 1e-10 * exact.abs(),
+            "n {n}: {} vs {exact}",
+            r.y[n]
+        );
+    }
+    // A unit step input gives the step response exactly.
+    cfg.disturbance = Disturbance::Step {
+        t0: 0.0,
+        amplitude: 1.0,
+    };
+    let r = simulate(&cfg).unwrap();
+    for n in [1, 7, 200, 400] {
+        assert!((r.y[n] - s[n]).abs() <= 1e-13);
+    }
+}
+
+fn max_gap(c: Controller, fs: f64, t_end: f64) -> f64 {
+    let mut cfg = SimConfig::paper(c);
+    cfg.fs = fs;
+    cfg.t_end = t_end;
+    let r = simulate(&cfg).unwrap();
+    let stride = (fs / 2000.0) as usize; // compare at 2 kHz instants common to all rates
+    let idx: Vec<usize> = (1..r.t.len()).step_by(stride).collect();
+    let ts: Vec<f64> = idx.iter().map(|&i| r.t[i]).collect();
+    let cont = continuous_step(c, 0.8, &Params::paper(), 1.0, &ts).unwrap();
+    idx.iter()
+        .zip(&cont)
+        .map(|(&i, y)| (r.y[i] - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn sampled_loops_converge_to_the_continuous_closed_loop() {
+    // Explicit Euler and Grünwald–Letnikov are first order: halving T should halve the gap.
+    for c in Controller::ALL {
+        let gaps: Vec<f64> = [8000.0, 16000.0, 32000.0]
+            .iter()
+            .map(|&fs| max_gap(c, fs, 0.04))
+            .collect();
+        assert!(gaps[0] < 0.05, "{c}: gap at 8 kHz {}", gaps[0]);
+        for w in gaps.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            assert!(
+                (0.7..1.5).contains(&order),
+                "{c}: observed order {order} from gaps {gaps:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn continuous_reference_is_consistent() {
+    // Unit DC gain (integral action of the ESO) and zero at t = 0.
+    for c in Controller::ALL {
+        let y = continuous_step(c, 0.8, &Params::paper(), 1.0, &[0.0, 1.0, 5.0]).unwrap();
+        assert_eq!(y[0], 0.0);
+        assert!((y[2] - 1.0).abs() < 2e-3, "{c}: y(5) = {}", y[2]);
+    }
+}
+
+#[test]
+fn simulated_behaviour_agrees_with_the_verdict() {
+    // (controller, mu, params): stable ones must stay bounded near the reference, unstable ones
+    // must grow. Checked at 32 kHz so that sampling effects are small, over 4 s so that the slowly
+    // growing FADRC case (pole 0.83 +- 18j) shows.
+    let cases = [
+        (Controller::Ifadrc, "0.8", Params::paper()),
+        (
+            Controller::Iadrc,
+            "0.6",
+            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
+        ),
+        (
+            Controller::Fadrc,
+            "0.6",
+            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
+        ),
+        (
+            Controller::Ifadrc,
+            "0.6",
+            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
+        ),
+        (
+            Controller::Ifadrc,
+            "0.8",
+            Params::with_omega_o(-10.0, 1.0, 3.0, 150.0, 20.0),
+        ),
+        (
+            Controller::Ifadrc,
+            "0.8",
+            Params::with_omega_o(-10.0, 1.0, 6.0, 150.0, 20.0),
+        ),
+    ];
+    for (c, mu, p) in cases {
+        let v = analyze(c, Order::parse(mu).unwrap(), &p).unwrap();
+        let mut cfg = SimConfig::paper(c);
+        cfg.mu = mu.parse().unwrap();
+        cfg.params = p;
+        cfg.fs = 32000.0;
+        cfg.t_end = 4.0;
+        let r = simulate(&cfg).unwrap();
+        let n = r.y.len();
+        let window = |a: usize, b: usize| {
+            r.y[n * a / 10..n * b / 10]
+                .iter()
+                .fold(0.0f64, |m, y| m.max((y - 1.0).abs()))
+        };
+        let (mid, late) = (window(5, 6), window(9, 10));
+        match v.verdict {
+            Verdict::Stable => assert!(
+                late < 0.05 && late <= mid + 1e-3,
+                "{c} {mu} {p:?}: stable but |y - v| {mid} -> {late}"
+            ),
+            Verdict::Unstable => assert!(
+                !late.is_finite() || late > 1.5 * mid,
+                "{c} {mu} {p:?}: unstable but |y - v| {mid} -> {late}"
+            ),
+            Verdict::Marginal => {}
+        }
+    }
+}
+
+#[test]
+fn metrics_of_known_signals() {
+    let t: Vec<f64> = (0..1001).map(|k| k as f64 * 1e-3).collect();
+    let y: Vec<f64> = t.iter().map(|&t| 1.0 - (-t / 0.1).exp()).collect();
+    let m = metrics(&t, &y, 1.0);
+    // 10-90 % rise of a first-order lag: tau ln 9 = 0.2197; 2 % settling: tau ln 50 = 0.391.
+    assert!((m.rise_time.unwrap() - 0.2197).abs() < 2e-3);
+    assert!((m.settling_time.unwrap() - 0.392).abs() < 2e-3);
+    assert_eq!(m.overshoot_percent, 0.0);
+    assert!((m.iae - 0.1).abs() < 2e-3); // integral of e^{-t/tau} = tau
+}
+
+#[test]
+fn methods_and_findings() {
+    // Oustaloup (N = 5, band 1e-2..1e5) reproduces the GL loop closely for the IFADRC; the paper's
+    // "discrete order 5" CFE makes the sampled IFADRC loop diverge at 8 kHz although the
+    // continuous loop is stable: a finding about the discretisation, reported, not an error.
+    let gl = simulate(&SimConfig::paper(Controller::Ifadrc)).unwrap();
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.method = FracMethod::Oustaloup {
+        order: 5,
+        lo: 1e-2,
+        hi: 1e5,
+    };
+    let ou = simulate(&cfg).unwrap();
+    let gap =
+        gl.y.iter()
+            .zip(&ou.y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+    // Oustaloup's ripple (order 5 over 7 decades) is ~1-3 % of |s^mu|: the loops differ by ~1 %.
+    assert!(gap < 2e-2, "GL vs Oustaloup: {gap}");
+    cfg.method = FracMethod::Cfe { order: 5 };
+    let cfe = simulate(&cfg).unwrap();
+    assert!(
+        cfe.metrics.peak_abs > 1e3,
+        "CFE-5 IFADRC at 8 kHz was expected to diverge: {:?}",
+        cfe.metrics
+    );
+}
+
+#[test]
+fn bad_simulation_input_is_an_error() {
+    let base = SimConfig::paper(Controller::Ifadrc);
+    let cases: Vec<(Box<dyn Fn(&mut SimConfig)>, &str)> = vec![
+        (Box::new(|c| c.fs = 0.0), "fs"),
+        (Box::new(|c| c.fs = f64::NAN), "fs"),
+        (Box::new(|c| c.t_end = -1.0), "t_end"),
+        (Box::new(|c| c.t_end = 1e6), "samples"),
+        (Box::new(|c| c.mu = 1.5), "mu"),
+        (
+            Box::new(|c| c.method = FracMethod::Cfe { order: 40 }),
+            "order",
+        ),
+        (Box::new(|c| c.params.b = 0.0), "b"),
+    ];
+    for (f, needle) in cases {
+        let mut c = base.clone();
+        f(&mut c);
+        let e = simulate(&c).unwrap_err().to_string();
+        assert!(e.contains(needle), "{needle}: {e}");
+    }
+    assert!(Disturbance::parse("step:0.01:0.5").is_ok());
+    assert!(Disturbance::parse("sine:1:300").is_ok());
+    for bad in ["ramp", "step:1", "sine:a:b", "file:/nonexistent/w.csv"] {
+        assert!(Disturbance::parse(bad).is_err(), "{bad}");
+    }
+}
