@@ -2,11 +2,13 @@
 
 use crate::charpoly::{validate_omega_o, CharPoly, Params};
 use crate::error::{Error, Result};
+use crate::fractional::FracMethod;
 use crate::frequency::{self, Grid, Object, Target};
 use crate::model::Controller;
 use crate::order::{Order, DEFAULT_Q_MAX};
 use crate::plot::{csv_string, Figure, Panel, Series};
 use crate::roots::Method;
+use crate::simulate::{Disturbance, SimConfig};
 use crate::stability::{self, StabilityReport};
 use crate::sweep::{self, Axis, Base, Param, RunOptions, Shard, SweepSpec, UncertaintyBox};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -207,12 +209,78 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// Write the paper's frequency-domain figures (Fig. 4-9) as CSV, PNG and SVG.
+    /// Write the paper's figures (Fig. 4-9 frequency domain, Fig. 11-14 time domain) as CSV, PNG, SVG.
     Figures {
         /// Output directory.
         #[arg(long, default_value = "reports/figures")]
         out: PathBuf,
+        /// Which figures.
+        #[arg(long, value_enum, default_value_t = FigureSet::All)]
+        only: FigureSet,
     },
+    /// Step response of the sampled loop (exact plant, discrete controller), or of the continuous loop.
+    Simulate {
+        /// Controller: iadrc, fadrc or ifadrc.
+        #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+        controller: Controller,
+        #[command(flatten)]
+        loop_args: LoopArgs,
+        /// Horizon (s).
+        #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+        t_end: f64,
+        /// Sampling rate (Hz).
+        #[arg(long, default_value_t = 8000.0, allow_negative_numbers = true)]
+        fs: f64,
+        /// Approximation of s^mu in the controller.
+        #[arg(long, value_enum, default_value_t = MethodArg::Gl)]
+        method: MethodArg,
+        /// Order: Oustaloup N (2N+1 sections) or CFE n.
+        #[arg(long, default_value_t = 5)]
+        order: usize,
+        /// Oustaloup band lo:hi in rad/s.
+        #[arg(long, default_value = "1e-2:1e5")]
+        band: String,
+        /// Disturbance: none, step:T0:AMP, sine:AMP:OMEGA or file:PATH.
+        #[arg(long, default_value = "none")]
+        disturbance: String,
+        /// Reference step amplitude.
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+        reference: f64,
+        /// The continuous-time closed loop alone (numerical inverse Laplace transform of Y/V), on the same grid.
+        #[arg(long)]
+        continuous: bool,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = SweepFormat::Json)]
+        format: SweepFormat,
+        /// Also draw y and u as PNG.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Also draw y and u as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+}
+
+/// Figure sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FigureSet {
+    /// Fig. 4-9 and 11-14.
+    All,
+    /// Fig. 4-9.
+    Frequency,
+    /// Fig. 11-14.
+    Time,
+}
+
+/// Fractional-operator approximation on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Grünwald–Letnikov, full memory.
+    Gl,
+    /// Oustaloup (order N, band).
+    Oustaloup,
+    /// CFE of the Tustin operator (order n).
+    Cfe,
 }
 
 /// Sweep table format on stdout.
@@ -772,9 +840,34 @@ fn execute(cli: Cli) -> Result<String> {
                 }
             })
         }
-        Command::Figures { out } => {
-            let files = crate::figures::frequency_figures(&out)?;
-            Ok(files
+        Command::Figures { out, only } => {
+            let mut files = Vec::new();
+            let mut text = String::new();
+            if only != FigureSet::Time {
+                files.extend(crate::figures::frequency_figures(&out)?);
+            }
+            if only != FigureSet::Frequency {
+                let (f, metrics) = crate::figures::time_figures(&out)?;
+                files.extend(f);
+                text.push_str(&format!(
+                    "{:<12} {:<58} {:>10} {:>10} {:>11} {:>10}\n",
+                    "figure", "curve", "rise (s)", "settle (s)", "overshoot %", "ss error"
+                ));
+                let opt =
+                    |v: Option<f64>| v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "-".into());
+                for m in &metrics {
+                    text.push_str(&format!(
+                        "{:<12} {:<58} {:>10} {:>10} {:>11.3} {:>10.2e}\n",
+                        m.figure,
+                        m.label,
+                        opt(m.metrics.rise_time),
+                        opt(m.metrics.settling_time),
+                        m.metrics.overshoot_percent,
+                        m.metrics.steady_state_error
+                    ));
+                }
+            }
+            let list: String = files
                 .iter()
                 .map(|f| {
                     format!(
@@ -786,7 +879,127 @@ fn execute(cli: Cli) -> Result<String> {
                         f.svg
                     )
                 })
-                .collect())
+                .collect();
+            Ok(list + &text)
+        }
+        Command::Simulate {
+            controller,
+            loop_args,
+            t_end,
+            fs,
+            method,
+            order,
+            band,
+            disturbance,
+            reference,
+            continuous,
+            format,
+            png,
+            svg,
+        } => {
+            let (ord, params) = loop_args.resolve()?;
+            let method = match method {
+                MethodArg::Gl => FracMethod::Gl,
+                MethodArg::Oustaloup => {
+                    let (lo, hi) = range_arg("band", &band)?;
+                    FracMethod::Oustaloup { order, lo, hi }
+                }
+                MethodArg::Cfe => FracMethod::Cfe { order },
+            };
+            let cfg = SimConfig {
+                controller,
+                mu: ord.mu,
+                params,
+                fs,
+                t_end,
+                method,
+                reference,
+                disturbance: Disturbance::parse(&disturbance)?,
+            };
+            let n = cfg.samples()?;
+            if continuous {
+                let t: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
+                let y =
+                    crate::simulate::continuous_step(controller, ord.mu, &params, reference, &t)?;
+                let m = crate::simulate::metrics(&t, &y, reference);
+                let panel = Panel {
+                    title: format!(
+                        "{} continuous closed loop",
+                        controller.name().to_uppercase()
+                    ),
+                    x_label: "t (s)".into(),
+                    y_label: "y".into(),
+                    series: vec![Series::new("y", t.clone(), y.clone())],
+                    ..Panel::default()
+                };
+                draw(
+                    &Figure {
+                        panels: vec![panel],
+                        width: 1000,
+                        height: 520,
+                    },
+                    &png,
+                    &svg,
+                )?;
+                return match format {
+                    SweepFormat::Json => to_json(&json!({"t": t, "y": y, "metrics": m})),
+                    SweepFormat::Csv => csv_string(&["t", "y"], &[&t, &y])
+                        .ok_or_else(|| Error::Numerical("CSV".into())),
+                };
+            }
+            let r = crate::simulate::simulate(&cfg)?;
+            for note in &r.notes {
+                eprintln!("note: {note}");
+            }
+            let ypanel = Panel {
+                title: format!(
+                    "{} step response, {} Hz, {:?}",
+                    controller.name().to_uppercase(),
+                    fs,
+                    method
+                ),
+                x_label: "t (s)".into(),
+                y_label: "y".into(),
+                series: vec![Series::new(
+                    "y",
+                    r.t.clone(),
+                    r.y.iter().map(|y| y.clamp(-1e3, 1e3)).collect(),
+                )],
+                ..Panel::default()
+            };
+            let upanel = Panel {
+                x_label: "t (s)".into(),
+                y_label: "u".into(),
+                series: vec![Series::new(
+                    "u",
+                    r.t.clone(),
+                    r.u.iter().map(|u| u.clamp(-1e6, 1e6)).collect(),
+                )],
+                ..Panel::default()
+            };
+            draw(
+                &Figure {
+                    panels: vec![ypanel, upanel],
+                    width: 1000,
+                    height: 900,
+                },
+                &png,
+                &svg,
+            )?;
+            match format {
+                SweepFormat::Json => to_json(&json!({
+                    "t": r.t, "y": r.y, "u": r.u, "z1": r.z1, "z2": r.z2, "q_hat": r.q_hat,
+                    "f_true": r.f_true, "metrics": r.metrics, "notes": r.notes,
+                })),
+                SweepFormat::Csv => {
+                    let q = r.q_hat.clone().unwrap_or_else(|| vec![f64::NAN; r.t.len()]);
+                    csv_string(
+                        &["t", "y", "u", "z1", "z2", "q_hat", "f_true"],
+                        &[&r.t, &r.y, &r.u, &r.z1, &r.z2, &q, &r.f_true],
+                    )
+                    .ok_or_else(|| Error::Numerical("CSV".into()))
+                }
+            }
         }
     }
 }

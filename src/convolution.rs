@@ -96,11 +96,11 @@ impl State<'_> {
         let ifft = self.planner.plan_fft_inverse(size);
         let mut a: Vec<C> = vec![C::new(0.0, 0.0); size];
         let mut b: Vec<C> = vec![C::new(0.0, 0.0); size];
-        for i in 0..la {
-            a[i] = C::new(self.x[c][l + i], 0.0);
+        for (ai, &xv) in a.iter_mut().zip(&self.x[c][l..mid]) {
+            *ai = C::new(xv, 0.0);
         }
-        for j in 0..lb - 1 {
-            b[j] = C::new(h[j + 1], 0.0);
+        for (bj, &hv) in b.iter_mut().zip(&h[1..lb]) {
+            *bj = C::new(hv, 0.0);
         }
         fft.process(&mut a);
         fft.process(&mut b);

@@ -417,3 +417,163 @@ pub fn sweep_maps(
     });
     Ok(out)
 }
+
+/// Metrics of one curve of a time-domain figure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurveMetrics {
+    /// Figure id.
+    pub figure: String,
+    /// Curve label.
+    pub label: String,
+    /// Its step-response metrics.
+    pub metrics: crate::simulate::Metrics,
+    /// Simulator notes.
+    pub notes: Vec<String>,
+}
+
+fn time_figure(
+    dir: &Path,
+    id: &str,
+    caption: &str,
+    panels: Vec<(String, Vec<(String, crate::simulate::SimConfig)>)>,
+    with_continuous: bool,
+    metrics_out: &mut Vec<CurveMetrics>,
+) -> Result<FigureFiles> {
+    use crate::simulate::{continuous_step, simulate};
+    let mut header = vec!["t".to_string()];
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    let mut figure_panels = Vec::new();
+    for (title, curves) in panels {
+        let mut panel = Panel {
+            title: title.clone(),
+            x_label: "t (s)".into(),
+            y_label: "y".into(),
+            ..Panel::default()
+        };
+        for (label, cfg) in curves {
+            let r = simulate(&cfg)?;
+            if columns.is_empty() {
+                columns.push(r.t.clone());
+            }
+            header.push(format!("{title}: {label}").replace(',', ";"));
+            panel.series.push(Series::new(
+                label.clone(),
+                r.t.clone(),
+                r.y.iter().map(|y| y.clamp(-10.0, 10.0)).collect(),
+            ));
+            columns.push(r.y.clone());
+            metrics_out.push(CurveMetrics {
+                figure: id.into(),
+                label: format!("{title}: {label}"),
+                metrics: r.metrics.clone(),
+                notes: r.notes.clone(),
+            });
+            if with_continuous {
+                let ts: Vec<f64> = r.t.clone();
+                let yc = continuous_step(cfg.controller, cfg.mu, &cfg.params, cfg.reference, &ts)?;
+                header.push(format!("{title}: {label} (continuous)").replace(',', ";"));
+                panel.series.push(Series::dashed(
+                    format!("{label} (continuous)"),
+                    ts,
+                    yc.clone(),
+                ));
+                columns.push(yc);
+            }
+        }
+        figure_panels.push(panel);
+    }
+    let height = 520 * figure_panels.len() as u32;
+    let fig = Figure {
+        panels: figure_panels,
+        width: 1000,
+        height,
+    };
+    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+    write_figure(dir, id, caption, &fig, &header, &cols)
+}
+
+/// Fig. 11-14: step responses at 8 kHz (Grünwald–Letnikov unless stated), and the paper's CFE
+/// order 5 variant of Fig. 11. Returns the figures and the metrics of every curve.
+pub fn time_figures(dir: &Path) -> Result<(Vec<FigureFiles>, Vec<CurveMetrics>)> {
+    use crate::fractional::FracMethod;
+    use crate::simulate::SimConfig;
+    let mut metrics = Vec::new();
+    let mut out = Vec::new();
+    let three = |method: FracMethod| -> Vec<(String, SimConfig)> {
+        Controller::ALL
+            .iter()
+            .map(|&c| {
+                let mut cfg = SimConfig::paper(c);
+                cfg.method = method;
+                (c.name().to_uppercase(), cfg)
+            })
+            .collect()
+    };
+    out.push(time_figure(
+        dir,
+        "fig11",
+        "Fig. 11: step responses, K = 150, omega_o = 400, 1/(s^0.8 + 10), 8 kHz, Grünwald–Letnikov (dashed: continuous loop)",
+        vec![("three controllers (GL, 8 kHz)".into(), three(FracMethod::Gl))],
+        true,
+        &mut metrics,
+    )?);
+    out.push(time_figure(
+        dir,
+        "fig11_cfe5",
+        "Fig. 11 with the paper's 'discrete order 5': CFE of the Tustin operator, order 5, 8 kHz",
+        vec![(
+            "three controllers (CFE order 5, 8 kHz)".into(),
+            three(FracMethod::Cfe { order: 5 }),
+        )],
+        false,
+        &mut metrics,
+    )?);
+    for (id, c) in [
+        ("fig12", Controller::Iadrc),
+        ("fig13", Controller::Fadrc),
+        ("fig14", Controller::Ifadrc),
+    ] {
+        let plant_gain: Vec<(String, SimConfig)> = [0.5, 1.0, 2.0]
+            .iter()
+            .map(|&g| {
+                let mut cfg = SimConfig::paper(c);
+                cfg.params.b0 = g;
+                (format!("b0 = {g} (b = 1)"), cfg)
+            })
+            .collect();
+        let gain_k: Vec<(String, SimConfig)> = [75.0, 150.0, 300.0]
+            .iter()
+            .map(|&k| {
+                let mut cfg = SimConfig::paper(c);
+                cfg.params.k = k;
+                (format!("K = {k} (b = b0 = 1)"), cfg)
+            })
+            .collect();
+        out.push(time_figure(
+            dir,
+            id,
+            &format!(
+                "{}: {} step responses with loop gain variation (two readings)",
+                &id.replace("fig", "Fig. "),
+                c.name().to_uppercase()
+            ),
+            vec![
+                (
+                    format!("{}: plant gain b0 varied, b held", c.name().to_uppercase()),
+                    plant_gain,
+                ),
+                (
+                    format!(
+                        "{}: controller gain K varied, b = b0",
+                        c.name().to_uppercase()
+                    ),
+                    gain_k,
+                ),
+            ],
+            false,
+            &mut metrics,
+        )?);
+    }
+    Ok((out, metrics))
+}

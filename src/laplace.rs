@@ -98,7 +98,8 @@ pub fn invert_smooth(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Result<(
                 gap = gap.min((p - q).norm());
             }
         }
-        if !(gap > 1e-9 * p.norm().max(1.0)) {
+        let separated = gap > 1e-9 * p.norm().max(1.0); // false for NaN too
+        if !separated {
             return Err(Error::Numerical(format!(
                 "Laplace inversion: pole {p} too close to another pole or to the branch cut"
             )));

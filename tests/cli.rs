@@ -450,3 +450,82 @@ fn bad_sweep_input() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn simulate_outputs_and_bad_input() {
+    let v = json(&[
+        "simulate",
+        "--controller",
+        "ifadrc",
+        "--t-end",
+        "0.02",
+        "--format",
+        "json",
+    ]);
+    for k in ["t", "y", "u", "metrics"] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+    assert_eq!(v["t"].as_array().unwrap().len(), 161);
+    assert!(v["metrics"]["iae"].is_f64());
+    let c = json(&[
+        "simulate",
+        "--controller",
+        "ifadrc",
+        "--t-end",
+        "0.02",
+        "--continuous",
+        "--format",
+        "json",
+    ]);
+    let (ys, yc) = (v["y"].as_array().unwrap(), c["y"].as_array().unwrap());
+    let gap = ys
+        .iter()
+        .zip(yc)
+        .map(|(a, b)| (a.as_f64().unwrap() - b.as_f64().unwrap()).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 0.02, "sampled vs continuous: {gap}");
+    let out = foadrc(&[
+        "simulate",
+        "--method",
+        "oustaloup",
+        "--order",
+        "4",
+        "--band",
+        "1e-1:1e4",
+        "--disturbance",
+        "step:0.01:0.5",
+        "--t-end",
+        "0.02",
+        "--format",
+        "csv",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8(out.stdout)
+        .unwrap()
+        .starts_with("t,y,u,z1,z2,q_hat,f_true"));
+    for (args, needle) in [
+        (&["simulate", "--fs", "0"][..], "fs"),
+        (&["simulate", "--fs", "-8000"][..], "fs"),
+        (&["simulate", "--t-end", "0"][..], "t_end"),
+        (&["simulate", "--t-end", "1e5"][..], "samples"),
+        (
+            &["simulate", "--method", "cfe", "--order", "99"][..],
+            "order",
+        ),
+        (
+            &["simulate", "--method", "oustaloup", "--band", "10:1"][..],
+            "band",
+        ),
+        (&["simulate", "--disturbance", "ramp:1"][..], "disturbance"),
+        (&["simulate", "--mu", "1.5"][..], "mu"),
+    ] {
+        let out = foadrc(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

@@ -255,7 +255,8 @@ fn methods_and_findings() {
 #[test]
 fn bad_simulation_input_is_an_error() {
     let base = SimConfig::paper(Controller::Ifadrc);
-    let cases: Vec<(Box<dyn Fn(&mut SimConfig)>, &str)> = vec![
+    type Change = Box<dyn Fn(&mut SimConfig)>;
+    let cases: Vec<(Change, &str)> = vec![
         (Box::new(|c| c.fs = 0.0), "fs"),
         (Box::new(|c| c.fs = f64::NAN), "fs"),
         (Box::new(|c| c.t_end = -1.0), "t_end"),
