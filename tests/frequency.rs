@@ -306,3 +306,31 @@ fn figures_are_written_with_data_behind_them() {
     assert_eq!(line[2], e);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn fig4_claim_ifeso_matches_the_integrator_better() {
+    // The paper's Fig. 4 claim, as stated in the README: e_ifo <= e_io over 1e-2..1e6 rad/s, and
+    // by a factor > 50 at 100 rad/s.
+    let omega = foadrc::figures::figure_grid();
+    let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
+    let io = mismatch(Controller::Iadrc, 0.6, &p, &omega, Target::Integrator)
+        .unwrap()
+        .mse;
+    let ifo = mismatch(Controller::Ifadrc, 0.6, &p, &omega, Target::Integrator)
+        .unwrap()
+        .mse;
+    for k in 0..omega.len() {
+        assert!(
+            ifo[k] <= io[k] * (1.0 + 1e-12),
+            "at {}: {} > {}",
+            omega[k],
+            ifo[k],
+            io[k]
+        );
+    }
+    let k100 = omega
+        .iter()
+        .position(|w| (*w - 100.0).abs() < 1e-9)
+        .unwrap();
+    assert!(io[k100] / ifo[k100] > 50.0);
+}
