@@ -6,7 +6,7 @@ use crate::fractional::FracMethod;
 use crate::frequency::{self, Grid, Object, Target};
 use crate::model::Controller;
 use crate::order::{Order, DEFAULT_Q_MAX};
-use crate::plot::{csv_string, Figure, Panel, Series};
+use crate::plot::{csv_string, Drawable, Figure, Panel, Series};
 use crate::roots::Method;
 use crate::simulate::{Disturbance, SimConfig};
 use crate::stability::{self, StabilityReport};

@@ -4,7 +4,7 @@ use crate::charpoly::Params;
 use crate::error::{Error, Result};
 use crate::frequency::{mismatch, response, Grid, Object, Target};
 use crate::model::Controller;
-use crate::plot::{write_csv, Figure, Panel, Series};
+use crate::plot::{write_csv, Drawable, Figure, Panel, Series};
 use serde::Serialize;
 use std::path::Path;
 
@@ -302,7 +302,7 @@ pub fn sweep_maps(
     csv: &str,
     dir: &Path,
 ) -> Result<Vec<FigureFiles>> {
-    use crate::plot::HeatMap;
+    use crate::plot::{Drawable, HeatMap};
     if spec.axes.len() != 2 {
         return Err(Error::invalid(
             "axis",

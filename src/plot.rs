@@ -93,21 +93,37 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
-impl Figure {
+/// Something that draws itself on any plotters backend, and so can be written as PNG and SVG.
+pub trait Drawable {
+    /// Pixel size.
+    fn size(&self) -> (u32, u32);
+
+    /// Draw on `root`.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+
     /// Write a PNG.
-    pub fn write_png(&self, path: &Path) -> Result<()> {
+    fn write_png(&self, path: &Path) -> Result<()> {
         register_fonts();
-        let root = BitMapBackend::new(path, (self.width, self.height)).into_drawing_area();
+        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
         self.draw(&root).map_err(|e| io_error(path, e))?;
         root.present().map_err(|e| io_error(path, e))
     }
 
     /// Write an SVG.
-    pub fn write_svg(&self, path: &Path) -> Result<()> {
+    fn write_svg(&self, path: &Path) -> Result<()> {
         register_fonts();
-        let root = SVGBackend::new(path, (self.width, self.height)).into_drawing_area();
+        let root = SVGBackend::new(path, self.size()).into_drawing_area();
         self.draw(&root).map_err(|e| io_error(path, e))?;
         root.present().map_err(|e| io_error(path, e))
+    }
+}
+
+impl Drawable for Figure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
     }
 
     fn draw<DB: DrawingBackend>(
@@ -331,21 +347,9 @@ fn edges(c: &[f64]) -> Vec<f64> {
     e
 }
 
-impl HeatMap {
-    /// Write a PNG.
-    pub fn write_png(&self, path: &Path) -> Result<()> {
-        register_fonts();
-        let root = BitMapBackend::new(path, (self.width, self.height)).into_drawing_area();
-        self.draw(&root).map_err(|e| io_error(path, e))?;
-        root.present().map_err(|e| io_error(path, e))
-    }
-
-    /// Write an SVG.
-    pub fn write_svg(&self, path: &Path) -> Result<()> {
-        register_fonts();
-        let root = SVGBackend::new(path, (self.width, self.height)).into_drawing_area();
-        self.draw(&root).map_err(|e| io_error(path, e))?;
-        root.present().map_err(|e| io_error(path, e))
+impl Drawable for HeatMap {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
     }
 
     fn draw<DB: DrawingBackend>(

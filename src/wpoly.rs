@@ -92,26 +92,6 @@ impl SparsePoly {
         (low, g)
     }
 
-    /// The Newton correction `p(z) / p'(z)` (no rounding bounds: the lean inner-loop version).
-    #[inline]
-    pub fn newton_correction(&self, z: C) -> C {
-        let mut value = C::new(0.0, 0.0);
-        let mut zdp = C::new(0.0, 0.0);
-        let mut power = C::new(1.0, 0.0);
-        let mut prev = 0u32;
-        for k in 0..self.exps.len() {
-            let e = self.exps[k];
-            if e > prev {
-                power *= z.powu(e - prev);
-                prev = e;
-            }
-            let t = power * self.coefs[k];
-            value += t;
-            zdp += t * e as f64;
-        }
-        value * z / zdp
-    }
-
     /// Halley's correction `2 p p' / (2 p'^2 - p p'')` (cubic convergence near simple roots).
     #[inline]
     pub fn halley_correction(&self, z: C) -> C {
@@ -156,26 +136,6 @@ impl SparsePoly {
             d2 += t * (ef * (ef - 1.0));
         }
         2.0 * value * d1 * x / (2.0 * d1 * d1 - value * d2)
-    }
-
-    /// The Newton correction at real `x`.
-    #[inline]
-    pub fn newton_correction_real(&self, x: f64) -> f64 {
-        let mut value = 0.0;
-        let mut xdp = 0.0;
-        let mut power = 1.0;
-        let mut prev = 0u32;
-        for k in 0..self.exps.len() {
-            let e = self.exps[k];
-            if e > prev {
-                power *= x.powi((e - prev) as i32);
-                prev = e;
-            }
-            let t = power * self.coefs[k];
-            value += t;
-            xdp += t * e as f64;
-        }
-        value * x / xdp
     }
 
     /// From dense coefficients `a_0 + a_1 w + ...`.
