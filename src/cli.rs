@@ -867,6 +867,35 @@ fn execute(cli: Cli) -> Result<String> {
                     ));
                 }
             }
+            if only != FigureSet::Frequency {
+                text.push_str(
+                    "\nsampled (GL) vs continuous closed loop, max |y - y_c| over 40 ms:\n",
+                );
+                for r in crate::figures::convergence_table()? {
+                    let gaps: Vec<String> =
+                        r.fs.iter()
+                            .zip(&r.gap)
+                            .map(|(f, g)| format!("{:.0} kHz {g:.2e}", f / 1000.0))
+                            .collect();
+                    let orders: Vec<String> = r.order.iter().map(|o| format!("{o:.2}")).collect();
+                    text.push_str(&format!(
+                        "  {:<7} {}  observed order {}\n",
+                        r.controller.name(),
+                        gaps.join(", "),
+                        orders.join(", ")
+                    ));
+                }
+                text.push_str("\nstability verdict vs simulated behaviour (4 s; |y - v| over 50-60 % -> 90-100 % of the horizon):\n");
+                for r in crate::figures::behaviour_table()? {
+                    text.push_str(&format!(
+                        "  {:<7} {:<58} {:<9} margin {:+.3e}  32 kHz {:.2e} -> {:.2e}  8 kHz {:.2e} -> {:.2e}  {}{}\n",
+                        r.controller.name(), r.case, r.verdict.to_string(), r.margin.unwrap_or(f64::NAN),
+                        r.envelope_32k.0, r.envelope_32k.1, r.envelope_8k.0, r.envelope_8k.1,
+                        if r.agrees { "agrees" } else { "DISAGREES" },
+                        if r.sampling_finding { "; finding: the 8 kHz loop behaves differently" } else { "" }
+                    ));
+                }
+            }
             let list: String = files
                 .iter()
                 .map(|f| {

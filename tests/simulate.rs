@@ -4,8 +4,8 @@
 use foadrc::fractional::FracMethod;
 use foadrc::laplace::invert_with_poles;
 use foadrc::simulate::{continuous_step, metrics, plant_step, simulate, Disturbance, SimConfig};
-use foadrc::stability::{analyze, Verdict};
-use foadrc::{Controller, Order, Params};
+use foadrc::stability::Verdict;
+use foadrc::{Controller, Params};
 use num_complex::Complex64 as C;
 
 #[test]
@@ -105,35 +105,25 @@ fn open_loop_plant_simulation_is_exact_for_held_inputs() {
     }
 }
 
-fn max_gap(c: Controller, fs: f64, t_end: f64) -> f64 {
-    let mut cfg = SimConfig::paper(c);
-    cfg.fs = fs;
-    cfg.t_end = t_end;
-    let r = simulate(&cfg).unwrap();
-    let stride = (fs / 2000.0) as usize; // compare at 2 kHz instants common to all rates
-    let idx: Vec<usize> = (1..r.t.len()).step_by(stride).collect();
-    let ts: Vec<f64> = idx.iter().map(|&i| r.t[i]).collect();
-    let cont = continuous_step(c, 0.8, &Params::paper(), 1.0, &ts).unwrap();
-    idx.iter()
-        .zip(&cont)
-        .map(|(&i, y)| (r.y[i] - y).abs())
-        .fold(0.0, f64::max)
-}
-
 #[test]
 fn sampled_loops_converge_to_the_continuous_closed_loop() {
-    // Explicit Euler and Grünwald–Letnikov are first order: halving T should halve the gap.
-    for c in Controller::ALL {
-        let gaps: Vec<f64> = [8000.0, 16000.0, 32000.0]
-            .iter()
-            .map(|&fs| max_gap(c, fs, 0.04))
-            .collect();
-        assert!(gaps[0] < 0.05, "{c}: gap at 8 kHz {}", gaps[0]);
-        for w in gaps.windows(2) {
-            let order = (w[0] / w[1]).log2();
+    // Explicit Euler and Grünwald–Letnikov are first order: halving T should halve the gap. The
+    // table is the one `foadrc figures --only time` prints.
+    let rows = foadrc::figures::convergence_table().unwrap();
+    assert_eq!(rows.len(), 3);
+    for r in rows {
+        assert!(
+            r.gap[0] < 0.05,
+            "{}: gap at 8 kHz {}",
+            r.controller,
+            r.gap[0]
+        );
+        for o in &r.order {
             assert!(
-                (0.7..1.5).contains(&order),
-                "{c}: observed order {order} from gaps {gaps:?}"
+                (0.7..1.5).contains(o),
+                "{}: observed order {o} from gaps {:?}",
+                r.controller,
+                r.gap
             );
         }
     }
@@ -151,64 +141,30 @@ fn continuous_reference_is_consistent() {
 
 #[test]
 fn simulated_behaviour_agrees_with_the_verdict() {
-    // (controller, mu, params): stable ones must stay bounded near the reference, unstable ones
-    // must grow. Checked at 32 kHz so that sampling effects are small, over 4 s so that the slowly
-    // growing FADRC case (pole 0.83 +- 18j) shows.
-    let cases = [
-        (Controller::Ifadrc, "0.8", Params::paper()),
-        (
-            Controller::Iadrc,
-            "0.6",
-            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
-        ),
-        (
-            Controller::Fadrc,
-            "0.6",
-            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
-        ),
-        (
-            Controller::Ifadrc,
-            "0.6",
-            Params::with_omega_o(-10.0, 1.0, 10.0, 150.0, 20.0),
-        ),
-        (
-            Controller::Ifadrc,
-            "0.8",
-            Params::with_omega_o(-10.0, 1.0, 3.0, 150.0, 20.0),
-        ),
-        (
-            Controller::Ifadrc,
-            "0.8",
-            Params::with_omega_o(-10.0, 1.0, 6.0, 150.0, 20.0),
-        ),
-    ];
-    for (c, mu, p) in cases {
-        let v = analyze(c, Order::parse(mu).unwrap(), &p).unwrap();
-        let mut cfg = SimConfig::paper(c);
-        cfg.mu = mu.parse().unwrap();
-        cfg.params = p;
-        cfg.fs = 32000.0;
-        cfg.t_end = 4.0;
-        let r = simulate(&cfg).unwrap();
-        let n = r.y.len();
-        let window = |a: usize, b: usize| {
-            r.y[n * a / 10..n * b / 10]
-                .iter()
-                .fold(0.0f64, |m, y| m.max((y - 1.0).abs()))
-        };
-        let (mid, late) = (window(5, 6), window(9, 10));
-        match v.verdict {
-            Verdict::Stable => assert!(
-                late < 0.05 && late <= mid + 1e-3,
-                "{c} {mu} {p:?}: stable but |y - v| {mid} -> {late}"
-            ),
-            Verdict::Unstable => assert!(
-                !late.is_finite() || late > 1.5 * mid,
-                "{c} {mu} {p:?}: unstable but |y - v| {mid} -> {late}"
-            ),
-            Verdict::Marginal => {}
-        }
+    // Stable loops decay, unstable ones grow (at 32 kHz, over 4 s); the 8 kHz IADRC with
+    // omega_o = 6000 (omega_o T = 0.75) diverges although the continuous loop is stable: flagged as
+    // a sampling finding, not an error.
+    let rows = foadrc::figures::behaviour_table().unwrap();
+    for r in &rows {
+        assert!(r.agrees, "{r:?}");
     }
+    assert!(
+        rows.iter().any(|r| r.verdict == Verdict::Stable)
+            && rows.iter().any(|r| r.verdict == Verdict::Unstable)
+    );
+    let findings: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.sampling_finding)
+        .map(|r| r.case.as_str())
+        .collect();
+    assert_eq!(findings.len(), 1, "{findings:?}");
+    assert!(findings[0].contains("omega_o = 6000"));
+    // The margin of the near-boundary rows is small and of the right sign.
+    let near = rows
+        .iter()
+        .find(|r| r.case.contains("near boundary"))
+        .unwrap();
+    assert!(near.margin.unwrap() < 0.0 && near.margin.unwrap() > -0.02);
 }
 
 #[test]
