@@ -7,7 +7,6 @@ use foadrc::stability::{self, VerdictSolver};
 use foadrc::{Controller, Order, Params};
 
 fn bench(c: &mut Criterion) {
-    faer::set_global_parallelism(faer::Par::Seq);
     let params = Params::paper();
     for (label, mu) in [("deg14", "0.8"), ("deg273", "0.73")] {
         let order = Order::parse(mu).unwrap();

@@ -19,7 +19,6 @@ fn spec(mu: f64, n: usize) -> SweepSpec {
 }
 
 fn bench(c: &mut Criterion) {
-    faer::set_global_parallelism(faer::Par::Seq);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     for (label, mu, n) in [("deg14", 0.8, 100), ("deg273", 0.73, 30)] {

@@ -471,8 +471,6 @@ fn parse_controller(s: &str) -> std::result::Result<Controller, String> {
 
 /// Run the CLI with the given arguments; returns the process exit code.
 pub fn run(args: impl IntoIterator<Item = OsString>) -> i32 {
-    // Companion matrices here are at most a few hundred wide: faer's own threading only costs.
-    faer::set_global_parallelism(faer::Par::Seq);
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {

@@ -616,8 +616,36 @@ pub fn companion_eigenvalues(p: &SparsePoly) -> Vec<C> {
     }
     balance(&mut a, n);
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
-    match m.eigenvalues() {
-        Ok(ev) => ev.into_iter().map(|z| C::new(z.re, z.im)).collect(),
+    // Sequential on purpose: at these sizes faer's threads only cost, and sweeps parallelise
+    // over parameter points instead (parallelism passed explicitly, not taken from a global).
+    use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors};
+    let par = faer::Par::Seq;
+    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+    let mut buf = faer::dyn_stack::MemBuffer::new(evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::No,
+        par,
+        Default::default(),
+    ));
+    let stack = faer::dyn_stack::MemStack::new(&mut buf);
+    match evd_real(
+        m.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        None,
+        par,
+        stack,
+        Default::default(),
+    ) {
+        Ok(()) => s_re
+            .column_vector()
+            .iter()
+            .zip(s_im.column_vector().iter())
+            .map(|(&re, &im)| C::new(re, im))
+            .collect(),
         Err(_) => vec![C::new(f64::NAN, f64::NAN); n],
     }
 }

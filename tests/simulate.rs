@@ -236,3 +236,25 @@ fn bad_simulation_input_is_an_error() {
         assert!(Disturbance::parse(bad).is_err(), "{bad}");
     }
 }
+
+#[test]
+fn paper_step_responses_snapshot() {
+    // Fig. 11 at 8 kHz (GL): rounded samples and metrics, stable across machines.
+    let mut out = String::new();
+    for c in Controller::ALL {
+        let r = simulate(&SimConfig::paper(c)).unwrap();
+        let m = &r.metrics;
+        out.push_str(&format!(
+            "{c}: rise {:.6} s, settling {:.6} s, overshoot {:.4} %, ss error {:.4e}, IAE {:.6e}\n",
+            m.rise_time.unwrap(),
+            m.settling_time.unwrap(),
+            m.overshoot_percent,
+            m.steady_state_error,
+            m.iae
+        ));
+        for k in [8, 40, 80, 160, 400, 800] {
+            out.push_str(&format!("  y({:.4}) = {:.8}\n", r.t[k], r.y[k]));
+        }
+    }
+    insta::assert_snapshot!("fig11_gl_8khz", out);
+}
