@@ -24,7 +24,7 @@ use crate::roots::{scale_polynomial, Method, RootFinder, RootSet};
 use crate::wpoly::SparsePoly;
 use num_complex::Complex64;
 use serde::Serialize;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 type C = Complex64;
 
@@ -389,20 +389,29 @@ fn sheet_pole(modulus: f64, a: f64, q: u32) -> Option<C> {
 /// The rightmost pole on the principal sheet, from reduced roots `x = w^g`.
 fn dominant_pole(set: &RootSet, g: u32, q: u32) -> Option<C> {
     let gf = g as f64;
+    let sheet = PI / q as f64;
+    // Branches are 2 pi / g apart; when g pi / q <= pi only the principal one can be on the sheet.
+    let branches = if gf * sheet <= PI { 1 } else { g };
     let mut best: Option<C> = None;
+    // |arg x| < g pi / q without an atan2 when that angle is below pi/2 (the usual case).
+    let limit = gf * sheet;
+    let slope = (branches == 1 && limit < FRAC_PI_2).then(|| limit.tan());
     for x in &set.roots {
-        let modulus = x.norm().powf(1.0 / gf);
-        // Branches 2 pi / g apart; only those within pi/q of the real axis matter.
-        for k in 0..g {
-            let a = wrap((x.arg() + 2.0 * PI * k as f64) / gf);
-            if let Some(s) = sheet_pole(modulus, a, q) {
+        if let Some(t) = slope {
+            if !(x.re > 0.0 && x.im.abs() < t * x.re) {
+                continue;
+            }
+        }
+        let phi = x.arg();
+        for k in 0..branches {
+            let a = wrap((phi + 2.0 * PI * k as f64) / gf);
+            if a.abs() >= sheet {
+                continue; // cheap rejection before the powers
+            }
+            if let Some(s) = sheet_pole(x.norm().powf(1.0 / gf), a, q) {
                 if best.is_none_or(|b| s.re > b.re || (s.re == b.re && s.im > b.im)) {
                     best = Some(s);
                 }
-            }
-            if g as f64 * (PI / q as f64) <= PI {
-                // At most the principal branch can be on the sheet.
-                break;
             }
         }
     }
