@@ -643,7 +643,7 @@ pub struct QuickVerdict {
 /// ```
 #[derive(Debug, Clone)]
 pub struct VerdictSolver {
-    charpoly: CharPoly,
+    charpoly: std::sync::Arc<CharPoly>,
     finder: RootFinder,
     method: Method,
     poly: SparsePoly,
@@ -658,6 +658,11 @@ impl VerdictSolver {
 
     /// With an explicit root finder.
     pub fn with_method(charpoly: CharPoly, method: Method) -> VerdictSolver {
+        Self::shared(std::sync::Arc::new(charpoly), method)
+    }
+
+    /// From a polynomial shared between threads (no re-derivation per worker).
+    pub fn shared(charpoly: std::sync::Arc<CharPoly>, method: Method) -> VerdictSolver {
         VerdictSolver {
             charpoly,
             finder: RootFinder::new(),

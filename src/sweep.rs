@@ -563,7 +563,22 @@ impl Plan {
     }
 }
 
-/// Per-thread cache of derived polynomials, solver buffers and rational orders.
+/// Characteristic polynomials derived once per (controller, p, q) and shared by all workers.
+type Derived =
+    std::sync::Mutex<HashMap<(Controller, u32, u32), std::sync::Arc<crate::charpoly::CharPoly>>>;
+
+static DERIVED: std::sync::OnceLock<Derived> = std::sync::OnceLock::new();
+
+fn derived(c: Controller, order: Order) -> std::sync::Arc<crate::charpoly::CharPoly> {
+    let map = DERIVED.get_or_init(Default::default);
+    let mut guard = map.lock().unwrap_or_else(|e| e.into_inner());
+    guard
+        .entry((c, order.p, order.q))
+        .or_insert_with(|| std::sync::Arc::new(crate::charpoly::CharPoly::derive(c, order)))
+        .clone()
+}
+
+/// Per-thread cache of solvers (buffers) and rational orders; polynomials come from [`derived`].
 #[derive(Default)]
 struct SolverCache {
     solvers: HashMap<(Controller, u32, u32), VerdictSolver>,
@@ -576,7 +591,9 @@ impl SolverCache {
         let solver = self
             .solvers
             .entry((c, order.p, order.q))
-            .or_insert_with(|| VerdictSolver::new(c, order));
+            .or_insert_with(|| {
+                VerdictSolver::shared(derived(c, order), crate::roots::Method::Sparse)
+            });
         solver.verdict(params)
     }
 
