@@ -15,8 +15,11 @@
 //!   `beta2 = omega_o^2`, and `b = b0` unless set.
 //!
 //! ## Layers
-//! - core: [`order`], [`symbolic`], [`wpoly`], [`model`] (block equations), [`charpoly`];
-//! - I/O: [`cli`] (a thin layer over the library).
+//! - core: [`order`], [`symbolic`], [`wpoly`], [`model`] (block equations), [`charpoly`],
+//!   [`roots`] (certified roots), [`stability`] (Matignon verdict, margin, winding cross-check);
+//! - analyses: [`frequency`], [`audit`], [`sweep`], [`simulate`] (with [`convolution`],
+//!   [`fractional`], [`laplace`]);
+//! - edges: [`plot`], [`figures`], [`cli`] (a thin layer over the library).
 //!
 //! ## Example: derive the IFADRC characteristic polynomial and compare with the paper
 //! ```
