@@ -183,8 +183,9 @@ impl CharPoly {
             for (c, e) in &cc.monomials {
                 let mut t = *c;
                 for (x, &k) in v.iter().zip(e) {
-                    if k > 0 {
-                        t *= x.powi(k as i32);
+                    // Exponents are small (<= 3 for the built-in loops): multiply, don't powi.
+                    for _ in 0..k {
+                        t *= x;
                     }
                 }
                 sum += t;

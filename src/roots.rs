@@ -236,7 +236,7 @@ impl RootFinder {
                 for _ in 0..60 {
                     let step = self.scaled.halley_correction_real(x);
                     if !step.is_finite() {
-                        return false;
+                        break; // leave it to the certificate (and Aberth)
                     }
                     x -= step;
                     // Cubic convergence: after a step of 1e-6 relative the error is at rounding
@@ -254,7 +254,7 @@ impl RootFinder {
                 for _ in 0..60 {
                     let step = self.scaled.halley_correction(z);
                     if !(step.re.is_finite() && step.im.is_finite()) {
-                        return false;
+                        break; // leave it to the certificate (and Aberth)
                     }
                     z -= step;
                     if step.norm_sqr() <= CONVERGED * CONVERGED * z.norm_sqr() {
@@ -284,8 +284,14 @@ impl RootFinder {
             }
             return true;
         }
-        // Newton may have sent two starts to one root: Aberth keeps them apart.
+        // Newton may have sent two starts to one root, or real starts may sit where the roots
+        // are a complex pair (real iterations cannot leave the axis): Aberth keeps approximations
+        // apart, started slightly off the axis so that it can find complex pairs.
         separate_duplicates(&mut self.set.roots);
+        let n_roots = self.set.roots.len().max(1) as f64;
+        for (k, z) in self.set.roots.iter_mut().enumerate() {
+            *z *= C::from_polar(1.0 + 1e-3, 0.05 + 0.1 * k as f64 / n_roots);
+        }
         aberth(&self.scaled, &mut self.set.roots, 100);
         self.certify(c, None, false);
         self.set.certified
@@ -582,6 +588,16 @@ pub fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
                                // Angles (phase0 + 2 pi k) / d in [0, pi]: phase0 = 0 (base > 0) or pi (base < 0).
                                // As multiples of pi/d: 2k or 2k + 1, up to d.
         let odd = base < 0.0;
+        // Successive angles differ by 2 pi / d: rotate instead of calling sin/cos per start.
+        let step = C::from_polar(1.0, 2.0 * std::f64::consts::PI / d as f64);
+        let mut z = C::from_polar(
+            radius,
+            if odd {
+                std::f64::consts::PI / d as f64
+            } else {
+                0.0
+            },
+        );
         let mut j = odd as usize;
         while j <= d {
             if j == 0 {
@@ -589,11 +605,9 @@ pub fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
             } else if j == d {
                 out.push(C::new(-radius, 0.0));
             } else {
-                out.push(C::from_polar(
-                    radius,
-                    std::f64::consts::PI * j as f64 / d as f64,
-                ));
+                out.push(z);
             }
+            z *= step;
             j += 2;
         }
     }
