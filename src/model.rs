@@ -303,23 +303,21 @@ impl BlockSystem {
             row[col] = -eq.lin.coefficient(from);
         }
         let num_raw = determinant(&m);
+        // Divide both by the denominator's content when that is exact for the numerator too;
+        // otherwise keep both as they are (the ratio is what matters, and it stays exact).
         let content = den_raw.content();
-        Ok(TransferFunction {
-            num: num_raw.div_exact_or_keep(content),
-            den: den_raw.div_exact(content),
-        })
-    }
-}
-
-impl SymPoly {
-    fn div_exact_or_keep(&self, d: i128) -> SymPoly {
-        if self.terms().all(|(_, &c)| c % d == 0) {
-            self.div_exact(d)
+        let divisible = num_raw.terms().all(|(_, &c)| c % content == 0);
+        Ok(if divisible {
+            TransferFunction {
+                num: num_raw.div_exact(content),
+                den: den_raw.div_exact(content),
+            }
         } else {
-            // Not divisible: scale the denominator's normalisation into the numerator instead.
-            // (Never happens for the built-in loops; kept exact rather than rounded.)
-            self.clone()
-        }
+            TransferFunction {
+                num: num_raw,
+                den: den_raw,
+            }
+        })
     }
 }
 
@@ -590,6 +588,38 @@ mod tests {
             vec![c(0), c(0), c(1)],
         ];
         assert_eq!(determinant(&p), c(-1));
+    }
+
+    #[test]
+    fn transfer_keeps_the_ratio_when_the_content_does_not_divide() {
+        // 2 y = u: det = 2 (content 2), numerator 1: Y/U = 1/2 either way.
+        let sys = BlockSystem::new(
+            vec![Equation::new("half", c(2) * Sig::Y, Sig::U)],
+            &[Sig::U],
+        )
+        .unwrap();
+        let tf = sys.transfer(Sig::U, Sig::Y).unwrap();
+        let v = ParamValues {
+            a0: 0.0,
+            b0: 0.0,
+            b: 1.0,
+            k: 0.0,
+            beta1: 0.0,
+            beta2: 0.0,
+        };
+        let one = Complex64::new(1.0, 0.0);
+        assert_eq!(
+            tf.num.eval(one, one, &v) / tf.den.eval(one, one, &v),
+            Complex64::new(0.5, 0.0)
+        );
+        // 2 y = 4 u: content 2 divides both: normalised to 2 / 1.
+        let sys = BlockSystem::new(
+            vec![Equation::new("two", c(2) * Sig::Y, c(4) * Sig::U)],
+            &[Sig::U],
+        )
+        .unwrap();
+        let tf = sys.transfer(Sig::U, Sig::Y).unwrap();
+        assert_eq!((tf.num.clone(), tf.den.clone()), (c(2), c(1)));
     }
 
     #[test]
