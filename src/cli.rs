@@ -79,12 +79,8 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = TableFormat::Text)]
         format: TableFormat,
-        /// Also draw the Bode diagram as PNG.
-        #[arg(long)]
-        png: Option<PathBuf>,
-        /// Also draw the Bode diagram as SVG.
-        #[arg(long)]
-        svg: Option<PathBuf>,
+        #[command(flatten)]
+        pictures: PictureArgs,
     },
     /// Mismatch Delta = 1 - j w G_o(j w) of the compensated object against 1/s and its MSE |Delta|^2.
     Mse {
@@ -101,12 +97,8 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = TableFormat::Text)]
         format: TableFormat,
-        /// Also draw the MSE curve as PNG.
-        #[arg(long)]
-        png: Option<PathBuf>,
-        /// Also draw the MSE curve as SVG.
-        #[arg(long)]
-        svg: Option<PathBuf>,
+        #[command(flatten)]
+        pictures: PictureArgs,
     },
     /// Audit the paper's printed closed forms (eq. 15-19, 22-25) against the derivation.
     Audit {
@@ -252,12 +244,8 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = SweepFormat::Json)]
         format: SweepFormat,
-        /// Also draw y and u as PNG.
-        #[arg(long)]
-        png: Option<PathBuf>,
-        /// Also draw y and u as SVG.
-        #[arg(long)]
-        svg: Option<PathBuf>,
+        #[command(flatten)]
+        pictures: PictureArgs,
     },
 }
 
@@ -372,6 +360,29 @@ pub enum TargetArg {
     Integrator,
     /// 1/s^mu.
     Fractional,
+}
+
+/// Picture files to draw besides the table.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PictureArgs {
+    /// Also draw the result as PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Also draw the result as SVG.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+impl PictureArgs {
+    fn draw(&self, figure: &Figure) -> Result<()> {
+        if let Some(p) = &self.png {
+            figure.write_png(p)?;
+        }
+        if let Some(p) = &self.svg {
+            figure.write_svg(p)?;
+        }
+        Ok(())
+    }
 }
 
 /// Frequency grid flags.
@@ -523,8 +534,7 @@ fn execute(cli: Cli) -> Result<String> {
             loop_args,
             grid,
             format,
-            png,
-            svg,
+            pictures,
         } => {
             let object: Object = object.parse()?;
             let (order, params) = loop_args.resolve()?;
@@ -551,15 +561,11 @@ fn execute(cli: Cli) -> Result<String> {
                 series: vec![Series::new("", omega.clone(), r.phase_deg.clone())],
                 ..Panel::default()
             };
-            draw(
-                &Figure {
-                    panels: vec![mag, phase],
-                    width: 1000,
-                    height: 900,
-                },
-                &png,
-                &svg,
-            )?;
+            pictures.draw(&Figure {
+                panels: vec![mag, phase],
+                width: 1000,
+                height: 900,
+            })?;
             columns_out(
                 format,
                 &["omega", "magnitude_db", "phase_deg"],
@@ -572,8 +578,7 @@ fn execute(cli: Cli) -> Result<String> {
             loop_args,
             grid,
             format,
-            png,
-            svg,
+            pictures,
         } => {
             let (order, params) = loop_args.resolve()?;
             let omega = grid.points(&params, order.mu)?;
@@ -594,15 +599,11 @@ fn execute(cli: Cli) -> Result<String> {
                 log_y: true,
                 series: vec![Series::new("", omega.clone(), m.mse.clone())],
             };
-            draw(
-                &Figure {
-                    panels: vec![panel],
-                    width: 1000,
-                    height: 650,
-                },
-                &png,
-                &svg,
-            )?;
+            pictures.draw(&Figure {
+                panels: vec![panel],
+                width: 1000,
+                height: 650,
+            })?;
             columns_out(
                 format,
                 &["omega", "delta_re", "delta_im", "mse"],
@@ -921,8 +922,7 @@ fn execute(cli: Cli) -> Result<String> {
             reference,
             continuous,
             format,
-            png,
-            svg,
+            pictures,
         } => {
             let (ord, params) = loop_args.resolve()?;
             let method = match method {
@@ -959,15 +959,11 @@ fn execute(cli: Cli) -> Result<String> {
                     series: vec![Series::new("y", t.clone(), y.clone())],
                     ..Panel::default()
                 };
-                draw(
-                    &Figure {
-                        panels: vec![panel],
-                        width: 1000,
-                        height: 520,
-                    },
-                    &png,
-                    &svg,
-                )?;
+                pictures.draw(&Figure {
+                    panels: vec![panel],
+                    width: 1000,
+                    height: 520,
+                })?;
                 return match format {
                     SweepFormat::Json => to_json(&json!({"t": t, "y": y, "metrics": m})),
                     SweepFormat::Csv => csv_string(&["t", "y"], &[&t, &y])
@@ -1004,15 +1000,11 @@ fn execute(cli: Cli) -> Result<String> {
                 )],
                 ..Panel::default()
             };
-            draw(
-                &Figure {
-                    panels: vec![ypanel, upanel],
-                    width: 1000,
-                    height: 900,
-                },
-                &png,
-                &svg,
-            )?;
+            pictures.draw(&Figure {
+                panels: vec![ypanel, upanel],
+                width: 1000,
+                height: 900,
+            })?;
             match format {
                 SweepFormat::Json => to_json(&json!({
                     "t": r.t, "y": r.y, "u": r.u, "z1": r.z1, "z2": r.z2, "q_hat": r.q_hat,
@@ -1072,16 +1064,6 @@ fn columns_out(format: TableFormat, names: &[&str], cols: &[&[f64]]) -> Result<S
             out
         }
     })
-}
-
-fn draw(figure: &Figure, png: &Option<PathBuf>, svg: &Option<PathBuf>) -> Result<()> {
-    if let Some(p) = png {
-        figure.write_png(p)?;
-    }
-    if let Some(p) = svg {
-        figure.write_svg(p)?;
-    }
-    Ok(())
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String> {

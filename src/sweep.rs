@@ -127,12 +127,16 @@ impl Base {
 
     /// The order and validated parameters of this point.
     pub fn resolve(&self) -> Result<(Order, Params)> {
-        let order = Order::from_f64(self.mu, self.q_max)?;
+        Ok((Order::from_f64(self.mu, self.q_max)?, self.params()?))
+    }
+
+    /// The validated loop parameters (everything but the order).
+    pub fn params(&self) -> Result<Params> {
         let omega_o = validate_omega_o(self.omega_o)?;
         let params =
             Params::with_omega_o(self.a0, self.b0, self.b.unwrap_or(self.b0), self.k, omega_o);
         params.validate()?;
-        Ok((order, params))
+        Ok(params)
     }
 
     /// Check one value of a parameter on its own (for axes, before any work starts).
@@ -608,11 +612,7 @@ impl SolverCache {
                 o
             }
         };
-        let omega_o = validate_omega_o(base.omega_o)?;
-        let params =
-            Params::with_omega_o(base.a0, base.b0, base.b.unwrap_or(base.b0), base.k, omega_o);
-        params.validate()?;
-        Ok((order, params))
+        Ok((order, base.params()?))
     }
 }
 
