@@ -201,6 +201,24 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// The main job: reproduce the paper and its verification as a Markdown report with figures.
+    Report {
+        /// Output directory (README.md, report.json, figures/, sweeps/).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Directory of the sweep specs (*.toml) to run.
+        #[arg(long, default_value = "analysis")]
+        analysis: PathBuf,
+        /// Resample every sweep axis to this many points (quick runs; default: the specs' grids).
+        #[arg(long)]
+        map_points: Option<usize>,
+        /// Samples along each boundary line before bisection.
+        #[arg(long, default_value_t = 400)]
+        boundary_samples: usize,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Write the paper's figures (Fig. 4-9 frequency domain, Fig. 11-14 time domain) as CSV, PNG, SVG.
     Figures {
         /// Output directory.
@@ -838,6 +856,37 @@ fn execute(cli: Cli) -> Result<String> {
                     s
                 }
             })
+        }
+        Command::Report {
+            out,
+            analysis,
+            map_points,
+            boundary_samples,
+            quiet,
+        } => {
+            let opts = crate::report::ReportOptions {
+                out: out.clone(),
+                analysis_dir: analysis,
+                map_points,
+                boundary_samples,
+                progress: !quiet,
+            };
+            let report = crate::report::build(&opts)?;
+            let mut text = format!(
+                "{}: {} claims, {} figures\n",
+                out.join("README.md").display(),
+                report.claims.len(),
+                report.figures.len()
+            );
+            for c in &report.claims {
+                text.push_str(&format!(
+                    "  {:<4} {:<14} {}\n",
+                    c.id,
+                    c.status.to_string(),
+                    c.statement
+                ));
+            }
+            Ok(text)
         }
         Command::Figures { out, only } => {
             let mut files = Vec::new();

@@ -4,7 +4,7 @@ use crate::charpoly::Params;
 use crate::error::{Error, Result};
 use crate::frequency::{mismatch, response, Grid, Object, Target};
 use crate::model::Controller;
-use crate::plot::{write_csv, Drawable, Figure, Panel, Series};
+use crate::plot::{write_csv, Drawable, Figure, Panel, Series, Style};
 use serde::Serialize;
 use std::path::Path;
 
@@ -191,34 +191,34 @@ pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
                 "e_io (IADRC vs 1/s)",
                 Controller::Iadrc,
                 Target::Integrator,
-                false,
+                Style::Solid,
             ),
             (
                 "e_ifo (IFADRC vs 1/s)",
                 Controller::Ifadrc,
                 Target::Integrator,
-                true,
+                Style::Dashed,
             ),
             (
                 "e_fo (FADRC vs 1/s)",
                 Controller::Fadrc,
                 Target::Integrator,
-                false,
+                Style::Solid,
             ),
             (
                 "e_fo (FADRC vs 1/s^mu)",
                 Controller::Fadrc,
                 Target::FractionalIntegrator,
-                true,
+                Style::Dashed,
             ),
         ];
-        for (name, c, t, dashed) in curves {
+        for (name, c, t, style) in curves {
             let m = mismatch(c, 0.6, &p, &omega, t)?;
             panel.series.push(Series {
                 name: name.into(),
                 x: omega.clone(),
                 y: m.mse.clone(),
-                dashed,
+                style,
             });
             columns.push(m.mse);
         }
@@ -683,49 +683,52 @@ pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
             "paper plant, omega_o = 6000 (omega_o T = 0.75 at 8 kHz)",
         ),
     ];
-    let mut rows = Vec::new();
-    for (c, mu, p, case) in cases {
-        let rep = analyze(c, Order::from_f64(mu, 100)?, &p)?;
-        let envelope = |fs: f64| -> Result<(f64, f64)> {
-            let mut cfg = SimConfig::paper(c);
-            cfg.mu = mu;
-            cfg.params = p;
-            cfg.fs = fs;
-            cfg.t_end = 4.0;
-            let r = simulate(&cfg)?;
-            let n = r.y.len();
-            let w = |a: usize, b: usize| {
-                r.y[n * a / 10..n * b / 10]
-                    .iter()
-                    .fold(0.0f64, |m, y| m.max((y - 1.0).abs()))
+    use rayon::prelude::*;
+    // Cases are independent: simulate them in parallel (collect keeps their order).
+    cases
+        .into_par_iter()
+        .map(|(c, mu, p, case)| -> Result<BehaviourRow> {
+            let rep = analyze(c, Order::from_f64(mu, 100)?, &p)?;
+            let envelope = |fs: f64| -> Result<(f64, f64)> {
+                let mut cfg = SimConfig::paper(c);
+                cfg.mu = mu;
+                cfg.params = p;
+                cfg.fs = fs;
+                cfg.t_end = 4.0;
+                let r = simulate(&cfg)?;
+                let n = r.y.len();
+                let w = |a: usize, b: usize| {
+                    r.y[n * a / 10..n * b / 10]
+                        .iter()
+                        .fold(0.0f64, |m, y| m.max((y - 1.0).abs()))
+                };
+                Ok((w(5, 6), w(9, 10)))
             };
-            Ok((w(5, 6), w(9, 10)))
-        };
-        let (e32, e8) = (envelope(32000.0)?, envelope(8000.0)?);
-        let growing = |e: (f64, f64)| !e.1.is_finite() || e.1 > 1.5 * e.0;
-        let decaying = |e: (f64, f64)| e.1.is_finite() && e.1 < 0.05 && e.1 <= e.0 + 1e-3;
-        let agrees = match rep.verdict {
-            Verdict::Stable => decaying(e32),
-            Verdict::Unstable => growing(e32),
-            Verdict::Marginal => true,
-        };
-        let sampling_finding = match rep.verdict {
-            Verdict::Stable => !decaying(e8),
-            Verdict::Unstable => !growing(e8),
-            Verdict::Marginal => false,
-        };
-        rows.push(BehaviourRow {
-            controller: c,
-            case: case.into(),
-            verdict: rep.verdict,
-            margin: rep.margin,
-            envelope_32k: e32,
-            envelope_8k: e8,
-            agrees,
-            sampling_finding,
-        });
-    }
-    Ok(rows)
+            let (e32, e8) = (envelope(32000.0)?, envelope(8000.0)?);
+            let growing = |e: (f64, f64)| !e.1.is_finite() || e.1 > 1.5 * e.0;
+            let decaying = |e: (f64, f64)| e.1.is_finite() && e.1 < 0.05 && e.1 <= e.0 + 1e-3;
+            let agrees = match rep.verdict {
+                Verdict::Stable => decaying(e32),
+                Verdict::Unstable => growing(e32),
+                Verdict::Marginal => true,
+            };
+            let sampling_finding = match rep.verdict {
+                Verdict::Stable => !decaying(e8),
+                Verdict::Unstable => !growing(e8),
+                Verdict::Marginal => false,
+            };
+            Ok(BehaviourRow {
+                controller: c,
+                case: case.into(),
+                verdict: rep.verdict,
+                margin: rep.margin,
+                envelope_32k: e32,
+                envelope_8k: e8,
+                agrees,
+                sampling_finding,
+            })
+        })
+        .collect()
 }
 
 use crate::order::Order;

@@ -45,6 +45,7 @@ pub mod laplace;
 pub mod model;
 pub mod order;
 pub mod plot;
+pub mod report;
 pub mod roots;
 pub mod simulate;
 pub mod stability;

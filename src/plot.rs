@@ -18,8 +18,20 @@ pub struct Series {
     pub x: Vec<f64>,
     /// Ordinates.
     pub y: Vec<f64>,
-    /// Draw dashed (for references such as the ideal `1/s`).
-    pub dashed: bool,
+    /// How the points are drawn.
+    pub style: Style,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// A solid line through the points.
+    #[default]
+    Solid,
+    /// A dashed line (for references such as the ideal `1/s`).
+    Dashed,
+    /// Unconnected markers (for point sets such as roots).
+    Markers,
 }
 
 impl Series {
@@ -29,7 +41,7 @@ impl Series {
             name: name.into(),
             x,
             y,
-            dashed: false,
+            style: Style::Solid,
         }
     }
 
@@ -39,7 +51,17 @@ impl Series {
             name: name.into(),
             x,
             y,
-            dashed: true,
+            style: Style::Dashed,
+        }
+    }
+
+    /// Unconnected markers.
+    pub fn markers(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Series {
+        Series {
+            name: name.into(),
+            x,
+            y,
+            style: Style::Markers,
         }
     }
 }
@@ -169,6 +191,9 @@ fn tick_label(v: f64, log: bool) -> String {
     if log {
         if (v - v.round()).abs() < 1e-9 {
             format!("1e{}", v.round() as i64)
+        } else if (-2.0..4.0).contains(&v) {
+            // Within a few decades of 1: plain numbers read better than mantissa-exponent.
+            format!("{}", crate::plot::round_significant(10f64.powf(v), 3))
         } else {
             format!("{:.2e}", 10f64.powf(v))
         }
@@ -177,6 +202,15 @@ fn tick_label(v: f64, log: bool) -> String {
     } else {
         format!("{}", (v * 1000.0).round() / 1000.0)
     }
+}
+
+/// `x` rounded to `digits` significant digits.
+pub fn round_significant(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -238,16 +272,35 @@ fn draw_panel<DB: DrawingBackend>(
             filled: false,
             stroke_width: 2,
         };
-        if s.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(pts, 8, 5, style))?
-                .label(s.name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        } else {
-            chart
-                .draw_series(LineSeries::new(pts, style))?
-                .label(s.name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        match s.style {
+            Style::Dashed => {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, 8, 5, style))?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+            Style::Solid => {
+                chart
+                    .draw_series(LineSeries::new(pts, style))?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+            Style::Markers => {
+                // Hollow circles, growing with the series index so coincident sets stay visible.
+                let radius = 4 + 2 * (i as i32 % 3);
+                let marker = ShapeStyle {
+                    color,
+                    filled: false,
+                    stroke_width: 2,
+                };
+                chart
+                    .draw_series(
+                        pts.into_iter()
+                            .map(move |pt| Circle::new(pt, radius, marker)),
+                    )?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 10, y), radius, marker));
+            }
         }
     }
     if p.series.iter().any(|s| !s.name.is_empty()) {

@@ -1,0 +1,366 @@
+//! `README.md` of the report: every number comes from the [`Report`] it renders.
+
+use super::{ClaimStatus, Report};
+use crate::figures::FigureFiles;
+use crate::model::Controller;
+use std::fmt::Write as _;
+
+fn figure(out: &mut String, f: &FigureFiles) {
+    let _ = writeln!(
+        out,
+        "![{}]({})\n\n*{}* Data: [{}]({}), vector: [{}]({}).\n",
+        f.id, f.png, f.caption, f.csv, f.csv, f.svg, f.svg
+    );
+}
+
+fn find<'a>(r: &'a Report, id: &str) -> Option<&'a FigureFiles> {
+    r.figures.iter().find(|f| f.id == id)
+}
+
+fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "-".into())
+}
+
+fn status(s: ClaimStatus) -> &'static str {
+    match s {
+        ClaimStatus::Confirmed => "**confirmed**",
+        ClaimStatus::Contradicted => "**contradicted**",
+        ClaimStatus::NotDecidable => "**not decidable**",
+    }
+}
+
+fn code(s: &str) -> String {
+    if s.is_empty() {
+        String::new()
+    } else {
+        format!("`{s}`")
+    }
+}
+
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+/// Render the whole report.
+pub fn render(r: &Report) -> String {
+    let mut o = String::new();
+    let grid = match r.map_points {
+        None => "the grids of the specs in `analysis/`".to_string(),
+        Some(n) => format!("a reduced grid ({n} points per sweep axis)"),
+    };
+    let _ = writeln!(
+        o,
+        "# foadrc report: Li & Zhu's IFADRC paper, reproduced and checked\n\n\
+         Written by `foadrc report` (foadrc {}) with {grid}. Every number below is computed by the \
+         library in this run; `report.json` holds them all, machine-readable. Re-running the \
+         command gives the same files.\n\n\
+         Conventions: plant `G(s) = b0/(s^mu + a0)`; `mu = p/q`, `w = s^(1/q)`; a loop is stable \
+         when every root of its characteristic polynomial has `|arg w| > pi/(2q)`; the margin is \
+         `min |arg w| - pi/(2q)` in radians; `beta1 = 2 omega_o`, `beta2 = omega_o^2`; omega in rad/s.\n",
+        r.version
+    );
+
+    // Claims.
+    o.push_str("## Summary: the paper's claims\n\n| # | where | claim | status | evidence |\n|---|---|---|---|---|\n");
+    for c in &r.claims {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} |",
+            c.id,
+            cell(&c.source),
+            cell(&c.statement),
+            status(c.status),
+            cell(&c.evidence)
+        );
+    }
+    let count = |s: ClaimStatus| r.claims.iter().filter(|c| c.status == s).count();
+    let _ = writeln!(
+        o,
+        "\n{} claims: {} confirmed, {} contradicted, {} not decidable.\n",
+        r.claims.len(),
+        count(ClaimStatus::Confirmed),
+        count(ClaimStatus::Contradicted),
+        count(ClaimStatus::NotDecidable)
+    );
+
+    // 1. Polynomials.
+    let _ = writeln!(
+        o,
+        "## 1. Characteristic polynomials (eq. 15)\n\n\
+         Derived as the determinant of each closed loop's interconnection matrix (plant, observer, \
+         control law as block equations in `s` and `r = s^mu`), then `s = w^q`, `r = w^p`; shown for \
+         `mu = 4/5` (`q = 5`). The IFADRC column {} the printed eq. 15 term by term.\n",
+        if r.eq15_agrees {
+            "equals"
+        } else {
+            "**differs from**"
+        }
+    );
+    o.push_str(
+        "| power of w | IADRC | FADRC | IFADRC | eq. 15 as printed |\n|---|---|---|---|---|\n",
+    );
+    for row in &r.polynomials {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} |",
+            row.power,
+            code(&row.coefficients[0]),
+            code(&row.coefficients[1]),
+            code(&row.coefficients[2]),
+            code(&row.printed_eq15)
+        );
+    }
+    o.push('\n');
+
+    // 2. Roots.
+    o.push_str("## 2. Roots at the paper's parameters (Fig. 10)\n\n`mu = 0.8 = 4/5`, `a0 = 10`, `b0 = b = 1`, `K = 150`, `omega_o = 400`. Each root carries a proven inclusion disc; \"certified\" means the discs are disjoint and each lies on one side of the sector boundary.\n\n");
+    if let Some(f) = find(r, "fig10") {
+        figure(&mut o, f);
+    }
+    o.push_str("| controller | degree | verdict | margin (rad) | in sector: eigenvalues / argument principle | certified | largest disc radius | largest relative residual | dominant pole s | poles on the principal sheet |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for s in &r.paper_roots {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} / {} | {} | {:.2e} | {:.2e} | {} | {} |",
+            s.controller.name().to_uppercase(),
+            s.degree,
+            s.verdict,
+            opt(s.margin, |m| format!("{m:+.6}")),
+            s.unstable_count_eig,
+            s.unstable_count_winding
+                .map(|n| n.to_string())
+                .unwrap_or_else(|| "?".into()),
+            s.certified,
+            s.max_error_bound,
+            s.max_relative_residual,
+            s.dominant_pole
+                .map(|(re, im)| format!("{re:.4} {:+.4}j", im))
+                .unwrap_or_else(|| "-".into()),
+            s.principal_poles
+        );
+    }
+    o.push_str("\nA loop without poles on the principal sheet (`|arg w| < pi/q`) has no exponential modes: its response comes from the branch cut of `s^mu` alone and approaches the reference algebraically (slowly), as the FADRC does in Fig. 11.\n\n");
+
+    // 3. Frequency.
+    o.push_str("## 3. Frequency analysis (Fig. 4-9)\n\nThe compensated objects `G_o = Y/U0` are derived from the block equations (Cramer's rule), not taken from eq. 17 and 19 (see Section 4 for why). `Delta = 1 - j omega G_o(j omega)`, `e = |Delta|^2`; `a0 = 10`, `omega_o = 1600`, `b = b0 = 1` unless varied.\n\n");
+    o.push_str(
+        "| omega (rad/s) | e_io | e_ifo | e_io / e_ifo | e_fo vs 1/s^mu |\n|---|---|---|---|---|\n",
+    );
+    for p in &r.mse_points {
+        let _ = writeln!(
+            o,
+            "| {:.0e} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",
+            p.omega,
+            p.e_io,
+            p.e_ifo,
+            p.e_io / p.e_ifo,
+            p.e_fo_fractional
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nSmallest `e_io / e_ifo` over the Fig. 4 grid: {:.3} at {:.3e} rad/s.\n",
+        r.mse_min_ratio.0, r.mse_min_ratio.1
+    );
+    for id in ["fig4", "fig5", "fig6", "fig7"] {
+        if let Some(f) = find(r, id) {
+            figure(&mut o, f);
+        }
+    }
+    o.push_str("How much each family moves (largest spread across the curves of a figure at one frequency):\n\n| figure | varied | band (rad/s) | e_io spread | e_ifo spread | e_io spread (decades) | e_ifo spread (decades) |\n|---|---|---|---|---|---|---|\n");
+    for s in r
+        .family_spreads
+        .iter()
+        .chain(std::iter::once(&r.high_band_mu_spread))
+    {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.0e}..{:.0e} | {:.3e} | {:.3e} | {:.2} | {:.2} |",
+            s.figure,
+            s.varied,
+            s.band.0,
+            s.band.1,
+            s.io_absolute,
+            s.ifo_absolute,
+            s.io_decades,
+            s.ifo_decades
+        );
+    }
+    o.push('\n');
+    for id in ["fig8", "fig9"] {
+        if let Some(f) = find(r, id) {
+            figure(&mut o, f);
+        }
+    }
+    o.push_str("Largest deviation of the compensated objects from `1/s` over 1e-2..1e6 rad/s:\n\n| object | mu | magnitude (dB) | phase (deg) |\n|---|---|---|---|\n");
+    for d in &r.bode_deviations {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.3} | {:.2} |",
+            if d.controller == Controller::Iadrc {
+                "G_io"
+            } else {
+                "G_ifo"
+            },
+            d.mu,
+            d.max_db,
+            d.max_deg
+        );
+    }
+    o.push('\n');
+
+    // 4. Audit.
+    o.push_str("## 4. Audit of the printed formulas\n\nEach printed equation evaluated as printed against the derivation on 201 frequencies (1e-3..1e7 rad/s) and 6 parameter sets (eq. 17 and 19 also with `b != b0`); \"agrees\" means a relative difference below 1e-9 everywhere.\n\n");
+    o.push_str(&crate::audit::to_markdown(&r.audit));
+    o.push('\n');
+
+    // 5. Time domain.
+    o.push_str("## 5. Step responses (Fig. 11-14)\n\nThe sampled loops at 8 kHz: the plant is exact under the zero-order hold (convolution with its Mittag-Leffler step response), the controller uses explicit Euler for integer derivatives and Grünwald–Letnikov (full memory) for `s^mu` unless stated. Fig. 11 also shows the continuous closed loop (dashed, inverse Laplace transform). 'Loop gain variation' (Fig. 12-14) is not defined in the paper; two readings are shown: the plant gain `b0` changes while the controller keeps `b = 1`, and the controller gain `K` changes.\n\n");
+    for id in ["fig11", "fig11_cfe5", "fig12", "fig13", "fig14"] {
+        if let Some(f) = find(r, id) {
+            figure(&mut o, f);
+        }
+    }
+    o.push_str("Metrics of every curve (also in [figures/step_metrics.csv](figures/step_metrics.csv)); settling is the 2 % band, steady-state error the mean over the last 5 % of the 0.1 s horizon:\n\n| figure | curve | rise time (ms) | settling time (ms) | overshoot (%) | steady-state error | peak abs(y) |\n|---|---|---|---|---|---|---|\n");
+    for m in &r.step_metrics {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {:.3} | {:.3e} | {:.3e} |",
+            m.figure,
+            cell(&m.label),
+            opt(m.metrics.rise_time, |t| format!("{:.3}", t * 1e3)),
+            opt(m.metrics.settling_time, |t| format!("{:.3}", t * 1e3)),
+            m.metrics.overshoot_percent,
+            m.metrics.steady_state_error,
+            m.metrics.peak_abs
+        );
+    }
+    o.push('\n');
+
+    // 6. Maps.
+    o.push_str("## 6. Stability maps and critical boundaries\n\n");
+    for m in &r.maps {
+        let _ = writeln!(
+            o,
+            "### {}\n\n{}\n\nAxes: {}; {} rows in [{}]({}).\n",
+            m.name, m.description, m.axes, m.rows, m.csv, m.csv
+        );
+        o.push_str("| controller | stable | unstable | marginal | margin range (rad) |\n|---|---|---|---|---|\n");
+        for c in &m.per_controller {
+            let _ = writeln!(
+                o,
+                "| {} | {} | {} | {} | {:+.4} .. {:+.4} |",
+                c.controller.name().to_uppercase(),
+                c.stable,
+                c.unstable,
+                c.marginal,
+                c.margin_range.0,
+                c.margin_range.1
+            );
+        }
+        o.push('\n');
+        for f in &m.figures {
+            figure(&mut o, f);
+        }
+    }
+    o.push_str("### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to 1e-9 relative (`foadrc boundary`).\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
+    for b in &r.boundaries {
+        let crossings = if b.crossings.is_empty() {
+            "none (one verdict over the whole range)".to_string()
+        } else {
+            b.crossings
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{:.9e} ({} -> {})",
+                        c.critical, c.verdict_below, c.verdict_above
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {}..{} | {} |",
+            b.controller.name().to_uppercase(),
+            b.at,
+            b.parameter,
+            b.range.0,
+            b.range.1,
+            crossings
+        );
+    }
+    o.push('\n');
+
+    // 7. Verification.
+    o.push_str("## 7. Verification\n\n### 7.1 The simulated plant against exact step responses\n\n| check | largest relative difference | tolerance | passes |\n|---|---|---|---|\n");
+    for p in &r.plant_checks {
+        let _ = writeln!(
+            o,
+            "| {} | {:.2e} | {} | {} |",
+            cell(&p.check),
+            p.max_rel_diff,
+            cell(&p.tolerance),
+            if p.passes { "yes" } else { "**no**" }
+        );
+    }
+    o.push_str("\n### 7.2 Sampled loops against the continuous closed loop\n\nLargest `|y_sampled - y_continuous|` at common 2 kHz instants over 40 ms (Grünwald–Letnikov, paper parameters). Explicit Euler and Grünwald–Letnikov are first-order methods: the gap should halve with the sampling period (observed order ~1).\n\n| controller | 8 kHz | 16 kHz | 32 kHz | observed orders |\n|---|---|---|---|---|\n");
+    for c in &r.convergence {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} |",
+            c.controller.name().to_uppercase(),
+            c.gap
+                .iter()
+                .map(|g| format!("{g:.3e}"))
+                .collect::<Vec<_>>()
+                .join(" | "),
+            c.order
+                .iter()
+                .map(|x| format!("{x:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding.\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs |\n|---|---|---|---|---|---|---|---|\n");
+    for b in &r.behaviour {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {:.2e} -> {:.2e} | {:.2e} -> {:.2e} | {} | {} |",
+            b.controller.name().to_uppercase(),
+            cell(&b.case),
+            b.verdict,
+            opt(b.margin, |m| format!("{m:+.4e}")),
+            b.envelope_32k.0,
+            b.envelope_32k.1,
+            b.envelope_8k.0,
+            b.envelope_8k.1,
+            if b.agrees { "yes" } else { "**no**" },
+            if b.sampling_finding { "**yes**" } else { "no" }
+        );
+    }
+    let g = &r.observer_grid;
+    let _ = writeln!(
+        o,
+        "\n### 7.4 Theorem 1 on a grid\n\nThe IFESO alone (eq. 5 with `y`, `u` as inputs) has the characteristic function `s^(1+mu) + beta1 s + beta2`. On {} points (mu = 0.05, 0.10, ..., 0.95; `beta1`, `beta2` log-spaced over {:.0e}..{:.0e}, {} values each): {} stable, {} unstable, {} marginal; smallest margin {:+.6} rad at {}.\n",
+        g.cases, g.beta_range.0, g.beta_range.1, g.beta_range.2, g.stable, g.unstable, g.marginal, g.min_margin.0, g.min_margin.1
+    );
+    let cc = &r.count_check;
+    let _ = writeln!(
+        o,
+        "### 7.5 Root counts: eigenvalues against the argument principle\n\n{} loops (3 controllers x mu in {{0.5, 0.8, 0.73}} x a0 in {{10, -10}} x K in {{1, 10, 150, 1e3, 1e4}} x omega_o in {{1, 20, 400, 1e4}}): the number of roots inside the sector from the companion eigenvalues and from the winding of P along the sector rays agree on {}, {} undecided, {} disagree{}. Largest relative residual `|P(w)| / sum |a_k| |w|^k` of any root: {:.2e}.\n",
+        cc.loops,
+        cc.agree,
+        cc.undecided,
+        cc.disagree.len(),
+        if cc.disagree.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", cc.disagree.join("; "))
+        },
+        cc.max_relative_residual
+    );
+
+    o.push_str("## 8. Reproduce\n\n```sh\ncargo run --release -- report --out reports\n```\n\nSingle analyses: `foadrc derive`, `stability`, `bode`, `mse`, `audit`, `figures`, `simulate`, `sweep`, `boundary`, `tune` (see the repository README).\n");
+    o
+}

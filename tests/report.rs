@@ -1,0 +1,355 @@
+//! The main job end to end: `foadrc report` on a reduced grid. Every figure and table the
+//! README names exists, the numbers in it are the library's, and a second run gives the same bytes.
+
+use foadrc::audit;
+use foadrc::frequency::{mismatch, Target};
+use foadrc::report::{build, ClaimStatus, Report, ReportOptions};
+use foadrc::simulate::{simulate, SimConfig};
+use foadrc::stability::analyze;
+use foadrc::sweep::{self, Axis, Base, Param, RunOptions, Spacing, SweepSpec};
+use foadrc::{Controller, Order, Params};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+const MAP_POINTS: usize = 8;
+const BOUNDARY_SAMPLES: usize = 40;
+
+fn options(out: PathBuf) -> ReportOptions {
+    let mut opts = ReportOptions::new(out);
+    opts.analysis_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis");
+    opts.map_points = Some(MAP_POINTS);
+    opts.boundary_samples = BOUNDARY_SAMPLES;
+    opts
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("foadrc-report-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// One reduced report shared by the tests of this file.
+fn report() -> &'static (PathBuf, Report) {
+    static REPORT: OnceLock<(PathBuf, Report)> = OnceLock::new();
+    REPORT.get_or_init(|| {
+        let dir = out_dir("a");
+        let report = build(&options(dir.clone())).expect("report builds");
+        (dir, report)
+    })
+}
+
+fn readme(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("README.md")).expect("README.md written")
+}
+
+/// Targets of Markdown links and images: `](target)`.
+fn link_targets(md: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = md;
+    while let Some(i) = rest.find("](") {
+        rest = &rest[i + 2..];
+        if let Some(j) = rest.find(')') {
+            out.push(rest[..j].to_string());
+            rest = &rest[j..];
+        }
+    }
+    out
+}
+
+#[test]
+fn every_linked_file_exists_and_every_figure_is_shown() {
+    let (dir, report) = report();
+    let md = readme(dir);
+    let targets = link_targets(&md);
+    assert!(targets.len() > 50, "{} links", targets.len());
+    for t in &targets {
+        let path = dir.join(t);
+        let meta = std::fs::metadata(&path).unwrap_or_else(|_| panic!("{t} is linked but missing"));
+        assert!(meta.len() > 100, "{t} is (nearly) empty");
+    }
+    // Every figure of the paper, the root plot and the maps, each with its three files.
+    let ids: Vec<&str> = report.figures.iter().map(|f| f.id.as_str()).collect();
+    for id in [
+        "fig4",
+        "fig5",
+        "fig6",
+        "fig7",
+        "fig8",
+        "fig9",
+        "fig10",
+        "fig11",
+        "fig11_cfe5",
+        "fig12",
+        "fig13",
+        "fig14",
+    ] {
+        assert!(ids.contains(&id), "{id} missing from the report");
+    }
+    for f in &report.figures {
+        for file in [&f.png, &f.svg, &f.csv] {
+            assert!(
+                targets.contains(file),
+                "{file} of {} not linked from README.md",
+                f.id
+            );
+        }
+        let png = std::fs::read(dir.join(&f.png)).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{} is a PNG", f.png);
+        let svg = std::fs::read_to_string(dir.join(&f.svg)).unwrap();
+        assert!(svg.contains("<svg"), "{} is an SVG", f.svg);
+    }
+    // The maps: one per controller plus the boundary overlay for each spec in analysis/.
+    let specs = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "toml")
+        })
+        .count();
+    assert_eq!(report.maps.len(), specs);
+    for m in &report.maps {
+        assert_eq!(m.figures.len(), 4, "{}", m.name);
+        assert!(md.contains(&format!("### {}", m.name)));
+    }
+    // Every section and table heading.
+    for heading in [
+        "## Summary: the paper's claims",
+        "## 1. Characteristic polynomials (eq. 15)",
+        "## 2. Roots at the paper's parameters (Fig. 10)",
+        "## 3. Frequency analysis (Fig. 4-9)",
+        "## 4. Audit of the printed formulas",
+        "## 5. Step responses (Fig. 11-14)",
+        "## 6. Stability maps and critical boundaries",
+        "### Critical values along one parameter",
+        "### 7.1 The simulated plant against exact step responses",
+        "### 7.2 Sampled loops against the continuous closed loop",
+        "### 7.3 Stability verdict against simulated behaviour",
+        "### 7.4 Theorem 1 on a grid",
+        "### 7.5 Root counts: eigenvalues against the argument principle",
+    ] {
+        assert!(md.contains(heading), "missing: {heading}");
+    }
+    // report.json is the same report.
+    let json = std::fs::read_to_string(dir.join("report.json")).unwrap();
+    assert!(
+        json == serde_json::to_string_pretty(report).unwrap() + "\n",
+        "report.json is not the returned report"
+    );
+}
+
+#[test]
+fn claims_have_statuses_and_evidence_in_the_summary() {
+    let (dir, report) = report();
+    let md = readme(dir);
+    assert!(report.claims.len() >= 15);
+    for c in &report.claims {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} |", c.id)))
+            .unwrap_or_else(|| panic!("claim {} has no summary line", c.id));
+        let status = match c.status {
+            ClaimStatus::Confirmed => "**confirmed**",
+            ClaimStatus::Contradicted => "**contradicted**",
+            ClaimStatus::NotDecidable => "**not decidable**",
+        };
+        assert!(line.contains(status), "{line}");
+        assert!(c.evidence.len() > 30, "{} has no real evidence", c.id);
+    }
+    // The statuses follow from the numbers: spot-check the rules against the data.
+    let status_of = |needle: &str| {
+        report
+            .claims
+            .iter()
+            .find(|c| c.statement.contains(needle) || c.source.contains(needle))
+            .unwrap_or_else(|| panic!("no claim about {needle}"))
+            .status
+    };
+    assert_eq!(status_of("eq. 15"), ClaimStatus::Confirmed);
+    assert_eq!(status_of("eq. 17"), ClaimStatus::Contradicted);
+    assert_eq!(status_of("eq. 22-23"), ClaimStatus::Contradicted);
+    assert_eq!(status_of("eq. 24-25"), ClaimStatus::Contradicted);
+    assert_eq!(status_of("Fig. 10"), ClaimStatus::Confirmed);
+    assert_eq!(
+        status_of("Fig. 4"),
+        if report.mse_min_ratio.0 > 1.0 {
+            ClaimStatus::Confirmed
+        } else {
+            ClaimStatus::Contradicted
+        }
+    );
+}
+
+#[test]
+fn numbers_in_the_report_are_the_librarys() {
+    let (dir, report) = report();
+    let md = readme(dir);
+    // Roots and margins at the paper's parameters.
+    for s in &report.paper_roots {
+        let fresh = analyze(s.controller, Order::parse("0.8").unwrap(), &Params::paper()).unwrap();
+        assert_eq!(s.verdict, fresh.verdict);
+        assert_eq!(s.margin, fresh.margin);
+        assert_eq!(s.degree, fresh.degree);
+        let shown = format!("{:+.6}", fresh.margin.unwrap());
+        assert!(md.contains(&shown), "margin {shown} not in README.md");
+    }
+    // The audit.
+    assert_eq!(report.audit, audit::run());
+    for row in &report.audit {
+        assert!(md.contains(&format!("{:.2e}", row.max_rel_diff)));
+    }
+    // Fig. 4 numbers.
+    let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
+    for point in &report.mse_points {
+        let io = mismatch(
+            Controller::Iadrc,
+            0.6,
+            &p,
+            &[point.omega],
+            Target::Integrator,
+        )
+        .unwrap();
+        let ifo = mismatch(
+            Controller::Ifadrc,
+            0.6,
+            &p,
+            &[point.omega],
+            Target::Integrator,
+        )
+        .unwrap();
+        assert_eq!(point.e_io, io.mse[0]);
+        assert_eq!(point.e_ifo, ifo.mse[0]);
+        assert!(md.contains(&format!("{:.3e}", io.mse[0])));
+    }
+    // Fig. 11 metrics against a fresh simulation.
+    for c in Controller::ALL {
+        let fresh = simulate(&SimConfig::paper(c)).unwrap();
+        let row = report
+            .step_metrics
+            .iter()
+            .find(|m| m.figure == "fig11" && m.label.ends_with(&c.name().to_uppercase()))
+            .unwrap();
+        assert_eq!(row.metrics, fresh.metrics);
+        if let Some(t) = fresh.metrics.settling_time {
+            assert!(md.contains(&format!("{:.3}", t * 1e3)));
+        }
+    }
+    // Maps: the written table is the library's sweep of the same (reduced) spec, and the counts
+    // shown are the table's.
+    let spec_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis/gain_map.toml");
+    let mut spec =
+        SweepSpec::from_toml(&std::fs::read_to_string(&spec_path).unwrap(), "gain_map").unwrap();
+    spec.axes = spec
+        .axes
+        .iter()
+        .map(|a| Axis {
+            param: a.param,
+            spacing: match a.spacing {
+                Spacing::Log(lo, hi, _) => Spacing::Log(lo, hi, MAP_POINTS),
+                Spacing::Lin(lo, hi, _) => Spacing::Lin(lo, hi, MAP_POINTS),
+                ref v => v.clone(),
+            },
+        })
+        .collect();
+    let fresh = sweep::run(&spec, &RunOptions::default())
+        .unwrap()
+        .csv
+        .unwrap();
+    let written = std::fs::read_to_string(dir.join("sweeps/gain_map/sweep.csv")).unwrap();
+    assert_eq!(written, fresh);
+    let map = report.maps.iter().find(|m| m.name == "gain_map").unwrap();
+    let mut counts: BTreeMap<String, u64> = BTreeMap::new();
+    let header: Vec<&str> = fresh.lines().next().unwrap().split(',').collect();
+    let verdict = header.iter().position(|h| *h == "verdict").unwrap();
+    for line in fresh.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[verdict] == "stable" {
+            *counts.entry(f[1].to_string()).or_default() += 1;
+        }
+    }
+    for c in &map.per_controller {
+        assert_eq!(
+            c.stable,
+            counts.get(c.controller.name()).copied().unwrap_or(0)
+        );
+    }
+    // A critical boundary against a fresh bisection.
+    let line = report
+        .boundaries
+        .iter()
+        .find(|b| b.controller == Controller::Ifadrc && b.parameter == "b")
+        .unwrap();
+    let base = Base {
+        a0: -10.0,
+        omega_o: 20.0,
+        ..Base::default()
+    };
+    let fresh = sweep::boundaries(
+        Controller::Ifadrc,
+        &base,
+        Param::B,
+        0.1,
+        100.0,
+        BOUNDARY_SAMPLES,
+    )
+    .unwrap();
+    assert_eq!(line.crossings, fresh);
+    assert!(!fresh.is_empty());
+    assert!(md.contains(&format!("{:.9e}", fresh[0].critical)));
+    // The verification tables pass their own tolerances.
+    assert!(report.plant_checks.iter().all(|c| c.passes));
+    assert!(report.behaviour.iter().all(|b| b.agrees));
+    assert!(report.count_check.disagree.is_empty());
+    assert_eq!(report.observer_grid.unstable, 0);
+}
+
+#[test]
+fn a_second_run_gives_the_same_bytes() {
+    let (dir, _) = report();
+    let again = out_dir("b");
+    build(&options(again.clone())).unwrap();
+    let mut files = Vec::new();
+    fn walk(root: &Path, rel: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(root.join(rel)).unwrap() {
+            let e = e.unwrap();
+            let r = rel.join(e.file_name());
+            if e.file_type().unwrap().is_dir() {
+                walk(root, &r, out);
+            } else {
+                out.push(r);
+            }
+        }
+    }
+    walk(dir, Path::new(""), &mut files);
+    let mut files_b = Vec::new();
+    walk(&again, Path::new(""), &mut files_b);
+    files.sort();
+    files_b.sort();
+    assert_eq!(files, files_b);
+    for f in &files {
+        assert!(
+            std::fs::read(dir.join(f)).unwrap() == std::fs::read(again.join(f)).unwrap(),
+            "{} differs between runs",
+            f.display()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&again);
+}
+
+#[test]
+fn bad_report_options_are_errors() {
+    let mut opts = options(out_dir("bad"));
+    opts.map_points = Some(1);
+    let e = build(&opts).unwrap_err().to_string();
+    assert!(
+        e.contains("map_points") && e.contains("2 <= map_points"),
+        "{e}"
+    );
+    let mut opts = options(out_dir("bad2"));
+    opts.analysis_dir = PathBuf::from("/nonexistent/analysis");
+    let e = build(&opts).unwrap_err().to_string();
+    assert!(e.contains("/nonexistent/analysis"), "{e}");
+}
