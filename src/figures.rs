@@ -632,6 +632,10 @@ pub struct BehaviourRow {
     pub controller: Controller,
     /// Parameters, in words.
     pub case: String,
+    /// Plant order.
+    pub mu: f64,
+    /// Loop parameters.
+    pub params: Params,
     /// Verdict of the stability analysis.
     pub verdict: crate::stability::Verdict,
     /// Margin (rad).
@@ -650,7 +654,7 @@ pub struct BehaviourRow {
 pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
     use crate::simulate::{simulate, SimConfig};
     use crate::stability::{analyze, Verdict};
-    let cases: [(Controller, f64, Params, &str); 6] = [
+    let cases: [(Controller, f64, Params, &str); 7] = [
         (Controller::Ifadrc, 0.8, Params::paper(), "paper, Section V"),
         (
             Controller::Iadrc,
@@ -681,6 +685,12 @@ pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
             0.8,
             Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 6000.0),
             "paper plant, omega_o = 6000 (omega_o T = 0.75 at 8 kHz)",
+        ),
+        (
+            Controller::Ifadrc,
+            0.8,
+            Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0),
+            "paper plant, omega_o = 1600 (omega_o T = 0.2 at 8 kHz)",
         ),
     ];
     use rayon::prelude::*;
@@ -720,6 +730,8 @@ pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
             Ok(BehaviourRow {
                 controller: c,
                 case: case.into(),
+                mu,
+                params: p,
                 verdict: rep.verdict,
                 margin: rep.margin,
                 envelope_32k: e32,

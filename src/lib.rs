@@ -14,12 +14,65 @@
 //! - Observer gains default to the bandwidth parametrisation `beta1 = 2 omega_o`,
 //!   `beta2 = omega_o^2`, and `b = b0` unless set.
 //!
+//! - Errors: bad input is an [`Error::InvalidParameter`] naming the parameter and the accepted
+//!   range (never a panic, a NaN or a silent clamp).
+//!
 //! ## Layers
 //! - core: [`order`], [`symbolic`], [`wpoly`], [`model`] (block equations), [`charpoly`],
 //!   [`roots`] (certified roots), [`stability`] (Matignon verdict, margin, winding cross-check);
 //! - analyses: [`frequency`], [`audit`], [`sweep`], [`simulate`] (with [`convolution`],
 //!   [`fractional`], [`laplace`]);
-//! - edges: [`plot`], [`figures`], [`cli`] (a thin layer over the library).
+//! - edges: [`plot`], [`figures`], [`report`] (the main job), [`cli`] (a thin layer over the
+//!   library).
+//!
+//! ## Worked example: check a design end to end
+//! The paper's Section V loop (IFADRC, `1/(s^0.8 + 10)`, `K = 150`, `omega_o = 400`): derive
+//! the characteristic polynomial and compare it with eq. 15, decide stability with a margin,
+//! see how far the controller's gain estimate `b` may be off, check the frequency-domain claim of
+//! Fig. 4, and simulate the sampled loop at 8 kHz.
+//! ```
+//! use foadrc::frequency::{mismatch, Target};
+//! use foadrc::simulate::{simulate, SimConfig};
+//! use foadrc::stability::{analyze, Verdict};
+//! use foadrc::symbolic::SymPoly;
+//! use foadrc::sweep::{boundaries, Base, Param};
+//! use foadrc::{CharPoly, Controller, Order, Params};
+//!
+//! # fn main() -> Result<(), foadrc::Error> {
+//! let order = Order::parse("0.8")?; // exactly 4/5: q = 5, w = s^(1/5)
+//! let params = Params::paper(); // a0 = 10, b0 = b = 1, K = 150, beta1 = 800, beta2 = 160000
+//!
+//! // 1. eq. 15: highest term b w^(2q+p), constant term b0 beta2 K.
+//! let cp = CharPoly::derive(Controller::Ifadrc, order);
+//! assert_eq!(cp.nominal_degree(), 14);
+//! assert_eq!(cp.terms[0].coefficient, SymPoly::parse("b0*beta2*K")?);
+//!
+//! // 2. Matignon: every root outside |arg w| <= pi/(2q), with a margin in radians.
+//! let report = analyze(Controller::Ifadrc, order, &params)?;
+//! assert_eq!(report.verdict, Verdict::Stable);
+//! assert!(report.certified && (report.margin.unwrap() - 0.302845).abs() < 1e-6);
+//! // The argument principle on the sector rays counts the same roots as the eigenvalues.
+//! assert_eq!(report.unstable_count_winding, Some(report.unstable_count_eig));
+//!
+//! // 3. An unstable plant 1/(s^0.8 - 10) with omega_o = 20: the loop is lost when b > ~4.05.
+//! let base = Base { a0: -10.0, omega_o: 20.0, ..Base::default() };
+//! let crossings = boundaries(Controller::Ifadrc, &base, Param::B, 0.1, 100.0, 200)?;
+//! assert!((crossings[0].critical - 4.0502).abs() < 1e-3);
+//!
+//! // 4. Fig. 4: the IFESO matches 1/s far better than the IESO at 100 rad/s.
+//! let p4 = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
+//! let e_ifo = mismatch(Controller::Ifadrc, 0.6, &p4, &[100.0], Target::Integrator)?.mse[0];
+//! let e_io = mismatch(Controller::Iadrc, 0.6, &p4, &[100.0], Target::Integrator)?.mse[0];
+//! assert!(e_io > 50.0 * e_ifo);
+//!
+//! // 5. The sampled loop at 8 kHz (exact plant, Grünwald–Letnikov controller) settles in < 30 ms.
+//! let mut cfg = SimConfig::paper(Controller::Ifadrc);
+//! cfg.t_end = 0.05;
+//! let settling = simulate(&cfg)?.metrics.settling_time.unwrap();
+//! assert!(settling < 0.03);
+//! # Ok(())
+//! # }
+//! ```
 //!
 //! ## Example: derive the IFADRC characteristic polynomial and compare with the paper
 //! ```

@@ -292,6 +292,8 @@ pub struct BoundaryLine {
     pub range: (f64, f64),
     /// Verdict changes found.
     pub crossings: Vec<Crossing>,
+    /// The verdict at the start of the range (the verdict everywhere when there is no crossing).
+    pub verdict_at_start: Verdict,
 }
 
 /// Everything the report shows; `report.json` is this struct.
@@ -1214,6 +1216,9 @@ fn boundary_lines(samples: usize) -> Result<Vec<BoundaryLine>> {
     ];
     let mut out = Vec::new();
     for (at, base, param, from, to) in lines {
+        let mut start = base;
+        start.set(param, from);
+        let (order, params) = start.resolve()?;
         for c in Controller::ALL {
             out.push(BoundaryLine {
                 controller: c,
@@ -1221,6 +1226,7 @@ fn boundary_lines(samples: usize) -> Result<Vec<BoundaryLine>> {
                 parameter: param.name().into(),
                 range: (from, to),
                 crossings: sweep::boundaries(c, &base, param, from, to, samples)?,
+                verdict_at_start: analyze(c, order, &params)?.verdict,
             });
         }
     }

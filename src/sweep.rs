@@ -114,7 +114,8 @@ impl Base {
         self
     }
 
-    fn set(&mut self, p: Param, v: f64) {
+    /// Set one parameter (`b` becomes fixed when set).
+    pub fn set(&mut self, p: Param, v: f64) {
         match p {
             Param::Mu => self.mu = v,
             Param::A0 => self.a0 = v,

@@ -189,6 +189,20 @@ fn bad_input_gets_a_clear_message_and_nonzero_exit() {
             "not finite",
         ),
         (&["stability", "--format", "xml"], "format"),
+        (
+            &["report", "--out", "/tmp/foadrc-bad-report", "--map-points", "1"],
+            "2 <= map_points",
+        ),
+        (
+            &[
+                "report",
+                "--out",
+                "/tmp/foadrc-bad-report",
+                "--analysis",
+                "/nonexistent/specs",
+            ],
+            "/nonexistent/specs",
+        ),
     ];
     for (args, needle) in cases {
         let out = foadrc(args);

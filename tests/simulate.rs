@@ -142,8 +142,8 @@ fn continuous_reference_is_consistent() {
 #[test]
 fn simulated_behaviour_agrees_with_the_verdict() {
     // Stable loops decay, unstable ones grow (at 32 kHz, over 4 s); the 8 kHz IADRC with
-    // omega_o = 6000 (omega_o T = 0.75) diverges although the continuous loop is stable: flagged as
-    // a sampling finding, not an error.
+    // omega_o = 6000 (omega_o T = 0.75) and IFADRC with omega_o = 1600 (omega_o T = 0.2) diverge
+    // although the continuous loops are stable: flagged as sampling findings, not errors.
     let rows = foadrc::figures::behaviour_table().unwrap();
     for r in &rows {
         assert!(r.agrees, "{r:?}");
@@ -157,8 +157,9 @@ fn simulated_behaviour_agrees_with_the_verdict() {
         .filter(|r| r.sampling_finding)
         .map(|r| r.case.as_str())
         .collect();
-    assert_eq!(findings.len(), 1, "{findings:?}");
+    assert_eq!(findings.len(), 2, "{findings:?}");
     assert!(findings[0].contains("omega_o = 6000"));
+    assert!(findings[1].contains("omega_o = 1600"));
     // The margin of the near-boundary rows is small and of the right sign.
     let near = rows
         .iter()

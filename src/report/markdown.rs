@@ -266,7 +266,7 @@ pub fn render(r: &Report) -> String {
     o.push_str("### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to 1e-9 relative (`foadrc boundary`).\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
     for b in &r.boundaries {
         let crossings = if b.crossings.is_empty() {
-            "none (one verdict over the whole range)".to_string()
+            format!("none: {} over the whole range", b.verdict_at_start)
         } else {
             b.crossings
                 .iter()
@@ -322,11 +322,11 @@ pub fn render(r: &Report) -> String {
                 .join(", ")
         );
     }
-    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding.\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs |\n|---|---|---|---|---|---|---|---|\n");
+    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding. The last column is `beta1 T^mu / 2^mu` at 8 kHz for the fractional observers: their `D^mu z1` is stepped explicitly with Grünwald–Letnikov weights, whose gain at the Nyquist frequency is `(2/T)^mu`, so the step is expected to be unstable above 1 (the analogue of `beta1 T < 2` for explicit Euler).\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs | beta1 T^mu / 2^mu |\n|---|---|---|---|---|---|---|---|---|\n");
     for b in &r.behaviour {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {:.2e} -> {:.2e} | {:.2e} -> {:.2e} | {} | {} |",
+            "| {} | {} | {} | {} | {:.2e} -> {:.2e} | {:.2e} -> {:.2e} | {} | {} | {} |",
             b.controller.name().to_uppercase(),
             cell(&b.case),
             b.verdict,
@@ -336,7 +336,15 @@ pub fn render(r: &Report) -> String {
             b.envelope_8k.0,
             b.envelope_8k.1,
             if b.agrees { "yes" } else { "**no**" },
-            if b.sampling_finding { "**yes**" } else { "no" }
+            if b.sampling_finding { "**yes**" } else { "no" },
+            if b.controller == Controller::Iadrc {
+                "-".to_string()
+            } else {
+                format!(
+                    "{:.2}",
+                    b.params.beta1 * (1.0f64 / 8000.0).powf(b.mu) / 2f64.powf(b.mu)
+                )
+            }
         );
     }
     let g = &r.observer_grid;

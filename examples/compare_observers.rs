@@ -1,0 +1,173 @@
+//! Compare the three observers (IESO, FESO, IFESO) on your own plant `b0 / (s^mu + a0)`.
+//!
+//! For each controller: the stability verdict and margin, the dominant pole, how well the
+//! compensated object matches `1/s` (the MSE `e = |1 - j omega G_o|^2`), the sampled step response
+//! and its rejection of a step disturbance, and the range of gain estimates `b` that keep it stable.
+//!
+//! Run: `cargo run --release --example compare_observers -- [mu a0 b0 K omega_o fs]`
+//! (defaults: `0.6 2 3 60 300 32000`, i.e. `3 / (s^0.6 + 2)` with `K = 60`, `omega_o = 300`, 32 kHz).
+//!
+//! The sampled fractional observers (FESO, IFESO) step `D^mu z1` explicitly with Grünwald–Letnikov
+//! weights; like explicit Euler, that step is only stable for `beta1 T^mu` below about `2^mu`
+//! (the GL operator's gain at the Nyquist frequency is `(2/T)^mu`). The script prints that ratio:
+//! above 1, expect the sampled loop to diverge although the continuous loop is stable.
+use foadrc::frequency::{mismatch, Target};
+use foadrc::simulate::{simulate, Disturbance, SimConfig};
+use foadrc::stability::analyze;
+use foadrc::sweep::{boundaries, Base, Param};
+use foadrc::{Controller, Error, Order, Params};
+
+fn arg(args: &[String], i: usize, name: &'static str, default: f64) -> Result<f64, Error> {
+    match args.get(i) {
+        None => Ok(default),
+        Some(text) => text.parse().map_err(|_| Error::Parse {
+            name,
+            input: text.clone(),
+            reason: "a number".into(),
+        }),
+    }
+}
+
+fn main() -> Result<(), Error> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mu = arg(&args, 0, "mu", 0.6)?;
+    let a0 = arg(&args, 1, "a0", 2.0)?;
+    let b0 = arg(&args, 2, "b0", 3.0)?;
+    let k = arg(&args, 3, "K", 60.0)?;
+    let omega_o = arg(&args, 4, "omega_o", 300.0)?;
+    let fs = arg(&args, 5, "fs", 32000.0)?;
+    let order = Order::from_f64(mu, 100)?;
+    let params = Params::with_omega_o(a0, b0, b0, k, omega_o);
+    params.validate()?;
+    println!(
+        "plant {b0} / (s^{mu} + {a0}), mu ~ {order}, K = {k}, omega_o = {omega_o}, b = b0, {fs} Hz\n"
+    );
+    let explicit_ratio = params.beta1 * (1.0 / fs).powf(mu) / 2f64.powf(mu);
+    println!(
+        "explicit GL step indicator beta1 T^mu / 2^mu = {explicit_ratio:.3}{}\n",
+        if explicit_ratio > 1.0 {
+            " (> 1: the sampled FADRC/IFADRC will likely diverge; raise fs or lower omega_o)"
+        } else {
+            ""
+        }
+    );
+    let omegas = [1.0, 10.0, 100.0, 1000.0, 1e4];
+    println!(
+        "{:<8} {:<9} {:>12} {:>24}   e = |1 - j w G_o|^2 at w = {:?} rad/s",
+        "", "verdict", "margin (rad)", "dominant pole s", omegas
+    );
+    for c in Controller::ALL {
+        let report = analyze(c, order, &params)?;
+        let pole = report
+            .poles_s
+            .iter()
+            .max_by(|x, y| x.re.total_cmp(&y.re))
+            .map(|p| format!("{:.2} {:+.2}j", p.re, p.im))
+            .unwrap_or_else(|| "none (branch cut only)".into());
+        let e = mismatch(c, mu, &params, &omegas, Target::Integrator)?;
+        let e: Vec<String> = e.mse.iter().map(|x| format!("{x:.2e}")).collect();
+        println!(
+            "{:<8} {:<9} {:>+12.4} {:>24}   {}",
+            c.name().to_uppercase(),
+            report.verdict.to_string(),
+            report.margin.unwrap_or(f64::NAN),
+            pole,
+            e.join(" ")
+        );
+    }
+    println!(
+        "\n{:<8} {:>10} {:>14} {:>14} {:>12} {:>20} {:>16}   stable for b in",
+        "",
+        "rise (ms)",
+        "settling (ms)",
+        "overshoot (%)",
+        "ss error",
+        "disturbance peak",
+        "recovery (ms)"
+    );
+    let t_end = 0.4;
+    let t_dist = 0.2;
+    for c in Controller::ALL {
+        let mut cfg = SimConfig::paper(c);
+        cfg.mu = mu;
+        cfg.params = params;
+        cfg.fs = fs;
+        cfg.t_end = t_end;
+        // A unit step disturbance at t = 0.2 s, once the reference step has settled.
+        cfg.disturbance = Disturbance::Step {
+            t0: t_dist,
+            amplitude: 1.0,
+        };
+        let r = simulate(&cfg)?;
+        let before: Vec<f64> =
+            r.y.iter()
+                .zip(&r.t)
+                .filter(|(_, t)| **t < t_dist)
+                .map(|(y, _)| *y)
+                .collect();
+        let m = foadrc::simulate::metrics(&r.t[..before.len()], &before, 1.0);
+        let after = r.t.iter().position(|t| *t >= t_dist).unwrap_or(r.t.len());
+        let peak = r.y[after..]
+            .iter()
+            .fold(0.0f64, |p, y| p.max((y - 1.0).abs()));
+        // Recovery: last time |y - 1| exceeds 2 % after the disturbance.
+        let recovery = r.y[after..]
+            .iter()
+            .rposition(|y| (y - 1.0).abs() > 0.02)
+            .map(|i| r.t[after + i] - t_dist);
+        let ms = |t: Option<f64>| {
+            t.map(|t| format!("{:.2}", t * 1e3))
+                .unwrap_or_else(|| "-".into())
+        };
+        let base = Base {
+            mu,
+            a0,
+            b0,
+            k,
+            omega_o,
+            ..Base::default()
+        };
+        let crossings = boundaries(c, &base, Param::B, 0.01 * b0, 100.0 * b0, 300)?;
+        let b_range = if crossings.is_empty() {
+            format!("all of [{:.3}, {:.1}] tested", 0.01 * b0, 100.0 * b0)
+        } else {
+            crossings
+                .iter()
+                .map(|x| {
+                    format!(
+                        "{} -> {} at b = {:.4}",
+                        x.verdict_below, x.verdict_above, x.critical
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let diverged = !r.metrics.peak_abs.is_finite() || r.metrics.peak_abs > 1e3;
+        if diverged {
+            println!(
+                "{:<8} {:>10} {:>14} {:>14} {:>12} {:>20} {:>16}   {b_range}",
+                c.name().to_uppercase(),
+                "-",
+                "-",
+                "-",
+                "-",
+                "diverges",
+                "-"
+            );
+            continue;
+        }
+        println!(
+            "{:<8} {:>10} {:>14} {:>14} {:>12} {:>20} {:>16}   {b_range}",
+            c.name().to_uppercase(),
+            ms(m.rise_time),
+            ms(m.settling_time),
+            format!("{:.2}", m.overshoot_percent),
+            format!("{:.1e}", m.steady_state_error),
+            format!("{peak:.3e}"),
+            recovery
+                .map(|t| format!("{:.2}", t * 1e3))
+                .unwrap_or_else(|| "within 2 %".into()),
+        );
+    }
+    Ok(())
+}
