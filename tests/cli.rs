@@ -190,7 +190,13 @@ fn bad_input_gets_a_clear_message_and_nonzero_exit() {
         ),
         (&["stability", "--format", "xml"], "format"),
         (
-            &["report", "--out", "/tmp/foadrc-bad-report", "--map-points", "1"],
+            &[
+                "report",
+                "--out",
+                "/tmp/foadrc-bad-report",
+                "--map-points",
+                "1",
+            ],
             "2 <= map_points",
         ),
         (
