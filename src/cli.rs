@@ -905,12 +905,16 @@ fn execute(cli: Cli) -> Result<String> {
                     |v: Option<f64>| v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "-".into());
                 for m in &metrics {
                     text.push_str(&format!(
-                        "{:<12} {:<58} {:>10} {:>10} {:>11.3} {:>10.2e}\n",
+                        "{:<12} {:<58} {:>10} {:>10} {:>11} {:>10.2e}\n",
                         m.figure,
                         m.label,
                         opt(m.metrics.rise_time),
                         opt(m.metrics.settling_time),
-                        m.metrics.overshoot_percent,
+                        if m.metrics.peak_abs > 10.0 {
+                            "diverges".to_string()
+                        } else {
+                            format!("{:.3}", m.metrics.overshoot_percent)
+                        },
                         m.metrics.steady_state_error
                     ));
                 }

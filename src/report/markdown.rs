@@ -225,12 +225,16 @@ pub fn render(r: &Report) -> String {
     for m in &r.step_metrics {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {:.3} | {:.3e} | {:.3e} |",
+            "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} |",
             m.figure,
             cell(&m.label),
             opt(m.metrics.rise_time, |t| format!("{:.3}", t * 1e3)),
             opt(m.metrics.settling_time, |t| format!("{:.3}", t * 1e3)),
-            m.metrics.overshoot_percent,
+            if m.metrics.peak_abs > 10.0 {
+                format!("diverges ({:.1e})", m.metrics.overshoot_percent)
+            } else {
+                format!("{:.3}", m.metrics.overshoot_percent)
+            },
             m.metrics.steady_state_error,
             m.metrics.peak_abs
         );
