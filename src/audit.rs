@@ -180,6 +180,15 @@ fn set_label(mu: f64, a0: f64, b0: f64, b: f64, omega_o: f64) -> String {
     format!("mu = {mu}, a0 = {a0}, b0 = {b0}, b = {b}, omega_o = {omega_o}")
 }
 
+/// The printed eq. 15 by power of `w` for `mu = p/q = 4/5` (powers 2q+p, 2q, q+p, q, 0).
+pub const PRINTED_EQ15: [(u32, &str); 5] = [
+    (14, "b"),
+    (10, "b0*beta1 + a0*b"),
+    (9, "b*K + beta1*b - beta1*b0"),
+    (5, "a0*b*beta1 + a0*b*K + K*b0*beta1 + b0*beta2"),
+    (0, "b0*beta2*K"),
+];
+
 /// Run the audit: one row per printed equation.
 pub fn run() -> Vec<AuditRow> {
     let omega = audit_frequencies();
@@ -187,15 +196,8 @@ pub fn run() -> Vec<AuditRow> {
 
     // eq. 15: symbolic, term by term.
     let cp = CharPoly::derive(Controller::Ifadrc, Order::from_fraction(4, 5).expect("4/5"));
-    let printed15 = [
-        (14, "b"),
-        (10, "b0*beta1 + a0*b"),
-        (9, "b*K + beta1*b - beta1*b0"),
-        (5, "a0*b*beta1 + a0*b*K + K*b0*beta1 + b0*beta2"),
-        (0, "b0*beta2*K"),
-    ];
-    let agrees15 = cp.terms.len() == printed15.len()
-        && printed15.iter().all(|(p, e)| {
+    let agrees15 = cp.terms.len() == PRINTED_EQ15.len()
+        && PRINTED_EQ15.iter().all(|(p, e)| {
             cp.terms.iter().any(|t| {
                 t.power == *p && t.coefficient == SymPoly::parse(e).expect("printed eq. 15 parses")
             })

@@ -45,6 +45,14 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// Shorthand for [`Error::Io`]: what failed on which path.
+    pub fn io(path: &std::path::Path, reason: impl std::fmt::Display) -> Self {
+        Error::Io {
+            path: path.display().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+
     /// Shorthand for [`Error::InvalidParameter`].
     pub fn invalid(name: &'static str, value: impl ToString, expected: &'static str) -> Self {
         Error::InvalidParameter {

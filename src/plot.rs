@@ -108,13 +108,6 @@ fn register_fonts() {
     });
 }
 
-fn io_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 /// Something that draws itself on any plotters backend, and so can be written as PNG and SVG.
 pub trait Drawable {
     /// Pixel size.
@@ -130,16 +123,16 @@ pub trait Drawable {
     fn write_png(&self, path: &Path) -> Result<()> {
         register_fonts();
         let root = BitMapBackend::new(path, self.size()).into_drawing_area();
-        self.draw(&root).map_err(|e| io_error(path, e))?;
-        root.present().map_err(|e| io_error(path, e))
+        self.draw(&root).map_err(|e| Error::io(path, e))?;
+        root.present().map_err(|e| Error::io(path, e))
     }
 
     /// Write an SVG.
     fn write_svg(&self, path: &Path) -> Result<()> {
         register_fonts();
         let root = SVGBackend::new(path, self.size()).into_drawing_area();
-        self.draw(&root).map_err(|e| io_error(path, e))?;
-        root.present().map_err(|e| io_error(path, e))
+        self.draw(&root).map_err(|e| Error::io(path, e))?;
+        root.present().map_err(|e| Error::io(path, e))
     }
 }
 
@@ -339,8 +332,8 @@ pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> Option<String> {
 /// Write [`csv_string`] to `path`.
 pub fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()> {
     let text = csv_string(header, columns)
-        .ok_or_else(|| io_error(path, "CSV columns of unequal length"))?;
-    std::fs::write(path, text).map_err(|e| io_error(path, e))
+        .ok_or_else(|| Error::io(path, "CSV columns of unequal length"))?;
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
 /// A colour map of a scalar on a 2-D grid, with boundary lines between cells of different class.

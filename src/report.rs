@@ -364,13 +364,6 @@ impl Progress {
     }
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 fn prefixed(files: Vec<FigureFiles>, prefix: &str) -> Vec<FigureFiles> {
     files
         .into_iter()
@@ -401,11 +394,11 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         step: 0,
     };
     let fig_dir = opts.out.join("figures");
-    std::fs::create_dir_all(&fig_dir).map_err(|e| io(&fig_dir, e))?;
+    std::fs::create_dir_all(&fig_dir).map_err(|e| Error::io(&fig_dir, e))?;
     let mut figures = Vec::new();
 
     progress.next("characteristic polynomials (eq. 15)");
-    let (polynomials, eq15_agrees) = polynomial_rows();
+    let polynomials = polynomial_rows();
 
     progress.next("roots at the paper's parameters (Fig. 10)");
     let (paper_roots, fig10) = paper_roots(&fig_dir)?;
@@ -428,6 +421,9 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
 
     progress.next("audit of the printed formulas");
     let audit_rows = audit::run();
+    let eq15_agrees = audit_rows
+        .iter()
+        .any(|r| r.equation == "eq. 15" && r.agrees);
 
     progress.next("step responses (Fig. 11-14)");
     let (time_files, step_metrics) = crate::figures::time_figures(&fig_dir)?;
@@ -494,26 +490,13 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     Ok(report)
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| io(path, e))
-}
+use crate::sweep::write_atomic as write;
 
 // ---------------------------------------------------------------------------------------------
 // Derivation and roots.
 // ---------------------------------------------------------------------------------------------
 
-/// The printed eq. 15 by power of `w` for `mu = p/q = 4/5` (powers 2q+p, 2q, q+p, q, 0).
-pub const PRINTED_EQ15: [(u32, &str); 5] = [
-    (14, "b"),
-    (10, "b0*beta1 + a0*b"),
-    (9, "b*K + beta1*b - beta1*b0"),
-    (5, "a0*b*beta1 + a0*b*K + K*b0*beta1 + b0*beta2"),
-    (0, "b0*beta2*K"),
-];
-
-fn polynomial_rows() -> (Vec<PolyRow>, bool) {
+fn polynomial_rows() -> Vec<PolyRow> {
     let order = Order::from_fraction(4, 5).expect("4/5 is a valid order");
     let polys: Vec<CharPoly> = Controller::ALL
         .iter()
@@ -522,7 +505,7 @@ fn polynomial_rows() -> (Vec<PolyRow>, bool) {
     let mut powers: Vec<u32> = polys
         .iter()
         .flat_map(|cp| cp.terms.iter().map(|t| t.power))
-        .chain(PRINTED_EQ15.iter().map(|t| t.0))
+        .chain(audit::PRINTED_EQ15.iter().map(|t| t.0))
         .collect();
     powers.sort_unstable_by(|a, b| b.cmp(a));
     powers.dedup();
@@ -538,23 +521,14 @@ fn polynomial_rows() -> (Vec<PolyRow>, bool) {
                     .map(|t| t.coefficient.to_string())
                     .unwrap_or_default()
             }),
-            printed_eq15: PRINTED_EQ15
+            printed_eq15: audit::PRINTED_EQ15
                 .iter()
                 .find(|t| t.0 == power)
                 .map(|t| t.1.to_string())
                 .unwrap_or_default(),
         })
         .collect();
-    let ifadrc = &polys[2];
-    let agrees = ifadrc.terms.len() == PRINTED_EQ15.len()
-        && PRINTED_EQ15.iter().all(|(p, e)| {
-            let printed = crate::symbolic::SymPoly::parse(e).expect("printed eq. 15 parses");
-            ifadrc
-                .terms
-                .iter()
-                .any(|t| t.power == *p && t.coefficient == printed)
-        });
-    (rows, agrees)
+    rows
 }
 
 fn relative_residual(poly: &crate::SparsePoly, re: f64, im: f64) -> f64 {
@@ -1069,14 +1043,14 @@ struct LoadedSpec {
 fn load_specs(opts: &ReportOptions) -> Result<Vec<LoadedSpec>> {
     let dir = &opts.analysis_dir;
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| io(dir, e))?
+        .map_err(|e| Error::io(dir, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     paths.sort();
     let mut out = Vec::new();
     for path in paths {
-        let text = std::fs::read_to_string(&path).map_err(|e| io(&path, e))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
         let mut spec = SweepSpec::from_toml(&text, &path.display().to_string())?;
         if let Some(n) = opts.map_points {
             spec.axes = spec.axes.iter().map(|a| resample(a, n)).collect();
@@ -1097,7 +1071,7 @@ fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<Vec<MapSumma
         let sweep_dir = opts.out.join("sweeps").join(&name);
         if sweep_dir.exists() {
             // Stale chunks of an earlier, different grid must not mix with this run.
-            std::fs::remove_dir_all(&sweep_dir).map_err(|e| io(&sweep_dir, e))?;
+            std::fs::remove_dir_all(&sweep_dir).map_err(|e| Error::io(&sweep_dir, e))?;
         }
         let summary = sweep::run(
             &spec,
@@ -1122,11 +1096,11 @@ fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<Vec<MapSumma
         // table replaces both.
         let chunks = sweep_dir.join("chunks");
         if chunks.exists() {
-            std::fs::remove_dir_all(&chunks).map_err(|e| io(&chunks, e))?;
+            std::fs::remove_dir_all(&chunks).map_err(|e| Error::io(&chunks, e))?;
         }
         let json = sweep_dir.join("sweep.json");
         if json.exists() {
-            std::fs::remove_file(&json).map_err(|e| io(&json, e))?;
+            std::fs::remove_file(&json).map_err(|e| Error::io(&json, e))?;
         }
         out.push(MapSummary {
             description: spec_description(&text),

@@ -781,13 +781,6 @@ pub struct RunSummary {
     pub csv: Option<String>,
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
-}
-
 fn chunk_path(dir: &Path, chunk: u64) -> PathBuf {
     dir.join("chunks").join(format!("chunk-{chunk:06}.csv"))
 }
@@ -899,10 +892,11 @@ fn progress_bar(show: bool, n: u64) -> indicatif::ProgressBar {
     bar
 }
 
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
+/// Write `text` to `path` through a temporary file and a rename: readers never see a half file.
+pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<()> {
     let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| io(path, e))
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 
 fn spec_json(spec: &SweepSpec) -> String {
@@ -910,12 +904,12 @@ fn spec_json(spec: &SweepSpec) -> String {
 }
 
 fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool) -> Result<()> {
-    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| io(dir, e))?;
+    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| Error::io(dir, e))?;
     let spec_path = dir.join("spec.json");
     let wanted = spec_json(spec);
     match std::fs::read_to_string(&spec_path) {
         Ok(existing) if existing == wanted => Ok(()),
-        Ok(_) if resume => Err(io(
+        Ok(_) if resume => Err(Error::io(
             &spec_path,
             "--resume: this directory holds a different sweep (spec.json differs)",
         )),
@@ -947,7 +941,7 @@ fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
     let mut csv = spec.header() + "\n";
     for c in 0..spec.chunk_count() {
         let p = chunk_path(dir, c);
-        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| io(&p, e))?);
+        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
     }
     Ok(csv)
 }
@@ -999,14 +993,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
         Error::invalid("merge", "no directories", "one or more shard directories")
     })?;
     let spec_text = std::fs::read_to_string(first.join("spec.json"))
-        .map_err(|e| io(&first.join("spec.json"), e))?;
+        .map_err(|e| Error::io(&first.join("spec.json"), e))?;
     let spec: SweepSpec =
-        serde_json::from_str(&spec_text).map_err(|e| io(&first.join("spec.json"), e))?;
+        serde_json::from_str(&spec_text).map_err(|e| Error::io(&first.join("spec.json"), e))?;
     for d in dirs {
         let t = std::fs::read_to_string(d.join("spec.json"))
-            .map_err(|e| io(&d.join("spec.json"), e))?;
+            .map_err(|e| Error::io(&d.join("spec.json"), e))?;
         if t != spec_text {
-            return Err(io(
+            return Err(Error::io(
                 &d.join("spec.json"),
                 "belongs to a different sweep than the first directory",
             ));
@@ -1022,9 +1016,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
             )
         })?;
         let p = chunk_path(holder, c);
-        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| io(&p, e))?);
+        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
     }
-    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     write_atomic(&out.join("spec.json"), &spec_text)?;
     write_atomic(&out.join("sweep.csv"), &csv)?;
     write_json_table(out, &csv, spec.total_rows())?;
