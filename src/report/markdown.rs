@@ -243,6 +243,9 @@ pub fn render(r: &Report) -> String {
 
     // 6. Maps.
     o.push_str("## 6. Stability maps and critical boundaries\n\n");
+    if r.maps.is_empty() {
+        o.push_str("No sweep specs (`*.toml`) in the analysis directory: no maps.\n\n");
+    }
     for m in &r.maps {
         let _ = writeln!(
             o,
