@@ -7,12 +7,11 @@
 //! Run: `cargo run --release --example compare_observers -- [mu a0 b0 K omega_o fs]`
 //! (defaults: `0.6 2 3 60 300 32000`, i.e. `3 / (s^0.6 + 2)` with `K = 60`, `omega_o = 300`, 32 kHz).
 //!
-//! The sampled fractional observers (FESO, IFESO) step `D^mu z1` explicitly with Grünwald–Letnikov
-//! weights; like explicit Euler, that step is only stable for `beta1 T^mu` below about `2^mu`
-//! (the GL operator's gain at the Nyquist frequency is `(2/T)^mu`). The script prints that ratio:
-//! above 1, expect the sampled loop to diverge although the continuous loop is stable.
+//! The continuous verdict does not cover the sampled controller: the script also finds, for each
+//! controller, the largest omega_o at which the sampled loop still behaves at this fs
+//! (`sampled_omega_o_limit`), so a diverging step response comes with its explanation.
 use foadrc::frequency::{mismatch, Target};
-use foadrc::simulate::{simulate, Disturbance, SimConfig};
+use foadrc::simulate::{sampled_omega_o_limit, simulate, Disturbance, SimConfig};
 use foadrc::stability::analyze;
 use foadrc::sweep::{boundaries, Base, Param};
 use foadrc::{Controller, Error, Order, Params};
@@ -41,15 +40,6 @@ fn main() -> Result<(), Error> {
     params.validate()?;
     println!(
         "plant {b0} / (s^{mu} + {a0}), mu ~ {order}, K = {k}, omega_o = {omega_o}, b = b0, {fs} Hz\n"
-    );
-    let explicit_ratio = params.beta1 * (1.0 / fs).powf(mu) / 2f64.powf(mu);
-    println!(
-        "explicit GL step indicator beta1 T^mu / 2^mu = {explicit_ratio:.3}{}\n",
-        if explicit_ratio > 1.0 {
-            " (> 1: the sampled FADRC/IFADRC will likely diverge; raise fs or lower omega_o)"
-        } else {
-            ""
-        }
     );
     let omegas = [1.0, 10.0, 100.0, 1000.0, 1e4];
     println!(
@@ -168,6 +158,25 @@ fn main() -> Result<(), Error> {
                 .map(|t| format!("{:.2}", t * 1e3))
                 .unwrap_or_else(|| "within 2 %".into()),
         );
+    }
+    println!("\nsampled-loop limit at {fs} Hz (omega_o scanned 10..1e5, 1 s runs):");
+    for c in Controller::ALL {
+        let mut cfg = SimConfig::paper(c);
+        cfg.mu = mu;
+        cfg.params = params;
+        cfg.fs = fs;
+        cfg.t_end = 1.0;
+        let limit = sampled_omega_o_limit(&cfg, (10.0, 1e5), 17, 6)?;
+        match (limit.last_good, limit.first_bad) {
+            (_, None) => println!("  {:<8} behaves up to omega_o = 1e5", c.name().to_uppercase()),
+            (good, Some(bad)) => println!(
+                "  {:<8} behaves up to omega_o = {}, not from {bad:.1} (omega_o T = {:.3}; continuous loop there: {})",
+                c.name().to_uppercase(),
+                good.map(|g| format!("{g:.1}")).unwrap_or_else(|| "-".into()),
+                bad / fs,
+                limit.continuous_verdict_at_bad.map(|v| v.to_string()).unwrap_or_default()
+            ),
+        }
     }
     Ok(())
 }

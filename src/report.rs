@@ -335,6 +335,8 @@ pub struct Report {
     pub observer_grid: ObserverGrid,
     /// Root-count cross-check.
     pub count_check: CountCheck,
+    /// Where the sampled loops (paper parameters) stop working as omega_o grows, at 8 and 16 kHz.
+    pub sampled_limits: Vec<crate::simulate::SampledLimit>,
     /// Sweep maps.
     pub maps: Vec<MapSummary>,
     /// Critical boundaries.
@@ -430,13 +432,15 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     figures.extend(prefixed(time_files, "figures"));
     write_metrics_csv(&fig_dir.join("step_metrics.csv"), &step_metrics)?;
 
-    progress.next("verification: plant, sampled vs continuous, verdict vs simulation");
+    progress
+        .next("verification: plant, sampled vs continuous, verdict vs simulation, sampled limits");
     // Independent computations: run side by side (results do not depend on the order).
-    let (first, behaviour) = rayon::join(
+    let (first, (behaviour, sampled_limits)) = rayon::join(
         || -> Result<_> { Ok((plant_checks()?, crate::figures::convergence_table()?)) },
-        crate::figures::behaviour_table,
+        || rayon::join(crate::figures::behaviour_table, sampled_limits),
     );
-    let ((plant_checks, convergence), behaviour) = (first?, behaviour?);
+    let ((plant_checks, convergence), behaviour, sampled_limits) =
+        (first?, behaviour?, sampled_limits?);
 
     progress.next("verification: Theorem 1 grid, root counts");
     let (observer_grid, count_check) = rayon::join(observer_grid, count_check);
@@ -471,6 +475,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         behaviour,
         observer_grid,
         count_check,
+        sampled_limits,
         maps,
         boundaries,
         figures,
@@ -894,6 +899,28 @@ fn plant_checks() -> Result<Vec<PlantCheck>> {
         });
     }
     Ok(out)
+}
+
+/// Range, scan points and bisections of the sampled-limit search.
+const SAMPLED_RANGE: (f64, f64, usize, usize) = (100.0, 10_000.0, 21, 8);
+
+fn sampled_limits() -> Result<Vec<crate::simulate::SampledLimit>> {
+    use crate::simulate::{sampled_omega_o_limit, SimConfig};
+    use rayon::prelude::*;
+    let cases: Vec<(Controller, f64)> = [8000.0, 16000.0]
+        .iter()
+        .flat_map(|&fs| Controller::ALL.iter().map(move |&c| (c, fs)))
+        .collect();
+    cases
+        .into_par_iter()
+        .map(|(c, fs)| {
+            let mut cfg = SimConfig::paper(c);
+            cfg.fs = fs;
+            cfg.t_end = 1.0;
+            let (lo, hi, points, bisections) = SAMPLED_RANGE;
+            sampled_omega_o_limit(&cfg, (lo, hi), points, bisections)
+        })
+        .collect()
 }
 
 fn observer_grid() -> Result<ObserverGrid> {

@@ -130,6 +130,7 @@ fn every_linked_file_exists_and_every_figure_is_shown() {
         "### 7.3 Stability verdict against simulated behaviour",
         "### 7.4 Theorem 1 on a grid",
         "### 7.5 Root counts: eigenvalues against the argument principle",
+        "### 7.6 Where the sampled loops stop working",
     ] {
         assert!(md.contains(heading), "missing: {heading}");
     }
@@ -299,6 +300,17 @@ fn numbers_in_the_report_are_the_librarys() {
     assert_eq!(line.crossings, fresh);
     assert!(!fresh.is_empty());
     assert!(md.contains(&format!("{:.9e}", fresh[0].critical)));
+    // The sampled limit of the IFADRC at 8 kHz against a fresh search with the report's settings.
+    let shown = report
+        .sampled_limits
+        .iter()
+        .find(|l| l.controller == Controller::Ifadrc && l.fs == 8000.0)
+        .unwrap();
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.t_end = 1.0;
+    let fresh = foadrc::simulate::sampled_omega_o_limit(&cfg, (100.0, 10_000.0), 21, 8).unwrap();
+    assert_eq!(shown, &fresh);
+    assert!(md.contains(&format!("{:.1}", fresh.first_bad.unwrap())));
     // The verification tables pass their own tolerances.
     assert!(report.plant_checks.iter().all(|c| c.passes));
     assert!(report.behaviour.iter().all(|b| b.agrees));

@@ -259,3 +259,45 @@ fn paper_step_responses_snapshot() {
     }
     insta::assert_snapshot!("fig11_gl_8khz", out);
 }
+
+#[test]
+fn sampled_omega_o_limit_brackets_a_sampling_failure() {
+    use foadrc::simulate::{sampled_behaves, sampled_omega_o_limit};
+    // IFADRC on the paper's plant at 8 kHz: the continuous loop is stable for every omega_o here,
+    // the sampled one stops working near omega_o T ~ 0.1 (report section 7.6).
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.t_end = 0.5;
+    let limit = sampled_omega_o_limit(&cfg, (100.0, 10_000.0), 11, 8).unwrap();
+    let (good, bad) = (limit.last_good.unwrap(), limit.first_bad.unwrap());
+    // The bracket after 8 bisections of one log step (a factor 10^(2/10)): 1.585^(1/256).
+    assert!(bad > good && bad / good < 1.0019, "{good} .. {bad}");
+    assert!(
+        (0.05..0.2).contains(&(bad / cfg.fs)),
+        "omega_o T = {}",
+        bad / 8000.0
+    );
+    assert_eq!(limit.continuous_verdict_at_bad, Some(Verdict::Stable));
+    // Independent re-checks of both ends, and the failure is the sampling's: at 32 kHz the same
+    // loop behaves.
+    let at = |omega_o: f64, fs: f64| {
+        let mut c = cfg.clone();
+        c.fs = fs;
+        c.params = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, omega_o);
+        sampled_behaves(&c).unwrap()
+    };
+    assert!(at(good, 8000.0));
+    assert!(!at(bad, 8000.0));
+    assert!(at(bad, 32000.0));
+    // The scan stopped at its first failure and every earlier point behaved.
+    let (last, rest) = limit.scan.split_last().unwrap();
+    assert!(!last.1 && rest.iter().all(|p| p.1));
+    // A range without failure: the paper's omega_o and below.
+    let none = sampled_omega_o_limit(&cfg, (100.0, 400.0), 3, 4).unwrap();
+    assert_eq!(none.first_bad, None);
+    assert_eq!(none.continuous_verdict_at_bad, None);
+    // Bad input.
+    let e = sampled_omega_o_limit(&cfg, (0.0, 10.0), 5, 2).unwrap_err();
+    assert!(e.to_string().contains("omega_o range"), "{e}");
+    let e = sampled_omega_o_limit(&cfg, (1.0, 10.0), 1, 2).unwrap_err();
+    assert!(e.to_string().contains("points"), "{e}");
+}

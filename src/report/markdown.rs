@@ -329,11 +329,11 @@ pub fn render(r: &Report) -> String {
                 .join(", ")
         );
     }
-    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding. The last column is `beta1 T^mu / 2^mu` at 8 kHz for the fractional observers: their `D^mu z1` is stepped explicitly with Grünwald–Letnikov weights, whose gain at the Nyquist frequency is `(2/T)^mu`, so the step is expected to be unstable above 1 (the analogue of `beta1 T < 2` for explicit Euler).\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs | beta1 T^mu / 2^mu |\n|---|---|---|---|---|---|---|---|---|\n");
+    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding. Section 7.6 locates where this happens.\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs |\n|---|---|---|---|---|---|---|---|\n");
     for b in &r.behaviour {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {:.2e} -> {:.2e} | {:.2e} -> {:.2e} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {:.2e} -> {:.2e} | {:.2e} -> {:.2e} | {} | {} |",
             b.controller.name().to_uppercase(),
             cell(&b.case),
             b.verdict,
@@ -343,15 +343,7 @@ pub fn render(r: &Report) -> String {
             b.envelope_8k.0,
             b.envelope_8k.1,
             if b.agrees { "yes" } else { "**no**" },
-            if b.sampling_finding { "**yes**" } else { "no" },
-            if b.controller == Controller::Iadrc {
-                "-".to_string()
-            } else {
-                format!(
-                    "{:.2}",
-                    b.params.beta1 * (1.0f64 / 8000.0).powf(b.mu) / 2f64.powf(b.mu)
-                )
-            }
+            if b.sampling_finding { "**yes**" } else { "no" }
         );
     }
     let g = &r.observer_grid;
@@ -375,6 +367,25 @@ pub fn render(r: &Report) -> String {
         },
         cc.max_relative_residual
     );
+
+    o.push_str("### 7.6 Where the sampled loops stop working\n\nThe paper's loop (`mu = 0.8`, `a0 = 10`, `b0 = b = 1`, `K = 150`) with the observer bandwidth raised: the continuous loop stays stable (Section 6), the sampled one (explicit Euler + Grünwald–Letnikov) does not. Each run is 1 s; a run *behaves* unless it diverges: a non-finite sample, `|y| >= 10`, or an error envelope over the last 10 % above 1e-6 and more than twice that over 50-60 %. Scan of 21 log-spaced `omega_o` in 100..10000, then 8 bisections.\n\n| controller | fs (Hz) | last omega_o that behaves | first that does not | omega_o T there | continuous verdict there |\n|---|---|---|---|---|---|\n");
+    for l in &r.sampled_limits {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {} |",
+            l.controller.name().to_uppercase(),
+            l.fs,
+            opt(l.last_good, |w| format!("{w:.1}")),
+            l.first_bad
+                .map(|w| format!("{w:.1}"))
+                .unwrap_or_else(|| "none up to 10000".into()),
+            opt(l.first_bad, |w| format!("{:.3}", w / l.fs)),
+            l.continuous_verdict_at_bad
+                .map(|v| v.to_string())
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    o.push('\n');
 
     o.push_str("## 8. Reproduce\n\n```sh\ncargo run --release -- report --out reports\n```\n\nSingle analyses: `foadrc derive`, `stability`, `bode`, `mse`, `audit`, `figures`, `simulate`, `sweep`, `boundary`, `tune` (see the repository README).\n");
     o
