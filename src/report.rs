@@ -405,6 +405,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     progress.next("roots at the paper's parameters (Fig. 10)");
     let (paper_roots, fig10) = paper_roots(&fig_dir)?;
     figures.push(fig10);
+    figures.push(root_locus(&fig_dir)?);
 
     progress.next("frequency figures (Fig. 4-9) and their numbers");
     figures.extend(prefixed(
@@ -655,6 +656,90 @@ fn paper_roots(dir: &Path) -> Result<(Vec<RootSummary>, FigureFiles)> {
             svg: "figures/fig10.svg".into(),
         },
     ))
+}
+
+/// Gains of the root locus: 1 to 1e4, log-spaced.
+const LOCUS_GAINS: usize = 121;
+
+/// Fig. 10 as the paper titles it, a root locus: the roots in `w` of each loop as `K` runs over
+/// 1..1e4 (omega_o = 400, the rest as in Section V), and the margin against `K`.
+fn root_locus(dir: &Path) -> Result<FigureFiles> {
+    let order = Order::from_fraction(4, 5)?;
+    let threshold = order.sector_threshold();
+    let gains: Vec<f64> = (0..LOCUS_GAINS)
+        .map(|i| 10f64.powf(4.0 * i as f64 / (LOCUS_GAINS - 1) as f64))
+        .collect();
+    let mut csv = String::from("controller,K,re_w,im_w,margin_rad\n");
+    let mut panels = Vec::new();
+    let mut margin_panel = Panel {
+        title: "Stability margin min |arg w| - pi/(2q) against K (omega_o = 400)".into(),
+        x_label: "K".into(),
+        y_label: "margin (rad)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    for c in Controller::ALL {
+        let cp = CharPoly::derive(c, order);
+        let (mut re, mut im, mut margins) = (Vec::new(), Vec::new(), Vec::new());
+        let mut radius: f64 = 0.0;
+        for &k in &gains {
+            let mut p = Params::paper();
+            p.k = k;
+            let rep = crate::stability::analyze_with(&cp, &p, Method::Companion)?;
+            let margin = rep.margin.unwrap_or(f64::NAN);
+            margins.push(margin);
+            for r in &rep.roots {
+                csv.push_str(&format!("{},{k},{},{},{margin}\n", c.name(), r.re, r.im));
+                re.push(r.re);
+                im.push(r.im);
+                radius = radius.max(r.re.hypot(r.im));
+            }
+        }
+        let mut panel = Panel {
+            title: format!(
+                "{}: roots in w for K = 1..1e4 (omega_o = 400, mu = 4/5)",
+                c.name().to_uppercase()
+            ),
+            x_label: "Re w".into(),
+            y_label: "Im w".into(),
+            ..Panel::default()
+        };
+        panel
+            .series
+            .push(Series::markers("roots, K = 1..1e4", re, im));
+        let paper = analyze(c, order, &Params::paper())?;
+        panel.series.push(Series::markers(
+            "K = 150 (Section V)",
+            paper.roots.iter().map(|r| r.re).collect(),
+            paper.roots.iter().map(|r| r.im).collect(),
+        ));
+        let (x, y) = (threshold.cos() * radius, threshold.sin() * radius);
+        panel.series.push(Series::dashed(
+            "sector boundary |arg w| = pi/(2q)",
+            vec![x, 0.0, x],
+            vec![y, 0.0, -y],
+        ));
+        panels.push(panel);
+        margin_panel
+            .series
+            .push(Series::new(c.name().to_uppercase(), gains.clone(), margins));
+    }
+    panels.push(margin_panel);
+    let fig = Figure {
+        height: 520 * panels.len() as u32,
+        panels,
+        width: 1000,
+    };
+    fig.write_png(&dir.join("fig10_locus.png"))?;
+    fig.write_svg(&dir.join("fig10_locus.svg"))?;
+    write(&dir.join("fig10_locus.csv"), &csv)?;
+    Ok(FigureFiles {
+        id: "fig10_locus".into(),
+        caption: "Fig. 10 as a root locus: the roots in w of the three loops for K = 1..1e4 (121 log-spaced gains; omega_o = 400, a0 = 10, b0 = b = 1, mu = 4/5), the Section V roots marked, and the margin against K".into(),
+        csv: "figures/fig10_locus.csv".into(),
+        png: "figures/fig10_locus.png".into(),
+        svg: "figures/fig10_locus.svg".into(),
+    })
 }
 
 // ---------------------------------------------------------------------------------------------

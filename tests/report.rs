@@ -78,6 +78,7 @@ fn every_linked_file_exists_and_every_figure_is_shown() {
         "fig8",
         "fig9",
         "fig10",
+        "fig10_locus",
         "fig11",
         "fig11_cfe5",
         "fig12",

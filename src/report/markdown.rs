@@ -139,6 +139,10 @@ pub fn render(r: &Report) -> String {
             s.principal_poles
         );
     }
+    if let Some(f) = find(r, "fig10_locus") {
+        o.push('\n');
+        figure(&mut o, f);
+    }
     o.push_str("\nA loop without poles on the principal sheet (`|arg w| < pi/q`) has no exponential modes: its response comes from the branch cut of `s^mu` alone and approaches the reference algebraically (slowly), as the FADRC does in Fig. 11.\n\n");
 
     // 3. Frequency.
