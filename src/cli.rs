@@ -219,7 +219,7 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Write the paper's figures (Fig. 4-9 frequency domain, Fig. 11-14 time domain) as CSV, PNG, SVG.
+    /// Write the paper's figures (Fig. 4-9 frequency domain, Fig. 10 roots, Fig. 11-14 time domain) as CSV, PNG, SVG.
     Figures {
         /// Output directory.
         #[arg(long, default_value = "reports/figures")]
@@ -270,10 +270,12 @@ enum Command {
 /// Figure sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FigureSet {
-    /// Fig. 4-9 and 11-14.
+    /// Fig. 4-14.
     All,
     /// Fig. 4-9.
     Frequency,
+    /// Fig. 10: the roots at the paper's parameters and the root locus over K.
+    Roots,
     /// Fig. 11-14.
     Time,
 }
@@ -891,10 +893,13 @@ fn execute(cli: Cli) -> Result<String> {
         Command::Figures { out, only } => {
             let mut files = Vec::new();
             let mut text = String::new();
-            if only != FigureSet::Time {
+            if matches!(only, FigureSet::All | FigureSet::Frequency) {
                 files.extend(crate::figures::frequency_figures(&out)?);
             }
-            if only != FigureSet::Frequency {
+            if matches!(only, FigureSet::All | FigureSet::Roots) {
+                files.extend(crate::figures::root_figures(&out)?);
+            }
+            if matches!(only, FigureSet::All | FigureSet::Time) {
                 let (f, metrics) = crate::figures::time_figures(&out)?;
                 files.extend(f);
                 text.push_str(&format!(
@@ -919,7 +924,7 @@ fn execute(cli: Cli) -> Result<String> {
                     ));
                 }
             }
-            if only != FigureSet::Frequency {
+            if matches!(only, FigureSet::All | FigureSet::Time) {
                 text.push_str(
                     "\nsampled (GL) vs continuous closed loop, max |y - y_c| over 40 ms:\n",
                 );

@@ -1,10 +1,13 @@
 //! The paper's figures as data (CSV) and pictures (PNG, SVG): an edge module over the analyses.
 
+use crate::charpoly::CharPoly;
 use crate::charpoly::Params;
 use crate::error::{Error, Result};
 use crate::frequency::{mismatch, response, Grid, Object, Target};
 use crate::model::Controller;
+use crate::order::Order;
 use crate::plot::{write_csv, Drawable, Figure, Panel, Series, Style};
+use crate::stability::analyze;
 use serde::Serialize;
 use std::path::Path;
 
@@ -743,4 +746,178 @@ pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
         .collect()
 }
 
-use crate::order::Order;
+// ---------------------------------------------------------------------------------------------
+// Fig. 10: roots at the paper's parameters and the root locus over K.
+// ---------------------------------------------------------------------------------------------
+
+/// Fig. 10 twice: the roots in `w` of the three loops at the paper's parameters with the sector
+/// (`fig10`), and the root locus over `K` with the margin against `K` (`fig10_locus`).
+pub fn root_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    Ok(vec![paper_root_plot(dir)?, root_locus(dir)?])
+}
+
+fn paper_root_plot(dir: &Path) -> Result<FigureFiles> {
+    let order = Order::from_fraction(4, 5)?;
+    let params = Params::paper();
+    let mut csv = String::from("controller,re_w,im_w,abs_arg_w,margin_rad,error_bound\n");
+    let mut plane = Panel {
+        title: "Fig. 10: roots of the characteristic polynomials in w = s^(1/5) (paper, Section V)"
+            .into(),
+        x_label: "Re w".into(),
+        y_label: "Im w".into(),
+        ..Panel::default()
+    };
+    let mut angle = Panel {
+        title: "|arg w| against |w|: stable above pi/(2q) = 0.314 rad".into(),
+        x_label: "|w|".into(),
+        y_label: "|arg w| (rad)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    let mut radius: f64 = 0.0;
+    let mut modulus = (f64::INFINITY, 0.0f64);
+    for c in Controller::ALL {
+        let rep = analyze(c, order, &params)?;
+        let label = c.name().to_uppercase();
+        for r in &rep.roots {
+            csv.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                c.name(),
+                r.re,
+                r.im,
+                r.abs_arg,
+                r.abs_arg - rep.threshold,
+                r.error_bound
+            ));
+            let m = r.re.hypot(r.im);
+            radius = radius.max(m);
+            modulus = (modulus.0.min(m), modulus.1.max(m));
+        }
+        plane.series.push(Series::markers(
+            label.clone(),
+            rep.roots.iter().map(|r| r.re).collect(),
+            rep.roots.iter().map(|r| r.im).collect(),
+        ));
+        angle.series.push(Series::markers(
+            label,
+            rep.roots.iter().map(|r| r.re.hypot(r.im)).collect(),
+            rep.roots.iter().map(|r| r.abs_arg).collect(),
+        ));
+    }
+    let threshold = order.sector_threshold();
+    let reach = 1.1 * radius;
+    for (name, phi) in [
+        ("sector boundary |arg w| = pi/(2q)", threshold),
+        ("principal sheet |arg w| = pi/q", 2.0 * threshold),
+    ] {
+        let (x, y) = (phi.cos() * reach, phi.sin() * reach);
+        plane
+            .series
+            .push(Series::dashed(name, vec![x, 0.0, x], vec![y, 0.0, -y]));
+    }
+    angle.series.push(Series::dashed(
+        "pi/(2q)",
+        vec![modulus.0 * 0.9, modulus.1 * 1.1],
+        vec![threshold; 2],
+    ));
+    let fig = Figure {
+        panels: vec![plane, angle],
+        width: 1000,
+        height: 1300,
+    };
+    fig.write_png(&dir.join("fig10.png"))?;
+    fig.write_svg(&dir.join("fig10.svg"))?;
+    crate::sweep::write_atomic(&dir.join("fig10.csv"), &csv)?;
+    Ok(FigureFiles {
+            id: "fig10".into(),
+            caption: "Fig. 10: roots in w of the three loops at the paper's parameters (mu = 4/5, a0 = 10, b0 = b = 1, K = 150, omega_o = 400) with the sector |arg w| = pi/10".into(),
+            csv: "fig10.csv".into(),
+            png: "fig10.png".into(),
+            svg: "fig10.svg".into(),
+        })
+}
+
+/// Gains of the root locus: 1 to 1e4, log-spaced.
+const LOCUS_GAINS: usize = 121;
+
+/// Fig. 10 as the paper titles it, a root locus: the roots in `w` of each loop as `K` runs over
+/// 1..1e4 (omega_o = 400, the rest as in Section V), and the margin against `K`.
+fn root_locus(dir: &Path) -> Result<FigureFiles> {
+    let order = Order::from_fraction(4, 5)?;
+    let threshold = order.sector_threshold();
+    let gains: Vec<f64> = (0..LOCUS_GAINS)
+        .map(|i| 10f64.powf(4.0 * i as f64 / (LOCUS_GAINS - 1) as f64))
+        .collect();
+    let mut csv = String::from("controller,K,re_w,im_w,margin_rad\n");
+    let mut panels = Vec::new();
+    let mut margin_panel = Panel {
+        title: "Stability margin min |arg w| - pi/(2q) against K (omega_o = 400)".into(),
+        x_label: "K".into(),
+        y_label: "margin (rad)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    for c in Controller::ALL {
+        let cp = CharPoly::derive(c, order);
+        let (mut re, mut im, mut margins) = (Vec::new(), Vec::new(), Vec::new());
+        let mut radius: f64 = 0.0;
+        for &k in &gains {
+            let mut p = Params::paper();
+            p.k = k;
+            let rep = crate::stability::analyze_with(&cp, &p, crate::roots::Method::Companion)?;
+            let margin = rep.margin.unwrap_or(f64::NAN);
+            margins.push(margin);
+            for r in &rep.roots {
+                csv.push_str(&format!("{},{k},{},{},{margin}\n", c.name(), r.re, r.im));
+                re.push(r.re);
+                im.push(r.im);
+                radius = radius.max(r.re.hypot(r.im));
+            }
+        }
+        let mut panel = Panel {
+            title: format!(
+                "{}: roots in w for K = 1..1e4 (omega_o = 400, mu = 4/5)",
+                c.name().to_uppercase()
+            ),
+            x_label: "Re w".into(),
+            y_label: "Im w".into(),
+            ..Panel::default()
+        };
+        panel
+            .series
+            .push(Series::markers("roots, K = 1..1e4", re, im));
+        let paper = analyze(c, order, &Params::paper())?;
+        panel.series.push(Series::markers(
+            "K = 150 (Section V)",
+            paper.roots.iter().map(|r| r.re).collect(),
+            paper.roots.iter().map(|r| r.im).collect(),
+        ));
+        let (x, y) = (threshold.cos() * radius, threshold.sin() * radius);
+        panel.series.push(Series::dashed(
+            "sector boundary |arg w| = pi/(2q)",
+            vec![x, 0.0, x],
+            vec![y, 0.0, -y],
+        ));
+        panels.push(panel);
+        margin_panel
+            .series
+            .push(Series::new(c.name().to_uppercase(), gains.clone(), margins));
+    }
+    panels.push(margin_panel);
+    let fig = Figure {
+        height: 520 * panels.len() as u32,
+        panels,
+        width: 1000,
+    };
+    fig.write_png(&dir.join("fig10_locus.png"))?;
+    fig.write_svg(&dir.join("fig10_locus.svg"))?;
+    crate::sweep::write_atomic(&dir.join("fig10_locus.csv"), &csv)?;
+    Ok(FigureFiles {
+        id: "fig10_locus".into(),
+        caption: "Fig. 10 as a root locus: the roots in w of the three loops for K = 1..1e4 (121 log-spaced gains; omega_o = 400, a0 = 10, b0 = b = 1, mu = 4/5), the Section V roots marked, and the margin against K".into(),
+        csv: "fig10_locus.csv".into(),
+        png: "fig10_locus.png".into(),
+        svg: "fig10_locus.svg".into(),
+    })
+}

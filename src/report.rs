@@ -21,7 +21,6 @@ use crate::figures::{BehaviourRow, ConvergenceRow, CurveMetrics, FigureFiles};
 use crate::frequency::{mismatch, response, Object, Target};
 use crate::model::Controller;
 use crate::order::Order;
-use crate::plot::{Drawable, Figure, Panel, Series};
 use crate::roots::Method;
 use crate::stability::{analyze, analyze_polynomial, Verdict};
 use crate::sweep::{self, Axis, Base, Crossing, Param, RunOptions, Spacing, SweepSpec};
@@ -403,9 +402,8 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     let polynomials = polynomial_rows();
 
     progress.next("roots at the paper's parameters (Fig. 10)");
-    let (paper_roots, fig10) = paper_roots(&fig_dir)?;
-    figures.push(fig10);
-    figures.push(root_locus(&fig_dir)?);
+    let paper_roots = paper_roots()?;
+    figures.extend(prefixed(crate::figures::root_figures(&fig_dir)?, "figures"));
 
     progress.next("frequency figures (Fig. 4-9) and their numbers");
     figures.extend(prefixed(
@@ -571,175 +569,19 @@ fn summarize(rep: &crate::stability::StabilityReport, poly: &crate::SparsePoly) 
     }
 }
 
-fn paper_roots(dir: &Path) -> Result<(Vec<RootSummary>, FigureFiles)> {
+fn paper_roots() -> Result<Vec<RootSummary>> {
     let order = Order::from_fraction(4, 5)?;
     let params = Params::paper();
-    let mut summaries = Vec::new();
-    let mut csv = String::from("controller,re_w,im_w,abs_arg_w,margin_rad,error_bound\n");
-    let mut plane = Panel {
-        title: "Fig. 10: roots of the characteristic polynomials in w = s^(1/5) (paper, Section V)"
-            .into(),
-        x_label: "Re w".into(),
-        y_label: "Im w".into(),
-        ..Panel::default()
-    };
-    let mut angle = Panel {
-        title: "|arg w| against |w|: stable above pi/(2q) = 0.314 rad".into(),
-        x_label: "|w|".into(),
-        y_label: "|arg w| (rad)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    let mut radius: f64 = 0.0;
-    let mut modulus = (f64::INFINITY, 0.0f64);
-    for c in Controller::ALL {
-        let rep = analyze(c, order, &params)?;
-        let poly = CharPoly::derive(c, order).numeric(&params);
-        summaries.push(summarize(&rep, &poly));
-        let label = c.name().to_uppercase();
-        for r in &rep.roots {
-            csv.push_str(&format!(
-                "{},{},{},{},{},{}\n",
-                c.name(),
-                r.re,
-                r.im,
-                r.abs_arg,
-                r.abs_arg - rep.threshold,
-                r.error_bound
-            ));
-            let m = r.re.hypot(r.im);
-            radius = radius.max(m);
-            modulus = (modulus.0.min(m), modulus.1.max(m));
-        }
-        plane.series.push(Series::markers(
-            label.clone(),
-            rep.roots.iter().map(|r| r.re).collect(),
-            rep.roots.iter().map(|r| r.im).collect(),
-        ));
-        angle.series.push(Series::markers(
-            label,
-            rep.roots.iter().map(|r| r.re.hypot(r.im)).collect(),
-            rep.roots.iter().map(|r| r.abs_arg).collect(),
-        ));
-    }
-    let threshold = order.sector_threshold();
-    let reach = 1.1 * radius;
-    for (name, phi) in [
-        ("sector boundary |arg w| = pi/(2q)", threshold),
-        ("principal sheet |arg w| = pi/q", 2.0 * threshold),
-    ] {
-        let (x, y) = (phi.cos() * reach, phi.sin() * reach);
-        plane
-            .series
-            .push(Series::dashed(name, vec![x, 0.0, x], vec![y, 0.0, -y]));
-    }
-    angle.series.push(Series::dashed(
-        "pi/(2q)",
-        vec![modulus.0 * 0.9, modulus.1 * 1.1],
-        vec![threshold; 2],
-    ));
-    let fig = Figure {
-        panels: vec![plane, angle],
-        width: 1000,
-        height: 1300,
-    };
-    fig.write_png(&dir.join("fig10.png"))?;
-    fig.write_svg(&dir.join("fig10.svg"))?;
-    write(&dir.join("fig10.csv"), &csv)?;
-    Ok((
-        summaries,
-        FigureFiles {
-            id: "fig10".into(),
-            caption: "Fig. 10: roots in w of the three loops at the paper's parameters (mu = 4/5, a0 = 10, b0 = b = 1, K = 150, omega_o = 400) with the sector |arg w| = pi/10".into(),
-            csv: "figures/fig10.csv".into(),
-            png: "figures/fig10.png".into(),
-            svg: "figures/fig10.svg".into(),
-        },
-    ))
-}
-
-/// Gains of the root locus: 1 to 1e4, log-spaced.
-const LOCUS_GAINS: usize = 121;
-
-/// Fig. 10 as the paper titles it, a root locus: the roots in `w` of each loop as `K` runs over
-/// 1..1e4 (omega_o = 400, the rest as in Section V), and the margin against `K`.
-fn root_locus(dir: &Path) -> Result<FigureFiles> {
-    let order = Order::from_fraction(4, 5)?;
-    let threshold = order.sector_threshold();
-    let gains: Vec<f64> = (0..LOCUS_GAINS)
-        .map(|i| 10f64.powf(4.0 * i as f64 / (LOCUS_GAINS - 1) as f64))
-        .collect();
-    let mut csv = String::from("controller,K,re_w,im_w,margin_rad\n");
-    let mut panels = Vec::new();
-    let mut margin_panel = Panel {
-        title: "Stability margin min |arg w| - pi/(2q) against K (omega_o = 400)".into(),
-        x_label: "K".into(),
-        y_label: "margin (rad)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    for c in Controller::ALL {
-        let cp = CharPoly::derive(c, order);
-        let (mut re, mut im, mut margins) = (Vec::new(), Vec::new(), Vec::new());
-        let mut radius: f64 = 0.0;
-        for &k in &gains {
-            let mut p = Params::paper();
-            p.k = k;
-            let rep = crate::stability::analyze_with(&cp, &p, Method::Companion)?;
-            let margin = rep.margin.unwrap_or(f64::NAN);
-            margins.push(margin);
-            for r in &rep.roots {
-                csv.push_str(&format!("{},{k},{},{},{margin}\n", c.name(), r.re, r.im));
-                re.push(r.re);
-                im.push(r.im);
-                radius = radius.max(r.re.hypot(r.im));
-            }
-        }
-        let mut panel = Panel {
-            title: format!(
-                "{}: roots in w for K = 1..1e4 (omega_o = 400, mu = 4/5)",
-                c.name().to_uppercase()
-            ),
-            x_label: "Re w".into(),
-            y_label: "Im w".into(),
-            ..Panel::default()
-        };
-        panel
-            .series
-            .push(Series::markers("roots, K = 1..1e4", re, im));
-        let paper = analyze(c, order, &Params::paper())?;
-        panel.series.push(Series::markers(
-            "K = 150 (Section V)",
-            paper.roots.iter().map(|r| r.re).collect(),
-            paper.roots.iter().map(|r| r.im).collect(),
-        ));
-        let (x, y) = (threshold.cos() * radius, threshold.sin() * radius);
-        panel.series.push(Series::dashed(
-            "sector boundary |arg w| = pi/(2q)",
-            vec![x, 0.0, x],
-            vec![y, 0.0, -y],
-        ));
-        panels.push(panel);
-        margin_panel
-            .series
-            .push(Series::new(c.name().to_uppercase(), gains.clone(), margins));
-    }
-    panels.push(margin_panel);
-    let fig = Figure {
-        height: 520 * panels.len() as u32,
-        panels,
-        width: 1000,
-    };
-    fig.write_png(&dir.join("fig10_locus.png"))?;
-    fig.write_svg(&dir.join("fig10_locus.svg"))?;
-    write(&dir.join("fig10_locus.csv"), &csv)?;
-    Ok(FigureFiles {
-        id: "fig10_locus".into(),
-        caption: "Fig. 10 as a root locus: the roots in w of the three loops for K = 1..1e4 (121 log-spaced gains; omega_o = 400, a0 = 10, b0 = b = 1, mu = 4/5), the Section V roots marked, and the margin against K".into(),
-        csv: "figures/fig10_locus.csv".into(),
-        png: "figures/fig10_locus.png".into(),
-        svg: "figures/fig10_locus.svg".into(),
-    })
+    Controller::ALL
+        .iter()
+        .map(|&c| {
+            let rep = analyze(c, order, &params)?;
+            Ok(summarize(
+                &rep,
+                &CharPoly::derive(c, order).numeric(&params),
+            ))
+        })
+        .collect()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1415,8 +1257,14 @@ fn claims(r: &Report) -> Vec<Claim> {
                 row.max_rel_diff, row.worst_at
             )
         };
+        let section = match row.equation.as_str() {
+            "eq. 15" => "Sec. III-B",
+            "eq. 16" | "eq. 17" => "Sec. IV-A",
+            "eq. 18" | "eq. 19" => "Sec. IV-B",
+            _ => "Sec. IV-C",
+        };
         push(
-            &format!("Sec. III-IV, {}", row.equation),
+            &format!("{section}, {}", row.equation),
             &row.claim,
             status,
             evidence,

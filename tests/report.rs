@@ -198,6 +198,38 @@ fn numbers_in_the_report_are_the_librarys() {
         let shown = format!("{:+.6}", fresh.margin.unwrap());
         assert!(md.contains(&shown), "margin {shown} not in README.md");
     }
+    // Fig. 10's data: the roots of each loop at the paper's parameters, and the locus at K = 1.
+    let fig10 = std::fs::read_to_string(dir.join("figures/fig10.csv")).unwrap();
+    let locus = std::fs::read_to_string(dir.join("figures/fig10_locus.csv")).unwrap();
+    for c in Controller::ALL {
+        let order = Order::parse("0.8").unwrap();
+        let fresh = analyze(c, order, &Params::paper()).unwrap();
+        let rows: Vec<Vec<f64>> = fig10
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{},", c.name())))
+            .map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), fresh.roots.len());
+        for (row, root) in rows.iter().zip(&fresh.roots) {
+            assert_eq!((row[0], row[1], row[2]), (root.re, root.im, root.abs_arg));
+            assert_eq!(row[3], root.abs_arg - fresh.threshold);
+        }
+        let mut p1 = Params::paper();
+        p1.k = 1.0;
+        let at_one = analyze(c, order, &p1).unwrap();
+        let first: Vec<(f64, f64)> = locus
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{},1,", c.name())))
+            .map(|l| {
+                let f: Vec<f64> = l.split(',').skip(2).map(|x| x.parse().unwrap()).collect();
+                (f[0], f[1])
+            })
+            .collect();
+        let expected: Vec<(f64, f64)> = at_one.roots.iter().map(|r| (r.re, r.im)).collect();
+        assert_eq!(first, expected, "{c}: locus at K = 1");
+    }
     // The audit.
     assert_eq!(report.audit, audit::run());
     for row in &report.audit {
