@@ -1087,6 +1087,7 @@ fn object_name(object: &Object) -> String {
         Object::Compensated => "compensated object Y/U0".into(),
         Object::ClosedLoop => "closed loop Y/V".into(),
         Object::Disturbance => "disturbance response Y/W".into(),
+        Object::Controller => "feedback controller U/Y".into(),
         Object::Observer { from, to } => format!("observer {to}/{from}"),
     }
 }

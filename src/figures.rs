@@ -179,7 +179,77 @@ fn bode(
     write_figure(dir, id, caption, &fig, &header, &cols)
 }
 
-/// Fig. 4-9: MSE families and Bode diagrams of the compensated objects.
+/// Not in the paper: the feedback controller `U/Y` of the three loops at the paper's parameters,
+/// with the Nyquist frequency of 8 kHz sampling. The IFADRC's does not roll off (`-> beta1/b`).
+fn controller_gain_figure(dir: &Path) -> Result<FigureFiles> {
+    let omega = figure_grid();
+    let p = Params::paper();
+    let mut mag = Panel {
+        title: "Feedback controller U/Y (paper, Section V): magnitude".into(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "|U/Y| (dB)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    let mut phase = Panel {
+        title: String::new(),
+        x_label: "omega (rad/s)".into(),
+        y_label: "phase (deg)".into(),
+        log_x: true,
+        ..Panel::default()
+    };
+    let mut header = vec!["omega".to_string()];
+    let mut columns = vec![omega.clone()];
+    for c in Controller::ALL {
+        let r = response(c, Object::Controller, 0.8, &p, &omega)?;
+        let name = c.name().to_uppercase();
+        mag.series.push(Series::new(
+            name.clone(),
+            omega.clone(),
+            r.magnitude_db.clone(),
+        ));
+        phase.series.push(Series::new(
+            name.clone(),
+            omega.clone(),
+            r.phase_deg.clone(),
+        ));
+        header.push(format!("{}_db", c.name()));
+        header.push(format!("{}_deg", c.name()));
+        columns.push(r.magnitude_db);
+        columns.push(r.phase_deg);
+    }
+    let nyquist = std::f64::consts::PI * 8000.0;
+    let (lo, hi) = mag
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
+    mag.series.push(Series::dashed(
+        "Nyquist, 8 kHz",
+        vec![nyquist, nyquist],
+        vec![lo, hi],
+    ));
+    let fig = Figure {
+        panels: vec![mag, phase],
+        width: 1000,
+        height: 900,
+    };
+    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+    write_figure(
+        dir,
+        "controller_gain",
+        "Not in the paper: the feedback controller U/Y of the three loops (mu = 0.8, a0 = 10, b0 = b = 1, K = 150, omega_o = 400; dashed: the Nyquist frequency of 8 kHz sampling). The IADRC rolls off as 1/omega, the FADRC as 1/omega^mu; the IFADRC tends to -beta1/b = -800",
+        &fig,
+        &header,
+        &cols,
+    )
+}
+
+/// Fig. 4-9: MSE families and Bode diagrams of the compensated objects, and the feedback
+/// controllers' gain (`controller_gain`, not in the paper).
 pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
     let mut out = Vec::new();
     // Fig. 4, plus the FADRC against 1/s and against its own target 1/s^mu.
@@ -292,6 +362,7 @@ pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {
         "G_ifo",
         &[0.9],
     )?);
+    out.push(controller_gain_figure(dir)?);
     Ok(out)
 }
 

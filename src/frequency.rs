@@ -7,8 +7,8 @@ use crate::charpoly::Params;
 use crate::error::{Error, Result};
 use crate::model::TransferFunction;
 use crate::model::{
-    closed_loop, compensated_object, observer_alone, plant_equation, BlockSystem, Controller,
-    Signal,
+    closed_loop, compensated_object, controller_alone, observer_alone, plant_equation, BlockSystem,
+    Controller, Signal,
 };
 use crate::symbolic::{ParamValues, SymPoly};
 use num_complex::Complex64;
@@ -166,6 +166,9 @@ pub enum Object {
     ClosedLoop,
     /// Disturbance rejection `Y/W` in the closed loop.
     Disturbance,
+    /// The feedback controller `U/Y` (observer + eq. 6 + proportional law, `v = 0`): what the
+    /// plant sees; its high-frequency gain sets the sensitivity to measurement noise and sampling.
+    Controller,
     /// An observer transfer function `to / from` with `from` in `{y, u}` (eq. 16, 18).
     Observer {
         /// Observer input: `y` or `u`.
@@ -179,12 +182,13 @@ impl std::str::FromStr for Object {
     type Err = Error;
     fn from_str(s: &str) -> Result<Object> {
         const EXPECTED: &str =
-            "plant, compensated, closed-loop, disturbance or observer-<z1|z2|qhat>-<y|u>";
+            "plant, compensated, closed-loop, disturbance, controller or observer-<z1|z2|qhat>-<y|u>";
         Ok(match s {
             "plant" => Object::Plant,
             "compensated" => Object::Compensated,
             "closed-loop" => Object::ClosedLoop,
             "disturbance" => Object::Disturbance,
+            "controller" => Object::Controller,
             _ => {
                 let parts: Vec<&str> = s.split('-').collect();
                 let sig = |t: &str| match t {
@@ -218,6 +222,7 @@ pub fn transfer_function(controller: Controller, object: Object) -> Result<Trans
         Object::Compensated => compensated_object(controller).transfer(Signal::U0, Signal::Y),
         Object::ClosedLoop => closed_loop(controller).transfer(Signal::V, Signal::Y),
         Object::Disturbance => closed_loop(controller).transfer(Signal::W, Signal::Y),
+        Object::Controller => controller_alone(controller).transfer(Signal::Y, Signal::U),
         Object::Observer { from, to } => {
             let sys = observer_alone(controller);
             if !sys.unknowns().contains(&to) {

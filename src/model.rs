@@ -560,6 +560,18 @@ pub fn closed_loop(controller: Controller) -> BlockSystem {
     BlockSystem::new(eqs, &[Sig::V, Sig::W]).expect("built-in closed loop is square")
 }
 
+/// The controller alone (observer + eq. 6 + `u0 = K (v - z1)`), driven by the measured `y` and
+/// the reference `v`: `U/Y` is the feedback the plant sees (with the sign of `u = (U/Y) y`).
+pub fn controller_alone(controller: Controller) -> BlockSystem {
+    let obs = controller.observer();
+    let mut eqs = vec![
+        compensation_law(obs.as_ref()),
+        Equation::new("proportional law", Sig::U0, k() * (Sig::V - Sig::Z1)),
+    ];
+    eqs.extend(obs.equations());
+    BlockSystem::new(eqs, &[Sig::Y, Sig::V]).expect("built-in controller is square")
+}
+
 /// The observer alone, driven by the measured `y` and the applied `u` (eq. 16, 18).
 pub fn observer_alone(controller: Controller) -> BlockSystem {
     BlockSystem::new(controller.observer().equations(), &[Sig::Y, Sig::U])

@@ -334,6 +334,8 @@ pub struct Report {
     pub observer_grid: ObserverGrid,
     /// Root-count cross-check.
     pub count_check: CountCheck,
+    /// `|U/Y|` of the feedback controllers at the paper's parameters (columns of [`CONTROLLER_OMEGAS`]).
+    pub controller_gains: Vec<(Controller, Vec<f64>)>,
     /// Where the sampled loops (paper parameters) stop working as omega_o grows, at 8 and 16 kHz.
     pub sampled_limits: Vec<crate::simulate::SampledLimit>,
     /// Sweep maps.
@@ -474,6 +476,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         behaviour,
         observer_grid,
         count_check,
+        controller_gains: controller_gains()?,
         sampled_limits,
         maps,
         boundaries,
@@ -826,6 +829,32 @@ fn plant_checks() -> Result<Vec<PlantCheck>> {
         });
     }
     Ok(out)
+}
+
+/// Frequencies (rad/s) of the controller-gain table: 1e2, 1e4, the Nyquist frequency of 8 kHz
+/// sampling (pi 8000), 1e6.
+pub const CONTROLLER_OMEGAS: [f64; 4] = [1e2, 1e4, std::f64::consts::PI * 8000.0, 1e6];
+
+fn controller_gains() -> Result<Vec<(Controller, Vec<f64>)>> {
+    Controller::ALL
+        .iter()
+        .map(|&c| {
+            let r = response(
+                c,
+                Object::Controller,
+                0.8,
+                &Params::paper(),
+                &CONTROLLER_OMEGAS,
+            )?;
+            Ok((
+                c,
+                r.magnitude_db
+                    .iter()
+                    .map(|db| 10f64.powf(db / 20.0))
+                    .collect(),
+            ))
+        })
+        .collect()
 }
 
 /// Range, scan points and bisections of the sampled-limit search.

@@ -274,7 +274,15 @@ fn figures_are_written_with_data_behind_them() {
     let files = foadrc::figures::frequency_figures(&dir).unwrap();
     assert_eq!(
         files.iter().map(|f| f.id.as_str()).collect::<Vec<_>>(),
-        ["fig4", "fig5", "fig6", "fig7", "fig8", "fig9"]
+        [
+            "fig4",
+            "fig5",
+            "fig6",
+            "fig7",
+            "fig8",
+            "fig9",
+            "controller_gain"
+        ]
     );
     for f in &files {
         let (w, h) = png_size(&dir.join(&f.png));
@@ -333,4 +341,60 @@ fn fig4_claim_ifeso_matches_the_integrator_better() {
         .position(|w| (*w - 100.0).abs() < 1e-9)
         .unwrap();
     assert!(io[k100] / ifo[k100] > 50.0);
+}
+
+#[test]
+fn feedback_controller_matches_hand_derivation_and_its_high_frequency_gain() {
+    // Eliminating u0 = -K z1 (v = 0) and eq. 6 by hand: every observer gives
+    // z1 = beta1 y / (D + K + beta1) and z2 = beta2 (y - z1) / D with D = s (IESO, IFESO) or s^mu
+    // (FESO); then b u = -K z1 - z2 (IADRC, FADRC) and b u = -z2 - beta1 (y - z1) + s^mu z1
+    // (IFADRC, after q_hat = z1' - z1^(mu) with z1' = u0 + beta1 (y - z1)).
+    for (mu, p) in param_sets() {
+        for c in Controller::ALL {
+            let tf = CompiledTf::new(&transfer_function(c, Object::Controller).unwrap(), mu, &p);
+            for &w in &grid() {
+                let s = C::new(0.0, w);
+                let r = principal_pow(s, mu);
+                let d = if c == Controller::Fadrc { r } else { s };
+                let z1 = p.beta1 / (d + p.k + p.beta1);
+                let z2 = p.beta2 * (1.0 - z1) / d;
+                let hand = match c {
+                    Controller::Ifadrc => (-z2 - p.beta1 * (1.0 - z1) + r * z1) / p.b,
+                    _ => (-p.k * z1 - z2) / p.b,
+                };
+                let got = tf.at(w);
+                assert!(
+                    (got - hand).norm() <= 1e-10 * hand.norm(),
+                    "{c} mu {mu} w {w}: {got} vs {hand}"
+                );
+            }
+            // High-frequency gain: the IFADRC passes -beta1/b of the measurement straight to u
+            // (plus beta1 s^(mu-1) / b, which decays slowly: 6 % at 1e6 rad/s for mu = 0.8); the
+            // IADRC rolls off as (K beta1 + beta2) / (b w), the FADRC as ... / (b w^mu).
+            let w = 1e9;
+            let g = tf.at(w);
+            let n = (p.k * p.beta1 + p.beta2) / p.b;
+            match c {
+                Controller::Ifadrc => {
+                    let s = C::new(0.0, w);
+                    let lead = p.beta1 * (principal_pow(s, mu) / s - 1.0) / p.b;
+                    assert!((g - lead).norm() < 1e-3 * lead.norm(), "{g} vs {lead}");
+                }
+                _ => {
+                    // Leading term (K beta1 + beta2) / (b D), relative correction O((2K + beta1)/|D|).
+                    let d = if c == Controller::Fadrc {
+                        w.powf(mu)
+                    } else {
+                        w
+                    };
+                    let tol = 2.0 * (2.0 * p.k + p.beta1) / d + 1e-9;
+                    assert!(
+                        (g.norm() * d / n.abs() - 1.0).abs() < tol,
+                        "{c} mu {mu}: {} vs 1 within {tol}",
+                        g.norm() * d / n.abs()
+                    );
+                }
+            }
+        }
+    }
 }

@@ -77,6 +77,7 @@ fn every_linked_file_exists_and_every_figure_is_shown() {
         "fig7",
         "fig8",
         "fig9",
+        "controller_gain",
         "fig10",
         "fig10_locus",
         "fig11",

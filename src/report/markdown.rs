@@ -389,7 +389,22 @@ pub fn render(r: &Report) -> String {
                 .unwrap_or_else(|| "-".into())
         );
     }
+    o.push_str("\nA likely reason the IFADRC gives out first, consistent with the order of the three limits: its feedback controller does not roll off. With `q_hat = z1' - z1^(mu)` and `z1' = u0 + beta1 (y - z1)`, eq. 6 becomes `b u = -z2 - beta1 (y - z1) + s^mu z1`: a share `-beta1/b` of the measurement goes straight to `u` (and measurement noise with it), while the IADRC's `U/Y` falls as `1/omega` and the FADRC's as `1/omega^mu` (test: `tests/frequency.rs`, against the hand elimination):\n\n| controller | \\|U/Y\\| at 1e2 rad/s | 1e4 rad/s | 8 kHz Nyquist (25133 rad/s) | 1e6 rad/s |\n|---|---|---|---|---|\n");
+    for (c, g) in &r.controller_gains {
+        let _ = writeln!(
+            o,
+            "| {} | {} |",
+            c.name().to_uppercase(),
+            g.iter()
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+    }
     o.push('\n');
+    if let Some(f) = find(r, "controller_gain") {
+        figure(&mut o, f);
+    }
 
     o.push_str("## 8. Reproduce\n\n```sh\ncargo run --release -- report --out reports\n```\n\nSingle analyses: `foadrc derive`, `stability`, `bode`, `mse`, `audit`, `figures`, `simulate`, `sweep`, `boundary`, `tune` (see the repository README).\n");
     o
