@@ -116,6 +116,61 @@ fn mse_family(
     write_figure(dir, id, caption, &fig, &header, &cols)
 }
 
+/// A Bode figure being assembled: magnitude and phase panels and the CSV columns behind them.
+struct BodeFigure {
+    omega: Vec<f64>,
+    mag: Panel,
+    phase: Panel,
+    header: Vec<String>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl BodeFigure {
+    fn new(title: &str, magnitude_label: &str) -> BodeFigure {
+        let omega = figure_grid();
+        let panel = |title: &str, y_label: &str| Panel {
+            title: title.into(),
+            x_label: "omega (rad/s)".into(),
+            y_label: y_label.into(),
+            log_x: true,
+            ..Panel::default()
+        };
+        BodeFigure {
+            mag: panel(title, magnitude_label),
+            phase: panel("", "phase (deg)"),
+            header: vec!["omega".into()],
+            columns: vec![omega.clone()],
+            omega,
+        }
+    }
+
+    /// One curve in both panels, with columns `<column>_db` and `<column>_deg`.
+    fn add(&mut self, label: &str, column: &str, db: Vec<f64>, deg: Vec<f64>, dashed: bool) {
+        let series = if dashed { Series::dashed } else { Series::new };
+        self.mag
+            .series
+            .push(series(label, self.omega.clone(), db.clone()));
+        self.phase
+            .series
+            .push(series(label, self.omega.clone(), deg.clone()));
+        self.header.push(format!("{column}_db"));
+        self.header.push(format!("{column}_deg"));
+        self.columns.push(db);
+        self.columns.push(deg);
+    }
+
+    fn write(self, dir: &Path, id: &str, caption: &str) -> Result<FigureFiles> {
+        let fig = Figure {
+            panels: vec![self.mag, self.phase],
+            width: 1000,
+            height: 900,
+        };
+        let header: Vec<&str> = self.header.iter().map(|s| s.as_str()).collect();
+        let cols: Vec<&[f64]> = self.columns.iter().map(|c| c.as_slice()).collect();
+        write_figure(dir, id, caption, &fig, &header, &cols)
+    }
+}
+
 fn bode(
     dir: &Path,
     id: &str,
@@ -124,127 +179,60 @@ fn bode(
     name: &str,
     mus: &[f64],
 ) -> Result<FigureFiles> {
-    let omega = figure_grid();
-    let mut mag = Panel {
-        title: caption.into(),
-        x_label: "omega (rad/s)".into(),
-        y_label: "magnitude (dB)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    let mut phase = Panel {
-        title: String::new(),
-        x_label: "omega (rad/s)".into(),
-        y_label: "phase (deg)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    let mut header = vec!["omega".to_string()];
-    let mut columns = vec![omega.clone()];
+    let mut fig = BodeFigure::new(caption, "magnitude (dB)");
     let p = fig_params(10.0, 1600.0);
     for &mu in mus {
-        let r = response(controller, Object::Compensated, mu, &p, &omega)?;
-        let label = format!("{name}, mu = {mu}");
-        mag.series.push(Series::new(
-            label.clone(),
-            omega.clone(),
-            r.magnitude_db.clone(),
-        ));
-        phase
-            .series
-            .push(Series::new(label, omega.clone(), r.phase_deg.clone()));
-        header.push(format!("{name}_mu{mu}_db"));
-        header.push(format!("{name}_mu{mu}_deg"));
-        columns.push(r.magnitude_db);
-        columns.push(r.phase_deg);
+        let r = response(controller, Object::Compensated, mu, &p, &fig.omega)?;
+        fig.add(
+            &format!("{name}, mu = {mu}"),
+            &format!("{name}_mu{mu}"),
+            r.magnitude_db,
+            r.phase_deg,
+            false,
+        );
     }
-    let ideal_db: Vec<f64> = omega.iter().map(|w| -20.0 * w.log10()).collect();
-    let ideal_deg = vec![-90.0; omega.len()];
-    mag.series
-        .push(Series::dashed("1/s", omega.clone(), ideal_db.clone()));
-    phase
-        .series
-        .push(Series::dashed("1/s", omega.clone(), ideal_deg.clone()));
-    header.push("integrator_db".into());
-    header.push("integrator_deg".into());
-    columns.push(ideal_db);
-    columns.push(ideal_deg);
-    let fig = Figure {
-        panels: vec![mag, phase],
-        width: 1000,
-        height: 900,
-    };
-    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
-    write_figure(dir, id, caption, &fig, &header, &cols)
+    let ideal_db: Vec<f64> = fig.omega.iter().map(|w| -20.0 * w.log10()).collect();
+    let ideal_deg = vec![-90.0; fig.omega.len()];
+    fig.add("1/s", "integrator", ideal_db, ideal_deg, true);
+    fig.write(dir, id, caption)
 }
 
 /// Not in the paper: the feedback controller `U/Y` of the three loops at the paper's parameters,
 /// with the Nyquist frequency of 8 kHz sampling. The IFADRC's does not roll off (`-> beta1/b`).
 fn controller_gain_figure(dir: &Path) -> Result<FigureFiles> {
-    let omega = figure_grid();
-    let p = Params::paper();
-    let mut mag = Panel {
-        title: "Feedback controller U/Y (paper, Section V): magnitude".into(),
-        x_label: "omega (rad/s)".into(),
-        y_label: "|U/Y| (dB)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    let mut phase = Panel {
-        title: String::new(),
-        x_label: "omega (rad/s)".into(),
-        y_label: "phase (deg)".into(),
-        log_x: true,
-        ..Panel::default()
-    };
-    let mut header = vec!["omega".to_string()];
-    let mut columns = vec![omega.clone()];
+    let mut fig = BodeFigure::new(
+        "Feedback controller U/Y (paper, Section V): magnitude",
+        "|U/Y| (dB)",
+    );
     for c in Controller::ALL {
-        let r = response(c, Object::Controller, 0.8, &p, &omega)?;
-        let name = c.name().to_uppercase();
-        mag.series.push(Series::new(
-            name.clone(),
-            omega.clone(),
-            r.magnitude_db.clone(),
-        ));
-        phase.series.push(Series::new(
-            name.clone(),
-            omega.clone(),
-            r.phase_deg.clone(),
-        ));
-        header.push(format!("{}_db", c.name()));
-        header.push(format!("{}_deg", c.name()));
-        columns.push(r.magnitude_db);
-        columns.push(r.phase_deg);
+        let r = response(c, Object::Controller, 0.8, &Params::paper(), &fig.omega)?;
+        fig.add(
+            &c.name().to_uppercase(),
+            c.name(),
+            r.magnitude_db,
+            r.phase_deg,
+            false,
+        );
     }
     let nyquist = std::f64::consts::PI * 8000.0;
-    let (lo, hi) = mag
+    let (lo, hi) = fig
+        .mag
         .series
         .iter()
         .flat_map(|s| s.y.iter().copied())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
             (l.min(v), h.max(v))
         });
-    mag.series.push(Series::dashed(
+    // A marker line only: drawn, not part of the CSV.
+    fig.mag.series.push(Series::dashed(
         "Nyquist, 8 kHz",
         vec![nyquist, nyquist],
         vec![lo, hi],
     ));
-    let fig = Figure {
-        panels: vec![mag, phase],
-        width: 1000,
-        height: 900,
-    };
-    let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    let cols: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
-    write_figure(
+    fig.write(
         dir,
         "controller_gain",
         "Not in the paper: the feedback controller U/Y of the three loops (mu = 0.8, a0 = 10, b0 = b = 1, K = 150, omega_o = 400; dashed: the Nyquist frequency of 8 kHz sampling). The IADRC rolls off as 1/omega, the FADRC as 1/omega^mu; the IFADRC tends to -beta1/b = -800",
-        &fig,
-        &header,
-        &cols,
     )
 }
 
