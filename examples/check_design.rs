@@ -8,7 +8,15 @@ use foadrc::stability::analyze;
 use foadrc::sweep::{boundaries, Base, Param};
 use foadrc::{Controller, Order, Params};
 
-fn main() -> Result<(), foadrc::Error> {
+fn main() {
+    // Errors as a user reads them (the parameter and its accepted range), not as a Debug dump.
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), foadrc::Error> {
     let controller = Controller::Ifadrc;
     let order = Order::parse("0.8")?;
     let params = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 400.0);

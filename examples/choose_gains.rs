@@ -54,7 +54,15 @@ fn worst_case(
     Ok(worst)
 }
 
-fn main() -> Result<(), foadrc::Error> {
+fn main() {
+    // Errors as a user reads them (the parameter and its accepted range), not as a Debug dump.
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), foadrc::Error> {
     let controller: Controller = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "ifadrc".into())

@@ -27,7 +27,15 @@ fn arg(args: &[String], i: usize, name: &'static str, default: f64) -> Result<f6
     }
 }
 
-fn main() -> Result<(), Error> {
+fn main() {
+    // Errors as a user reads them (the parameter and its accepted range), not as a Debug dump.
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Error> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mu = arg(&args, 0, "mu", 0.6)?;
     let a0 = arg(&args, 1, "a0", 2.0)?;
@@ -35,6 +43,14 @@ fn main() -> Result<(), Error> {
     let k = arg(&args, 3, "K", 60.0)?;
     let omega_o = arg(&args, 4, "omega_o", 300.0)?;
     let fs = arg(&args, 5, "fs", 32000.0)?;
+    if !(b0.is_finite() && b0 != 0.0) {
+        // The controller is built with b = b0, and the law divides by b.
+        return Err(Error::invalid(
+            "b0",
+            b0,
+            "a finite nonzero plant gain (the controller uses b = b0)",
+        ));
+    }
     let order = Order::from_f64(mu, 100)?;
     let params = Params::with_omega_o(a0, b0, b0, k, omega_o);
     params.validate()?;
