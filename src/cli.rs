@@ -701,10 +701,7 @@ fn execute(cli: Cli) -> Result<String> {
             };
             let summary = sweep::run(&sp, &opts)?;
             if let (Some(dir), Some(csv)) = (&out, &summary.csv) {
-                if sp.axes.len() == 2
-                    && sp.outputs.iter().any(|o| o == "margin")
-                    && sp.outputs.iter().any(|o| o == "verdict")
-                {
+                if sp.has_maps() {
                     crate::figures::sweep_maps(&sp, csv, dir)?;
                 }
             }
@@ -738,10 +735,7 @@ fn execute(cli: Cli) -> Result<String> {
             let sp: SweepSpec =
                 serde_json::from_str(&spec_text).map_err(|e| Error::Numerical(e.to_string()))?;
             if let Some(csv) = &summary.csv {
-                if sp.axes.len() == 2
-                    && sp.outputs.iter().any(|o| o == "margin")
-                    && sp.outputs.iter().any(|o| o == "verdict")
-                {
+                if sp.has_maps() {
                     crate::figures::sweep_maps(&sp, csv, &out)?;
                 }
             }

@@ -1067,10 +1067,7 @@ fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<Vec<MapSumma
         let csv = summary
             .csv
             .ok_or_else(|| Error::Numerical(format!("sweep {name} did not complete")))?;
-        let figures = if spec.axes.len() == 2
-            && spec.outputs.iter().any(|o| o == "margin")
-            && spec.outputs.iter().any(|o| o == "verdict")
-        {
+        let figures = if spec.has_maps() {
             crate::figures::sweep_maps(&spec, &csv, &sweep_dir)?
         } else {
             Vec::new()

@@ -612,15 +612,13 @@ pub fn sampled_omega_o_limit(
     if points < 2 {
         return Err(Error::invalid("points", points, "at least 2"));
     }
+    let params_at = |omega_o: f64| {
+        let p = base.params;
+        Params::with_omega_o(p.a0, p.b0, p.b, p.k, omega_o)
+    };
     let at = |omega_o: f64| -> Result<bool> {
         let mut cfg = base.clone();
-        cfg.params = Params::with_omega_o(
-            base.params.a0,
-            base.params.b0,
-            base.params.b,
-            base.params.k,
-            omega_o,
-        );
+        cfg.params = params_at(omega_o);
         sampled_behaves(&cfg)
     };
     let mut scan = Vec::with_capacity(points);
@@ -649,16 +647,14 @@ pub fn sampled_omega_o_limit(
         first_bad = Some(bad);
     }
     let continuous_verdict_at_bad = match first_bad {
-        Some(w) => {
-            let p = Params::with_omega_o(
-                base.params.a0,
-                base.params.b0,
-                base.params.b,
-                base.params.k,
-                w,
-            );
-            Some(stability::analyze(base.controller, Order::from_f64(base.mu, 100)?, &p)?.verdict)
-        }
+        Some(w) => Some(
+            stability::analyze(
+                base.controller,
+                Order::from_f64(base.mu, 100)?,
+                &params_at(w),
+            )?
+            .verdict,
+        ),
         None => None,
     };
     Ok(SampledLimit {

@@ -500,6 +500,14 @@ impl SweepSpec {
         Ok(())
     }
 
+    /// Whether the table can be drawn as margin maps: two axes, with verdict and margin among
+    /// the outputs.
+    pub fn has_maps(&self) -> bool {
+        self.axes.len() == 2
+            && self.outputs.iter().any(|o| o == "margin")
+            && self.outputs.iter().any(|o| o == "verdict")
+    }
+
     /// Number of rows.
     pub fn total_rows(&self) -> u64 {
         let per: u64 = self
