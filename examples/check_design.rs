@@ -16,7 +16,7 @@ fn main() {
     }
 }
 
-fn run() -> Result<(), foadrc::Error> {
+fn run() -> Result<foadrc::stability::Verdict, foadrc::Error> {
     let controller = Controller::Ifadrc;
     let order = Order::parse("0.8")?;
     let params = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 400.0);
@@ -52,5 +52,13 @@ fn run() -> Result<(), foadrc::Error> {
         m.overshoot_percent,
         m.steady_state_error
     );
-    Ok(())
+    Ok(report.verdict)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_paper_design_checks_out() {
+        assert_eq!(super::run().unwrap(), foadrc::stability::Verdict::Stable);
+    }
 }

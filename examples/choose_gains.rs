@@ -56,17 +56,15 @@ fn worst_case(
 
 fn main() {
     // Errors as a user reads them (the parameter and its accepted range), not as a Debug dump.
-    if let Err(e) = run() {
+    if let Err(e) = run(std::env::args().nth(1)) {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
 }
 
-fn run() -> Result<(), foadrc::Error> {
-    let controller: Controller = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "ifadrc".into())
-        .parse()?;
+/// Returns the chosen `(omega_o, worst-case margin)` for `K`, or `None` when no grid point works.
+fn run(controller: Option<String>) -> Result<Option<(f64, f64)>, foadrc::Error> {
+    let controller: Controller = controller.unwrap_or_else(|| "ifadrc".into()).parse()?;
     let settling_target: f64 = 0.030;
     let k = (3.9 / settling_target).round();
     println!("{controller}, plant b0/(s^0.8 - 10), b0 in [0.5, 1.5], b = 1, {FS} Hz");
@@ -99,7 +97,7 @@ fn run() -> Result<(), foadrc::Error> {
         println!(
             "no omega_o in the grid keeps the loop stable and settling over the whole b0 range"
         );
-        return Ok(());
+        return Ok(None);
     };
     println!(
         "chosen: K = {k}, omega_o = {omega_o:.1} (omega_o T = {:.3}): worst margin {margin:+.4} rad, worst settling {:.2} ms, worst overshoot {overshoot:.2} %",
@@ -156,5 +154,16 @@ fn run() -> Result<(), foadrc::Error> {
         "for comparison, the margin-only optimum: K = {:.2}, omega_o = {:.1}, worst margin {:+.4} rad",
         tuned.best.k, tuned.best.omega_o, tuned.best.worst_margin
     );
-    Ok(())
+    Ok(Some((omega_o, margin)))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_robust_design_is_found_and_bad_input_is_an_error() {
+        let (omega_o, margin) = super::run(None).unwrap().expect("a design");
+        assert!(margin >= 0.05 && omega_o > 0.0);
+        let e = super::run(Some("pid".into())).unwrap_err().to_string();
+        assert!(e.contains("controller"), "{e}");
+    }
 }

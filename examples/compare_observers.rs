@@ -29,20 +29,20 @@ fn arg(args: &[String], i: usize, name: &'static str, default: f64) -> Result<f6
 
 fn main() {
     // Errors as a user reads them (the parameter and its accepted range), not as a Debug dump.
-    if let Err(e) = run() {
+    if let Err(e) = run(&std::env::args().skip(1).collect::<Vec<_>>()) {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
 }
 
-fn run() -> Result<(), Error> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let mu = arg(&args, 0, "mu", 0.6)?;
-    let a0 = arg(&args, 1, "a0", 2.0)?;
-    let b0 = arg(&args, 2, "b0", 3.0)?;
-    let k = arg(&args, 3, "K", 60.0)?;
-    let omega_o = arg(&args, 4, "omega_o", 300.0)?;
-    let fs = arg(&args, 5, "fs", 32000.0)?;
+/// Returns the three verdicts (IADRC, FADRC, IFADRC).
+fn run(args: &[String]) -> Result<Vec<foadrc::stability::Verdict>, Error> {
+    let mu = arg(args, 0, "mu", 0.6)?;
+    let a0 = arg(args, 1, "a0", 2.0)?;
+    let b0 = arg(args, 2, "b0", 3.0)?;
+    let k = arg(args, 3, "K", 60.0)?;
+    let omega_o = arg(args, 4, "omega_o", 300.0)?;
+    let fs = arg(args, 5, "fs", 32000.0)?;
     if !(b0.is_finite() && b0 != 0.0) {
         // The controller is built with b = b0, and the law divides by b.
         return Err(Error::invalid(
@@ -62,8 +62,10 @@ fn run() -> Result<(), Error> {
         "{:<8} {:<9} {:>12} {:>24}   e = |1 - j w G_o|^2 at w = {:?} rad/s",
         "", "verdict", "margin (rad)", "dominant pole s", omegas
     );
+    let mut verdicts = Vec::new();
     for c in Controller::ALL {
         let report = analyze(c, order, &params)?;
+        verdicts.push(report.verdict);
         let pole = report
             .poles_s
             .iter()
@@ -194,5 +196,23 @@ fn run() -> Result<(), Error> {
             ),
         }
     }
-    Ok(())
+    Ok(verdicts)
+}
+
+#[cfg(test)]
+mod tests {
+    use foadrc::stability::Verdict;
+
+    #[test]
+    fn the_default_plant_is_compared_and_bad_input_is_an_error() {
+        assert_eq!(super::run(&[]).unwrap(), vec![Verdict::Stable; 3]);
+        for (args, name) in [
+            (vec!["0.6", "2", "0"], "b0"),
+            (vec!["0.6", "2", "3", "100", "500", "x"], "fs"),
+        ] {
+            let args: Vec<String> = args.into_iter().map(String::from).collect();
+            let e = super::run(&args).unwrap_err().to_string();
+            assert!(e.contains(name), "{e}");
+        }
+    }
 }
