@@ -1,6 +1,6 @@
 //! A frequency sweep over 10^5 points: Bode of the compensated object and the MSE.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use foadrc::frequency::{mismatch, response, Grid, Object, Target};
+use foadrc::analysis::frequency::{mismatch, response, Grid, Object, Target};
 use foadrc::{Controller, Params};
 
 fn bench(c: &mut Criterion) {

@@ -1,8 +1,8 @@
 //! Sampled-loop simulations at 8 kHz over 1 s and 10 s horizons, per fractional-operator method.
 //! The plant (and Grünwald–Letnikov) convolutions cost O(N log^2 N); Oustaloup and CFE are O(N).
 use criterion::{criterion_group, criterion_main, Criterion};
-use foadrc::fractional::FracMethod;
-use foadrc::simulate::{simulate, SimConfig};
+use foadrc::analysis::simulate::{simulate, SimConfig};
+use foadrc::math::fractional::FracMethod;
 use foadrc::Controller;
 
 fn bench(c: &mut Criterion) {

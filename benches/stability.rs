@@ -1,9 +1,9 @@
 //! Verdict cost at the paper's parameters (degree 14) and for mu = 0.73 (q = 100, degree 273),
 //! fast sparse path vs the faer companion reference.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use foadrc::charpoly::CharPoly;
-use foadrc::roots::Method;
-use foadrc::stability::{self, VerdictSolver};
+use foadrc::analysis::stability::{self, VerdictSolver};
+use foadrc::math::roots::Method;
+use foadrc::model::CharPoly;
 use foadrc::{Controller, Order, Params};
 
 fn bench(c: &mut Criterion) {

@@ -3,8 +3,8 @@
 //! does its step response look like at 8 kHz?
 //!
 //! Run: `cargo run --release --example check_design`
-use foadrc::simulate::{simulate, SimConfig};
-use foadrc::stability::analyze;
+use foadrc::analysis::simulate::{simulate, SimConfig};
+use foadrc::analysis::stability::analyze;
 use foadrc::sweep::{boundaries, Base, Param};
 use foadrc::{Controller, Order, Params};
 
@@ -16,7 +16,7 @@ fn main() {
     }
 }
 
-fn run() -> Result<foadrc::stability::Verdict, foadrc::Error> {
+fn run() -> Result<foadrc::analysis::stability::Verdict, foadrc::Error> {
     let controller = Controller::Ifadrc;
     let order = Order::parse("0.8")?;
     let params = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 400.0);
@@ -59,6 +59,9 @@ fn run() -> Result<foadrc::stability::Verdict, foadrc::Error> {
 mod tests {
     #[test]
     fn the_paper_design_checks_out() {
-        assert_eq!(super::run().unwrap(), foadrc::stability::Verdict::Stable);
+        assert_eq!(
+            super::run().unwrap(),
+            foadrc::analysis::stability::Verdict::Stable
+        );
     }
 }

@@ -13,8 +13,8 @@
 //!    slow loop, which is why step 2 also looks at the step response.
 //!
 //! Run: `cargo run --release --example choose_gains [ifadrc|iadrc|fadrc]`
-use foadrc::simulate::{simulate, SimConfig};
-use foadrc::stability::{analyze, Verdict};
+use foadrc::analysis::simulate::{simulate, SimConfig};
+use foadrc::analysis::stability::{analyze, Verdict};
 use foadrc::sweep::{boundaries, tune, Base, Param, UncertaintyBox};
 use foadrc::{Controller, Order, Params};
 

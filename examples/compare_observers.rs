@@ -10,9 +10,9 @@
 //! The continuous verdict does not cover the sampled controller: the script also finds, for each
 //! controller, the largest omega_o at which the sampled loop still behaves at this fs
 //! (`sampled_omega_o_limit`), so a diverging step response comes with its explanation.
-use foadrc::frequency::{mismatch, Target};
-use foadrc::simulate::{sampled_omega_o_limit, simulate, Disturbance, SimConfig};
-use foadrc::stability::analyze;
+use foadrc::analysis::frequency::{mismatch, Target};
+use foadrc::analysis::simulate::{sampled_omega_o_limit, simulate, Disturbance, SimConfig};
+use foadrc::analysis::stability::analyze;
 use foadrc::sweep::{boundaries, Base, Param};
 use foadrc::{Controller, Error, Order, Params};
 
@@ -36,7 +36,7 @@ fn main() {
 }
 
 /// Returns the three verdicts (IADRC, FADRC, IFADRC).
-fn run(args: &[String]) -> Result<Vec<foadrc::stability::Verdict>, Error> {
+fn run(args: &[String]) -> Result<Vec<foadrc::analysis::stability::Verdict>, Error> {
     let mu = arg(args, 0, "mu", 0.6)?;
     let a0 = arg(args, 1, "a0", 2.0)?;
     let b0 = arg(args, 2, "b0", 3.0)?;
@@ -113,7 +113,7 @@ fn run(args: &[String]) -> Result<Vec<foadrc::stability::Verdict>, Error> {
                 .filter(|(_, t)| **t < t_dist)
                 .map(|(y, _)| *y)
                 .collect();
-        let m = foadrc::simulate::metrics(&r.t[..before.len()], &before, 1.0);
+        let m = foadrc::analysis::simulate::metrics(&r.t[..before.len()], &before, 1.0);
         let after = r.t.iter().position(|t| *t >= t_dist).unwrap_or(r.t.len());
         let peak = r.y[after..]
             .iter()
@@ -201,7 +201,7 @@ fn run(args: &[String]) -> Result<Vec<foadrc::stability::Verdict>, Error> {
 
 #[cfg(test)]
 mod tests {
-    use foadrc::stability::Verdict;
+    use foadrc::analysis::stability::Verdict;
 
     #[test]
     fn the_default_plant_is_compared_and_bad_input_is_an_error() {

@@ -17,13 +17,19 @@
 //! - Errors: bad input is an [`Error::InvalidParameter`] naming the parameter and the accepted
 //!   range (never a panic, a NaN or a silent clamp).
 //!
-//! ## Layers
-//! - core: [`order`], [`symbolic`], [`wpoly`], [`model`] (block equations), [`charpoly`],
-//!   [`roots`] (certified roots), [`stability`] (Matignon verdict, margin, winding cross-check);
-//! - analyses: [`frequency`], [`audit`], [`sweep`], [`simulate`] (with [`convolution`],
-//!   [`fractional`], [`laplace`]);
-//! - edges: [`plot`], [`figures`], [`report`] (the main job), [`cli`] (a thin layer over the
-//!   library).
+//! ## Layers (folders; each imports only from the layers above it in this list)
+//! 1. [`math`]: exact orders, symbolic and sparse polynomials, certified roots, the principal
+//!    branch, grids and bisection, convolution, fractional operators, Laplace inversion.
+//! 2. [`model`]: loops as data: block equations, the paper's plant, observers and laws,
+//!    [`Params`] with the paper's values ([`PAPER`], written once), characteristic polynomials.
+//! 3. [`analysis`]: stability (verdict, margin), frequency (Bode, mismatch), simulation.
+//! 4. [`sweep`]: grids of loops in parallel (spec, engine, chunk store), boundaries, tuning.
+//! 5. [`paper`]: the paper's printed formulas (audit) and the cases behind its figures.
+//! 6. [`output`]: plots and CSV, drawing figures and maps from computed data.
+//! 7. [`report`]: the main job, `foadrc report`.
+//!
+//! [`error`] is shared by all. The command line lives in the binary (`src/main.rs`,
+//! `src/cli/`), over this library. `tests/layers.rs` checks the import direction.
 //!
 //! ## Worked example: check a design end to end
 //! The paper's Section V loop (IFADRC, `1/(s^0.8 + 10)`, `K = 150`, `omega_o = 400`): derive
@@ -31,10 +37,10 @@
 //! see how far the controller's gain estimate `b` may be off, check the frequency-domain claim of
 //! Fig. 4, and simulate the sampled loop at 8 kHz.
 //! ```
-//! use foadrc::frequency::{mismatch, Target};
-//! use foadrc::simulate::{simulate, SimConfig};
-//! use foadrc::stability::{analyze, Verdict};
-//! use foadrc::symbolic::SymPoly;
+//! use foadrc::analysis::frequency::{mismatch, Target};
+//! use foadrc::analysis::simulate::{simulate, SimConfig};
+//! use foadrc::analysis::stability::{analyze, Verdict};
+//! use foadrc::math::symbolic::SymPoly;
 //! use foadrc::sweep::{boundaries, Base, Param};
 //! use foadrc::{CharPoly, Controller, Order, Params};
 //!
@@ -77,7 +83,7 @@
 //! ## Example: derive the IFADRC characteristic polynomial and compare with the paper
 //! ```
 //! use foadrc::{CharPoly, Controller, Order};
-//! use foadrc::symbolic::SymPoly;
+//! use foadrc::math::symbolic::SymPoly;
 //! let cp = CharPoly::derive(Controller::Ifadrc, Order::parse("0.8").unwrap());
 //! // eq. 15 of the paper, highest power: b w^(2q+p)
 //! let top = cp.terms.last().unwrap();
@@ -86,28 +92,23 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod audit;
-pub mod charpoly;
-pub mod cli;
-pub mod convolution;
 pub mod error;
-pub mod figures;
-pub mod fractional;
-pub mod frequency;
-pub mod laplace;
-pub mod model;
-pub mod order;
-pub mod plot;
-pub mod report;
-pub mod roots;
-pub mod simulate;
-pub mod stability;
-pub mod sweep;
-pub mod symbolic;
-pub mod wpoly;
 
-pub use charpoly::{CharPoly, Params};
+pub mod math;
+
+pub mod model;
+
+pub mod analysis;
+
+pub mod sweep;
+
+pub mod paper;
+
+pub mod output;
+
+pub mod report;
+
 pub use error::{Error, Result};
-pub use model::{BlockSystem, Controller, Signal, TransferFunction};
-pub use order::Order;
-pub use wpoly::SparsePoly;
+pub use math::order::Order;
+pub use math::wpoly::SparsePoly;
+pub use model::{BlockSystem, CharPoly, Controller, Params, Signal, TransferFunction, PAPER};

@@ -53,7 +53,7 @@ fn derive_json_has_the_documented_schema() {
                     .all(|ch| ch.is_ascii_digit() || " +-*()^".contains(ch)),
                 "{expr}"
             );
-            foadrc::symbolic::SymPoly::parse(expr).unwrap();
+            foadrc::math::symbolic::SymPoly::parse(expr).unwrap();
             text.push_str(&format!("{c} w^{}: {expr}\n", t["power"]));
         }
     }

@@ -1,7 +1,8 @@
 //! The derived characteristic polynomials and transfer functions against independent computations.
 
-use foadrc::model::{closed_loop, compensated_object, observer_alone, principal_pow};
-use foadrc::symbolic::{ParamValues, SymPoly};
+use foadrc::math::branch::principal_pow;
+use foadrc::math::symbolic::{ParamValues, SymPoly};
+use foadrc::model::{closed_loop, compensated_object, observer_alone};
 use foadrc::{CharPoly, Controller, Order, Params, Signal};
 mod common;
 use common::hand_matrix;

@@ -3,9 +3,11 @@
 
 mod common;
 use common::{hand_closed_loop, hand_compensated};
-use foadrc::audit;
-use foadrc::frequency::{mismatch, response, transfer_function, CompiledTf, Object, Target};
-use foadrc::model::principal_pow;
+use foadrc::analysis::frequency::{
+    mismatch, response, transfer_function, CompiledTf, Object, Target,
+};
+use foadrc::math::branch::principal_pow;
+use foadrc::paper::audit;
 use foadrc::{Controller, Params};
 use num_complex::Complex64;
 
@@ -271,7 +273,7 @@ fn png_size(path: &std::path::Path) -> (u32, u32) {
 #[test]
 fn figures_are_written_with_data_behind_them() {
     let dir = std::env::temp_dir().join(format!("foadrc-figs-{}", std::process::id()));
-    let files = foadrc::figures::frequency_figures(&dir).unwrap();
+    let files = foadrc::output::figures::frequency_figures(&dir).unwrap();
     assert_eq!(
         files.iter().map(|f| f.id.as_str()).collect::<Vec<_>>(),
         [
@@ -319,7 +321,7 @@ fn figures_are_written_with_data_behind_them() {
 fn fig4_claim_ifeso_matches_the_integrator_better() {
     // The paper's Fig. 4 claim, as stated in the README: e_ifo <= e_io over 1e-2..1e6 rad/s, and
     // by a factor > 50 at 100 rad/s.
-    let omega = foadrc::figures::figure_grid();
+    let omega = foadrc::output::figures::figure_grid();
     let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
     let io = mismatch(Controller::Iadrc, 0.6, &p, &omega, Target::Integrator)
         .unwrap()
@@ -351,7 +353,7 @@ fn feedback_controller_matches_hand_derivation_and_its_high_frequency_gain() {
     // (IFADRC, after q_hat = z1' - z1^(mu) with z1' = u0 + beta1 (y - z1)).
     for (mu, p) in param_sets() {
         for c in Controller::ALL {
-            let tf = CompiledTf::new(&transfer_function(c, Object::Controller).unwrap(), mu, &p);
+            let tf = CompiledTf::new(&transfer_function(c, Object::Feedback).unwrap(), mu, &p);
             for &w in &grid() {
                 let s = C::new(0.0, w);
                 let r = principal_pow(s, mu);

@@ -1,11 +1,11 @@
 //! The main job end to end: `foadrc report` on a reduced grid. Every figure and table the
 //! README names exists, the numbers in it are the library's, and a second run gives the same bytes.
 
-use foadrc::audit;
-use foadrc::frequency::{mismatch, Target};
+use foadrc::analysis::frequency::{mismatch, Target};
+use foadrc::analysis::simulate::{simulate, SimConfig};
+use foadrc::analysis::stability::analyze;
+use foadrc::paper::audit;
 use foadrc::report::{build, ClaimStatus, Report, ReportOptions};
-use foadrc::simulate::{simulate, SimConfig};
-use foadrc::stability::analyze;
 use foadrc::sweep::{self, Axis, Base, Param, RunOptions, Spacing, SweepSpec};
 use foadrc::{Controller, Order, Params};
 use std::collections::BTreeMap;
@@ -342,7 +342,8 @@ fn numbers_in_the_report_are_the_librarys() {
         .unwrap();
     let mut cfg = SimConfig::paper(Controller::Ifadrc);
     cfg.t_end = 1.0;
-    let fresh = foadrc::simulate::sampled_omega_o_limit(&cfg, (100.0, 10_000.0), 21, 8).unwrap();
+    let fresh =
+        foadrc::analysis::simulate::sampled_omega_o_limit(&cfg, (100.0, 10_000.0), 21, 8).unwrap();
     assert_eq!(shown, &fresh);
     assert!(md.contains(&format!("{:.1}", fresh.first_bad.unwrap())));
     // The verification tables pass their own tolerances.

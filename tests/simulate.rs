@@ -1,10 +1,12 @@
 //! Time domain: the plant against exact step responses, the sampled loops against the continuous
 //! closed loop (with the convergence order), and simulated behaviour against stability verdicts.
 
-use foadrc::fractional::FracMethod;
-use foadrc::laplace::invert_with_poles;
-use foadrc::simulate::{continuous_step, metrics, plant_step, simulate, Disturbance, SimConfig};
-use foadrc::stability::Verdict;
+use foadrc::analysis::simulate::{
+    continuous_step, metrics, plant_step, simulate, Disturbance, SimConfig,
+};
+use foadrc::analysis::stability::Verdict;
+use foadrc::math::fractional::FracMethod;
+use foadrc::math::laplace::invert_with_poles;
 use foadrc::{Controller, Params};
 use num_complex::Complex64 as C;
 
@@ -109,7 +111,7 @@ fn open_loop_plant_simulation_is_exact_for_held_inputs() {
 fn sampled_loops_converge_to_the_continuous_closed_loop() {
     // Explicit Euler and Grünwald–Letnikov are first order: halving T should halve the gap. The
     // table is the one `foadrc figures --only time` prints.
-    let rows = foadrc::figures::convergence_table().unwrap();
+    let rows = foadrc::output::figures::convergence_table().unwrap();
     assert_eq!(rows.len(), 3);
     for r in rows {
         assert!(
@@ -144,7 +146,7 @@ fn simulated_behaviour_agrees_with_the_verdict() {
     // Stable loops decay, unstable ones grow (at 32 kHz, over 4 s); the 8 kHz IADRC with
     // omega_o = 6000 (omega_o T = 0.75) and IFADRC with omega_o = 1600 (omega_o T = 0.2) diverge
     // although the continuous loops are stable: flagged as sampling findings, not errors.
-    let rows = foadrc::figures::behaviour_table().unwrap();
+    let rows = foadrc::output::figures::behaviour_table().unwrap();
     for r in &rows {
         assert!(r.agrees, "{r:?}");
     }
@@ -262,7 +264,7 @@ fn paper_step_responses_snapshot() {
 
 #[test]
 fn sampled_omega_o_limit_brackets_a_sampling_failure() {
-    use foadrc::simulate::{sampled_behaves, sampled_omega_o_limit};
+    use foadrc::analysis::simulate::{sampled_behaves, sampled_omega_o_limit};
     // IFADRC on the paper's plant at 8 kHz: the continuous loop is stable for every omega_o here,
     // the sampled one stops working near omega_o T ~ 0.1 (report section 7.6).
     let mut cfg = SimConfig::paper(Controller::Ifadrc);

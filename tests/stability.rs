@@ -1,8 +1,10 @@
 //! Stability analysis against an independent 60-digit reference, snapshots, and special cases.
 
-use foadrc::charpoly::CharPoly;
-use foadrc::roots::Method;
-use foadrc::stability::{analyze, analyze_polynomial, analyze_with, Verdict, VerdictSolver};
+use foadrc::analysis::stability::{
+    analyze, analyze_polynomial, analyze_with, Verdict, VerdictSolver,
+};
+use foadrc::math::roots::Method;
+use foadrc::model::CharPoly;
 use foadrc::{Controller, Order, Params, SparsePoly};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};

@@ -1,7 +1,7 @@
 //! Sweeps: maps against single-point analyses, determinism, sharding, resume, boundaries
 //! against the 60-digit reference, gain selection, spec errors.
 
-use foadrc::stability::{analyze, Verdict};
+use foadrc::analysis::stability::{analyze, Verdict};
 use foadrc::sweep::{
     boundaries, merge, run, tune, Axis, Base, Param, RunOptions, Shard, SweepSpec, UncertaintyBox,
     BOUNDARY_RTOL,

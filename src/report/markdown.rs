@@ -1,8 +1,8 @@
 //! `README.md` of the report: every number comes from the [`Report`] it renders.
 
 use super::{ClaimStatus, Report};
-use crate::figures::FigureFiles;
 use crate::model::Controller;
+use crate::output::figures::FigureFiles;
 use std::fmt::Write as _;
 
 fn figure(out: &mut String, f: &FigureFiles) {
@@ -215,7 +215,7 @@ pub fn render(r: &Report) -> String {
 
     // 4. Audit.
     o.push_str("## 4. Audit of the printed formulas\n\nEach printed equation evaluated as printed against the derivation on 201 frequencies (1e-3..1e7 rad/s) and 6 parameter sets (eq. 17 and 19 also with `b != b0`); \"agrees\" means a relative difference below 1e-9 everywhere.\n\n");
-    o.push_str(&crate::audit::to_markdown(&r.audit));
+    o.push_str(&crate::paper::audit::to_markdown(&r.audit));
     o.push('\n');
 
     // 5. Time domain.

@@ -2,7 +2,7 @@
 //! library's block equations.
 #![allow(dead_code)]
 
-use foadrc::symbolic::ParamValues;
+use foadrc::math::symbolic::ParamValues;
 use foadrc::Controller;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;

@@ -16,12 +16,12 @@
 //! principle on its boundary ([`winding_count`]); the rays `arg w = +-pi/(2q)` are the imaginary
 //! `s` axis. Disagreement is reported in `notes`, not hidden.
 
-use crate::charpoly::{CharPoly, Params};
 use crate::error::Result;
+use crate::math::order::Order;
+use crate::math::roots::{scale_polynomial, Method, RootFinder, RootSet};
+use crate::math::wpoly::SparsePoly;
 use crate::model::Controller;
-use crate::order::Order;
-use crate::roots::{scale_polynomial, Method, RootFinder, RootSet};
-use crate::wpoly::SparsePoly;
+use crate::model::{CharPoly, Params};
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -493,7 +493,8 @@ fn expand_roots(set: &RootSet, g: u32, q: u32) -> (Vec<RootInfo>, Vec<Pole>) {
 /// Full stability analysis of a controller at `params` (companion-matrix roots with faer).
 ///
 /// ```
-/// use foadrc::{stability, Controller, Order, Params};
+/// use foadrc::analysis::stability;
+/// use foadrc::{Controller, Order, Params};
 /// let rep = stability::analyze(Controller::Ifadrc, Order::parse("0.8").unwrap(), &Params::paper()).unwrap();
 /// assert_eq!(rep.verdict, stability::Verdict::Stable);
 /// assert_eq!(rep.roots.len(), 14);
@@ -528,7 +529,9 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
 /// `nominal_degree` is the degree for generic parameters (to report a degree drop).
 ///
 /// ```
-/// use foadrc::{stability::{analyze_polynomial, Verdict}, roots::Method, SparsePoly};
+/// use foadrc::analysis::stability::{analyze_polynomial, Verdict};
+/// use foadrc::math::roots::Method;
+/// use foadrc::SparsePoly;
 /// // w^2 - 2 w cos(0.1) + 1: roots at angle +-0.1, inside the sector pi/(2q) = 0.157 for q = 10.
 /// let p = SparsePoly::new([(0, 1.0), (1, -2.0 * 0.1f64.cos()), (2, 1.0)]);
 /// let a = analyze_polynomial(&p, 2, 10, Method::Companion).unwrap();
@@ -636,7 +639,8 @@ pub struct QuickVerdict {
 /// Verdict-only analysis that reuses its polynomial and buffers across calls.
 ///
 /// ```
-/// use foadrc::{stability::{VerdictSolver, Verdict}, Controller, Order, Params};
+/// use foadrc::analysis::stability::{Verdict, VerdictSolver};
+/// use foadrc::{Controller, Order, Params};
 /// let mut solver = VerdictSolver::new(Controller::Ifadrc, Order::parse("0.8").unwrap());
 /// let v = solver.verdict(&Params::paper()).unwrap();
 /// assert_eq!(v.verdict, Verdict::Stable);

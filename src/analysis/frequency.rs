@@ -3,14 +3,14 @@
 //! `s = j omega` with the principal branch `(j omega)^mu = omega^mu e^{j pi mu / 2}`; omega in
 //! rad/s. The order used is the `mu` given (no rational approximation is needed here).
 
-use crate::charpoly::Params;
 use crate::error::{Error, Result};
+use crate::math::symbolic::{ParamValues, SymPoly};
+use crate::model::Params;
 use crate::model::TransferFunction;
 use crate::model::{
     closed_loop, compensated_object, controller_alone, observer_alone, plant_equation, BlockSystem,
     Controller, Signal,
 };
-use crate::symbolic::{ParamValues, SymPoly};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -168,7 +168,8 @@ pub enum Object {
     Disturbance,
     /// The feedback controller `U/Y` (observer + eq. 6 + proportional law, `v = 0`): what the
     /// plant sees; its high-frequency gain sets the sensitivity to measurement noise and sampling.
-    Controller,
+    /// `--object controller` on the command line.
+    Feedback,
     /// An observer transfer function `to / from` with `from` in `{y, u}` (eq. 16, 18).
     Observer {
         /// Observer input: `y` or `u`.
@@ -176,6 +177,20 @@ pub enum Object {
         /// Observer output: `z1`, `z2` or `q_hat`.
         to: Signal,
     },
+}
+
+impl Object {
+    /// What it is, in words (`"closed loop Y/V"`).
+    pub fn description(&self) -> String {
+        match self {
+            Object::Plant => "plant Y/U".into(),
+            Object::Compensated => "compensated object Y/U0".into(),
+            Object::ClosedLoop => "closed loop Y/V".into(),
+            Object::Disturbance => "disturbance response Y/W".into(),
+            Object::Feedback => "feedback controller U/Y".into(),
+            Object::Observer { from, to } => format!("observer {to}/{from}"),
+        }
+    }
 }
 
 impl std::str::FromStr for Object {
@@ -188,7 +203,7 @@ impl std::str::FromStr for Object {
             "compensated" => Object::Compensated,
             "closed-loop" => Object::ClosedLoop,
             "disturbance" => Object::Disturbance,
-            "controller" => Object::Controller,
+            "controller" => Object::Feedback,
             _ => {
                 let parts: Vec<&str> = s.split('-').collect();
                 let sig = |t: &str| match t {
@@ -222,7 +237,7 @@ pub fn transfer_function(controller: Controller, object: Object) -> Result<Trans
         Object::Compensated => compensated_object(controller).transfer(Signal::U0, Signal::Y),
         Object::ClosedLoop => closed_loop(controller).transfer(Signal::V, Signal::Y),
         Object::Disturbance => closed_loop(controller).transfer(Signal::W, Signal::Y),
-        Object::Controller => controller_alone(controller).transfer(Signal::Y, Signal::U),
+        Object::Feedback => controller_alone(controller).transfer(Signal::Y, Signal::U),
         Object::Observer { from, to } => {
             let sys = observer_alone(controller);
             if !sys.unknowns().contains(&to) {
@@ -278,7 +293,7 @@ impl CompiledTf {
 
     /// The value at any complex `s` (principal branch of `s^mu`).
     pub fn at_complex(&self, s: C) -> C {
-        self.ratio(s, crate::model::principal_pow(s, self.mu))
+        self.ratio(s, crate::math::branch::principal_pow(s, self.mu))
     }
 
     fn ratio(&self, s: C, r: C) -> C {
@@ -345,7 +360,7 @@ pub fn unwrap_degrees(phases: impl IntoIterator<Item = f64>) -> Vec<f64> {
 /// The frequency response of `object` at `omega` (rad/s).
 ///
 /// ```
-/// use foadrc::frequency::{response, Object};
+/// use foadrc::analysis::frequency::{response, Object};
 /// use foadrc::{Controller, Params};
 /// let r = response(Controller::Ifadrc, Object::Plant, 0.8, &Params::paper(), &[1e-6]).unwrap();
 /// assert!((r.magnitude[0] - 0.1).abs() < 1e-4); // b0 / a0 at low frequency
@@ -401,7 +416,7 @@ pub struct Mismatch {
 /// The mismatch between the compensated object of `controller` and `target`.
 ///
 /// ```
-/// use foadrc::frequency::{mismatch, Target};
+/// use foadrc::analysis::frequency::{mismatch, Target};
 /// use foadrc::{Controller, Params};
 /// let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
 /// let ifo = mismatch(Controller::Ifadrc, 0.6, &p, &[1e3], Target::Integrator).unwrap();

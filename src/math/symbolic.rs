@@ -266,7 +266,7 @@ impl SymPoly {
     /// Parse an expression in `s r a0 b0 b K beta1 beta2`, integers, `+ - * ( ) ^`.
     ///
     /// ```
-    /// use foadrc::symbolic::SymPoly;
+    /// use foadrc::math::symbolic::SymPoly;
     /// let p = SymPoly::parse("(a0 + b)^2 - 2*a0*b").unwrap();
     /// assert_eq!(p, SymPoly::parse("a0^2 + b^2").unwrap());
     /// ```

@@ -14,15 +14,15 @@
 //!
 //! Nothing in the output depends on the clock or the thread count: re-running gives the same bytes.
 
-use crate::audit::{self, AuditRow};
-use crate::charpoly::{CharPoly, Params};
+use crate::analysis::frequency::{mismatch, response, Object, Target};
+use crate::analysis::stability::{analyze, analyze_polynomial, Verdict};
 use crate::error::{Error, Result};
-use crate::figures::{BehaviourRow, ConvergenceRow, CurveMetrics, FigureFiles};
-use crate::frequency::{mismatch, response, Object, Target};
+use crate::math::order::Order;
+use crate::math::roots::Method;
 use crate::model::Controller;
-use crate::order::Order;
-use crate::roots::Method;
-use crate::stability::{analyze, analyze_polynomial, Verdict};
+use crate::model::{CharPoly, Params};
+use crate::output::figures::{BehaviourRow, ConvergenceRow, CurveMetrics, FigureFiles};
+use crate::paper::audit::{self, AuditRow};
 use crate::sweep::{self, Axis, Base, Crossing, Param, RunOptions, Spacing, SweepSpec};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -337,7 +337,7 @@ pub struct Report {
     /// `|U/Y|` of the feedback controllers at the paper's parameters (columns of [`CONTROLLER_OMEGAS`]).
     pub controller_gains: Vec<(Controller, Vec<f64>)>,
     /// Where the sampled loops (paper parameters) stop working as omega_o grows, at 8 and 16 kHz.
-    pub sampled_limits: Vec<crate::simulate::SampledLimit>,
+    pub sampled_limits: Vec<crate::analysis::simulate::SampledLimit>,
     /// Sweep maps.
     pub maps: Vec<MapSummary>,
     /// Critical boundaries.
@@ -405,11 +405,14 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
 
     progress.next("roots at the paper's parameters (Fig. 10)");
     let paper_roots = paper_roots()?;
-    figures.extend(prefixed(crate::figures::root_figures(&fig_dir)?, "figures"));
+    figures.extend(prefixed(
+        crate::output::figures::root_figures(&fig_dir)?,
+        "figures",
+    ));
 
     progress.next("frequency figures (Fig. 4-9) and their numbers");
     figures.extend(prefixed(
-        crate::figures::frequency_figures(&fig_dir)?,
+        crate::output::figures::frequency_figures(&fig_dir)?,
         "figures",
     ));
     let (mse_points, mse_min_ratio) = mse_numbers()?;
@@ -429,7 +432,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         .any(|r| r.equation == "eq. 15" && r.agrees);
 
     progress.next("step responses (Fig. 11-14)");
-    let (time_files, step_metrics) = crate::figures::time_figures(&fig_dir)?;
+    let (time_files, step_metrics) = crate::output::figures::time_figures(&fig_dir)?;
     figures.extend(prefixed(time_files, "figures"));
     write_metrics_csv(&fig_dir.join("step_metrics.csv"), &step_metrics)?;
 
@@ -437,8 +440,13 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         .next("verification: plant, sampled vs continuous, verdict vs simulation, sampled limits");
     // Independent computations: run side by side (results do not depend on the order).
     let (first, (behaviour, sampled_limits)) = rayon::join(
-        || -> Result<_> { Ok((plant_checks()?, crate::figures::convergence_table()?)) },
-        || rayon::join(crate::figures::behaviour_table, sampled_limits),
+        || -> Result<_> {
+            Ok((
+                plant_checks()?,
+                crate::output::figures::convergence_table()?,
+            ))
+        },
+        || rayon::join(crate::output::figures::behaviour_table, sampled_limits),
     );
     let ((plant_checks, convergence), behaviour, sampled_limits) =
         (first?, behaviour?, sampled_limits?);
@@ -547,7 +555,10 @@ fn relative_residual(poly: &crate::SparsePoly, re: f64, im: f64) -> f64 {
     poly.eval(z).norm() / scale
 }
 
-fn summarize(rep: &crate::stability::StabilityReport, poly: &crate::SparsePoly) -> RootSummary {
+fn summarize(
+    rep: &crate::analysis::stability::StabilityReport,
+    poly: &crate::SparsePoly,
+) -> RootSummary {
     let dominant = rep
         .poles_s
         .iter()
@@ -615,7 +626,7 @@ fn mse_numbers() -> Result<(Vec<MsePoint>, (f64, f64))> {
             e_fo_fractional: fo.mse[i],
         })
         .collect();
-    let grid = crate::figures::figure_grid();
+    let grid = crate::output::figures::figure_grid();
     let io = mismatch(Controller::Iadrc, 0.6, &p, &grid, Target::Integrator)?;
     let ifo = mismatch(Controller::Ifadrc, 0.6, &p, &grid, Target::Integrator)?;
     let min_ratio = grid
@@ -632,7 +643,7 @@ fn spread(
     cases: &[(f64, f64, f64)],
     band: (f64, f64),
 ) -> Result<FamilySpread> {
-    let grid: Vec<f64> = crate::figures::figure_grid()
+    let grid: Vec<f64> = crate::output::figures::figure_grid()
         .into_iter()
         .filter(|w| *w >= band.0 * (1.0 - 1e-12) && *w <= band.1 * (1.0 + 1e-12))
         .collect();
@@ -692,7 +703,7 @@ fn family_spreads() -> Result<Vec<FamilySpread>> {
 }
 
 fn bode_deviations() -> Result<Vec<BodeDeviation>> {
-    let grid = crate::figures::figure_grid();
+    let grid = crate::output::figures::figure_grid();
     let p = fig_params(10.0, 1600.0);
     let mut out = Vec::new();
     for c in [Controller::Iadrc, Controller::Ifadrc] {
@@ -743,7 +754,7 @@ fn write_metrics_csv(path: &Path, metrics: &[CurveMetrics]) -> Result<()> {
 }
 
 fn plant_checks() -> Result<Vec<PlantCheck>> {
-    use crate::simulate::{plant_step, simulate, Disturbance, SimConfig};
+    use crate::analysis::simulate::{plant_step, simulate, Disturbance, SimConfig};
     use num_complex::Complex64 as C;
     let mut out = Vec::new();
     let times = [1e-4, 1e-3, 1e-2, 0.1, 0.5, 1.0];
@@ -781,8 +792,11 @@ fn plant_checks() -> Result<Vec<PlantCheck>> {
     let mut worst = 0.0f64;
     for mu in [0.3, 0.6, 0.8, 0.95] {
         let ts = [1e-3, 0.05, 0.5, 2.0];
-        let inv =
-            crate::laplace::invert_with_poles(|s: C| (s * (s.powf(mu) + 10.0)).inv(), &[], &ts)?;
+        let inv = crate::math::laplace::invert_with_poles(
+            |s: C| (s * (s.powf(mu) + 10.0)).inv(),
+            &[],
+            &ts,
+        )?;
         for (t, v) in ts.iter().zip(inv) {
             worst = worst.max((plant_step(mu, 10.0, *t)? - v).abs() / v.abs());
         }
@@ -807,7 +821,7 @@ fn plant_checks() -> Result<Vec<PlantCheck>> {
         };
         let r = simulate(&cfg)?;
         let ts: Vec<f64> = (1..=10).map(|k| r.t[k * (r.t.len() - 1) / 10]).collect();
-        let inv = crate::laplace::invert_with_poles(
+        let inv = crate::math::laplace::invert_with_poles(
             |s: C| (s * (s.powf(0.8) + a0)).inv(),
             &if a0 < 0.0 {
                 vec![C::new((-a0).powf(1.0 / 0.8), 0.0)]
@@ -841,7 +855,7 @@ fn controller_gains() -> Result<Vec<(Controller, Vec<f64>)>> {
         .map(|&c| {
             let r = response(
                 c,
-                Object::Controller,
+                Object::Feedback,
                 0.8,
                 &Params::paper(),
                 &CONTROLLER_OMEGAS,
@@ -860,8 +874,8 @@ fn controller_gains() -> Result<Vec<(Controller, Vec<f64>)>> {
 /// Range, scan points and bisections of the sampled-limit search.
 const SAMPLED_RANGE: (f64, f64, usize, usize) = (100.0, 10_000.0, 21, 8);
 
-fn sampled_limits() -> Result<Vec<crate::simulate::SampledLimit>> {
-    use crate::simulate::{sampled_omega_o_limit, SimConfig};
+fn sampled_limits() -> Result<Vec<crate::analysis::simulate::SampledLimit>> {
+    use crate::analysis::simulate::{sampled_omega_o_limit, SimConfig};
     use rayon::prelude::*;
     let cases: Vec<(Controller, f64)> = [8000.0, 16000.0]
         .iter()
@@ -954,7 +968,7 @@ fn count_check() -> Result<CountCheck> {
                         } else {
                             Method::Companion
                         };
-                        let rep = crate::stability::analyze_with(&cp, &p, method)?;
+                        let rep = crate::analysis::stability::analyze_with(&cp, &p, method)?;
                         let poly = cp.numeric(&p);
                         check.loops += 1;
                         for r in &rep.roots {
@@ -1068,7 +1082,7 @@ fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<Vec<MapSumma
             .csv
             .ok_or_else(|| Error::Numerical(format!("sweep {name} did not complete")))?;
         let figures = if spec.has_maps() {
-            crate::figures::sweep_maps(&spec, &csv, &sweep_dir)?
+            crate::output::figures::sweep_maps(&spec, &csv, &sweep_dir)?
         } else {
             Vec::new()
         };

@@ -186,7 +186,10 @@ fn tick_label(v: f64, log: bool) -> String {
             format!("1e{}", v.round() as i64)
         } else if (-2.0..4.0).contains(&v) {
             // Within a few decades of 1: plain numbers read better than mantissa-exponent.
-            format!("{}", crate::plot::round_significant(10f64.powf(v), 3))
+            format!(
+                "{}",
+                crate::output::plot::round_significant(10f64.powf(v), 3)
+            )
         } else {
             format!("{:.2e}", 10f64.powf(v))
         }

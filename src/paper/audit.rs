@@ -6,11 +6,11 @@
 //! derivation. Neither side is assumed right: the derivation has tests of its own
 //! (`tests/derivation.rs`), the printed form is only a claim.
 
-use crate::charpoly::{CharPoly, Params};
-use crate::frequency::{transfer_function, CompiledTf, Object};
+use crate::analysis::frequency::{transfer_function, CompiledTf, Object};
+use crate::math::order::Order;
+use crate::math::symbolic::SymPoly;
 use crate::model::{observer_alone, Controller, Signal};
-use crate::order::Order;
-use crate::symbolic::SymPoly;
+use crate::model::{CharPoly, Params};
 use num_complex::Complex64;
 use serde::Serialize;
 

@@ -14,17 +14,17 @@
 //! `q_hat = z1' - D^mu z1`, `u = (u0 - z2 - q_hat)/b`.
 //!
 //! **Cost.** Every full-memory operator (the plant, and Grünwald–Letnikov) runs through
-//! [`crate::convolution::run_online`]: `O(N log^2 N)` time, `O(N)` memory for `N` samples.
+//! [`crate::math::convolution::run_online`]: `O(N log^2 N)` time, `O(N)` memory for `N` samples.
 
-use crate::charpoly::Params;
-use crate::convolution::run_online;
+use crate::analysis::frequency::{transfer_function, CompiledTf, Object};
+use crate::analysis::stability;
 use crate::error::{Error, Result};
-use crate::fractional::{gl_weights, FracFilter, FracMethod};
-use crate::frequency::{transfer_function, CompiledTf, Object};
-use crate::laplace::invert_with_poles;
+use crate::math::convolution::run_online;
+use crate::math::fractional::{gl_weights, FracFilter, FracMethod};
+use crate::math::laplace::invert_with_poles;
+use crate::math::order::Order;
 use crate::model::Controller;
-use crate::order::Order;
-use crate::stability;
+use crate::model::Params;
 use mittagleffler::MittagLeffler;
 use num_complex::Complex64 as C;
 use serde::Serialize;
@@ -185,7 +185,7 @@ impl SimConfig {
     pub fn paper(controller: Controller) -> SimConfig {
         SimConfig {
             controller,
-            mu: 0.8,
+            mu: crate::model::PAPER.mu_value,
             params: Params::paper(),
             fs: 8000.0,
             t_end: 0.1,
@@ -195,8 +195,15 @@ impl SimConfig {
         }
     }
 
-    /// Number of samples `floor(t_end fs) + 1`, validated.
-    pub fn samples(&self) -> Result<usize> {
+    /// The sample instants `t_n = n / fs`, `n = 0 ..= floor(t_end fs)`, after
+    /// [`Self::validate`].
+    pub fn time_grid(&self) -> Result<Vec<f64>> {
+        let n = self.validate()?;
+        Ok((0..n).map(|k| k as f64 / self.fs).collect())
+    }
+
+    /// Check every field; returns the number of samples `floor(t_end fs) + 1`.
+    pub fn validate(&self) -> Result<usize> {
         if !(self.fs.is_finite() && self.fs > 0.0) {
             return Err(Error::invalid("fs", self.fs, "a sampling rate > 0 (Hz)"));
         }
@@ -340,7 +347,7 @@ pub fn plant_step(mu: f64, a0: f64, t: f64) -> Result<f64> {
 /// Run the sampled loop.
 ///
 /// ```
-/// use foadrc::simulate::{simulate, SimConfig};
+/// use foadrc::analysis::simulate::{simulate, SimConfig};
 /// use foadrc::Controller;
 /// let mut cfg = SimConfig::paper(Controller::Ifadrc);
 /// cfg.t_end = 0.05;
@@ -348,7 +355,7 @@ pub fn plant_step(mu: f64, a0: f64, t: f64) -> Result<f64> {
 /// assert!(r.metrics.steady_state_error < 0.02);
 /// ```
 pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
-    let n = cfg.samples()?;
+    let n = cfg.validate()?;
     let dt = 1.0 / cfg.fs;
     let p = cfg.params;
     let mu = cfg.mu;
@@ -371,8 +378,9 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         }
         Some((lambda, residue)) => {
             let times: Vec<f64> = (1..n).map(|m| m as f64 * dt).collect();
-            let plant = |s: C| (s * (crate::model::principal_pow(s, mu) + p.a0)).inv();
-            let (_, rest) = crate::laplace::invert_smooth(plant, &[C::new(lambda, 0.0)], &times)?;
+            let plant = |s: C| (s * (crate::math::branch::principal_pow(s, mu) + p.a0)).inv();
+            let (_, rest) =
+                crate::math::laplace::invert_smooth(plant, &[C::new(lambda, 0.0)], &times)?;
             let mut prev = -residue; // S_rest(0) = S(0) - R = -R
             for (m, hm) in h.iter_mut().enumerate().skip(1) {
                 *hm = rest[m - 1] - prev;
@@ -522,7 +530,7 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
 
 /// The continuous-time closed-loop step response `y(t) = L^-1[T(s) v / s]` with `T = Y/V`
 /// derived from the block equations, by parabolic-contour inversion with the principal-sheet
-/// poles removed first ([`crate::laplace`]). `mu` must be rational within `q <= 100` (the poles
+/// poles removed first ([`crate::math::laplace`]). `mu` must be rational within `q <= 100` (the poles
 /// come from the stability analysis); the transfer function uses the same `p/q`.
 pub fn continuous_step(
     controller: Controller,

@@ -1,13 +1,13 @@
 //! The paper's figures as data (CSV) and pictures (PNG, SVG): an edge module over the analyses.
 
-use crate::charpoly::CharPoly;
-use crate::charpoly::Params;
+use crate::analysis::frequency::{mismatch, response, Grid, Object, Target};
+use crate::analysis::stability::analyze;
 use crate::error::{Error, Result};
-use crate::frequency::{mismatch, response, Grid, Object, Target};
+use crate::math::order::Order;
+use crate::model::CharPoly;
 use crate::model::Controller;
-use crate::order::Order;
-use crate::plot::{write_csv, Drawable, Figure, Panel, Series, Style};
-use crate::stability::analyze;
+use crate::model::Params;
+use crate::output::plot::{write_csv, Drawable, Figure, Panel, Series, Style};
 use serde::Serialize;
 use std::path::Path;
 
@@ -205,7 +205,7 @@ fn controller_gain_figure(dir: &Path) -> Result<FigureFiles> {
         "|U/Y| (dB)",
     );
     for c in Controller::ALL {
-        let r = response(c, Object::Controller, 0.8, &Params::paper(), &fig.omega)?;
+        let r = response(c, Object::Feedback, 0.8, &Params::paper(), &fig.omega)?;
         fig.add(
             &c.name().to_uppercase(),
             c.name(),
@@ -364,7 +364,7 @@ pub fn sweep_maps(
     csv: &str,
     dir: &Path,
 ) -> Result<Vec<FigureFiles>> {
-    use crate::plot::{Drawable, HeatMap};
+    use crate::output::plot::{Drawable, HeatMap};
     if spec.axes.len() != 2 {
         return Err(Error::invalid(
             "axis",
@@ -488,7 +488,7 @@ pub struct CurveMetrics {
     /// Curve label.
     pub label: String,
     /// Its step-response metrics.
-    pub metrics: crate::simulate::Metrics,
+    pub metrics: crate::analysis::simulate::Metrics,
     /// Simulator notes.
     pub notes: Vec<String>,
 }
@@ -497,11 +497,11 @@ fn time_figure(
     dir: &Path,
     id: &str,
     caption: &str,
-    panels: Vec<(String, Vec<(String, crate::simulate::SimConfig)>)>,
+    panels: Vec<(String, Vec<(String, crate::analysis::simulate::SimConfig)>)>,
     with_continuous: bool,
     metrics_out: &mut Vec<CurveMetrics>,
 ) -> Result<FigureFiles> {
-    use crate::simulate::{continuous_step, simulate};
+    use crate::analysis::simulate::{continuous_step, simulate};
     let mut header = vec!["t".to_string()];
     let mut columns: Vec<Vec<f64>> = Vec::new();
     let mut figure_panels = Vec::new();
@@ -558,8 +558,8 @@ fn time_figure(
 /// Fig. 11-14: step responses at 8 kHz (Grünwald–Letnikov unless stated), and the paper's CFE
 /// order 5 variant of Fig. 11. Returns the figures and the metrics of every curve.
 pub fn time_figures(dir: &Path) -> Result<(Vec<FigureFiles>, Vec<CurveMetrics>)> {
-    use crate::fractional::FracMethod;
-    use crate::simulate::SimConfig;
+    use crate::analysis::simulate::SimConfig;
+    use crate::math::fractional::FracMethod;
     let mut metrics = Vec::new();
     let mut out = Vec::new();
     let three = |method: FracMethod| -> Vec<(String, SimConfig)> {
@@ -655,7 +655,7 @@ pub struct ConvergenceRow {
 
 /// Sampled loops (GL) at 8, 16, 32 kHz against the continuous closed loop over 40 ms.
 pub fn convergence_table() -> Result<Vec<ConvergenceRow>> {
-    use crate::simulate::{continuous_step, simulate, SimConfig};
+    use crate::analysis::simulate::{continuous_step, simulate, SimConfig};
     let rates = [8000.0, 16000.0, 32000.0];
     let mut rows = Vec::new();
     for c in Controller::ALL {
@@ -699,7 +699,7 @@ pub struct BehaviourRow {
     /// Loop parameters.
     pub params: Params,
     /// Verdict of the stability analysis.
-    pub verdict: crate::stability::Verdict,
+    pub verdict: crate::analysis::stability::Verdict,
     /// Margin (rad).
     pub margin: Option<f64>,
     /// `max |y - v|` over 50-60 % and 90-100 % of the 4 s horizon at 32 kHz and at 8 kHz.
@@ -714,8 +714,8 @@ pub struct BehaviourRow {
 
 /// Stable, unstable and near-boundary loops: verdict against simulated behaviour.
 pub fn behaviour_table() -> Result<Vec<BehaviourRow>> {
-    use crate::simulate::{simulate, SimConfig};
-    use crate::stability::{analyze, Verdict};
+    use crate::analysis::simulate::{simulate, SimConfig};
+    use crate::analysis::stability::{analyze, Verdict};
     let cases: [(Controller, f64, Params, &str); 7] = [
         (Controller::Ifadrc, 0.8, Params::paper(), "paper, Section V"),
         (
@@ -924,7 +924,11 @@ fn root_locus(dir: &Path) -> Result<FigureFiles> {
         for &k in &gains {
             let mut p = Params::paper();
             p.k = k;
-            let rep = crate::stability::analyze_with(&cp, &p, crate::roots::Method::Companion)?;
+            let rep = crate::analysis::stability::analyze_with(
+                &cp,
+                &p,
+                crate::math::roots::Method::Companion,
+            )?;
             let margin = rep.margin.unwrap_or(f64::NAN);
             margins.push(margin);
             for r in &rep.roots {

@@ -14,7 +14,7 @@
 //! `|P~'(z)| - E'` with `E = kappa u sum mag_k |z|^k` ([`SparsePoly::rounding_factor`]). When all
 //! `n` discs are pairwise disjoint, each holds exactly one root: the whole root set is certified.
 
-use crate::wpoly::SparsePoly;
+use crate::math::wpoly::SparsePoly;
 use num_complex::Complex64;
 
 type C = Complex64;

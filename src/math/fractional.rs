@@ -1,15 +1,15 @@
 //! Discrete approximations of the fractional operator `s^alpha` for sampled controllers.
 //!
 //! - Grünwald–Letnikov with full memory: the weights [`gl_weights`] (used through
-//!   [`crate::convolution`], so long horizons cost `O(N log^2 N)`).
+//!   [`crate::math::convolution`], so long horizons cost `O(N log^2 N)`).
 //! - Oustaloup of order `N` on a band: `2N + 1` zero/pole pairs, each first-order section
 //!   discretised by Tustin and run as a cascade (never expanded into one polynomial).
 //! - CFE of the Tustin operator: the `[n/n]` Padé approximant (the continued-fraction convergent)
 //!   of `((1 - z^-1)/(1 + z^-1))^alpha`, factored into first-order sections.
 
 use crate::error::{Error, Result};
-use crate::roots::{Method, RootFinder};
-use crate::wpoly::SparsePoly;
+use crate::math::roots::{Method, RootFinder};
+use crate::math::wpoly::SparsePoly;
 use num_complex::Complex64 as C;
 
 /// How the controller approximates `s^mu`.

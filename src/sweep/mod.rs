@@ -7,11 +7,11 @@
 //! interrupted sweep keeps its rows and `resume` completes it without recomputing them. The final
 //! table is the concatenation of the chunks in order: sharded runs merged give the same bytes.
 
-use crate::charpoly::{validate_omega_o, Params};
+use crate::analysis::stability::{QuickVerdict, Verdict, VerdictSolver};
 use crate::error::{Error, Result};
+use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::model::Controller;
-use crate::order::{Order, DEFAULT_Q_MAX};
-use crate::stability::{QuickVerdict, Verdict, VerdictSolver};
+use crate::model::{validate_omega_o, Params};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -351,6 +351,18 @@ impl SweepSpec {
         }
     }
 
+    /// Read and parse a TOML spec file.
+    pub fn from_file(path: &Path) -> Result<SweepSpec> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        SweepSpec::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Add `axis`, replacing an axis over the same parameter.
+    pub fn set_axis(&mut self, axis: Axis) {
+        self.axes.retain(|a| a.param != axis.param);
+        self.axes.push(axis);
+    }
+
     /// Parse a TOML spec; errors name the file, the line and the key.
     pub fn from_toml(text: &str, file: &str) -> Result<SweepSpec> {
         let spec_error = |line: usize, key: &str, reason: String| Error::Parse {
@@ -578,16 +590,16 @@ impl Plan {
 
 /// Characteristic polynomials derived once per (controller, p, q) and shared by all workers.
 type Derived =
-    std::sync::Mutex<HashMap<(Controller, u32, u32), std::sync::Arc<crate::charpoly::CharPoly>>>;
+    std::sync::Mutex<HashMap<(Controller, u32, u32), std::sync::Arc<crate::model::CharPoly>>>;
 
 static DERIVED: std::sync::OnceLock<Derived> = std::sync::OnceLock::new();
 
-fn derived(c: Controller, order: Order) -> std::sync::Arc<crate::charpoly::CharPoly> {
+fn derived(c: Controller, order: Order) -> std::sync::Arc<crate::model::CharPoly> {
     let map = DERIVED.get_or_init(Default::default);
     let mut guard = map.lock().unwrap_or_else(|e| e.into_inner());
     guard
         .entry((c, order.p, order.q))
-        .or_insert_with(|| std::sync::Arc::new(crate::charpoly::CharPoly::derive(c, order)))
+        .or_insert_with(|| std::sync::Arc::new(crate::model::CharPoly::derive(c, order)))
         .clone()
 }
 
@@ -605,7 +617,7 @@ impl SolverCache {
             .solvers
             .entry((c, order.p, order.q))
             .or_insert_with(|| {
-                VerdictSolver::shared(derived(c, order), crate::roots::Method::Sparse)
+                VerdictSolver::shared(derived(c, order), crate::math::roots::Method::Sparse)
             });
         solver.verdict(params)
     }
@@ -758,6 +770,27 @@ pub struct RunOptions {
     pub max_chunks: Option<u64>,
 }
 
+impl RunOptions {
+    /// Check that the options fit together: sharding and resuming need an output directory.
+    pub fn validate(&self) -> Result<()> {
+        if self.out_dir.is_none() && self.shard != Shard::ALL {
+            return Err(Error::invalid(
+                "shard",
+                format!("{}/{}", self.shard.index, self.shard.count),
+                "a sharded sweep needs --out DIR (merge the shard directories afterwards)",
+            ));
+        }
+        if self.out_dir.is_none() && self.resume {
+            return Err(Error::invalid(
+                "resume",
+                "--resume",
+                "an --out DIR holding the earlier run",
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
@@ -810,6 +843,7 @@ fn chunk_rows(spec: &SweepSpec, chunk: u64) -> std::ops::Range<u64> {
 /// assert!(csv.lines().nth(1).unwrap().starts_with("0,iadrc,1,4,5,stable"));
 /// ```
 pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
+    opts.validate()?;
     let plan = Plan::new(spec)?;
     let chunks = spec.chunk_count();
     if let Some(dir) = &opts.out_dir {
@@ -995,6 +1029,13 @@ pub fn csv_to_json(csv: &str) -> String {
     serde_json::to_string_pretty(&rows).unwrap_or_default() + "\n"
 }
 
+/// The spec of the sweep stored in `dir` (its `spec.json`).
+pub fn read_spec(dir: &Path) -> Result<SweepSpec> {
+    let path = dir.join("spec.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    serde_json::from_str(&text).map_err(|e| Error::io(&path, e))
+}
+
 /// Join shard directories into the table an unsharded run gives (byte for byte).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
     let first = dirs.first().ok_or_else(|| {
@@ -1165,10 +1206,54 @@ pub struct UncertaintyBox {
 }
 
 impl UncertaintyBox {
-    fn corners(&self, base: &Base) -> Vec<Base> {
+    /// Parse `NAME=LO:HI` entries (NAME: mu a0 b0 b) with `points` per range.
+    ///
+    /// ```
+    /// use foadrc::sweep::{Param, UncertaintyBox};
+    /// let b = UncertaintyBox::parse(&["b0=0.5:2".to_string()], 3).unwrap();
+    /// assert_eq!(b.ranges, vec![(Param::B0, 0.5, 2.0)]);
+    /// assert!(UncertaintyBox::parse(&["K=1:2".to_string()], 3).is_err());
+    /// ```
+    pub fn parse(entries: &[String], points: usize) -> Result<UncertaintyBox> {
+        let mut ranges = Vec::new();
+        for u in entries {
+            let bad = || Error::invalid("uncertain", u, "NAME=LO:HI, e.g. b0=0.5:2");
+            let (name, range) = u.split_once('=').ok_or_else(bad)?;
+            let p: Param = name.trim().parse()?;
+            if matches!(p, Param::K | Param::OmegaO) {
+                return Err(Error::invalid("uncertain", u, "a plant or model parameter (mu a0 b0 b); K and omega_o are the design variables"));
+            }
+            let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
+            let num = |t: &str| t.trim().parse::<f64>().map_err(|_| bad());
+            ranges.push((p, num(lo)?, num(hi)?));
+        }
+        let b = UncertaintyBox { ranges, points };
+        b.validate()?;
+        Ok(b)
+    }
+
+    /// Check the point count and every range (`lo <= hi`, not NaN).
+    pub fn validate(&self) -> Result<()> {
+        if self.points < 2 {
+            return Err(Error::invalid(
+                "box_points",
+                self.points,
+                "at least 2 (the corners)",
+            ));
+        }
+        for &(p, lo, hi) in &self.ranges {
+            if lo.is_nan() || hi.is_nan() || lo > hi {
+                return Err(Error::invalid("uncertainty range", p.name(), "lo <= hi"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every point of the box grid (`points` per range, corners included), around `base`.
+    fn grid_points(&self, base: &Base) -> Vec<Base> {
         let mut out = vec![*base];
         for &(p, lo, hi) in &self.ranges {
-            let n = self.points.max(2);
+            let n = self.points;
             let mut next = Vec::with_capacity(out.len() * n);
             for b in &out {
                 for k in 0..n {
@@ -1265,14 +1350,12 @@ pub fn tune(
     if grid < 2 {
         return Err(Error::invalid("grid", grid, "at least 2"));
     }
+    uncertainty.validate()?;
     for &(p, lo, hi) in &uncertainty.ranges {
-        if lo.is_nan() || hi.is_nan() || lo > hi {
-            return Err(Error::invalid("uncertainty range", p.name(), "lo <= hi"));
-        }
         base.check(p, lo)?;
         base.check(p, hi)?;
     }
-    let points = uncertainty.corners(&base.with_b_fixed());
+    let points = uncertainty.grid_points(&base.with_b_fixed());
     let ks = Axis {
         param: Param::K,
         spacing: Spacing::Log(k_range.0, k_range.1, grid),

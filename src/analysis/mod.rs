@@ -1,0 +1,10 @@
+//! Analyses (layer 3): each takes a loop and returns a plain, serialisable result; drawing is
+//! elsewhere ([`crate::output`]).
+//!
+//! - [`stability`]: certified roots in `w`, Matignon verdict and margin, argument-principle count.
+//! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
+//! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
+
+pub mod frequency;
+pub mod simulate;
+pub mod stability;

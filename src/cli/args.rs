@@ -1,0 +1,248 @@
+//! Flag groups shared by several commands, parsed once into library values.
+
+use clap::ValueEnum;
+use foadrc::analysis::frequency::Grid;
+use foadrc::model::PAPER;
+use foadrc::output::plot::Drawable;
+use foadrc::sweep::Base;
+use foadrc::{Controller, Error, Order, Params, Result};
+use std::path::PathBuf;
+
+/// Parse a controller name for clap.
+pub fn parse_controller(s: &str) -> std::result::Result<Controller, String> {
+    s.parse::<Controller>().map_err(|e| e.to_string())
+}
+
+/// Output format; each command accepts the subset it can write (see [`OutputFormat::require`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OutputFormat {
+    /// For people: aligned text (Markdown for `audit`).
+    Text,
+    /// For programs: JSON.
+    Json,
+    /// CSV with a header line (tables only).
+    Csv,
+}
+
+impl OutputFormat {
+    /// This format if the command accepts it, otherwise an error listing the accepted ones.
+    pub fn require(self, accepted: &'static [OutputFormat]) -> Result<OutputFormat> {
+        if accepted.contains(&self) {
+            return Ok(self);
+        }
+        Err(Error::invalid(
+            "format",
+            self.name(),
+            match accepted {
+                [OutputFormat::Text, OutputFormat::Json] => "text or json for this command",
+                [OutputFormat::Json, OutputFormat::Csv] => "json or csv for this command",
+                _ => "text, json or csv",
+            },
+        ))
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            OutputFormat::Text => "text",
+            OutputFormat::Json => "json",
+            OutputFormat::Csv => "csv",
+        }
+    }
+}
+
+/// Text or JSON.
+pub const TEXT_JSON: &[OutputFormat] = &[OutputFormat::Text, OutputFormat::Json];
+/// JSON or CSV.
+pub const JSON_CSV: &[OutputFormat] = &[OutputFormat::Json, OutputFormat::Csv];
+/// All three.
+pub const ANY: &[OutputFormat] = &[OutputFormat::Text, OutputFormat::Json, OutputFormat::Csv];
+
+/// One loop's plant and controller parameters; every flag defaults to Section V of the paper.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct PointArgs {
+    /// Fractional order of the plant, decimal (0.8) or fraction (4/5) [paper: 0.8].
+    #[arg(long)]
+    pub mu: Option<String>,
+    /// Plant pole parameter a0 in b0/(s^mu + a0) [paper: 10].
+    #[arg(long, allow_negative_numbers = true)]
+    pub a0: Option<f64>,
+    /// Plant gain b0 [paper: 1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub b0: Option<f64>,
+    /// Controller's gain estimate b [default: b0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub b: Option<f64>,
+    /// Proportional gain K [paper: 150].
+    #[arg(long = "k", alias = "K", allow_negative_numbers = true)]
+    pub k: Option<f64>,
+    /// Observer bandwidth omega_o in rad/s (beta1 = 2 omega_o, beta2 = omega_o^2) [paper: 400].
+    #[arg(long = "omega-o", alias = "omega_o", allow_negative_numbers = true)]
+    pub omega_o: Option<f64>,
+    /// Observer gain beta1 (overrides 2 omega_o).
+    #[arg(long, allow_negative_numbers = true)]
+    pub beta1: Option<f64>,
+    /// Observer gain beta2 (overrides omega_o^2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub beta2: Option<f64>,
+    /// Bound on the denominator q of the rational approximation of mu [default: 100].
+    #[arg(long)]
+    pub q_max: Option<u32>,
+}
+
+impl PointArgs {
+    /// The validated order and parameters of one loop (unset flags: the paper's values).
+    pub fn resolve(&self) -> Result<(Order, Params)> {
+        let base = Base::default();
+        let order = Order::parse_with_bound(
+            self.mu.as_deref().unwrap_or(PAPER.mu),
+            self.q_max.unwrap_or(base.q_max),
+        )?;
+        let params = Params::from_gains(
+            self.a0.unwrap_or(PAPER.a0),
+            self.b0.unwrap_or(PAPER.b0),
+            self.b,
+            self.k.unwrap_or(PAPER.k),
+            self.omega_o.unwrap_or(PAPER.omega_o),
+            self.beta1,
+            self.beta2,
+        )?;
+        Ok((order, params))
+    }
+
+    /// `base` with the given flags applied and validated (for sweeps, boundaries, tuning, which
+    /// vary `omega_o` with the bandwidth parametrisation and so take no `beta1`/`beta2`).
+    pub fn apply(&self, mut base: Base) -> Result<Base> {
+        for (name, v) in [("beta1", self.beta1), ("beta2", self.beta2)] {
+            if let Some(v) = v {
+                return Err(Error::invalid(
+                    name,
+                    v,
+                    "not used here: sweeps, boundaries and tuning set beta1 = 2 omega_o, beta2 = omega_o^2 (give --omega-o)",
+                ));
+            }
+        }
+        if let Some(m) = &self.mu {
+            base.mu = Order::parse_with_bound(m, self.q_max.unwrap_or(base.q_max))?.mu;
+        }
+        for (v, slot) in [
+            (self.a0, &mut base.a0),
+            (self.b0, &mut base.b0),
+            (self.k, &mut base.k),
+            (self.omega_o, &mut base.omega_o),
+        ] {
+            if let Some(v) = v {
+                *slot = v;
+            }
+        }
+        if self.b.is_some() {
+            base.b = self.b;
+        }
+        if let Some(q) = self.q_max {
+            base.q_max = q;
+        }
+        base.resolve()?;
+        Ok(base)
+    }
+}
+
+/// Frequency grid flags.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GridArgs {
+    /// Frequencies in rad/s: lo:hi:n (logarithmic) or a comma-separated list (default: two
+    /// decades beyond the loop's characteristic frequencies).
+    #[arg(long)]
+    pub omega: Option<String>,
+}
+
+impl GridArgs {
+    /// The frequencies for this loop.
+    pub fn points(&self, params: &Params, mu: f64) -> Result<Vec<f64>> {
+        Ok(match &self.omega {
+            Some(text) => Grid::parse(text)?.points(),
+            None => Grid::default_for(params, mu).points(),
+        })
+    }
+}
+
+/// Picture files to draw besides the table.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PictureArgs {
+    /// Also draw the result as PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Also draw the result as SVG.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+impl PictureArgs {
+    /// Draw `figure` into the requested files.
+    pub fn draw(&self, figure: &impl Drawable) -> Result<()> {
+        if let Some(p) = &self.png {
+            figure.write_png(p)?;
+        }
+        if let Some(p) = &self.svg {
+            figure.write_svg(p)?;
+        }
+        Ok(())
+    }
+}
+
+/// `LO:HI` with finite numbers.
+pub fn range_arg(name: &'static str, text: &str) -> Result<(f64, f64)> {
+    let bad = || Error::invalid(name, text, "LO:HI with finite numbers");
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    Ok((
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+/// Serialise for stdout (pretty, with a final newline).
+pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String> {
+    serde_json::to_string_pretty(value)
+        .map(|s| s + "\n")
+        .map_err(|e| Error::Numerical(format!("JSON output: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn point_defaults_are_the_paper() {
+        let (order, params) = PointArgs::default().resolve().unwrap();
+        assert_eq!((order.p, order.q), (4, 5));
+        assert_eq!(params, Params::paper());
+        assert_eq!(
+            PointArgs::default().apply(Base::default()).unwrap(),
+            Base::default()
+        );
+    }
+
+    #[test]
+    fn flags_override_and_betas_are_refused_where_unused() {
+        let a = PointArgs {
+            b: Some(2.0),
+            beta1: Some(5.0),
+            beta2: Some(6.0),
+            omega_o: Some(-1.0),
+            ..PointArgs::default()
+        };
+        let (_, p) = a.resolve().unwrap(); // omega_o unused when both betas are given
+        assert_eq!((p.b, p.beta1, p.beta2), (2.0, 5.0, 6.0));
+        let e = a.apply(Base::default()).unwrap_err().to_string();
+        assert!(e.contains("beta1"), "{e}");
+    }
+
+    #[test]
+    fn formats_and_ranges() {
+        assert!(OutputFormat::Csv.require(TEXT_JSON).is_err());
+        assert_eq!(OutputFormat::Csv.require(ANY).unwrap(), OutputFormat::Csv);
+        assert_eq!(range_arg("r", "1:2e3").unwrap(), (1.0, 2000.0));
+        assert!(range_arg("r", "1-2")
+            .unwrap_err()
+            .to_string()
+            .contains("LO:HI"));
+    }
+}

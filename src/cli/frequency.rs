@@ -1,0 +1,156 @@
+//! `foadrc bode` and `foadrc mse`: frequency responses and the mismatch against `1/s`.
+
+use super::args::{parse_controller, to_json, GridArgs, OutputFormat, PictureArgs, PointArgs, ANY};
+use clap::ValueEnum;
+use foadrc::analysis::frequency::{self, Object, Target};
+use foadrc::output::plot::{csv_string, Figure, Panel, Series};
+use foadrc::{Controller, Error, Result};
+use serde_json::json;
+
+/// Flags of `bode`.
+#[derive(Debug, clap::Args)]
+pub struct BodeArgs {
+    /// Controller: iadrc, fadrc or ifadrc.
+    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+    controller: Controller,
+    /// plant, compensated (Y/U0), closed-loop (Y/V), disturbance (Y/W), controller (U/Y) or observer-<z1|z2|qhat>-<y|u>.
+    #[arg(long, default_value = "compensated")]
+    object: String,
+    #[command(flatten)]
+    point: PointArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    /// Output format: text, json (an object of arrays) or csv.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+    #[command(flatten)]
+    pictures: PictureArgs,
+}
+
+/// Mismatch target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TargetArg {
+    /// 1/s.
+    Integrator,
+    /// 1/s^mu.
+    Fractional,
+}
+
+/// Flags of `mse`.
+#[derive(Debug, clap::Args)]
+pub struct MseArgs {
+    /// Controller: iadrc, fadrc or ifadrc.
+    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+    controller: Controller,
+    /// Target: integrator (1/s, eq. 20) or fractional (1/s^mu, FADRC's own target).
+    #[arg(long, value_enum, default_value_t = TargetArg::Integrator)]
+    target: TargetArg,
+    #[command(flatten)]
+    point: PointArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    /// Output format: text, json (an object of arrays) or csv.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+    #[command(flatten)]
+    pictures: PictureArgs,
+}
+
+/// Run `bode`.
+pub fn run_bode(a: BodeArgs) -> Result<String> {
+    let object: Object = a.object.parse()?;
+    let (order, params) = a.point.resolve()?;
+    let omega = a.grid.points(&params, order.mu)?;
+    let r = frequency::response(a.controller, object, order.mu, &params, &omega)?;
+    let title = format!(
+        "{} {}, mu = {}",
+        a.controller.name().to_uppercase(),
+        object.description(),
+        order.mu
+    );
+    let mag = Panel {
+        title,
+        x_label: "omega (rad/s)".into(),
+        y_label: "magnitude (dB)".into(),
+        log_x: true,
+        series: vec![Series::new("", omega.clone(), r.magnitude_db.clone())],
+        ..Panel::default()
+    };
+    let phase = Panel {
+        x_label: "omega (rad/s)".into(),
+        y_label: "phase (deg)".into(),
+        log_x: true,
+        series: vec![Series::new("", omega.clone(), r.phase_deg.clone())],
+        ..Panel::default()
+    };
+    a.pictures.draw(&Figure {
+        panels: vec![mag, phase],
+        width: 1000,
+        height: 900,
+    })?;
+    columns(
+        a.format,
+        &["omega", "magnitude_db", "phase_deg"],
+        &[&r.omega, &r.magnitude_db, &r.phase_deg],
+    )
+}
+
+/// Run `mse`.
+pub fn run_mse(a: MseArgs) -> Result<String> {
+    let (order, params) = a.point.resolve()?;
+    let omega = a.grid.points(&params, order.mu)?;
+    let target = match a.target {
+        TargetArg::Integrator => Target::Integrator,
+        TargetArg::Fractional => Target::FractionalIntegrator,
+    };
+    let m = frequency::mismatch(a.controller, order.mu, &params, &omega, target)?;
+    let panel = Panel {
+        title: format!(
+            "{} MSE |Delta|^2, mu = {}",
+            a.controller.name().to_uppercase(),
+            order.mu
+        ),
+        x_label: "omega (rad/s)".into(),
+        y_label: "e = |Delta|^2".into(),
+        log_x: true,
+        log_y: true,
+        series: vec![Series::new("", omega.clone(), m.mse.clone())],
+    };
+    a.pictures.draw(&Figure {
+        panels: vec![panel],
+        width: 1000,
+        height: 650,
+    })?;
+    columns(
+        a.format,
+        &["omega", "delta_re", "delta_im", "mse"],
+        &[&m.omega, &m.delta_re, &m.delta_im, &m.mse],
+    )
+}
+
+/// Equal-length columns as aligned text, a JSON object of arrays, or CSV.
+fn columns(format: OutputFormat, names: &[&str], cols: &[&[f64]]) -> Result<String> {
+    match format.require(ANY)? {
+        OutputFormat::Json => {
+            let map: serde_json::Map<String, serde_json::Value> = names
+                .iter()
+                .zip(cols)
+                .map(|(n, c)| (n.to_string(), json!(c)))
+                .collect();
+            to_json(&serde_json::Value::Object(map))
+        }
+        OutputFormat::Csv => csv_string(names, cols)
+            .ok_or_else(|| Error::Numerical("CSV columns of unequal length".into())),
+        OutputFormat::Text => {
+            let row = |cells: Vec<String>| cells.join(" ") + "\n";
+            let mut out = row(names.iter().map(|n| format!("{n:>18}")).collect());
+            for i in 0..cols.first().map(|c| c.len()).unwrap_or(0) {
+                out.push_str(&row(cols
+                    .iter()
+                    .map(|c| format!("{:>18.10e}", c[i]))
+                    .collect()));
+            }
+            Ok(out)
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! The command line: one module per command (its `Args` and `run`), shared flag groups in
+//! [`args`]. Commands only parse, call the library and format; every check and every
+//! orchestration step is in the library, so a design script gets the same behaviour.
+
+mod args;
+mod audit;
+mod boundary;
+mod derive;
+mod figures;
+mod frequency;
+mod report;
+mod simulate;
+mod stability;
+mod sweep;
+mod tune;
+
+use clap::{Parser, Subcommand};
+use std::ffi::OsString;
+
+/// foadrc: stability and frequency analysis of fractional-order ADRC.
+#[derive(Debug, Parser)]
+#[command(name = "foadrc", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the closed-loop characteristic polynomial in w = s^(1/q) with symbolic coefficients.
+    Derive(derive::Args),
+    /// Roots of the characteristic polynomial, Matignon verdict and margin, poles in s.
+    Stability(stability::Args),
+    /// Frequency response (magnitude in dB, unwrapped phase in degrees) of a derived transfer function.
+    Bode(frequency::BodeArgs),
+    /// Mismatch Delta = 1 - j w G_o(j w) of the compensated object against 1/s and its MSE |Delta|^2.
+    Mse(frequency::MseArgs),
+    /// Audit the paper's printed closed forms (eq. 15-19, 22-25) against the derivation.
+    Audit(audit::Args),
+    /// Sweep parameters into a stability table (and maps for two axes), in parallel and in chunks.
+    Sweep(sweep::Args),
+    /// Join shard directories of one sweep into the table an unsharded run gives.
+    Merge(sweep::MergeArgs),
+    /// Critical values of one parameter: every change of verdict, bisected to 1e-9 relative.
+    Boundary(boundary::Args),
+    /// Choose K and omega_o maximising the worst-case margin over an uncertainty box.
+    Tune(tune::Args),
+    /// The main job: reproduce the paper and its verification as a Markdown report with figures.
+    Report(report::Args),
+    /// Write the paper's figures (Fig. 4-9 frequency domain, Fig. 10 roots, Fig. 11-14 time domain) as CSV, PNG, SVG.
+    Figures(figures::Args),
+    /// Step response of the sampled loop (exact plant, discrete controller), or of the continuous loop.
+    Simulate(simulate::Args),
+}
+
+/// Run the CLI with the given arguments; returns the process exit code.
+pub fn run(args: impl IntoIterator<Item = OsString>) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match execute(cli.command) {
+        Ok(out) => {
+            print!("{out}");
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+fn execute(command: Command) -> foadrc::Result<String> {
+    match command {
+        Command::Derive(a) => derive::run(a),
+        Command::Stability(a) => stability::run(a),
+        Command::Bode(a) => frequency::run_bode(a),
+        Command::Mse(a) => frequency::run_mse(a),
+        Command::Audit(a) => audit::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Merge(a) => sweep::run_merge(a),
+        Command::Boundary(a) => boundary::run(a),
+        Command::Tune(a) => tune::run(a),
+        Command::Report(a) => report::run(a),
+        Command::Figures(a) => figures::run(a),
+        Command::Simulate(a) => simulate::run(a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &[&str]) -> Command {
+        let mut all = vec!["foadrc"];
+        all.extend_from_slice(args);
+        Cli::try_parse_from(all).expect("parses").command
+    }
+
+    #[test]
+    fn every_command_parses_with_its_defaults() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+        assert!(matches!(
+            parse(&["derive", "--controller", "iadrc"]),
+            Command::Derive(_)
+        ));
+        assert!(matches!(parse(&["stability"]), Command::Stability(_)));
+        assert!(matches!(
+            parse(&["boundary", "--vary", "K", "--from", "-1", "--to", "2"]),
+            Command::Boundary(_)
+        ));
+        assert!(matches!(
+            parse(&["sweep", "--axis", "a0=-5,5", "--k", "-3"]),
+            Command::Sweep(_)
+        ));
+    }
+
+    #[test]
+    fn unknown_values_are_parse_errors() {
+        for bad in [
+            &["derive"][..],
+            &["stability", "--controller", "pid"],
+            &["stability", "--format", "xml"],
+            &["figures", "--only", "some"],
+        ] {
+            let mut all = vec!["foadrc"];
+            all.extend_from_slice(bad);
+            assert!(Cli::try_parse_from(all).is_err(), "{bad:?}");
+        }
+    }
+}

@@ -1,0 +1,131 @@
+//! `foadrc stability`: certified roots, Matignon verdict and margin, poles in `s`.
+
+use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use clap::ValueEnum;
+use foadrc::analysis::stability::{self, StabilityReport};
+use foadrc::math::roots::Method;
+use foadrc::{CharPoly, Controller, Result};
+use std::fmt::Write;
+
+/// Root finder choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RootMethod {
+    /// Companion-matrix eigenvalues with faer.
+    Companion,
+    /// Newton-polygon + Newton/Aberth on the sparse polynomial.
+    Sparse,
+}
+
+/// Flags of `stability`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Controller: iadrc, fadrc or ifadrc.
+    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+    controller: Controller,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Root finder: companion (faer eigenvalues, the reference) or sparse (fast path).
+    #[arg(long, value_enum, default_value_t = RootMethod::Companion)]
+    method: RootMethod,
+    /// Output format: text or json.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+/// Run `stability`.
+pub fn run(a: Args) -> Result<String> {
+    let format = a.format.require(TEXT_JSON)?;
+    let (order, params) = a.point.resolve()?;
+    let method = match a.method {
+        RootMethod::Companion => Method::Companion,
+        RootMethod::Sparse => Method::Sparse,
+    };
+    let cp = CharPoly::derive(a.controller, order);
+    let report = stability::analyze_with(&cp, &params, method)?;
+    match format {
+        OutputFormat::Json => to_json(&report),
+        _ => Ok(text(&report)),
+    }
+}
+
+fn text(r: &StabilityReport) -> String {
+    let mut out = String::new();
+    let p = &r.params;
+    let _ = writeln!(
+        out,
+        "{} with mu = {} ~ {}/{} (|mu - p/q| = {:.2e}), a0 = {}, b0 = {}, b = {}, K = {}, beta1 = {}, beta2 = {}",
+        r.controller.name().to_uppercase(),
+        r.mu, r.p, r.q, r.mu_error, p.a0, p.b0, p.b, p.k, p.beta1, p.beta2
+    );
+    let poly: Vec<String> = r
+        .polynomial
+        .iter()
+        .map(|t| format!("{:+.6e} w^{}", t.coef, t.power))
+        .collect();
+    let _ = writeln!(out, "P(w) = {}", poly.join(" "));
+    let _ = writeln!(
+        out,
+        "degree {} (nominal {}), exponent gcd {}, roots at w = 0: {}",
+        r.degree, r.nominal_degree, r.exponent_gcd, r.zero_roots
+    );
+    let margin = r
+        .margin
+        .map(|m| format!("{m:+.6e} rad"))
+        .unwrap_or_else(|| "n/a".into());
+    let certified = if r.certified {
+        "roots certified"
+    } else {
+        "roots NOT certified"
+    };
+    let _ = writeln!(
+        out,
+        "verdict: {} (margin {margin}; sector |arg w| < pi/(2q) = {:.6} rad; {certified})",
+        r.verdict.to_string().to_uppercase(),
+        r.threshold,
+    );
+    let winding = r
+        .unstable_count_winding
+        .map(|c| c.to_string())
+        .unwrap_or_else(|| "undecided".into());
+    let _ = writeln!(
+        out,
+        "roots inside the sector: {} (eigenvalues), {} (argument principle)",
+        r.unstable_count_eig, winding
+    );
+    for n in &r.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    let _ = writeln!(
+        out,
+        "\n{:>4} {:>22} {:>22} {:>12} {:>10} {:>9}",
+        "#", "re w", "im w", "|arg w|", "bound", "sector"
+    );
+    for (i, root) in r.roots.iter().enumerate() {
+        let side = if root.abs_arg > r.threshold {
+            "outside"
+        } else {
+            "INSIDE"
+        };
+        let _ = writeln!(
+            out,
+            "{:>4} {:>22.15e} {:>22.15e} {:>12.8} {:>10.2e} {:>9}",
+            i + 1,
+            root.re,
+            root.im,
+            root.abs_arg,
+            root.error_bound,
+            side
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\npoles on the principal sheet (|arg w| < pi/q), s = w^q:"
+    );
+    if r.poles_s.is_empty() {
+        let _ = writeln!(out, "  none");
+    }
+    for pole in &r.poles_s {
+        let _ = writeln!(out, "  s = {:+.10e} {:+.10e} j", pole.re, pole.im);
+    }
+    out
+}

@@ -1,0 +1,116 @@
+//! `foadrc sweep` and `foadrc merge`: stability tables over grids, in chunks, shards and maps.
+
+use super::args::{parse_controller, OutputFormat, PointArgs, JSON_CSV};
+use foadrc::output::sweep_dir;
+use foadrc::sweep::{self, Axis, Base, RunOptions, Shard, SweepSpec};
+use foadrc::{Controller, Error, Result};
+use std::path::PathBuf;
+
+/// Flags of `sweep`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A TOML sweep spec (see analysis/); flags below override or extend it.
+    spec: Option<PathBuf>,
+    /// Controllers (repeat or comma-separate; default: the spec's, else all three).
+    #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
+    controller: Vec<Controller>,
+    /// An axis: NAME=lin:FROM:TO:N, NAME=log:FROM:TO:N or NAME=V1,V2,... (NAME: mu a0 b0 b K omega_o).
+    #[arg(long, allow_hyphen_values = true)]
+    axis: Vec<String>,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Output directory (chunks, spec.json, sweep.csv, sweep.json, maps). Without it the table goes to stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Table format on stdout: csv, or json (an array of row objects).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
+    format: OutputFormat,
+    /// Keep the chunks already in --out and compute only the missing ones.
+    #[arg(long)]
+    resume: bool,
+    /// Compute only shard i of n (0-based, i/n); default from SLURM_ARRAY_TASK_ID/COUNT if set.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Rows per chunk.
+    #[arg(long)]
+    chunk_size: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Flags of `merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard directories.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Run `sweep`.
+pub fn run(a: Args) -> Result<String> {
+    let format = a.format.require(JSON_CSV)?;
+    let mut spec = match &a.spec {
+        Some(path) => SweepSpec::from_file(path)?,
+        None => SweepSpec::new(Base::default()),
+    };
+    spec.base = a.point.apply(spec.base)?;
+    if !a.controller.is_empty() {
+        spec.controllers = a.controller;
+    }
+    for text in &a.axis {
+        spec.set_axis(Axis::parse(text)?);
+    }
+    if let Some(c) = a.chunk_size {
+        spec.chunk_size = c;
+    }
+    let shard = match &a.shard {
+        Some(t) => Shard::parse(t)?,
+        None => Shard::from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::ALL),
+    };
+    let opts = RunOptions {
+        out_dir: a.out.clone(),
+        shard,
+        resume: a.resume,
+        threads: a.threads,
+        progress: !a.quiet,
+        max_chunks: None,
+    };
+    let summary = sweep_dir::run(&spec, &opts)?;
+    match (&a.out, summary.csv) {
+        (None, Some(csv)) => Ok(match format {
+            OutputFormat::Json => sweep::csv_to_json(&csv),
+            _ => csv,
+        }),
+        (Some(dir), csv) => Ok(format!(
+            "{} rows in {} chunks: {} computed now, {} kept from before; {}\n",
+            summary.total_rows,
+            summary.chunks,
+            summary.computed_chunks,
+            summary.reused_chunks,
+            if csv.is_some() {
+                format!("table {}", dir.join("sweep.csv").display())
+            } else {
+                "incomplete (other shards pending: foadrc merge)".into()
+            }
+        )),
+        (None, None) => Err(Error::Numerical("sweep incomplete".into())),
+    }
+}
+
+/// Run `merge`.
+pub fn run_merge(a: MergeArgs) -> Result<String> {
+    let summary = sweep_dir::merge(&a.dirs, &a.out)?;
+    Ok(format!(
+        "{} rows from {} chunks -> {}\n",
+        summary.total_rows,
+        summary.chunks,
+        a.out.join("sweep.csv").display()
+    ))
+}

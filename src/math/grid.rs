@@ -1,0 +1,140 @@
+//! Grids and bisection, written once for every analysis.
+//!
+//! [`lin_space`] and [`log_space`] give `n` points from `a` to `b` with both ends exact;
+//! [`bisect`] narrows a bracket around a change of a side function.
+
+/// `n` points equally spaced from `a` to `b` (both ends exact; `n = 1` gives `[a]`).
+pub fn lin_space(a: f64, b: f64, n: usize) -> Vec<f64> {
+    spaced(a, b, n, |t| a + t * (b - a))
+}
+
+/// `n` points equally spaced in `log10` from `a` to `b` (both `> 0`; both ends exact).
+pub fn log_space(a: f64, b: f64, n: usize) -> Vec<f64> {
+    let (la, lb) = (a.log10(), b.log10());
+    spaced(a, b, n, |t| 10f64.powf(la + t * (lb - la)))
+}
+
+fn spaced(a: f64, b: f64, n: usize, at: impl Fn(f64) -> f64) -> Vec<f64> {
+    (0..n)
+        .map(|k| match k {
+            0 => a,
+            k if k + 1 == n => b,
+            k => at(k as f64 / (n - 1) as f64),
+        })
+        .collect()
+}
+
+/// Where the next point of a bisection goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Midpoint {
+    /// `(lo + hi) / 2`.
+    Arithmetic,
+    /// `sqrt(lo hi)` (a bisection in log space; both ends `> 0`).
+    Geometric,
+}
+
+/// A bracket `[lo, hi]` with the side-function values at its ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket<T> {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Value at `lo`.
+    pub at_lo: T,
+    /// Value at `hi`.
+    pub at_hi: T,
+}
+
+impl<T> Bracket<T> {
+    /// `(lo + hi) / 2`.
+    pub fn centre(&self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
+}
+
+/// Bisect `bracket` until `done(lo, hi)` (checked before every step) or `max_steps` steps:
+/// `eval` gives the value at the midpoint, and the midpoint replaces the end whose value is on
+/// the same side (`same_side(value, at_lo)`).
+pub fn bisect<T, E>(
+    mut bracket: Bracket<T>,
+    midpoint: Midpoint,
+    max_steps: usize,
+    mut done: impl FnMut(f64, f64) -> Result<bool, E>,
+    mut eval: impl FnMut(f64) -> Result<T, E>,
+    same_side: impl Fn(&T, &T) -> bool,
+) -> Result<Bracket<T>, E> {
+    for _ in 0..max_steps {
+        if done(bracket.lo, bracket.hi)? {
+            break;
+        }
+        let mid = match midpoint {
+            Midpoint::Arithmetic => 0.5 * (bracket.lo + bracket.hi),
+            Midpoint::Geometric => (bracket.lo * bracket.hi).sqrt(),
+        };
+        let v = eval(mid)?;
+        if same_side(&v, &bracket.at_lo) {
+            bracket.lo = mid;
+            bracket.at_lo = v;
+        } else {
+            bracket.hi = mid;
+            bracket.at_hi = v;
+        }
+    }
+    Ok(bracket)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ends_are_exact_and_spacing_is_even() {
+        let v = log_space(0.1, 100.0, 120);
+        assert_eq!((v[0], v[119]), (0.1, 100.0));
+        for w in v.windows(3) {
+            let (r1, r2) = ((w[1] / w[0]).ln(), (w[2] / w[1]).ln());
+            assert!((r1 - r2).abs() < 1e-12);
+        }
+        let l = lin_space(-60.0, 60.0, 61);
+        assert_eq!((l[0], l[30], l[60]), (-60.0, 0.0, 60.0));
+        assert_eq!(log_space(3.0, 4.0, 1), vec![3.0]);
+        assert!(lin_space(0.0, 1.0, 0).is_empty());
+    }
+
+    #[test]
+    fn bisection_finds_a_root_of_a_monotone_side() {
+        let start = Bracket {
+            lo: 0.0,
+            hi: 4.0,
+            at_lo: false,
+            at_hi: true,
+        };
+        let b = bisect::<_, ()>(
+            start,
+            Midpoint::Arithmetic,
+            200,
+            |lo, hi| Ok(hi - lo <= 1e-12),
+            |x| Ok(x * x > 2.0),
+            |a, b| a == b,
+        )
+        .unwrap();
+        assert!((b.centre() - 2f64.sqrt()).abs() < 1e-12);
+        assert!(!b.at_lo && b.at_hi);
+        let g = bisect::<_, ()>(
+            Bracket {
+                lo: 1.0,
+                hi: 1e4,
+                at_lo: true,
+                at_hi: false,
+            },
+            Midpoint::Geometric,
+            60,
+            |_, _| Ok(false),
+            |x| Ok(x < 100.0),
+            |a, b| a == b,
+        )
+        .unwrap();
+        assert!((g.lo.log10() - 2.0).abs() < 1e-9 && g.hi >= 100.0);
+    }
+}

@@ -1,0 +1,20 @@
+//! Math core (layer 1): nothing here knows about controllers or the paper.
+//!
+//! Exact orders ([`order`]), exact multivariate polynomials ([`symbolic`]), sparse polynomials in
+//! `w` ([`wpoly`]), certified roots ([`roots`]), the principal branch ([`branch`]), grids and
+//! bisection ([`grid`]), and the numerics the time domain needs: online convolution
+//! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
+//! ([`laplace`]).
+//!
+//! Naming: a function `f_into(.., out)` does what `f(..)` does but writes into caller-owned
+//! buffers (`out` is cleared first), so hot loops allocate nothing.
+
+pub mod branch;
+pub mod convolution;
+pub mod fractional;
+pub mod grid;
+pub mod laplace;
+pub mod order;
+pub mod roots;
+pub mod symbolic;
+pub mod wpoly;

@@ -1,0 +1,16 @@
+//! Models (layer 2): loops as data. Block equations ([`blocks`]), the paper's plant, observers and
+//! laws ([`loops`]), numeric parameters with the paper's defaults ([`params`]) and the derived
+//! characteristic polynomials in `w = s^(1/q)` ([`charpoly`]).
+
+pub mod blocks;
+pub mod charpoly;
+pub mod loops;
+pub mod params;
+
+pub use blocks::{BlockSystem, Equation, Lin, Signal, TransferFunction};
+pub use charpoly::{CharPoly, SymTerm};
+pub use loops::{
+    closed_loop, compensated_object, controller_alone, observer_alone, plant_equation, Controller,
+    Feso, Ieso, Ifeso, ObserverModel,
+};
+pub use params::{validate_omega_o, Params, PAPER};
