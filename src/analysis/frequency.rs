@@ -4,6 +4,8 @@
 //! rad/s. The order used is the `mu` given (no rational approximation is needed here).
 
 use crate::error::{Error, Result};
+use crate::math::branch::{jw_pow, principal_pow};
+use crate::math::grid::log_space;
 use crate::math::symbolic::{ParamValues, SymPoly};
 use crate::model::Params;
 use crate::model::TransferFunction;
@@ -110,18 +112,7 @@ impl Grid {
     /// The frequencies.
     pub fn points(&self) -> Vec<f64> {
         match self {
-            Grid::Log { lo, hi, n } => {
-                let (a, b) = (lo.log10(), hi.log10());
-                (0..*n)
-                    .map(|k| {
-                        if k + 1 == *n {
-                            *hi
-                        } else {
-                            10f64.powf(a + (b - a) * k as f64 / (*n - 1) as f64)
-                        }
-                    })
-                    .collect()
-            }
+            Grid::Log { lo, hi, n } => log_space(*lo, *hi, *n),
             Grid::List(v) => v.clone(),
         }
     }
@@ -287,13 +278,13 @@ impl CompiledTf {
     /// The value at `s = j omega`.
     pub fn at(&self, omega: f64) -> C {
         let s = C::new(0.0, omega);
-        let r = C::from_polar(omega.powf(self.mu), self.mu * std::f64::consts::FRAC_PI_2);
+        let r = jw_pow(omega, self.mu);
         self.ratio(s, r)
     }
 
     /// The value at any complex `s` (principal branch of `s^mu`).
     pub fn at_complex(&self, s: C) -> C {
-        self.ratio(s, crate::math::branch::principal_pow(s, self.mu))
+        self.ratio(s, principal_pow(s, self.mu))
     }
 
     fn ratio(&self, s: C, r: C) -> C {
@@ -446,9 +437,7 @@ pub fn mismatch(
     for &w in omega {
         let ideal_inverse = match target {
             Target::Integrator => C::new(0.0, w),
-            Target::FractionalIntegrator => {
-                C::from_polar(w.powf(mu), mu * std::f64::consts::FRAC_PI_2)
-            }
+            Target::FractionalIntegrator => jw_pow(w, mu),
         };
         let delta = C::new(1.0, 0.0) - ideal_inverse * tf.at(w);
         out.delta_re.push(delta.re);

@@ -21,6 +21,7 @@ use crate::analysis::stability;
 use crate::error::{Error, Result};
 use crate::math::convolution::run_online;
 use crate::math::fractional::{gl_weights, FracFilter, FracMethod};
+use crate::math::grid::{bisect, log_space, Bracket, Midpoint};
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
 use crate::model::Controller;
@@ -632,8 +633,7 @@ pub fn sampled_omega_o_limit(
     let mut scan = Vec::with_capacity(points);
     let mut last_good = None;
     let mut first_bad = None;
-    for i in 0..points {
-        let omega_o = lo * (hi / lo).powf(i as f64 / (points - 1) as f64);
+    for omega_o in log_space(lo, hi, points) {
         let ok = at(omega_o)?;
         scan.push((omega_o, ok));
         if !ok {
@@ -642,17 +642,23 @@ pub fn sampled_omega_o_limit(
         }
         last_good = Some(omega_o);
     }
-    if let (Some(mut good), Some(mut bad)) = (last_good, first_bad) {
-        for _ in 0..bisections {
-            let mid = (good * bad).sqrt();
-            if at(mid)? {
-                good = mid;
-            } else {
-                bad = mid;
-            }
-        }
-        last_good = Some(good);
-        first_bad = Some(bad);
+    if let (Some(good), Some(bad)) = (last_good, first_bad) {
+        let start = Bracket {
+            lo: good,
+            hi: bad,
+            at_lo: true,
+            at_hi: false,
+        };
+        let b = bisect(
+            start,
+            Midpoint::Geometric,
+            bisections,
+            |_, _| Ok(false),
+            at,
+            |a, b| a == b,
+        )?;
+        last_good = Some(b.lo);
+        first_bad = Some(b.hi);
     }
     let continuous_verdict_at_bad = match first_bad {
         Some(w) => Some(

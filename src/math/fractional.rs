@@ -240,10 +240,7 @@ impl FracFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn jw_pow(w: f64, a: f64) -> C {
-        C::from_polar(w.powf(a), a * std::f64::consts::FRAC_PI_2)
-    }
+    use crate::math::branch::jw_pow;
 
     #[test]
     fn gl_weights_are_binomials() {

@@ -905,9 +905,7 @@ const LOCUS_GAINS: usize = 121;
 fn root_locus(dir: &Path) -> Result<FigureFiles> {
     let order = Order::from_fraction(4, 5)?;
     let threshold = order.sector_threshold();
-    let gains: Vec<f64> = (0..LOCUS_GAINS)
-        .map(|i| 10f64.powf(4.0 * i as f64 / (LOCUS_GAINS - 1) as f64))
-        .collect();
+    let gains = crate::math::grid::log_space(1.0, 1e4, LOCUS_GAINS);
     let mut csv = String::from("controller,K,re_w,im_w,margin_rad\n");
     let mut panels = Vec::new();
     let mut margin_panel = Panel {

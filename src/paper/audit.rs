@@ -7,6 +7,7 @@
 //! (`tests/derivation.rs`), the printed form is only a claim.
 
 use crate::analysis::frequency::{transfer_function, CompiledTf, Object};
+use crate::math::branch::jw_pow;
 use crate::math::order::Order;
 use crate::math::symbolic::SymPoly;
 use crate::model::{observer_alone, Controller, Signal};
@@ -15,11 +16,6 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 type C = Complex64;
-
-/// `(j omega)^mu`, principal branch.
-fn jw_pow(omega: f64, mu: f64) -> C {
-    C::from_polar(omega.powf(mu), mu * std::f64::consts::FRAC_PI_2)
-}
 
 /// The printed forms, literally. `omega_o` is the observer bandwidth (`beta1 = 2 omega_o`,
 /// `beta2 = omega_o^2`), `w` the frequency in rad/s.

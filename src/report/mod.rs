@@ -898,9 +898,7 @@ fn observer_grid() -> Result<ObserverGrid> {
     let char_s = sys.characteristic();
     let mus: Vec<f64> = (1..=19).map(|k| k as f64 * 0.05).collect();
     let (lo, hi, n) = (1e-3f64, 1e6f64, 19usize);
-    let betas: Vec<f64> = (0..n)
-        .map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64))
-        .collect();
+    let betas = crate::math::grid::log_space(lo, hi, n);
     let mut grid = ObserverGrid {
         mus: mus.clone(),
         beta_range: (lo, hi, n),

@@ -1,0 +1,400 @@
+//! The sweep engine: rows computed in parallel chunks (rayon), each row a certified verdict
+//! from a cached [`VerdictSolver`]; finished chunks go to the store at once.
+
+use super::point::Base;
+use super::spec::SweepSpec;
+use super::store::{
+    assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_atomic, write_json_table,
+};
+use crate::analysis::stability::{QuickVerdict, VerdictSolver};
+use crate::error::{Error, Result};
+use crate::math::order::Order;
+use crate::model::{CharPoly, Controller, Params};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// A sweep with its axis values expanded.
+struct Plan {
+    spec: SweepSpec,
+    values: Vec<Vec<f64>>,
+    per_controller: u64,
+}
+
+impl Plan {
+    fn new(spec: &SweepSpec) -> Result<Plan> {
+        spec.validate()?;
+        let values: Vec<Vec<f64>> = spec
+            .axes
+            .iter()
+            .map(|a| a.values())
+            .collect::<Result<_>>()?;
+        let per_controller = values.iter().map(|v| v.len() as u64).product();
+        Ok(Plan {
+            spec: spec.clone(),
+            values,
+            per_controller,
+        })
+    }
+
+    /// Controller and point of row `index`; the axis values go to `vals`.
+    fn point(&self, index: u64, vals: &mut Vec<f64>) -> (Controller, Base) {
+        let c = self.spec.controllers[(index / self.per_controller) as usize];
+        let mut rest = index % self.per_controller;
+        vals.clear();
+        vals.resize(self.values.len(), 0.0);
+        for k in (0..self.values.len()).rev() {
+            let n = self.values[k].len() as u64;
+            vals[k] = self.values[k][(rest % n) as usize];
+            rest /= n;
+        }
+        let mut base = self.spec.base.with_b_fixed();
+        for (a, &v) in self.spec.axes.iter().zip(vals.iter()) {
+            base.set(a.param, v);
+        }
+        (c, base)
+    }
+}
+
+/// Characteristic polynomials derived once per (controller, p, q) and shared by all workers.
+type Derived = std::sync::Mutex<HashMap<(Controller, u32, u32), std::sync::Arc<CharPoly>>>;
+
+static DERIVED: std::sync::OnceLock<Derived> = std::sync::OnceLock::new();
+
+fn derived(c: Controller, order: Order) -> std::sync::Arc<CharPoly> {
+    let map = DERIVED.get_or_init(Default::default);
+    let mut guard = map.lock().unwrap_or_else(|e| e.into_inner());
+    guard
+        .entry((c, order.p, order.q))
+        .or_insert_with(|| std::sync::Arc::new(CharPoly::derive(c, order)))
+        .clone()
+}
+
+/// Per-thread cache of solvers (buffers) and rational orders; polynomials come from [`derived`].
+#[derive(Default)]
+pub(super) struct SolverCache {
+    solvers: HashMap<(Controller, u32, u32), VerdictSolver>,
+    orders: HashMap<(u64, u32), Order>,
+    values: Vec<f64>,
+}
+
+impl SolverCache {
+    pub(super) fn verdict(
+        &mut self,
+        c: Controller,
+        order: Order,
+        params: &Params,
+    ) -> Result<QuickVerdict> {
+        let solver = self
+            .solvers
+            .entry((c, order.p, order.q))
+            .or_insert_with(|| {
+                VerdictSolver::shared(derived(c, order), crate::math::roots::Method::Sparse)
+            });
+        solver.verdict(params)
+    }
+
+    /// [`Base::resolve`] with the continued-fraction approximation of `mu` cached.
+    pub(super) fn resolve(&mut self, base: &Base) -> Result<(Order, Params)> {
+        let key = (base.mu.to_bits(), base.q_max);
+        let order = match self.orders.get(&key) {
+            Some(o) => *o,
+            None => {
+                let o = Order::from_f64(base.mu, base.q_max)?;
+                self.orders.insert(key, o);
+                o
+            }
+        };
+        Ok((order, base.params()?))
+    }
+}
+
+/// Evaluate row `index` and append it to `line` as CSV (with newline).
+fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String) {
+    let mut vals = std::mem::take(&mut cache.values);
+    let (c, base) = plan.point(index, &mut vals);
+    let _ = write!(line, "{index},{}", c.name());
+    for v in &vals {
+        let _ = write!(line, ",{v}");
+    }
+    cache.values = vals;
+    let resolved = cache.resolve(&base);
+    match &resolved {
+        Ok((o, _)) => {
+            let _ = write!(line, ",{},{}", o.p, o.q);
+        }
+        Err(_) => line.push_str(",,"),
+    }
+    let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &params));
+    for out in &plan.spec.outputs {
+        line.push(',');
+        match &result {
+            Err(_) => {
+                if out == "verdict" {
+                    line.push_str("error");
+                }
+            }
+            Ok(v) => {
+                let _ = match out.as_str() {
+                    "verdict" => write!(line, "{}", v.verdict),
+                    "margin" => write_opt(line, v.margin),
+                    "unstable_count" => write!(line, "{}", v.unstable_count),
+                    "zero_roots" => write!(line, "{}", v.zero_roots),
+                    "certified" => write!(line, "{}", v.certified),
+                    "pole_re" => write_opt(line, v.dominant_pole.map(|p| p.re)),
+                    "pole_im" => write_opt(line, v.dominant_pole.map(|p| p.im)),
+                    "damping" => write_opt(line, v.damping),
+                    _ => Ok(()),
+                };
+            }
+        }
+    }
+    line.push('\n');
+}
+
+fn write_opt(line: &mut String, v: Option<f64>) -> std::fmt::Result {
+    match v {
+        Some(x) => write!(line, "{x}"),
+        None => Ok(()),
+    }
+}
+
+/// Rows evaluated together by one worker inside a chunk.
+const ROW_BLOCK: u64 = 16;
+
+/// Which part of a sweep this process computes: chunks with `chunk % count == index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Shard {
+    /// This shard, `0 <= index < count`.
+    pub index: u64,
+    /// Number of shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parse `i/n` (0-based `i`).
+    pub fn parse(text: &str) -> Result<Shard> {
+        let bad = || Error::invalid("shard", text, "i/n with 0 <= i < n (0-based), e.g. 3/16");
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (i, n): (u64, u64) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if n == 0 || i >= n {
+            return Err(bad());
+        }
+        Ok(Shard { index: i, count: n })
+    }
+
+    /// From a Slurm array job: `SLURM_ARRAY_TASK_ID` (offset by `SLURM_ARRAY_TASK_MIN`, so
+    /// `--array=1-16` works) and `SLURM_ARRAY_TASK_COUNT`; `None` outside an array job.
+    pub fn from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<Shard>> {
+        let (Some(id), Some(count)) = (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT"))
+        else {
+            return Ok(None);
+        };
+        let min = env("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|| "0".into());
+        let parse = |name: &'static str, v: &str| {
+            v.trim()
+                .parse::<u64>()
+                .map_err(|_| Error::invalid(name, v, "a non-negative integer"))
+        };
+        let (id, count, min) = (
+            parse("SLURM_ARRAY_TASK_ID", &id)?,
+            parse("SLURM_ARRAY_TASK_COUNT", &count)?,
+            parse("SLURM_ARRAY_TASK_MIN", &min)?,
+        );
+        if id < min || count == 0 || id - min >= count {
+            return Err(Error::invalid(
+                "SLURM_ARRAY_TASK_ID",
+                id,
+                "an id in [SLURM_ARRAY_TASK_MIN, MIN + SLURM_ARRAY_TASK_COUNT)",
+            ));
+        }
+        Ok(Some(Shard {
+            index: id - min,
+            count,
+        }))
+    }
+
+    fn owns(&self, chunk: u64) -> bool {
+        chunk % self.count == self.index
+    }
+}
+
+/// How to run a sweep.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Directory for chunks, spec and final table (`None`: keep rows in memory only).
+    pub out_dir: Option<PathBuf>,
+    /// The part to compute.
+    pub shard: Shard,
+    /// Skip chunks already on disk (they must belong to the same spec).
+    pub resume: bool,
+    /// Threads (`0`: all cores).
+    pub threads: usize,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+    /// Stop after this many chunks have been computed (for tests of interruption).
+    pub max_chunks: Option<u64>,
+}
+
+impl RunOptions {
+    /// Check that the options fit together: sharding and resuming need an output directory.
+    pub fn validate(&self) -> Result<()> {
+        if self.out_dir.is_none() && self.shard != Shard::ALL {
+            return Err(Error::invalid(
+                "shard",
+                format!("{}/{}", self.shard.index, self.shard.count),
+                "a sharded sweep needs --out DIR (merge the shard directories afterwards)",
+            ));
+        }
+        if self.out_dir.is_none() && self.resume {
+            return Err(Error::invalid(
+                "resume",
+                "--resume",
+                "an --out DIR holding the earlier run",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            out_dir: None,
+            shard: Shard::ALL,
+            resume: false,
+            threads: 0,
+            progress: false,
+            max_chunks: None,
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Rows in the whole sweep.
+    pub total_rows: u64,
+    /// Chunks in the whole sweep.
+    pub chunks: u64,
+    /// Chunks computed by this run.
+    pub computed_chunks: u64,
+    /// Chunks found on disk and kept (resume).
+    pub reused_chunks: u64,
+    /// Whether the final table is complete (all chunks present).
+    pub complete: bool,
+    /// The final table as CSV (header + rows) when complete.
+    #[serde(skip)]
+    pub csv: Option<String>,
+}
+
+/// Compute (part of) a sweep.
+///
+/// ```
+/// use foadrc::sweep::{run, Axis, Base, RunOptions, SweepSpec};
+/// let mut spec = SweepSpec::new(Base::default());
+/// spec.axes.push(Axis::parse("K=log:1:1000:4").unwrap());
+/// let summary = run(&spec, &RunOptions::default()).unwrap();
+/// let csv = summary.csv.unwrap();
+/// assert_eq!(csv.lines().count(), 1 + 3 * 4);
+/// assert!(csv.lines().nth(1).unwrap().starts_with("0,iadrc,1,4,5,stable"));
+/// ```
+pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
+    opts.validate()?;
+    let plan = Plan::new(spec)?;
+    let chunks = spec.chunk_count();
+    if let Some(dir) = &opts.out_dir {
+        prepare_dir(dir, spec, opts.resume)?;
+    }
+    let owned: Vec<u64> = (0..chunks).filter(|&c| opts.shard.owns(c)).collect();
+    let (done, pending): (Vec<u64>, Vec<u64>) = owned
+        .into_iter()
+        .partition(|&c| opts.resume && opts.out_dir.as_ref().is_some_and(|d| chunk_ok(d, spec, c)));
+    let todo: Vec<u64> = pending
+        .into_iter()
+        .take(opts.max_chunks.map(|m| m as usize).unwrap_or(usize::MAX))
+        .collect();
+    let reused = done.len() as u64;
+    let bar = progress_bar(opts.progress, todo.len() as u64);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads)
+        .build()
+        .map_err(|e| Error::Numerical(format!("thread pool: {e}")))?;
+    let in_memory: Vec<(u64, String)> = pool.install(|| {
+        todo.par_iter()
+            .map(|&chunk| -> Result<(u64, String)> {
+                // Rows of a chunk in blocks, also in parallel, joined in order.
+                let rows = chunk_rows(spec, chunk);
+                let starts: Vec<u64> = (rows.start..rows.end).step_by(ROW_BLOCK as usize).collect();
+                let blocks: Vec<String> = starts
+                    .into_par_iter()
+                    .map_init(SolverCache::default, |cache, start| {
+                        let mut text = String::with_capacity(160 * ROW_BLOCK as usize);
+                        for i in start..(start + ROW_BLOCK).min(rows.end) {
+                            write_row(&plan, cache, i, &mut text);
+                        }
+                        text
+                    })
+                    .collect();
+                let mut text = blocks.concat();
+                if let Some(dir) = &opts.out_dir {
+                    write_atomic(&chunk_path(dir, chunk), &text)?;
+                    text.clear();
+                }
+                bar.inc(1);
+                Ok((chunk, text))
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    bar.finish_and_clear();
+    let computed = in_memory.len() as u64;
+    let mut summary = RunSummary {
+        total_rows: spec.total_rows(),
+        chunks,
+        computed_chunks: computed,
+        reused_chunks: reused,
+        complete: false,
+        csv: None,
+    };
+    if let Some(dir) = &opts.out_dir {
+        if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
+            let csv = assemble(dir, spec)?;
+            write_atomic(&dir.join("sweep.csv"), &csv)?;
+            write_json_table(dir, &csv, spec.total_rows())?;
+            summary.complete = true;
+            summary.csv = Some(csv);
+        }
+    } else if computed == chunks {
+        let mut rows = in_memory;
+        rows.sort_by_key(|r| r.0);
+        let mut csv = spec.header() + "\n";
+        for (_, t) in rows {
+            csv.push_str(&t);
+        }
+        summary.complete = true;
+        summary.csv = Some(csv);
+    }
+    Ok(summary)
+}
+
+fn progress_bar(show: bool, n: u64) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "sweep {bar:40} {pos}/{len} chunks, {elapsed} elapsed, eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}

@@ -1,0 +1,396 @@
+//! Sweep specifications: axes, outputs, chunking; TOML spec files with errors that name the
+//! file, the line and the key.
+
+use super::point::{Base, Param, PARAM_NAMES};
+use crate::error::{Error, Result};
+use crate::math::grid::{lin_space, log_space};
+use crate::model::Controller;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Values along one axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Spacing {
+    /// `n` points from `from` to `to`, equally spaced.
+    Lin(f64, f64, usize),
+    /// `n` points from `from` to `to`, equally spaced in `log10` (both > 0).
+    Log(f64, f64, usize),
+    /// Exactly these values.
+    Values(Vec<f64>),
+}
+
+/// One axis of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// The parameter.
+    pub param: Param,
+    /// Its values.
+    pub spacing: Spacing,
+}
+
+impl Axis {
+    /// Parse `K=lin:1:1000:500`, `omega_o=log:1:1e4:500` or `b=1,2,5`.
+    pub fn parse(text: &str) -> Result<Axis> {
+        let bad = |reason: &str| {
+            Error::Parse {
+            name: "axis",
+            input: text.to_string(),
+            reason: format!("{reason}; expected NAME=lin:FROM:TO:N, NAME=log:FROM:TO:N or NAME=V1,V2,... with NAME {PARAM_NAMES}"),
+        }
+        };
+        let (name, rest) = text.split_once('=').ok_or_else(|| bad("missing '='"))?;
+        let param: Param = name.trim().parse()?;
+        let num = |t: &str| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("{t:?} is not a number")))
+        };
+        let spacing = if let Some(r) = rest
+            .strip_prefix("lin:")
+            .or_else(|| rest.strip_prefix("log:"))
+        {
+            let f: Vec<&str> = r.split(':').collect();
+            if f.len() != 3 {
+                return Err(bad("lin/log take FROM:TO:N"));
+            }
+            let n: usize = f[2]
+                .trim()
+                .parse()
+                .map_err(|_| bad("N must be a positive integer"))?;
+            if rest.starts_with("lin:") {
+                Spacing::Lin(num(f[0])?, num(f[1])?, n)
+            } else {
+                Spacing::Log(num(f[0])?, num(f[1])?, n)
+            }
+        } else {
+            Spacing::Values(rest.split(',').map(num).collect::<Result<Vec<f64>>>()?)
+        };
+        let axis = Axis { param, spacing };
+        axis.values()?;
+        Ok(axis)
+    }
+
+    /// The axis values, validated for shape (finite, n >= 1, log bounds > 0).
+    pub fn values(&self) -> Result<Vec<f64>> {
+        let name = "axis";
+        let v = match &self.spacing {
+            Spacing::Lin(a, b, n) | Spacing::Log(a, b, n) => {
+                if !(a.is_finite() && b.is_finite()) {
+                    return Err(Error::invalid(
+                        name,
+                        format!("{}: {a}..{b}", self.param.name()),
+                        "finite bounds",
+                    ));
+                }
+                if *n == 0 || *n > 100_000_000 {
+                    return Err(Error::invalid(
+                        name,
+                        format!("{}: n = {n}", self.param.name()),
+                        "1 <= n <= 100000000 points",
+                    ));
+                }
+                let log = matches!(self.spacing, Spacing::Log(..));
+                if log && !(*a > 0.0 && *b > 0.0) {
+                    return Err(Error::invalid(
+                        name,
+                        format!("{}: log:{a}:{b}", self.param.name()),
+                        "log spacing needs bounds > 0",
+                    ));
+                }
+                if log {
+                    log_space(*a, *b, *n)
+                } else {
+                    lin_space(*a, *b, *n)
+                }
+            }
+            Spacing::Values(v) => {
+                if v.is_empty() || v.iter().any(|x| !x.is_finite()) {
+                    return Err(Error::invalid(
+                        name,
+                        self.param.name(),
+                        "a non-empty list of finite values",
+                    ));
+                }
+                v.clone()
+            }
+        };
+        Ok(v)
+    }
+
+    /// Is this a logarithmic axis (for maps)?
+    pub fn is_log(&self) -> bool {
+        matches!(self.spacing, Spacing::Log(..))
+    }
+}
+
+/// The output columns a sweep can write.
+pub const OUTPUTS: [&str; 8] = [
+    "verdict",
+    "margin",
+    "unstable_count",
+    "zero_roots",
+    "certified",
+    "pole_re",
+    "pole_im",
+    "damping",
+];
+
+/// A complete sweep specification.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSpec {
+    /// Fixed values.
+    pub base: Base,
+    /// Axes (first slowest).
+    pub axes: Vec<Axis>,
+    /// Controllers (slowest of all).
+    pub controllers: Vec<Controller>,
+    /// Output columns, a subset of [`OUTPUTS`] in that order.
+    pub outputs: Vec<String>,
+    /// Rows per chunk (the unit of checkpointing and sharding).
+    pub chunk_size: usize,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpecFile {
+    controllers: Option<Vec<toml::Spanned<String>>>,
+    outputs: Option<Vec<toml::Spanned<String>>>,
+    chunk_size: Option<usize>,
+    base: Option<BaseFile>,
+    #[serde(default)]
+    axis: Vec<toml::Spanned<AxisFile>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BaseFile {
+    mu: Option<f64>,
+    a0: Option<f64>,
+    b0: Option<f64>,
+    b: Option<f64>,
+    #[serde(rename = "K")]
+    k: Option<f64>,
+    omega_o: Option<f64>,
+    q_max: Option<u32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisFile {
+    param: toml::Spanned<String>,
+    lin: Option<(f64, f64, usize)>,
+    log: Option<(f64, f64, usize)>,
+    values: Option<Vec<f64>>,
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+impl SweepSpec {
+    /// A spec with the paper's base values, no axes and all three controllers.
+    pub fn new(base: Base) -> SweepSpec {
+        SweepSpec {
+            base,
+            axes: vec![],
+            controllers: Controller::ALL.to_vec(),
+            outputs: OUTPUTS.iter().map(|s| s.to_string()).collect(),
+            chunk_size: 4096,
+        }
+    }
+
+    /// Read and parse a TOML spec file.
+    pub fn from_file(path: &Path) -> Result<SweepSpec> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        SweepSpec::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Add `axis`, replacing an axis over the same parameter.
+    pub fn set_axis(&mut self, axis: Axis) {
+        self.axes.retain(|a| a.param != axis.param);
+        self.axes.push(axis);
+    }
+
+    /// Parse a TOML spec; errors name the file, the line and the key.
+    pub fn from_toml(text: &str, file: &str) -> Result<SweepSpec> {
+        let spec_error = |line: usize, key: &str, reason: String| Error::Parse {
+            name: "sweep spec",
+            input: format!("{file}:{line} ({key})"),
+            reason,
+        };
+        let raw: SpecFile = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+            spec_error(line, "toml", e.message().to_string())
+        })?;
+        let mut base = Base::default();
+        if let Some(b) = raw.base {
+            let fields = [
+                (Param::Mu, b.mu),
+                (Param::A0, b.a0),
+                (Param::B0, b.b0),
+                (Param::K, b.k),
+                (Param::OmegaO, b.omega_o),
+            ];
+            for (p, v) in fields {
+                if let Some(v) = v {
+                    base.set(p, v);
+                }
+            }
+            base.b = b.b;
+            if let Some(q) = b.q_max {
+                base.q_max = q;
+            }
+        }
+        base.resolve().map_err(|e| {
+            spec_error(
+                line_of(text, text.find("[base]").unwrap_or(0)),
+                "base",
+                e.to_string(),
+            )
+        })?;
+        let mut spec = SweepSpec::new(base);
+        if let Some(cs) = raw.controllers {
+            spec.controllers = cs
+                .iter()
+                .map(|c| {
+                    c.get_ref().parse::<Controller>().map_err(|e| {
+                        spec_error(line_of(text, c.span().start), "controllers", e.to_string())
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+        }
+        if let Some(os) = raw.outputs {
+            let mut chosen = Vec::new();
+            for o in &os {
+                if !OUTPUTS.contains(&o.get_ref().as_str()) {
+                    return Err(spec_error(
+                        line_of(text, o.span().start),
+                        "outputs",
+                        format!(
+                            "unknown output {:?}; expected some of {}",
+                            o.get_ref(),
+                            OUTPUTS.join(", ")
+                        ),
+                    ));
+                }
+                chosen.push(o.get_ref().clone());
+            }
+            spec.outputs = OUTPUTS
+                .iter()
+                .filter(|o| chosen.iter().any(|c| c == *o))
+                .map(|s| s.to_string())
+                .collect();
+        }
+        if let Some(c) = raw.chunk_size {
+            spec.chunk_size = c;
+        }
+        for ax in &raw.axis {
+            let line = line_of(text, ax.span().start);
+            let a = ax.get_ref();
+            let param: Param = a.param.get_ref().parse().map_err(|e: Error| {
+                spec_error(line_of(text, a.param.span().start), "param", e.to_string())
+            })?;
+            let spacing = match (&a.lin, &a.log, &a.values) {
+                (Some((f, t, n)), None, None) => Spacing::Lin(*f, *t, *n),
+                (None, Some((f, t, n)), None) => Spacing::Log(*f, *t, *n),
+                (None, None, Some(v)) => Spacing::Values(v.clone()),
+                _ => return Err(spec_error(
+                    line,
+                    "axis",
+                    "give exactly one of lin = [from, to, n], log = [from, to, n], values = [...]"
+                        .into(),
+                )),
+            };
+            let axis = Axis { param, spacing };
+            let values = axis
+                .values()
+                .map_err(|e| spec_error(line, param.name(), e.to_string()))?;
+            for v in values {
+                spec.base
+                    .with_b_fixed()
+                    .check(param, v)
+                    .map_err(|e| spec_error(line, param.name(), e.to_string()))?;
+            }
+            spec.axes.push(axis);
+        }
+        spec.validate().map_err(|e| Error::Parse {
+            name: "sweep spec",
+            input: file.to_string(),
+            reason: e.to_string(),
+        })?;
+        Ok(spec)
+    }
+
+    /// Check the spec: controllers, chunk size, distinct axes, every axis value on its own.
+    pub fn validate(&self) -> Result<()> {
+        if self.controllers.is_empty() {
+            return Err(Error::invalid(
+                "controllers",
+                "[]",
+                "at least one of iadrc, fadrc, ifadrc",
+            ));
+        }
+        if self.chunk_size == 0 || self.chunk_size > 10_000_000 {
+            return Err(Error::invalid(
+                "chunk_size",
+                self.chunk_size,
+                "1 <= chunk_size <= 10000000",
+            ));
+        }
+        for (i, a) in self.axes.iter().enumerate() {
+            if self.axes[..i].iter().any(|b| b.param == a.param) {
+                return Err(Error::invalid(
+                    "axis",
+                    a.param.name(),
+                    "each parameter on at most one axis",
+                ));
+            }
+            for v in a.values()? {
+                self.base.with_b_fixed().check(a.param, v)?;
+            }
+        }
+        let total = self.total_rows();
+        if total > 2_000_000_000 {
+            return Err(Error::invalid(
+                "axis",
+                total,
+                "at most 2e9 rows in one sweep (split it into several)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Whether the table can be drawn as margin maps: two axes, with verdict and margin among
+    /// the outputs.
+    pub fn has_maps(&self) -> bool {
+        self.axes.len() == 2
+            && self.outputs.iter().any(|o| o == "margin")
+            && self.outputs.iter().any(|o| o == "verdict")
+    }
+
+    /// Number of rows.
+    pub fn total_rows(&self) -> u64 {
+        let per: u64 = self
+            .axes
+            .iter()
+            .map(|a| a.values().map(|v| v.len() as u64).unwrap_or(0))
+            .product();
+        per * self.controllers.len() as u64
+    }
+
+    /// Number of chunks.
+    pub fn chunk_count(&self) -> u64 {
+        self.total_rows().div_ceil(self.chunk_size as u64)
+    }
+
+    /// The CSV header line.
+    pub fn header(&self) -> String {
+        let mut cols = vec!["index".to_string(), "controller".to_string()];
+        cols.extend(self.axes.iter().map(|a| a.param.name().to_string()));
+        cols.push("p".into());
+        cols.push("q".into());
+        cols.extend(self.outputs.iter().cloned());
+        cols.join(",")
+    }
+}

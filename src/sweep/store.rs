@@ -1,0 +1,137 @@
+//! A sweep's directory: `spec.json`, `chunks/chunk-NNNNNN.csv` (written atomically), the
+//! assembled `sweep.csv` / `sweep.json`, and the merge of shard directories.
+
+use super::engine::RunSummary;
+use super::spec::SweepSpec;
+use super::table::csv_to_json;
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+pub(super) fn chunk_path(dir: &Path, chunk: u64) -> PathBuf {
+    dir.join("chunks").join(format!("chunk-{chunk:06}.csv"))
+}
+
+pub(super) fn chunk_rows(spec: &SweepSpec, chunk: u64) -> std::ops::Range<u64> {
+    let start = chunk * spec.chunk_size as u64;
+    start..(start + spec.chunk_size as u64).min(spec.total_rows())
+}
+
+/// Write `text` to `path` through a temporary file and a rename: readers never see a half file.
+pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
+
+fn spec_json(spec: &SweepSpec) -> String {
+    serde_json::to_string_pretty(spec).unwrap_or_default() + "\n"
+}
+
+pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool) -> Result<()> {
+    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| Error::io(dir, e))?;
+    let spec_path = dir.join("spec.json");
+    let wanted = spec_json(spec);
+    match std::fs::read_to_string(&spec_path) {
+        Ok(existing) if existing == wanted => Ok(()),
+        Ok(_) if resume => Err(Error::io(
+            &spec_path,
+            "--resume: this directory holds a different sweep (spec.json differs)",
+        )),
+        Ok(_) | Err(_) => {
+            if !resume {
+                // A fresh run: drop chunks of any earlier sweep in this directory.
+                if let Ok(entries) = std::fs::read_dir(dir.join("chunks")) {
+                    for e in entries.flatten() {
+                        let _ = std::fs::remove_file(e.path());
+                    }
+                }
+            }
+            write_atomic(&spec_path, &wanted)
+        }
+    }
+}
+
+/// Is chunk `c` on disk with the right number of rows, starting at the right index?
+pub(super) fn chunk_ok(dir: &Path, spec: &SweepSpec, c: u64) -> bool {
+    let Ok(text) = std::fs::read_to_string(chunk_path(dir, c)) else {
+        return false;
+    };
+    let rows = chunk_rows(spec, c);
+    text.lines().count() as u64 == rows.end - rows.start
+        && text.split(',').next().and_then(|i| i.parse::<u64>().ok()) == Some(rows.start)
+}
+
+pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
+    let mut csv = spec.header() + "\n";
+    for c in 0..spec.chunk_count() {
+        let p = chunk_path(dir, c);
+        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
+    }
+    Ok(csv)
+}
+
+/// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, CSV only).
+pub const MAX_JSON_ROWS: u64 = 200_000;
+
+pub(super) fn write_json_table(dir: &Path, csv: &str, rows: u64) -> Result<()> {
+    let path = dir.join("sweep.json");
+    if rows <= MAX_JSON_ROWS {
+        write_atomic(&path, &csv_to_json(csv))
+    } else {
+        // A stale JSON of an earlier, smaller sweep must not stay next to this table.
+        let _ = std::fs::remove_file(&path);
+        Ok(())
+    }
+}
+
+/// The spec of the sweep stored in `dir` (its `spec.json`).
+pub fn read_spec(dir: &Path) -> Result<SweepSpec> {
+    let path = dir.join("spec.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    serde_json::from_str(&text).map_err(|e| Error::io(&path, e))
+}
+
+/// Join shard directories into the table an unsharded run gives (byte for byte).
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
+    let first = dirs.first().ok_or_else(|| {
+        Error::invalid("merge", "no directories", "one or more shard directories")
+    })?;
+    let spec_text = std::fs::read_to_string(first.join("spec.json"))
+        .map_err(|e| Error::io(&first.join("spec.json"), e))?;
+    let spec: SweepSpec =
+        serde_json::from_str(&spec_text).map_err(|e| Error::io(&first.join("spec.json"), e))?;
+    for d in dirs {
+        let t = std::fs::read_to_string(d.join("spec.json"))
+            .map_err(|e| Error::io(&d.join("spec.json"), e))?;
+        if t != spec_text {
+            return Err(Error::io(
+                &d.join("spec.json"),
+                "belongs to a different sweep than the first directory",
+            ));
+        }
+    }
+    let mut csv = spec.header() + "\n";
+    for c in 0..spec.chunk_count() {
+        let holder = dirs.iter().find(|d| chunk_ok(d, &spec, c)).ok_or_else(|| {
+            Error::invalid(
+                "merge",
+                format!("chunk {c}"),
+                "every chunk present in some shard directory (run the missing shards, or --resume)",
+            )
+        })?;
+        let p = chunk_path(holder, c);
+        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    write_atomic(&out.join("spec.json"), &spec_text)?;
+    write_atomic(&out.join("sweep.csv"), &csv)?;
+    write_json_table(out, &csv, spec.total_rows())?;
+    Ok(RunSummary {
+        total_rows: spec.total_rows(),
+        chunks: spec.chunk_count(),
+        computed_chunks: 0,
+        reused_chunks: spec.chunk_count(),
+        complete: true,
+        csv: Some(csv),
+    })
+}
