@@ -321,7 +321,7 @@ fn figures_are_written_with_data_behind_them() {
 fn fig4_claim_ifeso_matches_the_integrator_better() {
     // The paper's Fig. 4 claim, as stated in the README: e_ifo <= e_io over 1e-2..1e6 rad/s, and
     // by a factor > 50 at 100 rad/s.
-    let omega = foadrc::output::figures::figure_grid();
+    let omega = foadrc::paper::cases::figure_grid();
     let p = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 1600.0);
     let io = mismatch(Controller::Iadrc, 0.6, &p, &omega, Target::Integrator)
         .unwrap()

@@ -111,7 +111,7 @@ fn open_loop_plant_simulation_is_exact_for_held_inputs() {
 fn sampled_loops_converge_to_the_continuous_closed_loop() {
     // Explicit Euler and Grünwald–Letnikov are first order: halving T should halve the gap. The
     // table is the one `foadrc figures --only time` prints.
-    let rows = foadrc::output::figures::convergence_table().unwrap();
+    let rows = foadrc::paper::verification::convergence_table().unwrap();
     assert_eq!(rows.len(), 3);
     for r in rows {
         assert!(
@@ -146,7 +146,7 @@ fn simulated_behaviour_agrees_with_the_verdict() {
     // Stable loops decay, unstable ones grow (at 32 kHz, over 4 s); the 8 kHz IADRC with
     // omega_o = 6000 (omega_o T = 0.75) and IFADRC with omega_o = 1600 (omega_o T = 0.2) diverge
     // although the continuous loops are stable: flagged as sampling findings, not errors.
-    let rows = foadrc::output::figures::behaviour_table().unwrap();
+    let rows = foadrc::paper::verification::behaviour_table().unwrap();
     for r in &rows {
         assert!(r.agrees, "{r:?}");
     }

@@ -2,6 +2,7 @@
 
 use clap::ValueEnum;
 use foadrc::output::figures::{self, FigureFiles};
+use foadrc::paper::verification;
 use foadrc::Result;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -91,7 +92,7 @@ fn metrics_table(text: &mut String, metrics: &[figures::CurveMetrics]) {
 
 fn verification_tables(text: &mut String) -> Result<()> {
     text.push_str("\nsampled (GL) vs continuous closed loop, max |y - y_c| over 40 ms:\n");
-    for r in figures::convergence_table()? {
+    for r in verification::convergence_table()? {
         let gaps: Vec<String> =
             r.fs.iter()
                 .zip(&r.gap)
@@ -107,7 +108,7 @@ fn verification_tables(text: &mut String) -> Result<()> {
         );
     }
     text.push_str("\nstability verdict vs simulated behaviour (4 s; |y - v| over 50-60 % -> 90-100 % of the horizon):\n");
-    for r in figures::behaviour_table()? {
+    for r in verification::behaviour_table()? {
         let _ = writeln!(
             text,
             "  {:<7} {:<58} {:<9} margin {:+.3e}  32 kHz {:.2e} -> {:.2e}  8 kHz {:.2e} -> {:.2e}  {}{}",

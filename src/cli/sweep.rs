@@ -2,7 +2,7 @@
 
 use super::args::{parse_controller, OutputFormat, PointArgs, JSON_CSV};
 use foadrc::output::sweep_dir;
-use foadrc::sweep::{self, Axis, Base, RunOptions, Shard, SweepSpec};
+use foadrc::sweep::{Axis, Base, RunOptions, Shard, SweepSpec};
 use foadrc::{Controller, Error, Result};
 use std::path::PathBuf;
 
@@ -82,12 +82,12 @@ pub fn run(a: Args) -> Result<String> {
         progress: !a.quiet,
         max_chunks: None,
     };
-    let summary = sweep_dir::run(&spec, &opts)?;
+    let (summary, _maps) = sweep_dir::run(&spec, &opts)?;
     match (&a.out, summary.csv) {
-        (None, Some(csv)) => Ok(match format {
-            OutputFormat::Json => sweep::csv_to_json(&csv),
-            _ => csv,
-        }),
+        (None, Some(csv)) => match (format, &summary.table) {
+            (OutputFormat::Json, Some(table)) => Ok(table.to_json()),
+            _ => Ok(csv),
+        },
         (Some(dir), csv) => Ok(format!(
             "{} rows in {} chunks: {} computed now, {} kept from before; {}\n",
             summary.total_rows,

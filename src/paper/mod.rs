@@ -2,3 +2,6 @@
 //! its figures, computed as data that the report and `foadrc figures` share.
 
 pub mod audit;
+pub mod cases;
+pub mod figures;
+pub mod verification;

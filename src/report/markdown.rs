@@ -1,8 +1,21 @@
 //! `README.md` of the report: every number comes from the [`Report`] it renders.
 
+use super::verification::{
+    COUNT_A0S, COUNT_KS, COUNT_MUS, COUNT_OMEGA_OS, SAMPLED_HORIZON, SAMPLED_RANGE,
+};
 use super::{ClaimStatus, Report};
+use crate::analysis::simulate::SimConfig;
 use crate::model::Controller;
+use crate::model::PAPER;
 use crate::output::figures::FigureFiles;
+use crate::paper::audit::{audit_frequencies, AGREE_TOL, AUDIT_SETS};
+use crate::paper::cases::FIGURE_BAND;
+use crate::paper::figures::NYQUIST_8KHZ;
+use crate::paper::verification::{
+    BEHAVIOUR_FS, BEHAVIOUR_HORIZON, CONVERGENCE_COMPARE_RATE, CONVERGENCE_HORIZON,
+    CONVERGENCE_RATES,
+};
+use crate::sweep::BOUNDARY_RTOL;
 use std::fmt::Write as _;
 
 fn figure(out: &mut String, f: &FigureFiles) {
@@ -37,13 +50,45 @@ fn code(s: &str) -> String {
     }
 }
 
+/// `{1, 10, 150, 1e3, 1e4}`: powers of ten from 1000 up in exponent form.
+fn set_text(values: &[f64]) -> String {
+    let short = |x: &f64| {
+        if x.abs() >= 1e3 && 10f64.powi(x.abs().log10().round() as i32) == x.abs() {
+            format!("{x:e}")
+        } else {
+            x.to_string()
+        }
+    };
+    let v: Vec<String> = values.iter().map(short).collect();
+    format!("{{{}}}", v.join(", "))
+}
+
 fn cell(s: &str) -> String {
     s.replace('|', "\\|")
 }
 
-/// Render the whole report.
+/// Render the whole report: its sections in order.
 pub fn render(r: &Report) -> String {
     let mut o = String::new();
+    for section in [
+        header,
+        claims,
+        polynomials,
+        roots,
+        frequency,
+        audit,
+        time_domain,
+        maps,
+        verification,
+        reproduce,
+    ] {
+        section(&mut o, r);
+    }
+    o
+}
+
+/// Title, provenance and conventions.
+fn header(o: &mut String, r: &Report) {
     let grid = match r.map_points {
         None => "the grids of the specs in `analysis/`".to_string(),
         Some(n) => format!("a reduced grid ({n} points per sweep axis)"),
@@ -59,8 +104,10 @@ pub fn render(r: &Report) -> String {
          `min |arg w| - pi/(2q)` in radians; `beta1 = 2 omega_o`, `beta2 = omega_o^2`; omega in rad/s.\n",
         r.version
     );
+}
 
-    // Claims.
+/// The claims table and its counts.
+fn claims(o: &mut String, r: &Report) {
     o.push_str("## Summary: the paper's claims\n\n| # | where | claim | status | evidence |\n|---|---|---|---|---|\n");
     for c in &r.claims {
         let _ = writeln!(
@@ -82,8 +129,10 @@ pub fn render(r: &Report) -> String {
         count(ClaimStatus::Contradicted),
         count(ClaimStatus::NotDecidable)
     );
+}
 
-    // 1. Polynomials.
+/// Section 1: the derived polynomials next to the printed eq. 15.
+fn polynomials(o: &mut String, r: &Report) {
     let _ = writeln!(
         o,
         "## 1. Characteristic polynomials (eq. 15)\n\n\
@@ -111,11 +160,14 @@ pub fn render(r: &Report) -> String {
         );
     }
     o.push('\n');
+}
 
-    // 2. Roots.
-    o.push_str("## 2. Roots at the paper's parameters (Fig. 10)\n\n`mu = 0.8 = 4/5`, `a0 = 10`, `b0 = b = 1`, `K = 150`, `omega_o = 400`. Each root carries a proven inclusion disc; \"certified\" means the discs are disjoint and each lies on one side of the sector boundary.\n\n");
+/// Section 2: the roots at the paper's parameters (Fig. 10).
+fn roots(o: &mut String, r: &Report) {
+    let p = PAPER;
+    let _ = write!(o, "## 2. Roots at the paper's parameters (Fig. 10)\n\n`mu = {} = 4/5`, `a0 = {}`, `b0 = b = {}`, `K = {}`, `omega_o = {}`. Each root carries a proven inclusion disc; \"certified\" means the discs are disjoint and each lies on one side of the sector boundary.\n\n", p.mu, p.a0, p.b0, p.k, p.omega_o);
     if let Some(f) = find(r, "fig10") {
-        figure(&mut o, f);
+        figure(o, f);
     }
     o.push_str("| controller | degree | verdict | margin (rad) | in sector: eigenvalues / argument principle | certified | largest disc radius | largest relative residual | dominant pole s | poles on the principal sheet |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for s in &r.paper_roots {
@@ -141,11 +193,13 @@ pub fn render(r: &Report) -> String {
     }
     if let Some(f) = find(r, "fig10_locus") {
         o.push('\n');
-        figure(&mut o, f);
+        figure(o, f);
     }
     o.push_str("\nA loop without poles on the principal sheet (`|arg w| < pi/q`) has no exponential modes: its response comes from the branch cut of `s^mu` alone and approaches the reference algebraically (slowly), as the FADRC does in Fig. 11.\n\n");
+}
 
-    // 3. Frequency.
+/// Section 3: Fig. 4-9 and their numbers.
+fn frequency(o: &mut String, r: &Report) {
     o.push_str("## 3. Frequency analysis (Fig. 4-9)\n\nThe compensated objects `G_o = Y/U0` are derived from the block equations (Cramer's rule), not taken from eq. 17 and 19 (see Section 4 for why). `Delta = 1 - j omega G_o(j omega)`, `e = |Delta|^2`; `a0 = 10`, `omega_o = 1600`, `b = b0 = 1` unless varied.\n\n");
     o.push_str(
         "| omega (rad/s) | e_io | e_ifo | e_io / e_ifo | e_fo vs 1/s^mu |\n|---|---|---|---|---|\n",
@@ -168,7 +222,7 @@ pub fn render(r: &Report) -> String {
     );
     for id in ["fig4", "fig5", "fig6", "fig7"] {
         if let Some(f) = find(r, id) {
-            figure(&mut o, f);
+            figure(o, f);
         }
     }
     o.push_str("How much each family moves (largest spread across the curves of a figure at one frequency):\n\n| figure | varied | band (rad/s) | e_io spread | e_ifo spread | e_io spread (decades) | e_ifo spread (decades) |\n|---|---|---|---|---|---|---|\n");
@@ -193,10 +247,10 @@ pub fn render(r: &Report) -> String {
     o.push('\n');
     for id in ["fig8", "fig9"] {
         if let Some(f) = find(r, id) {
-            figure(&mut o, f);
+            figure(o, f);
         }
     }
-    o.push_str("Largest deviation of the compensated objects from `1/s` over 1e-2..1e6 rad/s:\n\n| object | mu | magnitude (dB) | phase (deg) |\n|---|---|---|---|\n");
+    let _ = write!(o, "Largest deviation of the compensated objects from `1/s` over {:.0e}..{:.0e} rad/s:\n\n| object | mu | magnitude (dB) | phase (deg) |\n|---|---|---|---|\n", FIGURE_BAND.0, FIGURE_BAND.1);
     for d in &r.bode_deviations {
         let _ = writeln!(
             o,
@@ -212,20 +266,25 @@ pub fn render(r: &Report) -> String {
         );
     }
     o.push('\n');
+}
 
-    // 4. Audit.
-    o.push_str("## 4. Audit of the printed formulas\n\nEach printed equation evaluated as printed against the derivation on 201 frequencies (1e-3..1e7 rad/s) and 6 parameter sets (eq. 17 and 19 also with `b != b0`); \"agrees\" means a relative difference below 1e-9 everywhere.\n\n");
+/// Section 4: the audit of the printed formulas.
+fn audit(o: &mut String, r: &Report) {
+    let omegas = audit_frequencies();
+    let _ = write!(o, "## 4. Audit of the printed formulas\n\nEach printed equation evaluated as printed against the derivation on {} frequencies ({:.0e}..{:.0e} rad/s) and {} parameter sets (eq. 17 and 19 also with `b != b0`); \"agrees\" means a relative difference below {:.0e} everywhere.\n\n", omegas.len(), omegas[0], omegas[omegas.len() - 1], AUDIT_SETS.len(), AGREE_TOL);
     o.push_str(&crate::paper::audit::to_markdown(&r.audit));
     o.push('\n');
+}
 
-    // 5. Time domain.
+/// Section 5: the step responses (Fig. 11-14) and their metrics.
+fn time_domain(o: &mut String, r: &Report) {
     o.push_str("## 5. Step responses (Fig. 11-14)\n\nThe sampled loops at 8 kHz: the plant is exact under the zero-order hold (convolution with its Mittag-Leffler step response), the controller uses explicit Euler for integer derivatives and Grünwald–Letnikov (full memory) for `s^mu` unless stated. Fig. 11 also shows the continuous closed loop (dashed, inverse Laplace transform). 'Loop gain variation' (Fig. 12-14) is not defined in the paper; two readings are shown: the plant gain `b0` changes while the controller keeps `b = 1`, and the controller gain `K` changes.\n\n");
     for id in ["fig11", "fig11_cfe5", "fig12", "fig13", "fig14"] {
         if let Some(f) = find(r, id) {
-            figure(&mut o, f);
+            figure(o, f);
         }
     }
-    o.push_str("Metrics of every curve (also in [figures/step_metrics.csv](figures/step_metrics.csv)); settling is the 2 % band, steady-state error the mean over the last 5 % of the 0.1 s horizon:\n\n| figure | curve | rise time (ms) | settling time (ms) | overshoot (%) | steady-state error | peak abs(y) |\n|---|---|---|---|---|---|---|\n");
+    let _ = write!(o, "Metrics of every curve (also in [figures/step_metrics.csv](figures/step_metrics.csv)); settling is the 2 % band, steady-state error the mean over the last 5 % of the {} s horizon:\n\n| figure | curve | rise time (ms) | settling time (ms) | overshoot (%) | steady-state error | peak abs(y) |\n|---|---|---|---|---|---|---|\n", SimConfig::paper(Controller::Ifadrc).t_end);
     for m in &r.step_metrics {
         let _ = writeln!(
             o,
@@ -244,8 +303,10 @@ pub fn render(r: &Report) -> String {
         );
     }
     o.push('\n');
+}
 
-    // 6. Maps.
+/// Section 6: the stability maps and the critical boundaries.
+fn maps(o: &mut String, r: &Report) {
     o.push_str("## 6. Stability maps and critical boundaries\n\n");
     if r.maps.is_empty() {
         o.push_str("No sweep specs (`*.toml`) in the analysis directory: no maps.\n\n");
@@ -271,10 +332,10 @@ pub fn render(r: &Report) -> String {
         }
         o.push('\n');
         for f in &m.figures {
-            figure(&mut o, f);
+            figure(o, f);
         }
     }
-    o.push_str("### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to 1e-9 relative (`foadrc boundary`).\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
+    let _ = write!(o, "### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to {BOUNDARY_RTOL:.0e} relative (`foadrc boundary`).\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
     for b in &r.boundaries {
         let crossings = if b.crossings.is_empty() {
             format!("none: {} over the whole range", b.verdict_at_start)
@@ -302,8 +363,10 @@ pub fn render(r: &Report) -> String {
         );
     }
     o.push('\n');
+}
 
-    // 7. Verification.
+/// Section 7: the independent checks.
+fn verification(o: &mut String, r: &Report) {
     o.push_str("## 7. Verification\n\n### 7.1 The simulated plant against exact step responses\n\n| check | largest relative difference | tolerance | passes |\n|---|---|---|---|\n");
     for p in &r.plant_checks {
         let _ = writeln!(
@@ -315,7 +378,11 @@ pub fn render(r: &Report) -> String {
             if p.passes { "yes" } else { "**no**" }
         );
     }
-    o.push_str("\n### 7.2 Sampled loops against the continuous closed loop\n\nLargest `|y_sampled - y_continuous|` at common 2 kHz instants over 40 ms (Grünwald–Letnikov, paper parameters). Explicit Euler and Grünwald–Letnikov are first-order methods: the gap should halve with the sampling period (observed order ~1).\n\n| controller | 8 kHz | 16 kHz | 32 kHz | observed orders |\n|---|---|---|---|---|\n");
+    let rates: Vec<String> = CONVERGENCE_RATES
+        .iter()
+        .map(|f| format!("{} kHz", f / 1000.0))
+        .collect();
+    let _ = write!(o, "\n### 7.2 Sampled loops against the continuous closed loop\n\nLargest `|y_sampled - y_continuous|` at common {} kHz instants over {} ms (Grünwald–Letnikov, paper parameters). Explicit Euler and Grünwald–Letnikov are first-order methods: the gap should halve with the sampling period (observed order ~1).\n\n| controller | {} | observed orders |\n|---|---|---|---|---|\n", CONVERGENCE_COMPARE_RATE / 1000.0, CONVERGENCE_HORIZON * 1e3, rates.join(" | "));
     for c in &r.convergence {
         let _ = writeln!(
             o,
@@ -333,7 +400,8 @@ pub fn render(r: &Report) -> String {
                 .join(", ")
         );
     }
-    o.push_str("\n### 7.3 Stability verdict against simulated behaviour\n\n4 s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at 32 kHz, close to the continuous loop); a different behaviour at 8 kHz is a property of the sampled controller, reported as a finding. Section 7.6 locates where this happens.\n\n| controller | case | verdict | margin (rad) | 32 kHz envelope | 8 kHz envelope | agrees | 8 kHz differs |\n|---|---|---|---|---|---|---|---|\n");
+    let (fast, slow) = (BEHAVIOUR_FS.0 / 1000.0, BEHAVIOUR_FS.1 / 1000.0);
+    let _ = write!(o, "\n### 7.3 Stability verdict against simulated behaviour\n\n{BEHAVIOUR_HORIZON} s step responses; `|y - v|` is the envelope over 50-60 % and 90-100 % of the horizon. A stable verdict must decay, an unstable one grow (at {fast} kHz, close to the continuous loop); a different behaviour at {slow} kHz is a property of the sampled controller, reported as a finding. Section 7.6 locates where this happens.\n\n| controller | case | verdict | margin (rad) | {fast} kHz envelope | {slow} kHz envelope | agrees | {slow} kHz differs |\n|---|---|---|---|---|---|---|---|\n");
     for b in &r.behaviour {
         let _ = writeln!(
             o,
@@ -359,8 +427,13 @@ pub fn render(r: &Report) -> String {
     let cc = &r.count_check;
     let _ = writeln!(
         o,
-        "### 7.5 Root counts: eigenvalues against the argument principle\n\n{} loops (3 controllers x mu in {{0.5, 0.8, 0.73}} x a0 in {{10, -10}} x K in {{1, 10, 150, 1e3, 1e4}} x omega_o in {{1, 20, 400, 1e4}}): the number of roots inside the sector from the companion eigenvalues and from the winding of P along the sector rays agree on {}, {} undecided, {} disagree{}. Largest relative residual `|P(w)| / sum |a_k| |w|^k` of any root: {:.2e}.\n",
+        "### 7.5 Root counts: eigenvalues against the argument principle\n\n{} loops ({} controllers x mu in {{{}}} x a0 in {} x K in {} x omega_o in {}): the number of roots inside the sector from the companion eigenvalues and from the winding of P along the sector rays agree on {}, {} undecided, {} disagree{}. Largest relative residual `|P(w)| / sum |a_k| |w|^k` of any root: {:.2e}.\n",
         cc.loops,
+        Controller::ALL.len(),
+        COUNT_MUS.join(", "),
+        set_text(&COUNT_A0S),
+        set_text(&COUNT_KS),
+        set_text(&COUNT_OMEGA_OS),
         cc.agree,
         cc.undecided,
         cc.disagree.len(),
@@ -372,7 +445,8 @@ pub fn render(r: &Report) -> String {
         cc.max_relative_residual
     );
 
-    o.push_str("### 7.6 Where the sampled loops stop working\n\nThe paper's loop (`mu = 0.8`, `a0 = 10`, `b0 = b = 1`, `K = 150`) with the observer bandwidth raised: the continuous loop stays stable (Section 6), the sampled one (explicit Euler + Grünwald–Letnikov) does not. Each run is 1 s; a run *behaves* unless it diverges: a non-finite sample, `|y| >= 10`, or an error envelope over the last 10 % above 1e-6 and more than twice that over 50-60 %. Scan of 21 log-spaced `omega_o` in 100..10000, then 8 bisections.\n\n| controller | fs (Hz) | last omega_o that behaves | first that does not | omega_o T there | continuous verdict there |\n|---|---|---|---|---|---|\n");
+    let (lo, hi, points, bisections) = SAMPLED_RANGE;
+    let _ = write!(o, "### 7.6 Where the sampled loops stop working\n\nThe paper's loop (`mu = 0.8`, `a0 = 10`, `b0 = b = 1`, `K = 150`) with the observer bandwidth raised: the continuous loop stays stable (Section 6), the sampled one (explicit Euler + Grünwald–Letnikov) does not. Each run is {SAMPLED_HORIZON} s; a run *behaves* unless it diverges: a non-finite sample, `|y| >= 10`, or an error envelope over the last 10 % above 1e-6 and more than twice that over 50-60 %. Scan of {points} log-spaced `omega_o` in {lo}..{hi}, then {bisections} bisections.\n\n| controller | fs (Hz) | last omega_o that behaves | first that does not | omega_o T there | continuous verdict there |\n|---|---|---|---|---|---|\n");
     for l in &r.sampled_limits {
         let _ = writeln!(
             o,
@@ -382,14 +456,14 @@ pub fn render(r: &Report) -> String {
             opt(l.last_good, |w| format!("{w:.1}")),
             l.first_bad
                 .map(|w| format!("{w:.1}"))
-                .unwrap_or_else(|| "none up to 10000".into()),
+                .unwrap_or_else(|| format!("none up to {hi}")),
             opt(l.first_bad, |w| format!("{:.3}", w / l.fs)),
             l.continuous_verdict_at_bad
                 .map(|v| v.to_string())
                 .unwrap_or_else(|| "-".into())
         );
     }
-    o.push_str("\nA likely reason the IFADRC gives out first, consistent with the order of the three limits: its feedback controller does not roll off. With `q_hat = z1' - z1^(mu)` and `z1' = u0 + beta1 (y - z1)`, eq. 6 becomes `b u = -z2 - beta1 (y - z1) + s^mu z1`: a share `-beta1/b` of the measurement goes straight to `u` (and measurement noise with it), while the IADRC's `U/Y` falls as `1/omega` and the FADRC's as `1/omega^mu` (test: `tests/frequency.rs`, against the hand elimination):\n\n| controller | \\|U/Y\\| at 1e2 rad/s | 1e4 rad/s | 8 kHz Nyquist (25133 rad/s) | 1e6 rad/s |\n|---|---|---|---|---|\n");
+    let _ = write!(o, "\nA likely reason the IFADRC gives out first, consistent with the order of the three limits: its feedback controller does not roll off. With `q_hat = z1' - z1^(mu)` and `z1' = u0 + beta1 (y - z1)`, eq. 6 becomes `b u = -z2 - beta1 (y - z1) + s^mu z1`: a share `-beta1/b` of the measurement goes straight to `u` (and measurement noise with it), while the IADRC's `U/Y` falls as `1/omega` and the FADRC's as `1/omega^mu` (test: `tests/frequency.rs`, against the hand elimination):\n\n| controller | \\|U/Y\\| at 1e2 rad/s | 1e4 rad/s | 8 kHz Nyquist ({:.0} rad/s) | 1e6 rad/s |\n|---|---|---|---|---|\n", NYQUIST_8KHZ);
     for (c, g) in &r.controller_gains {
         let _ = writeln!(
             o,
@@ -403,9 +477,11 @@ pub fn render(r: &Report) -> String {
     }
     o.push('\n');
     if let Some(f) = find(r, "controller_gain") {
-        figure(&mut o, f);
+        figure(o, f);
     }
+}
 
+/// Section 8: how to reproduce.
+fn reproduce(o: &mut String, _r: &Report) {
     o.push_str("## 8. Reproduce\n\n```sh\ncargo run --release -- report --out reports\n```\n\nSingle analyses: `foadrc derive`, `stability`, `bode`, `mse`, `audit`, `figures`, `simulate`, `sweep`, `boundary`, `tune` (see the repository README).\n");
-    o
 }

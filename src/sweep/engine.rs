@@ -6,6 +6,7 @@ use super::spec::SweepSpec;
 use super::store::{
     assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_atomic, write_json_table,
 };
+use super::table::SweepTable;
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::math::order::Order;
@@ -294,6 +295,9 @@ pub struct RunSummary {
     /// The final table as CSV (header + rows) when complete.
     #[serde(skip)]
     pub csv: Option<String>,
+    /// The same table, parsed once (maps, counts and JSON read it).
+    #[serde(skip)]
+    pub table: Option<SweepTable>,
 }
 
 /// Compute (part of) a sweep.
@@ -363,14 +367,17 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         reused_chunks: reused,
         complete: false,
         csv: None,
+        table: None,
     };
     if let Some(dir) = &opts.out_dir {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
             let csv = assemble(dir, spec)?;
             write_atomic(&dir.join("sweep.csv"), &csv)?;
-            write_json_table(dir, &csv, spec.total_rows())?;
+            let table = SweepTable::parse(&csv)?;
+            write_json_table(dir, &table)?;
             summary.complete = true;
             summary.csv = Some(csv);
+            summary.table = Some(table);
         }
     } else if computed == chunks {
         let mut rows = in_memory;
@@ -380,6 +387,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
             csv.push_str(&t);
         }
         summary.complete = true;
+        summary.table = Some(SweepTable::parse(&csv)?);
         summary.csv = Some(csv);
     }
     Ok(summary)

@@ -3,7 +3,7 @@
 
 use super::engine::RunSummary;
 use super::spec::SweepSpec;
-use super::table::csv_to_json;
+use super::table::SweepTable;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -73,10 +73,10 @@ pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
 /// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, CSV only).
 pub const MAX_JSON_ROWS: u64 = 200_000;
 
-pub(super) fn write_json_table(dir: &Path, csv: &str, rows: u64) -> Result<()> {
+pub(super) fn write_json_table(dir: &Path, table: &SweepTable) -> Result<()> {
     let path = dir.join("sweep.json");
-    if rows <= MAX_JSON_ROWS {
-        write_atomic(&path, &csv_to_json(csv))
+    if table.rows() as u64 <= MAX_JSON_ROWS {
+        write_atomic(&path, &table.to_json())
     } else {
         // A stale JSON of an earlier, smaller sweep must not stay next to this table.
         let _ = std::fs::remove_file(&path);
@@ -125,7 +125,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     write_atomic(&out.join("spec.json"), &spec_text)?;
     write_atomic(&out.join("sweep.csv"), &csv)?;
-    write_json_table(out, &csv, spec.total_rows())?;
+    let table = SweepTable::parse(&csv)?;
+    write_json_table(out, &table)?;
     Ok(RunSummary {
         total_rows: spec.total_rows(),
         chunks: spec.chunk_count(),
@@ -133,5 +134,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
         reused_chunks: spec.chunk_count(),
         complete: true,
         csv: Some(csv),
+        table: Some(table),
     })
 }

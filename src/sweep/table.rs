@@ -1,28 +1,207 @@
-//! The sweep table as data.
+//! The sweep table as data: the CSV a run writes, parsed once into typed columns that the maps,
+//! the report and the JSON writer read.
 
-/// The sweep table as a JSON array of row objects (numbers as numbers, empty fields as null).
-pub fn csv_to_json(csv: &str) -> String {
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let rows: Vec<serde_json::Value> = lines
-        .map(|l| {
-            let mut m = serde_json::Map::new();
-            for (k, v) in header.iter().zip(l.split(',')) {
-                let val = if v.is_empty() {
-                    serde_json::Value::Null
-                } else if let Ok(i) = v.parse::<i64>() {
-                    i.into()
-                } else if let Ok(f) = v.parse::<f64>() {
-                    serde_json::json!(f)
-                } else if v == "true" || v == "false" {
-                    (v == "true").into()
-                } else {
-                    v.into()
-                };
-                m.insert(k.to_string(), val);
+use crate::error::{Error, Result};
+use crate::model::Controller;
+
+/// One typed column.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Counts and indices (`index, p, q, unstable_count, zero_roots`).
+    Int(Vec<Option<i64>>),
+    /// Axis values and measured quantities (`margin, pole_re, pole_im, damping`, the axes).
+    Float(Vec<Option<f64>>),
+    /// `certified`.
+    Bool(Vec<Option<bool>>),
+    /// `controller`, `verdict` (`"error"` where a point was rejected).
+    Text(Vec<String>),
+}
+
+impl Column {
+    fn kind(name: &str) -> fn() -> Column {
+        match name {
+            "index" | "p" | "q" | "unstable_count" | "zero_roots" => || Column::Int(Vec::new()),
+            "controller" | "verdict" => || Column::Text(Vec::new()),
+            "certified" => || Column::Bool(Vec::new()),
+            _ => || Column::Float(Vec::new()),
+        }
+    }
+
+    fn push(&mut self, cell: &str) -> bool {
+        let empty = cell.is_empty();
+        match self {
+            Column::Int(v) => v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten()),
+            Column::Float(v) => {
+                v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten())
             }
-            serde_json::Value::Object(m)
-        })
-        .collect();
-    serde_json::to_string_pretty(&rows).unwrap_or_default() + "\n"
+            Column::Bool(v) => v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten()),
+            Column::Text(v) => v.push(cell.to_string()),
+        }
+        empty || !matches!(self.last_json(), serde_json::Value::Null)
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Column::Int(v) => v.len(),
+            Column::Float(v) => v.len(),
+            Column::Bool(v) => v.len(),
+            Column::Text(v) => v.len(),
+        }
+    }
+
+    fn last_json(&self) -> serde_json::Value {
+        self.json(self.len() - 1)
+    }
+
+    /// Cell `i` as JSON: numbers as numbers (integral floats as integers, as in the CSV),
+    /// empty cells as `null`.
+    fn json(&self, i: usize) -> serde_json::Value {
+        use serde_json::Value;
+        match self {
+            Column::Int(v) => v[i].map_or(Value::Null, Value::from),
+            Column::Float(v) => v[i].map_or(Value::Null, |x| match format!("{x}").parse::<i64>() {
+                Ok(n) => Value::from(n),
+                Err(_) => serde_json::json!(x),
+            }),
+            Column::Bool(v) => v[i].map_or(Value::Null, Value::from),
+            Column::Text(v) => Value::from(v[i].as_str()),
+        }
+    }
+}
+
+/// A sweep table: the header and one typed column per header field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepTable {
+    /// Column names, in CSV order.
+    pub header: Vec<String>,
+    /// Columns, in the same order.
+    pub columns: Vec<Column>,
+}
+
+impl SweepTable {
+    /// Parse the CSV of a sweep (header line, then rows).
+    ///
+    /// ```
+    /// use foadrc::sweep::SweepTable;
+    /// let t = SweepTable::parse("index,controller,K,verdict,margin\n0,iadrc,1,stable,0.5\n").unwrap();
+    /// assert_eq!(t.floats("margin").unwrap(), vec![Some(0.5)]);
+    /// assert_eq!(t.texts("verdict").unwrap(), ["stable"]);
+    /// ```
+    pub fn parse(csv: &str) -> Result<SweepTable> {
+        let mut lines = csv.lines();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap_or("")
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let mut columns: Vec<Column> = header.iter().map(|h| Column::kind(h)()).collect();
+        for (k, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != header.len() {
+                return Err(Error::Numerical(format!(
+                    "sweep table row {k}: {} fields for {} columns",
+                    cells.len(),
+                    header.len()
+                )));
+            }
+            for (col, cell) in columns.iter_mut().zip(cells) {
+                if !col.push(cell) {
+                    return Err(Error::Numerical(format!(
+                        "sweep table row {k}: {cell:?} is not a value of its column"
+                    )));
+                }
+            }
+        }
+        Ok(SweepTable { header, columns })
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, Column::len)
+    }
+
+    fn column(&self, name: &str) -> Result<&Column> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .map(|i| &self.columns[i])
+            .ok_or_else(|| Error::invalid("outputs", name, "a column of the sweep table"))
+    }
+
+    /// A float column.
+    pub fn floats(&self, name: &str) -> Result<&[Option<f64>]> {
+        match self.column(name)? {
+            Column::Float(v) => Ok(v),
+            _ => Err(Error::invalid("outputs", name, "a numeric column")),
+        }
+    }
+
+    /// A text column (`controller`, `verdict`).
+    pub fn texts(&self, name: &str) -> Result<&[String]> {
+        match self.column(name)? {
+            Column::Text(v) => Ok(v),
+            _ => Err(Error::invalid("outputs", name, "a text column")),
+        }
+    }
+
+    /// The controller of every row.
+    pub fn controllers(&self) -> Result<Vec<Controller>> {
+        self.texts("controller")?
+            .iter()
+            .map(|c| c.parse())
+            .collect()
+    }
+
+    /// The table as a JSON array of row objects (numbers as numbers, empty fields as null).
+    pub fn to_json(&self) -> String {
+        let rows: Vec<serde_json::Value> = (0..self.rows())
+            .map(|i| {
+                let row: serde_json::Map<String, serde_json::Value> = self
+                    .header
+                    .iter()
+                    .zip(&self.columns)
+                    .map(|(h, c)| (h.clone(), c.json(i)))
+                    .collect();
+                serde_json::Value::Object(row)
+            })
+            .collect();
+        serde_json::to_string_pretty(&rows).unwrap_or_default() + "\n"
+    }
+}
+
+/// The sweep table as a JSON array of row objects (see [`SweepTable::to_json`]).
+pub fn csv_to_json(csv: &str) -> Result<String> {
+    Ok(SweepTable::parse(csv)?.to_json())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typed_columns_and_json_as_the_csv_reads() {
+        let csv = "index,controller,K,p,q,verdict,margin,certified\n\
+                   0,iadrc,1,4,5,stable,0.25,true\n\
+                   1,ifadrc,2.5,,,error,,\n";
+        let t = SweepTable::parse(csv).unwrap();
+        assert_eq!(t.rows(), 2);
+        assert_eq!(
+            t.controllers().unwrap(),
+            [Controller::Iadrc, Controller::Ifadrc]
+        );
+        assert_eq!(t.floats("margin").unwrap(), [Some(0.25), None]);
+        let json: serde_json::Value = serde_json::from_str(&t.to_json()).unwrap();
+        assert_eq!(json[0]["K"], serde_json::json!(1));
+        assert_eq!(json[1]["K"], serde_json::json!(2.5));
+        assert_eq!(json[0]["certified"], serde_json::json!(true));
+        assert!(json[1]["p"].is_null() && json[1]["margin"].is_null());
+        assert!(t.floats("verdict").is_err() && t.texts("nope").is_err());
+    }
+
+    #[test]
+    fn malformed_tables_are_errors() {
+        assert!(SweepTable::parse("a,b\n1\n").is_err());
+        assert!(SweepTable::parse("index,margin\nx,1\n").is_err());
+    }
 }

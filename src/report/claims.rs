@@ -1,0 +1,457 @@
+//! The paper's claims: each status follows from the report's numbers by the rule stated in
+//! its evidence, one function per claim.
+
+use super::frequency::BODE_MUS;
+use super::{BodeDeviation, FamilySpread, Report};
+use crate::analysis::stability::Verdict;
+use crate::math::fractional::FracMethod;
+use crate::model::Controller;
+use crate::output::figures::CurveMetrics;
+use crate::paper::audit::AuditRow;
+use crate::paper::cases::{
+    GainReading, CONTROLLER_GAINS, FIGURE_BAND, FREQUENCY_A0, FREQUENCY_OMEGA_O, PAPER_CFE,
+    PLANT_GAINS,
+};
+use crate::paper::verification::{BEHAVIOUR_FS, BEHAVIOUR_HORIZON};
+use serde::Serialize;
+
+/// Status of one claim of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClaimStatus {
+    /// The toolkit's numbers support the claim.
+    Confirmed,
+    /// The toolkit's numbers contradict it.
+    Contradicted,
+    /// The numbers cannot settle it (the claim or the set-up is ambiguous), with the reason.
+    NotDecidable,
+}
+
+impl std::fmt::Display for ClaimStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ClaimStatus::Confirmed => "confirmed",
+            ClaimStatus::Contradicted => "contradicted",
+            ClaimStatus::NotDecidable => "not decidable",
+        })
+    }
+}
+
+/// One claim of the paper with its computed status.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Claim {
+    /// Short id (`"C1"`).
+    pub id: String,
+    /// Where the paper makes it.
+    pub source: String,
+    /// The claim, paraphrased.
+    pub statement: String,
+    /// Computed status.
+    pub status: ClaimStatus,
+    /// The numbers behind the status and the rule applied.
+    pub evidence: String,
+}
+
+/// Deviation from `1/s` under which a compensated object counts as "an integrator" (1 dB, 5 deg:
+/// within what a Bode plot at the paper's scale can show).
+pub const INTEGRATOR_DB: f64 = 1.0;
+/// See [`INTEGRATOR_DB`].
+pub const INTEGRATOR_DEG: f64 = 5.0;
+
+/// A claim before numbering: where, what, the computed status, the evidence.
+struct Finding {
+    source: String,
+    statement: String,
+    status: ClaimStatus,
+    evidence: String,
+}
+
+fn finding(source: &str, statement: &str, status: ClaimStatus, evidence: String) -> Finding {
+    Finding {
+        source: source.into(),
+        statement: statement.into(),
+        status,
+        evidence,
+    }
+}
+
+/// Every claim, numbered `C1, C2, ...` in the order of the paper's argument.
+pub(super) fn claims(r: &Report) -> Vec<Claim> {
+    let mut all: Vec<Finding> = r.audit.iter().map(printed_formula).collect();
+    all.push(theorem1(r));
+    all.push(theorem2(r));
+    all.extend(fig10(r));
+    all.push(fig4(r));
+    all.extend(r.family_spreads.iter().map(family));
+    all.extend(fig8_9(r));
+    all.push(high_band(r));
+    all.extend(fig11(r, FracMethod::Gl));
+    all.extend(fig11(r, PAPER_CFE));
+    all.extend(loop_gain(r));
+    all.into_iter()
+        .enumerate()
+        .map(|(i, f)| Claim {
+            id: format!("C{}", i + 1),
+            source: f.source,
+            statement: f.statement,
+            status: f.status,
+            evidence: f.evidence,
+        })
+        .collect()
+}
+
+/// `{0.5, 1, 2}`.
+fn set_text(values: &[f64]) -> String {
+    let v: Vec<String> = values.iter().map(|x| x.to_string()).collect();
+    format!("{{{}}}", v.join(", "))
+}
+
+/// `1e-2..1e6`.
+fn band_text(lo: f64, hi: f64) -> String {
+    format!("{lo:.0e}..{hi:.0e}")
+}
+
+/// eq. 15-19, 22-25 as printed against the derivation.
+fn printed_formula(row: &AuditRow) -> Finding {
+    let status = if row.agrees {
+        ClaimStatus::Confirmed
+    } else {
+        ClaimStatus::Contradicted
+    };
+    let evidence = if row.agrees {
+        format!(
+            "matches the derivation from the block equations (max relative difference {:.1e}){}",
+            row.max_rel_diff,
+            if row.note.is_empty() {
+                String::new()
+            } else {
+                format!("; {}", row.note)
+            }
+        )
+    } else {
+        format!(
+            "differs from the derivation by up to {:.2e} (relative) at {}; corrected form in Section 4",
+            row.max_rel_diff, row.worst_at
+        )
+    };
+    let section = match row.equation.as_str() {
+        "eq. 15" => "Sec. III-B",
+        "eq. 16" | "eq. 17" => "Sec. IV-A",
+        "eq. 18" | "eq. 19" => "Sec. IV-B",
+        _ => "Sec. IV-C",
+    };
+    finding(
+        &format!("{section}, {}", row.equation),
+        &row.claim,
+        status,
+        evidence,
+    )
+}
+
+/// Theorem 1 on a grid.
+fn theorem1(r: &Report) -> Finding {
+    let g = &r.observer_grid;
+    let status = if g.unstable > 0 {
+        ClaimStatus::Contradicted
+    } else if g.marginal == 0 {
+        ClaimStatus::Confirmed
+    } else {
+        ClaimStatus::NotDecidable
+    };
+    let (mu_lo, mu_hi) = (
+        g.mus.first().copied().unwrap_or(f64::NAN),
+        g.mus.last().copied().unwrap_or(f64::NAN),
+    );
+    finding(
+        "Sec. III-A, Theorem 1",
+        "the IFESO is BIBO stable for all beta1 > 0, beta2 > 0 and mu in (0, 1)",
+        status,
+        format!(
+            "characteristic polynomial s^(1+mu) + beta1 s + beta2 (derived from eq. 5) on {} points (mu = {mu_lo:.2}..{mu_hi:.2}, beta1, beta2 = {:.0e}..{:.0e}, {} each, log): {} stable, {} unstable, {} marginal; smallest margin {:+.4} rad at {}. A grid, not a proof",
+            g.cases, g.beta_range.0, g.beta_range.1, g.beta_range.2, g.stable, g.unstable, g.marginal, g.min_margin.0, g.min_margin.1
+        ),
+    )
+}
+
+/// Theorem 2 as a criterion: simulated behaviour and root counts agree with the verdict.
+fn theorem2(r: &Report) -> Finding {
+    let agree = r.behaviour.iter().filter(|b| b.agrees).count();
+    let counts_ok = r.count_check.disagree.is_empty();
+    finding(
+        "Sec. III-B, Theorem 2",
+        "the loop is BIBO stable when every root w_i of eq. 15 satisfies |arg w_i| > pi/(2q)",
+        if agree == r.behaviour.len() && counts_ok {
+            ClaimStatus::Confirmed
+        } else {
+            ClaimStatus::Contradicted
+        },
+        format!(
+            "verdict vs {} s simulations at {} kHz: {agree} of {} loops behave as the verdict says (stable, unstable and near-boundary cases); eigenvalue and argument-principle root counts agree on {} of {} loops ({} undecided)",
+            BEHAVIOUR_HORIZON,
+            BEHAVIOUR_FS.0 / 1000.0,
+            r.behaviour.len(),
+            r.count_check.agree,
+            r.count_check.loops,
+            r.count_check.undecided
+        ),
+    )
+}
+
+/// Section V, Fig. 10: the IFADRC's roots at the paper's parameters.
+fn fig10(r: &Report) -> Option<Finding> {
+    let ifadrc = r
+        .paper_roots
+        .iter()
+        .find(|s| s.controller == Controller::Ifadrc)?;
+    Some(finding(
+        "Sec. V, Fig. 10",
+        "at mu = 0.8, a0 = 10, b0 = b = 1, K = 150, omega_o = 400 all roots of eq. 15 lie in the stable region",
+        if ifadrc.verdict == Verdict::Stable {
+            ClaimStatus::Confirmed
+        } else {
+            ClaimStatus::Contradicted
+        },
+        format!(
+            "{} roots, verdict {}, margin {:+.6} rad (certified: {}), {} roots in the sector by the argument principle",
+            ifadrc.degree,
+            ifadrc.verdict,
+            ifadrc.margin.unwrap_or(f64::NAN),
+            ifadrc.certified,
+            ifadrc
+                .unstable_count_winding
+                .map(|n| n.to_string())
+                .unwrap_or_else(|| "?".into())
+        ),
+    ))
+}
+
+/// Fig. 4: `e_ifo < e_io` everywhere.
+fn fig4(r: &Report) -> Finding {
+    let (ratio, at) = r.mse_min_ratio;
+    let p100 = r.mse_points.iter().find(|p| p.omega == 100.0);
+    let (lo, hi, n) = FIGURE_BAND;
+    finding(
+        "Sec. IV-C, Fig. 4",
+        "the IFESO converts the plant into 1/s better than the IESO (e_ifo < e_io)",
+        if ratio > 1.0 {
+            ClaimStatus::Confirmed
+        } else {
+            ClaimStatus::Contradicted
+        },
+        format!(
+            "e_io / e_ifo >= {ratio:.3} on all {n} frequencies {} rad/s (smallest at {at:.3e} rad/s){}",
+            band_text(lo, hi),
+            p100.map(|p| format!("; at 100 rad/s e_io = {:.3e}, e_ifo = {:.3e}", p.e_io, p.e_ifo))
+                .unwrap_or_default()
+        ),
+    )
+}
+
+/// Fig. 5-7: `e_ifo` varies less than `e_io` with one parameter.
+fn family(s: &FamilySpread) -> Finding {
+    let abs_less = s.ifo_absolute < s.io_absolute;
+    let dec_less = s.ifo_decades < s.io_decades;
+    finding(
+        &format!("Sec. IV-C, {}", s.figure.replace("fig", "Fig. ")),
+        &format!("e_ifo varies less than e_io when {} changes", s.varied_parameter.name()),
+        match (abs_less, dec_less) {
+            (true, true) => ClaimStatus::Confirmed,
+            (false, false) => ClaimStatus::Contradicted,
+            _ => ClaimStatus::NotDecidable,
+        },
+        format!(
+            "{}, {} rad/s: largest spread across the family, absolute e_io {:.3e} vs e_ifo {:.3e}, in decades e_io {:.2} vs e_ifo {:.2}{}",
+            s.varied, band_text(s.band.0, s.band.1), s.io_absolute, s.ifo_absolute, s.io_decades, s.ifo_decades,
+            if abs_less != dec_less { " (the two measures disagree: e_ifo is tiny but moves by more decades)" } else { "" }
+        ),
+    )
+}
+
+/// Fig. 8-9: `G_ifo` is `1/s` over the band, `G_io` is not.
+fn fig8_9(r: &Report) -> Option<Finding> {
+    let dev = |c: Controller, mu: f64| {
+        r.bode_deviations
+            .iter()
+            .find(|d| d.controller == c && d.mu == mu)
+    };
+    let [mu_a, mu_b] = BODE_MUS;
+    let io6 = dev(Controller::Iadrc, mu_a)?;
+    let io9 = dev(Controller::Iadrc, mu_b)?;
+    let ifo6 = dev(Controller::Ifadrc, mu_a)?;
+    let ifo9 = dev(Controller::Ifadrc, mu_b)?;
+    let fits = |d: &BodeDeviation| d.max_db <= INTEGRATOR_DB && d.max_deg <= INTEGRATOR_DEG;
+    let ifo_fits = fits(ifo6) && fits(ifo9);
+    let io_fits = fits(io6) || fits(io9);
+    Some(finding(
+        "Sec. IV-C, Fig. 8-9",
+        "G_ifo equals 1/s over the whole band, G_io does not",
+        match (ifo_fits, io_fits) {
+            (true, false) => ClaimStatus::Confirmed,
+            _ => ClaimStatus::Contradicted,
+        },
+        format!(
+            "largest deviation from 1/s over {} rad/s (a0 = {FREQUENCY_A0}, omega_o = {FREQUENCY_OMEGA_O}): G_ifo {:.3} dB / {:.2} deg (mu = {mu_a}), {:.3} dB / {:.2} deg (mu = {mu_b}); G_io {:.2} dB / {:.1} deg (mu = {mu_a}), {:.2} dB / {:.1} deg (mu = {mu_b}); rule: within {INTEGRATOR_DB} dB and {INTEGRATOR_DEG} deg. The paper's Fig. 8 and 9 use different mu ({mu_a} and {mu_b}); both are shown here for both objects",
+            band_text(FIGURE_BAND.0, FIGURE_BAND.1),
+            ifo6.max_db, ifo6.max_deg, ifo9.max_db, ifo9.max_deg, io6.max_db, io6.max_deg, io9.max_db, io9.max_deg
+        ),
+    ))
+}
+
+/// After Fig. 9: the IFESO's high-frequency estimation does not move with mu.
+fn high_band(r: &Report) -> Finding {
+    let h = &r.high_band_mu_spread;
+    finding(
+        "Sec. IV-C, after Fig. 9",
+        "as mu changes, the IESO's high-frequency estimation varies greatly while the IFESO's stays unchanged",
+        if h.ifo_absolute < 0.01 * h.io_absolute && h.ifo_absolute < 1e-3 {
+            ClaimStatus::Confirmed
+        } else {
+            ClaimStatus::Contradicted
+        },
+        format!(
+            "{}, {} rad/s: spread of e_io {:.3e} (absolute), {:.2} decades; of e_ifo {:.3e}, {:.2} decades; rule: e_ifo spread below 1e-3 and below 1 % of e_io's",
+            h.varied, band_text(h.band.0, h.band.1), h.io_absolute, h.io_decades, h.ifo_absolute, h.ifo_decades
+        ),
+    )
+}
+
+/// The 2 % settling time of a curve; a diverging curve never settles.
+fn settle(m: &CurveMetrics) -> f64 {
+    match m.metrics.settling_time {
+        Some(t) if m.metrics.peak_abs < 10.0 => t,
+        _ => f64::INFINITY,
+    }
+}
+
+fn ms(t: f64) -> String {
+    if t.is_finite() {
+        format!("{:.2} ms", t * 1e3)
+    } else {
+        "never (2 %)".into()
+    }
+}
+
+/// The Fig. 11 curve of `c` with `method` (no gain variation).
+fn fig11_curve(r: &Report, c: Controller, method: FracMethod) -> Option<&CurveMetrics> {
+    r.step_metrics
+        .iter()
+        .find(|m| m.key.controller == c && m.key.method == method && m.key.gain.is_none())
+}
+
+/// Fig. 11: the IFADRC settles first, under Grünwald–Letnikov and under the paper's CFE-5.
+fn fig11(r: &Report, method: FracMethod) -> Option<Finding> {
+    let io = fig11_curve(r, Controller::Iadrc, method)?;
+    let fo = fig11_curve(r, Controller::Fadrc, method)?;
+    let ifo = fig11_curve(r, Controller::Ifadrc, method)?;
+    let best = settle(ifo) < settle(io) && settle(ifo) < settle(fo);
+    Some(if method == FracMethod::Gl {
+        finding(
+            "Sec. V, Fig. 11 (Grünwald–Letnikov at 8 kHz)",
+            "the IFADRC has a better step response than the IADRC and the FADRC",
+            if best {
+                ClaimStatus::Confirmed
+            } else {
+                ClaimStatus::Contradicted
+            },
+            format!(
+                "2 % settling time IFADRC {}, IADRC {}, FADRC {}; overshoot {:.2} / {:.2} / {:.2} %; steady-state error {:.1e} / {:.1e} / {:.1e}; rule: shortest settling time",
+                ms(settle(ifo)), ms(settle(io)), ms(settle(fo)),
+                ifo.metrics.overshoot_percent, io.metrics.overshoot_percent, fo.metrics.overshoot_percent,
+                ifo.metrics.steady_state_error, io.metrics.steady_state_error, fo.metrics.steady_state_error
+            ),
+        )
+    } else {
+        finding(
+            "Sec. V, Fig. 11 (the paper's 'discrete order 5')",
+            "the same, with the discretisation the paper names",
+            if best {
+                ClaimStatus::Confirmed
+            } else {
+                ClaimStatus::NotDecidable
+            },
+            format!(
+                "the paper does not define 'discrete order 5'; read as the order-5 CFE of the Tustin operator at 8 kHz: IFADRC settling {} (peak |y| {:.2e}), IADRC {}, FADRC {} (steady-state error {:.1e}). If that is the paper's discretisation its Fig. 11 cannot be reproduced; under Grünwald–Letnikov (claim above) it can",
+                ms(settle(ifo)), ifo.metrics.peak_abs, ms(settle(io)), ms(settle(fo)), fo.metrics.steady_state_error
+            ),
+        )
+    })
+}
+
+/// Relative spread `(max - min) / nominal` of the settling times of one reading of Fig. 12-14.
+fn gain_spread(r: &Report, c: Controller, reading: GainReading) -> f64 {
+    let curves: Vec<&CurveMetrics> = r
+        .step_metrics
+        .iter()
+        .filter(|m| m.key.controller == c && m.key.gain.map(|g| g.0) == Some(reading))
+        .collect();
+    let nominal = curves
+        .iter()
+        .find(|m| m.key.is_nominal())
+        .map(|m| settle(m))
+        .unwrap_or(f64::NAN);
+    let (lo, hi) = curves
+        .iter()
+        .map(|m| settle(m))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), t| {
+            (l.min(t), h.max(t))
+        });
+    if hi.is_infinite() {
+        f64::INFINITY
+    } else {
+        (hi - lo) / nominal
+    }
+}
+
+/// Fig. 12-14 under both readings of "loop gain variation": two claims.
+fn loop_gain(r: &Report) -> Vec<Finding> {
+    let spread = |c| {
+        (
+            gain_spread(r, c, GainReading::PlantGain),
+            gain_spread(r, c, GainReading::ControllerGain),
+        )
+    };
+    let ((io_b, io_k), (fo_b, fo_k), (ifo_b, ifo_k)) = (
+        spread(Controller::Iadrc),
+        spread(Controller::Fadrc),
+        spread(Controller::Ifadrc),
+    );
+    let pct = |x: f64| {
+        if x.is_finite() {
+            format!("{:.0} %", 100.0 * x)
+        } else {
+            "unbounded (a curve never settles)".into()
+        }
+    };
+    let evidence = format!(
+        "relative spread (max - min) / nominal of the 2 % settling time: b0 in {} with b = 1 held: IADRC {}, FADRC {}, IFADRC {}; K in {}: IADRC {}, FADRC {}, IFADRC {}",
+        set_text(&PLANT_GAINS), pct(io_b), pct(fo_b), pct(ifo_b), set_text(&CONTROLLER_GAINS), pct(io_k), pct(fo_k), pct(ifo_k)
+    );
+    let iadrc_worse = io_b > fo_b.max(ifo_b) && io_k > fo_k.max(ifo_k);
+    let iadrc_better = io_b <= fo_b.min(ifo_b) || io_k <= fo_k.min(ifo_k);
+    vec![
+        finding(
+            "Sec. V, Fig. 12-14; Sec. VI",
+            "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
+            if iadrc_worse {
+                ClaimStatus::Confirmed
+            } else if iadrc_better {
+                ClaimStatus::Contradicted
+            } else {
+                ClaimStatus::NotDecidable
+            },
+            format!("{evidence}; rule: confirmed if the IADRC's spread exceeds both others' under both readings, contradicted if it is the smallest under either. 'Loop gain' is not defined in the paper; both readings are shown"),
+        ),
+        finding(
+            "Abstract, Sec. I, Sec. VI",
+            "the IFADRC is more robust than the IADRC",
+            if ifo_b < io_b && ifo_k < io_k {
+                ClaimStatus::Confirmed
+            } else if ifo_b >= io_b && ifo_k >= io_k {
+                ClaimStatus::Contradicted
+            } else {
+                ClaimStatus::NotDecidable
+            },
+            format!("{evidence}; rule: smaller spread under both readings"),
+        ),
+    ]
+}
