@@ -129,7 +129,7 @@ fn transfer_functions_match_numeric_solution() {
     for c in Controller::ALL {
         let sys = closed_loop(c);
         let vy = sys.transfer(Signal::V, Signal::Y).unwrap();
-        let wy = sys.transfer(Signal::W, Signal::Y).unwrap();
+        let wy = sys.transfer(Signal::D, Signal::Y).unwrap();
         let vu = sys.transfer(Signal::V, Signal::U).unwrap();
         for _ in 0..30 {
             let p = random_params(&mut rng);

@@ -227,7 +227,7 @@ pub fn transfer_function(controller: Controller, object: Object) -> Result<Trans
         Object::Plant => plant_system().transfer(Signal::U, Signal::Y),
         Object::Compensated => compensated_object(controller).transfer(Signal::U0, Signal::Y),
         Object::ClosedLoop => closed_loop(controller).transfer(Signal::V, Signal::Y),
-        Object::Disturbance => closed_loop(controller).transfer(Signal::W, Signal::Y),
+        Object::Disturbance => closed_loop(controller).transfer(Signal::D, Signal::Y),
         Object::Feedback => controller_alone(controller).transfer(Signal::Y, Signal::U),
         Object::Observer { from, to } => {
             let sys = observer_alone(controller);
@@ -244,7 +244,7 @@ pub fn transfer_function(controller: Controller, object: Object) -> Result<Trans
 }
 
 fn plant_system() -> BlockSystem {
-    BlockSystem::new(vec![plant_equation()], &[Signal::U, Signal::W]).expect("plant is square")
+    BlockSystem::new(vec![plant_equation()], &[Signal::U, Signal::D]).expect("plant is square")
 }
 
 /// A transfer function compiled at fixed parameters: `sum c_ij s^i r^j` for numerator and

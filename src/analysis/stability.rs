@@ -163,7 +163,7 @@ impl std::ops::Deref for StabilityReport {
 }
 
 /// Classify a reduced root set (`x = w^g`) with `zero_roots` roots at `w = 0`.
-pub fn classify(
+pub(crate) fn classify(
     set: &RootSet,
     g: u32,
     q: u32,
@@ -292,7 +292,7 @@ fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
 /// excludes 0 (so the argument change is the principal one). Ends are closed analytically where
 /// one term dominates all others. Returns `None` when a root lies on the ray within rounding,
 /// or the count is not an integer (which would be a bug) or the step budget runs out.
-pub fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
+pub(crate) fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
     if p.low_degree() != 0 || !(phi > 0.0 && phi < PI) {
         return None;
     }
@@ -674,11 +674,6 @@ impl VerdictSolver {
             poly: SparsePoly::default(),
             reduced: SparsePoly::default(),
         }
-    }
-
-    /// The polynomial this solver evaluates.
-    pub fn charpoly(&self) -> &CharPoly {
-        &self.charpoly
     }
 
     /// Verdict, margin and unstable count at `params`.

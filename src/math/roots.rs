@@ -80,7 +80,7 @@ pub fn scale_polynomial(p: &SparsePoly) -> (f64, SparsePoly) {
 }
 
 /// Like [`scale_polynomial`], writing into `out`; returns `c`.
-pub fn scale_polynomial_into(p: &SparsePoly, out: &mut SparsePoly) -> f64 {
+pub(crate) fn scale_polynomial_into(p: &SparsePoly, out: &mut SparsePoly) -> f64 {
     let n = p.degree();
     out.clear();
     if n == 0 {
@@ -121,12 +121,8 @@ fn ldexp(x: f64, k: i32) -> f64 {
     x * 2f64.powi(k)
 }
 
-/// Inclusion radius `n (|P| + E) / (|P'| - E')` at `z`.
-pub fn inclusion_radius(p: &SparsePoly, z: C) -> f64 {
-    inclusion_radius_with(p, z, p.rounding_factor())
-}
-
-/// [`inclusion_radius`] with the rounding factor `kappa` computed by the caller.
+/// Inclusion radius `n (|P| + E) / (|P'| - E')` at `z`, with the rounding factor `kappa` of `P`
+/// ([`SparsePoly::rounding_factor`]) computed once by the caller.
 fn inclusion_radius_with(p: &SparsePoly, z: C, kappa: f64) -> f64 {
     let n = p.degree() as f64;
     let ev = p.evaluate(z);
@@ -299,7 +295,7 @@ impl RootFinder {
 }
 
 /// Largest cluster circle accepted, relative to the distance of its centre from 0.
-pub const MAX_CLUSTER_RELATIVE_RADIUS: f64 = 1e-3;
+pub(crate) const MAX_CLUSTER_RELATIVE_RADIUS: f64 = 1e-3;
 
 /// Certify clusters of overlapping discs: for each connected component of `k >= 2` discs, a
 /// circle around it must hold exactly `k` roots (argument principle, [`count_in_circle`]) and be
@@ -390,7 +386,7 @@ fn certify_clusters(
 /// on that arc, so (Rouché) both wind alike and the summed principal arguments are exact.
 /// Expanding about the centre keeps the step bound tight near clustered roots, where `P'` nearly
 /// vanishes. `None` if a root is (within rounding) on the circle or the step budget runs out.
-pub fn count_in_circle(p: &SparsePoly, centre: C, radius: f64) -> Option<u32> {
+pub(crate) fn count_in_circle(p: &SparsePoly, centre: C, radius: f64) -> Option<u32> {
     if !(radius > 0.0 && radius.is_finite()) || p.is_empty() {
         return None;
     }
@@ -514,7 +510,7 @@ fn separate_duplicates(roots: &mut [C]) {
 }
 
 /// Aberth–Ehrlich iteration (Gauss–Seidel form) in place.
-pub fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
+pub(crate) fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
     let n = roots.len();
     let kappa = p.rounding_factor();
     for _ in 0..max_iter {
@@ -546,21 +542,10 @@ pub fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
     }
 }
 
-/// Starting points from the upper convex hull of `(k, log|a_k|)`: each hull edge `(i, j)` gives
-/// `j - i` points on a circle, the roots of the two-term polynomial `a_i w^i + a_j w^j`.
-pub fn newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
-    upper_newton_polygon_starts(p, out);
-    let m = out.len();
-    for k in 0..m {
-        if out[k].im != 0.0 {
-            let c = out[k].conj();
-            out.push(c);
-        }
-    }
-}
-
-/// The starts of [`newton_polygon_starts`] with `im >= 0` (real ones have `im` exactly 0).
-pub fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
+/// Starting points from the upper convex hull of `(k, log|a_k|)` with `im >= 0` (the
+/// polynomial is real: the rest are their conjugates; real ones have `im` exactly 0). Each hull
+/// edge `(i, j)` gives the roots of the two-term polynomial `a_i w^i + a_j w^j` on a circle.
+pub(crate) fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
     out.clear();
     let pts: Vec<(f64, f64, f64)> = p
         .terms()
@@ -614,7 +599,7 @@ pub fn upper_newton_polygon_starts(p: &SparsePoly, out: &mut Vec<C>) {
 }
 
 /// Eigenvalues of the balanced companion matrix of `p` (monic-normalised) with faer.
-pub fn companion_eigenvalues(p: &SparsePoly) -> Vec<C> {
+pub(crate) fn companion_eigenvalues(p: &SparsePoly) -> Vec<C> {
     let dense = p.to_dense();
     let n = dense.len() - 1;
     if n == 1 {
@@ -665,7 +650,7 @@ pub fn companion_eigenvalues(p: &SparsePoly) -> Vec<C> {
 }
 
 /// Parlett–Reinsch balancing (EISPACK `balanc`, radix 2, no permutations), in place.
-pub fn balance(a: &mut [f64], n: usize) {
+pub(crate) fn balance(a: &mut [f64], n: usize) {
     const RADIX: f64 = 2.0;
     let mut converged = false;
     let mut sweeps = 0;

@@ -27,8 +27,9 @@ impl Signal {
     pub const U0: Signal = Signal("u0");
     /// Reference `v`.
     pub const V: Signal = Signal("v");
-    /// External disturbance `w` (the paper's omega in eq. 2).
-    pub const W: Signal = Signal("w");
+    /// External disturbance `d` entering the plant as in eq. 2, `y^(mu) + a0 y = b0 u + d`
+    /// (the paper writes it `w`; here `w` is only `s^(1/q)`).
+    pub const D: Signal = Signal("d");
     /// Observer state `z1` (estimate of y).
     pub const Z1: Signal = Signal("z1");
     /// Observer state `z2` (estimate of the total disturbance).
@@ -40,23 +41,6 @@ impl Signal {
     pub fn name(&self) -> &'static str {
         self.0
     }
-
-    /// Look a signal up by name among those of [`Signal::KNOWN`].
-    pub fn from_name(name: &str) -> Option<Signal> {
-        Self::KNOWN.into_iter().find(|s| s.0 == name)
-    }
-
-    /// The signals the built-in loops use.
-    pub const KNOWN: [Signal; 8] = [
-        Signal::Y,
-        Signal::U,
-        Signal::U0,
-        Signal::V,
-        Signal::W,
-        Signal::Z1,
-        Signal::Z2,
-        Signal::QHAT,
-    ];
 }
 
 impl fmt::Display for Signal {
@@ -240,11 +224,6 @@ impl BlockSystem {
     /// The unknown signals, in column order of the interconnection matrix.
     pub fn unknowns(&self) -> &[Signal] {
         &self.unknowns
-    }
-
-    /// The external inputs.
-    pub fn inputs(&self) -> &[Signal] {
-        &self.inputs
     }
 
     /// The interconnection matrix: `M[i][j]` = coefficient of unknown `j` in equation `i`.

@@ -161,7 +161,7 @@ pub fn plant_equation() -> Equation {
     Equation::new(
         "plant (eq. 2)",
         (r() + a0()) * Sig::Y,
-        b0() * Sig::U + Sig::W,
+        b0() * Sig::U + Sig::D,
     )
 }
 
@@ -179,7 +179,7 @@ pub fn compensated_object(controller: Controller) -> BlockSystem {
     let obs = controller.observer();
     let mut eqs = vec![plant_equation(), compensation_law(obs.as_ref())];
     eqs.extend(obs.equations());
-    BlockSystem::new(eqs, &[Sig::U0, Sig::W]).expect("built-in compensated object is square")
+    BlockSystem::new(eqs, &[Sig::U0, Sig::D]).expect("built-in compensated object is square")
 }
 
 /// The closed loop: compensated object + `u0 = K (v - z1)`, inputs `v` and `w`.
@@ -191,7 +191,7 @@ pub fn closed_loop(controller: Controller) -> BlockSystem {
         Equation::new("proportional law", Sig::U0, k() * (Sig::V - Sig::Z1)),
     ];
     eqs.extend(obs.equations());
-    BlockSystem::new(eqs, &[Sig::V, Sig::W]).expect("built-in closed loop is square")
+    BlockSystem::new(eqs, &[Sig::V, Sig::D]).expect("built-in closed loop is square")
 }
 
 /// The controller alone (observer + eq. 6 + `u0 = K (v - z1)`), driven by the measured `y` and
@@ -218,7 +218,7 @@ mod tests {
 
     #[test]
     fn non_square_systems_are_rejected() {
-        let e = BlockSystem::new(vec![plant_equation()], &[Sig::W]).unwrap_err();
+        let e = BlockSystem::new(vec![plant_equation()], &[Sig::D]).unwrap_err();
         assert!(e.to_string().contains("1 equations for 2 unknowns"), "{e}");
     }
 

@@ -516,3 +516,51 @@ impl Drawable for HeatMap {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_columns_and_rounding() {
+        let csv = csv_string(&["x", "y"], &[&[1.0, 2.5], &[f64::NAN, -3.0]]).unwrap();
+        assert!(csv.starts_with("x,y\n"), "{csv}");
+        assert_eq!(csv.lines().count(), 3);
+        assert!(csv_string(&["x"], &[&[1.0], &[2.0]]).is_none());
+        assert!(csv_string(&["x", "y"], &[&[1.0], &[2.0, 3.0]]).is_none());
+        assert_eq!(round_significant(3162.277, 3), 3160.0);
+        assert_eq!(round_significant(0.0, 3), 0.0);
+        assert_eq!(tick_label(3.0, true), "1e3");
+    }
+
+    #[test]
+    fn a_figure_is_drawn_at_its_size() {
+        let dir = std::env::temp_dir().join(format!("foadrc-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fig = Figure {
+            panels: vec![Panel {
+                title: "t".into(),
+                series: vec![Series::new(
+                    "s",
+                    vec![1.0, 10.0, 100.0],
+                    vec![1.0, 2.0, 3.0],
+                )],
+                log_x: true,
+                ..Panel::default()
+            }],
+            width: 320,
+            height: 240,
+        };
+        let png = dir.join("f.png");
+        fig.write_png(&png).unwrap();
+        let bytes = std::fs::read(&png).unwrap();
+        // PNG signature, then the IHDR chunk with width and height (big-endian).
+        assert_eq!(&bytes[1..4], b"PNG");
+        assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 320);
+        assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 240);
+        fig.write_svg(&dir.join("f.svg")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("f.svg")).unwrap();
+        assert!(svg.contains("width=\"320\""));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -18,14 +18,14 @@ use serde::Serialize;
 type C = Complex64;
 
 /// The printed forms, literally. `omega_o` is the observer bandwidth (`beta1 = 2 omega_o`,
-/// `beta2 = omega_o^2`), `w` the frequency in rad/s.
+/// `beta2 = omega_o^2`), `omega` the frequency in rad/s.
 pub mod printed {
     use super::*;
 
     /// eq. 17: `G_io = (b0 s + omega_o^2) / (s (b0 omega_o^2 + a0 b (s + 2 omega_o) + b s^mu (s + 2 omega_o)))`.
-    pub fn eq17_g_io(w: f64, mu: f64, a0: f64, b0: f64, b: f64, omega_o: f64) -> C {
-        let s = C::new(0.0, w);
-        let r = jw_pow(w, mu);
+    pub fn eq17_g_io(omega: f64, mu: f64, a0: f64, b0: f64, b: f64, omega_o: f64) -> C {
+        let s = C::new(0.0, omega);
+        let r = jw_pow(omega, mu);
         (b0 * s + omega_o * omega_o)
             / (s * (b0 * omega_o * omega_o
                 + a0 * b * (s + 2.0 * omega_o)
@@ -34,9 +34,9 @@ pub mod printed {
 
     /// eq. 19: `G_ifo = b0 (s^(1+mu) + 2 omega_o s + omega_o^2) / (s (b0 omega_o (2 s - 2 s^mu + omega_o)
     /// + a0 b (s + 2 omega_o) + b s^mu (s + 2 omega_o)))`.
-    pub fn eq19_g_ifo(w: f64, mu: f64, a0: f64, b0: f64, b: f64, omega_o: f64) -> C {
-        let s = C::new(0.0, w);
-        let r = jw_pow(w, mu);
+    pub fn eq19_g_ifo(omega: f64, mu: f64, a0: f64, b0: f64, b: f64, omega_o: f64) -> C {
+        let s = C::new(0.0, omega);
+        let r = jw_pow(omega, mu);
         b0 * (s * r + 2.0 * omega_o * s + omega_o * omega_o)
             / (s * (b0 * omega_o * (2.0 * s - 2.0 * r + omega_o)
                 + a0 * b * (s + 2.0 * omega_o)
@@ -44,30 +44,30 @@ pub mod printed {
     }
 
     /// eq. 22-23 (b = b0): `e_io = N1 / D1`.
-    pub fn eq22_e_io(w: f64, mu: f64, a0: f64, omega_o: f64) -> f64 {
+    pub fn eq22_e_io(omega: f64, mu: f64, a0: f64, omega_o: f64) -> f64 {
         let (b1, b2) = (2.0 * omega_o, omega_o * omega_o);
         let (c, s) = (
             (std::f64::consts::PI * mu / 2.0).cos(),
             (std::f64::consts::PI * mu / 2.0).sin(),
         );
-        let wm = w.powf(mu);
-        let n1 =
-            (b1 * b1 + w * w) * (a0 * a0 + w * w + w.powf(2.0 * mu) - 2.0 * wm * (w * c - a0 * s));
-        let d1 = (a0 * b1 + b2 + wm * (w * c + a0 * s)).powi(2)
-            + (2.0 * b1 * w + wm * (a0 * c - w * s)).powi(2);
+        let wm = omega.powf(mu);
+        let n1 = (b1 * b1 + omega * omega)
+            * (a0 * a0 + omega * omega + omega.powf(2.0 * mu) - 2.0 * wm * (omega * c - a0 * s));
+        let d1 = (a0 * b1 + b2 + wm * (omega * c + a0 * s)).powi(2)
+            + (2.0 * b1 * omega + wm * (a0 * c - omega * s)).powi(2);
         n1 / d1
     }
 
     /// eq. 24-25 (b = b0): `e_ifo = N2 / D2`.
-    pub fn eq24_e_ifo(w: f64, mu: f64, a0: f64, omega_o: f64) -> f64 {
+    pub fn eq24_e_ifo(omega: f64, mu: f64, a0: f64, omega_o: f64) -> f64 {
         let (b1, b2) = (2.0 * omega_o, omega_o * omega_o);
         let (c, s) = (
             (std::f64::consts::PI * mu / 2.0).cos(),
             (std::f64::consts::PI * mu / 2.0).sin(),
         );
-        let n2 = a0 * a0 * (b1 * b1 + w * w);
-        let d2 = (a0 * b1 + b2 + w.powf(1.0 + mu) * c).powi(2)
-            + w * w * (a0 + 2.0 * b1 - w.powf(mu) * s).powi(2);
+        let n2 = a0 * a0 * (b1 * b1 + omega * omega);
+        let d2 = (a0 * b1 + b2 + omega.powf(1.0 + mu) * c).powi(2)
+            + omega * omega * (a0 + 2.0 * b1 - omega.powf(mu) * s).powi(2);
         n2 / d2
     }
 }
@@ -78,36 +78,37 @@ pub mod corrected {
 
     /// `G_io = Y/U0 = b0 (s^2 + beta1 s + beta2) / (s [b (s^mu + a0)(s + beta1) + b0 beta2])`;
     /// with the bandwidth parametrisation the numerator is `b0 (s + omega_o)^2`.
-    pub fn g_io(w: f64, mu: f64, a0: f64, b0: f64, b: f64, beta1: f64, beta2: f64) -> C {
-        let s = C::new(0.0, w);
-        let r = jw_pow(w, mu);
+    pub fn g_io(omega: f64, mu: f64, a0: f64, b0: f64, b: f64, beta1: f64, beta2: f64) -> C {
+        let s = C::new(0.0, omega);
+        let r = jw_pow(omega, mu);
         b0 * (s * s + beta1 * s + beta2) / (s * (b * (r + a0) * (s + beta1) + b0 * beta2))
     }
 
     /// `e_io = (beta1^2 + w^2) [a0^2 + w^2 + w^(2mu) + 2 w^mu (a0 cos(pi mu/2) - w sin(pi mu/2))]
     /// / ([a0 beta1 + beta2 + w^mu (beta1 cos - w sin)]^2 + [a0 w + w^mu (beta1 sin + w cos)]^2)`, b = b0.
-    pub fn e_io(w: f64, mu: f64, a0: f64, beta1: f64, beta2: f64) -> f64 {
+    pub fn e_io(omega: f64, mu: f64, a0: f64, beta1: f64, beta2: f64) -> f64 {
         let (c, s) = (
             (std::f64::consts::PI * mu / 2.0).cos(),
             (std::f64::consts::PI * mu / 2.0).sin(),
         );
-        let wm = w.powf(mu);
-        let n = (beta1 * beta1 + w * w) * (a0 * a0 + w * w + wm * wm + 2.0 * wm * (a0 * c - w * s));
-        let d = (a0 * beta1 + beta2 + wm * (beta1 * c - w * s)).powi(2)
-            + (a0 * w + wm * (beta1 * s + w * c)).powi(2);
+        let wm = omega.powf(mu);
+        let n = (beta1 * beta1 + omega * omega)
+            * (a0 * a0 + omega * omega + wm * wm + 2.0 * wm * (a0 * c - omega * s));
+        let d = (a0 * beta1 + beta2 + wm * (beta1 * c - omega * s)).powi(2)
+            + (a0 * omega + wm * (beta1 * s + omega * c)).powi(2);
         n / d
     }
 
     /// `e_ifo = a0^2 (beta1^2 + w^2) / ((a0 beta1 + beta2 - w^(1+mu) sin(pi mu/2))^2
     /// + w^2 (a0 + beta1 + w^mu cos(pi mu/2))^2)`, b = b0.
-    pub fn e_ifo(w: f64, mu: f64, a0: f64, beta1: f64, beta2: f64) -> f64 {
+    pub fn e_ifo(omega: f64, mu: f64, a0: f64, beta1: f64, beta2: f64) -> f64 {
         let (c, s) = (
             (std::f64::consts::PI * mu / 2.0).cos(),
             (std::f64::consts::PI * mu / 2.0).sin(),
         );
-        let n = a0 * a0 * (beta1 * beta1 + w * w);
-        let d = (a0 * beta1 + beta2 - w.powf(1.0 + mu) * s).powi(2)
-            + w * w * (a0 + beta1 + w.powf(mu) * c).powi(2);
+        let n = a0 * a0 * (beta1 * beta1 + omega * omega);
+        let d = (a0 * beta1 + beta2 - omega.powf(1.0 + mu) * s).powi(2)
+            + omega * omega * (a0 + beta1 + omega.powf(mu) * c).powi(2);
         n / d
     }
 }
@@ -189,8 +190,15 @@ pub const PRINTED_EQ15: [(u32, &str); 5] = [
 pub fn run() -> Vec<AuditRow> {
     let omega = audit_frequencies();
     let mut rows = Vec::new();
+    eq15(&mut rows);
+    observers(&omega, &mut rows);
+    compensated_objects(&omega, &mut rows);
+    mse_closed_forms(&omega, &mut rows);
+    rows
+}
 
-    // eq. 15: symbolic, term by term.
+/// eq. 15: symbolic, term by term.
+fn eq15(rows: &mut Vec<AuditRow>) {
     let cp = CharPoly::derive(Controller::Ifadrc, Order::from_fraction(4, 5).expect("4/5"));
     let agrees15 = cp.terms.len() == PRINTED_EQ15.len()
         && PRINTED_EQ15.iter().all(|(p, e)| {
@@ -209,8 +217,10 @@ pub fn run() -> Vec<AuditRow> {
         corrected: None,
         note: "compared term by term as exact polynomials in a0 b0 b K beta1 beta2".into(),
     });
+}
 
-    // eq. 16 and 18: observers.
+/// eq. 16 and 18: the observers.
+fn observers(omega: &[f64], rows: &mut Vec<AuditRow>) {
     for (eq, controller, lines) in [
         ("eq. 16", Controller::Iadrc, "IESO: Z1, Z2 in terms of Y, U"),
         (
@@ -274,8 +284,10 @@ pub fn run() -> Vec<AuditRow> {
             },
         });
     }
+}
 
-    // eq. 17 and 19: compensated objects (any b).
+/// eq. 17 and 19: the compensated objects (any b).
+fn compensated_objects(omega: &[f64], rows: &mut Vec<AuditRow>) {
     let g_io = transfer_function(Controller::Iadrc, Object::Compensated).expect("G_io");
     let g_ifo = transfer_function(Controller::Ifadrc, Object::Compensated).expect("G_ifo");
     type Printed = fn(f64, f64, f64, f64, f64, f64) -> C;
@@ -309,7 +321,7 @@ pub fn run() -> Vec<AuditRow> {
                     worst = (c, d);
                 }
                 if controller_of(eq) == Controller::Iadrc {
-                    for &w in &omega {
+                    for &w in omega {
                         let derived = ctf.at(w);
                         let fixed = corrected::g_io(w, mu, a0, b0, bb, p.beta1, p.beta2);
                         corrected_worst =
@@ -341,8 +353,10 @@ pub fn run() -> Vec<AuditRow> {
             note,
         });
     }
+}
 
-    // eq. 22-23 and 24-25: MSE with b = b0.
+/// eq. 22-23 and 24-25: the MSE closed forms with b = b0.
+fn mse_closed_forms(omega: &[f64], rows: &mut Vec<AuditRow>) {
     type PrintedE = fn(f64, f64, f64, f64) -> f64;
     type CorrectedE = fn(f64, f64, f64, f64, f64) -> f64;
     let mses: [(&str, &str, Controller, PrintedE, CorrectedE, &str); 2] = [
@@ -407,7 +421,6 @@ pub fn run() -> Vec<AuditRow> {
             ),
         });
     }
-    rows
 }
 
 /// The audit as a Markdown table.

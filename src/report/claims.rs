@@ -455,3 +455,68 @@ fn loop_gain(r: &Report) -> Vec<Finding> {
         ),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper::cases::Varied;
+
+    fn row(agrees: bool) -> AuditRow {
+        AuditRow {
+            equation: "eq. 17".into(),
+            claim: "compensated object".into(),
+            agrees,
+            max_rel_diff: if agrees { 1e-13 } else { 0.5 },
+            worst_at: "omega = 1".into(),
+            corrected: None,
+            note: String::new(),
+        }
+    }
+
+    #[test]
+    fn printed_formulas_are_confirmed_only_when_they_agree() {
+        let yes = printed_formula(&row(true));
+        assert_eq!(yes.status, ClaimStatus::Confirmed);
+        assert_eq!(yes.source, "Sec. IV-A, eq. 17");
+        let no = printed_formula(&row(false));
+        assert_eq!(no.status, ClaimStatus::Contradicted);
+        assert!(no.evidence.contains("5.00e-1"), "{}", no.evidence);
+    }
+
+    fn spread(io: (f64, f64), ifo: (f64, f64)) -> FamilySpread {
+        FamilySpread {
+            figure: "fig6".into(),
+            varied: "a0 in {1, 10, 100}".into(),
+            varied_parameter: Varied::A0,
+            band: (1e-2, 1e6),
+            io_absolute: io.0,
+            ifo_absolute: ifo.0,
+            io_decades: io.1,
+            ifo_decades: ifo.1,
+        }
+    }
+
+    #[test]
+    fn family_rule_needs_both_measures() {
+        assert_eq!(
+            family(&spread((1.0, 3.0), (0.1, 1.0))).status,
+            ClaimStatus::Confirmed
+        );
+        assert_eq!(
+            family(&spread((0.1, 1.0), (1.0, 3.0))).status,
+            ClaimStatus::Contradicted
+        );
+        let split = family(&spread((1.0, 1.0), (1e-6, 3.0)));
+        assert_eq!(split.status, ClaimStatus::NotDecidable);
+        assert!(split.statement.ends_with("when a0 changes"));
+        assert!(split.evidence.contains("1e-2..1e6 rad/s"));
+    }
+
+    #[test]
+    fn texts_of_sets_and_times() {
+        assert_eq!(set_text(&PLANT_GAINS), "{0.5, 1, 2}");
+        assert_eq!(band_text(1e-2, 1e6), "1e-2..1e6");
+        assert_eq!(ms(0.02834), "28.34 ms");
+        assert_eq!(ms(f64::INFINITY), "never (2 %)");
+    }
+}

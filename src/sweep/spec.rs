@@ -394,3 +394,59 @@ impl SweepSpec {
         cols.join(",")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_parse_and_name_their_errors() {
+        let a = Axis::parse("K=log:1:1000:4").unwrap();
+        assert_eq!(a.values().unwrap(), vec![1.0, 10.0, 100.0, 1000.0]);
+        assert_eq!(
+            Axis::parse("a0=-1,0,1").unwrap().values().unwrap(),
+            [-1.0, 0.0, 1.0]
+        );
+        for (bad, names) in [
+            ("K", "missing '='"),
+            ("K=lin:1:2", "FROM:TO:N"),
+            ("K=log:0:1:3", "bounds > 0"),
+            ("zeta=1,2", "parameter"),
+            ("K=lin:1:2:0", "1 <= n"),
+        ] {
+            let e = Axis::parse(bad).unwrap_err().to_string();
+            assert!(e.contains(names), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn toml_specs_report_file_line_and_key() {
+        let ok = "controllers = [\"ifadrc\"]\n[base]\nK = 10\n[[axis]]\nparam = \"omega_o\"\nlog = [1, 100, 3]\n";
+        let spec = SweepSpec::from_toml(ok, "s.toml").unwrap();
+        assert_eq!((spec.total_rows(), spec.base.k), (3, 10.0));
+        let bad = "[[axis]]\nparam = \"omega_o\"\nlog = [-1, 100, 3]\n";
+        let e = SweepSpec::from_toml(bad, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("s.toml:1") && e.contains("omega_o"), "{e}");
+        let e = SweepSpec::from_toml("chunk = 3\n", "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.toml"), "{e}");
+    }
+
+    #[test]
+    fn set_axis_replaces_and_the_header_follows_the_axes() {
+        let mut spec = SweepSpec::new(Base::default());
+        spec.set_axis(Axis::parse("K=1,2").unwrap());
+        spec.set_axis(Axis::parse("K=3,4,5").unwrap());
+        assert_eq!(spec.axes.len(), 1);
+        assert_eq!(spec.total_rows(), 9);
+        assert!(spec.header().starts_with("index,controller,K,p,q,verdict"));
+        assert!(spec.validate().is_ok());
+        spec.chunk_size = 0;
+        assert!(spec
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("chunk_size"));
+    }
+}

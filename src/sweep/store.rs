@@ -137,3 +137,31 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
         table: Some(table),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{run, Axis, Base, RunOptions};
+
+    #[test]
+    fn chunks_are_checked_and_merged_in_order() {
+        let dir = std::env::temp_dir().join(format!("foadrc-store-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut spec = SweepSpec::new(Base::default());
+        spec.set_axis(Axis::parse("K=log:1:1000:5").unwrap());
+        spec.chunk_size = 4;
+        let opts = RunOptions {
+            out_dir: Some(dir.clone()),
+            ..RunOptions::default()
+        };
+        let summary = run(&spec, &opts).unwrap();
+        assert_eq!(chunk_rows(&spec, 3), 12..15);
+        assert!((0..spec.chunk_count()).all(|c| chunk_ok(&dir, &spec, c)));
+        // A truncated chunk is not accepted as finished.
+        std::fs::write(chunk_path(&dir, 1), "4,iadrc\n").unwrap();
+        assert!(!chunk_ok(&dir, &spec, 1));
+        assert_eq!(read_spec(&dir).unwrap(), spec);
+        assert_eq!(summary.table.unwrap().rows(), 15);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

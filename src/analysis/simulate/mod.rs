@@ -1,0 +1,249 @@
+//! Time domain: the sampled ADRC loops with an exactly simulated plant, and a continuous reference.
+//!
+//! **Plant.** Under a zero-order-hold input, `1/(s^mu + a0)` is exactly a convolution with the
+//! increments `h_m = S(mT) - S((m-1)T)` of its step response `S(t) = t^mu E_{mu,mu+1}(-a0 t^mu)`
+//! (Mittag-Leffler, Garrappa's algorithm via the `mittagleffler` crate): no discretisation error
+//! at the sampling instants. The disturbance `w` enters as in eq. 2, `y^(mu) + a0 y = b0 u + w`,
+//! and is held over each sample too.
+//!
+//! **Controller** at `fs`: the observer states are updated once per sample (explicit Euler for
+//! integer-order derivatives; the chosen approximation of `s^mu` for fractional ones, see
+//! [`FracMethod`]). The IFESO's `q_hat = z1' - z1^(mu)` closes an algebraic loop with `u`;
+//! substituting the law `b u = u0 - z2 - q_hat` into eq. 5 gives the well-posed form that is
+//! discretised here: `z1' = u0 + beta1 (y - z1)`, `z2' = beta2 (y - z1)`,
+//! `q_hat = z1' - D^mu z1`, `u = (u0 - z2 - q_hat)/b`.
+//!
+//! **Cost.** Every full-memory operator (the plant, and Grünwald–Letnikov) runs through
+//! [`crate::math::convolution::run_online`]: `O(N log^2 N)` time, `O(N)` memory for `N` samples.
+
+mod continuous;
+mod disturbance;
+mod laws;
+mod limits;
+mod metrics;
+mod plant;
+
+pub use continuous::continuous_step;
+pub use disturbance::Disturbance;
+pub use limits::{sampled_behaves, sampled_omega_o_limit, SampledLimit};
+pub use metrics::{metrics, Metrics};
+pub use plant::plant_step;
+
+use crate::error::{Error, Result};
+use crate::math::convolution::run_online;
+use crate::math::fractional::{gl_weights, FracMethod};
+use crate::model::{Controller, Params};
+use laws::{DiscreteLaw, LawOutput};
+use plant::PlantKernel;
+use serde::Serialize;
+
+/// Most samples one simulation may take (memory ~ 15 doubles per sample).
+pub const MAX_SAMPLES: usize = 20_000_000;
+
+/// A simulation set-up.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimConfig {
+    /// Controller.
+    pub controller: Controller,
+    /// Plant order (the plant is simulated with it exactly; the controller approximates it).
+    pub mu: f64,
+    /// Loop parameters.
+    pub params: Params,
+    /// Sampling rate (Hz).
+    pub fs: f64,
+    /// Horizon (s).
+    pub t_end: f64,
+    /// Approximation of `s^mu` in the controller.
+    pub method: FracMethod,
+    /// Reference step amplitude `v`.
+    pub reference: f64,
+    /// External disturbance.
+    pub disturbance: Disturbance,
+}
+
+impl SimConfig {
+    /// Section V of the paper: 8 kHz, 0.1 s, Grünwald–Letnikov, unit step, no disturbance.
+    pub fn paper(controller: Controller) -> SimConfig {
+        SimConfig {
+            controller,
+            mu: crate::model::PAPER.mu_value,
+            params: Params::paper(),
+            fs: 8000.0,
+            t_end: 0.1,
+            method: FracMethod::Gl,
+            reference: 1.0,
+            disturbance: Disturbance::None,
+        }
+    }
+
+    /// The sample instants `t_n = n / fs`, `n = 0 ..= floor(t_end fs)`, after
+    /// [`Self::validate`].
+    pub fn time_grid(&self) -> Result<Vec<f64>> {
+        let n = self.validate()?;
+        Ok((0..n).map(|k| k as f64 / self.fs).collect())
+    }
+
+    /// Check every field; returns the number of samples `floor(t_end fs) + 1`.
+    pub fn validate(&self) -> Result<usize> {
+        if !(self.fs.is_finite() && self.fs > 0.0) {
+            return Err(Error::invalid("fs", self.fs, "a sampling rate > 0 (Hz)"));
+        }
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return Err(Error::invalid("t_end", self.t_end, "a horizon > 0 (s)"));
+        }
+        let n = (self.t_end * self.fs).floor() + 1.0;
+        if n > MAX_SAMPLES as f64 {
+            return Err(Error::invalid(
+                "t_end",
+                format!("{} s at {} Hz = {n} samples", self.t_end, self.fs),
+                "at most 20000000 samples (shorten t_end or lower fs)",
+            ));
+        }
+        if !(self.mu > 0.0 && self.mu < 1.0 + 1e-12) {
+            return Err(Error::invalid(
+                "mu",
+                self.mu,
+                "0 < mu <= 1 for the time-domain plant",
+            ));
+        }
+        if !self.reference.is_finite() {
+            return Err(Error::invalid(
+                "reference",
+                self.reference,
+                "a finite step amplitude",
+            ));
+        }
+        self.params.validate()?;
+        self.method.validate()?;
+        self.disturbance.validate()?;
+        Ok(n as usize)
+    }
+}
+
+/// A simulated run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimResult {
+    /// The set-up.
+    pub config: SimConfig,
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// Plant output at the sampling instants (exact for the held input).
+    pub y: Vec<f64>,
+    /// Control held over each sample.
+    pub u: Vec<f64>,
+    /// Observer state `z1`.
+    pub z1: Vec<f64>,
+    /// Observer state `z2` (the estimated total disturbance).
+    pub z2: Vec<f64>,
+    /// IFESO's `q_hat` (IFADRC only).
+    pub q_hat: Option<Vec<f64>>,
+    /// True total disturbance: `-a0 y + (b0 - b) u + w` (FADRC, IFADRC) or `y' - b u` (IADRC,
+    /// with `y'` by backward difference).
+    pub f_true: Vec<f64>,
+    /// Step-response metrics.
+    pub metrics: Metrics,
+    /// Remarks (e.g. an unstable plant's growing kernel).
+    pub notes: Vec<String>,
+}
+
+/// Run the sampled loop.
+///
+/// ```
+/// use foadrc::analysis::simulate::{simulate, SimConfig};
+/// use foadrc::Controller;
+/// let mut cfg = SimConfig::paper(Controller::Ifadrc);
+/// cfg.t_end = 0.05;
+/// let r = simulate(&cfg).unwrap();
+/// assert!(r.metrics.steady_state_error < 0.02);
+/// ```
+pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
+    let n = cfg.validate()?;
+    let dt = 1.0 / cfg.fs;
+    let (p, v, controller) = (cfg.params, cfg.reference, cfg.controller);
+    let mut notes = Vec::new();
+    let plant = PlantKernel::new(cfg.mu, p.a0, dt, n, cfg.t_end)?;
+    if let Some((lambda, _)) = plant.unstable {
+        notes.push(format!(
+            "unstable plant: its mode e^({lambda:.4} t) is simulated by an exact recursion, the rest by convolution"
+        ));
+    }
+    let mut kernels = vec![plant.h.clone()];
+    let gl_inputs = DiscreteLaw::gl_inputs(cfg);
+    if gl_inputs > 0 {
+        let gl = gl_weights(cfg.mu, n);
+        kernels.extend(std::iter::repeat_n(gl, gl_inputs));
+    }
+    let mut law = DiscreteLaw::new(cfg)?;
+    let mut out = Trace::new(n);
+    let mut y_prev = 0.0;
+    let mut mode = 0.0;
+    let mut bad: Option<usize> = None;
+    run_online(n, &kernels, |k, past, x| {
+        let t = k as f64 * dt;
+        let y = past[0] + mode;
+        let w = cfg.disturbance.at(k, t);
+        let LawOutput { u, z1, z2, q_hat } = law.step(k, y, past, x);
+        if !(u.is_finite() && y.is_finite()) && bad.is_none() {
+            bad = Some(k);
+        }
+        out.y[k] = y;
+        out.u[k] = u;
+        out.z1[k] = z1;
+        out.z2[k] = z2;
+        out.q_hat[k] = q_hat;
+        out.f_true[k] = match controller {
+            Controller::Iadrc => {
+                let ydot = if k > 0 { (y - y_prev) / dt } else { 0.0 };
+                ydot - p.b * u
+            }
+            _ => -p.a0 * y + (p.b0 - p.b) * u + w,
+        };
+        y_prev = y;
+        x[0] = if u.is_finite() { p.b0 * u + w } else { 0.0 };
+        mode = plant.advance_mode(mode, x[0]);
+    });
+    if let Some(k) = bad {
+        notes.push(format!(
+            "the loop diverged: non-finite values from t = {:.6} s on",
+            k as f64 * dt
+        ));
+    }
+    let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+    let m = metrics(&t, &out.y, v);
+    Ok(SimResult {
+        config: cfg.clone(),
+        t,
+        y: out.y,
+        u: out.u,
+        z1: out.z1,
+        z2: out.z2,
+        q_hat: (controller == Controller::Ifadrc).then_some(out.q_hat),
+        f_true: out.f_true,
+        metrics: m,
+        notes,
+    })
+}
+
+/// The series a run records, one value per sample.
+struct Trace {
+    y: Vec<f64>,
+    u: Vec<f64>,
+    z1: Vec<f64>,
+    z2: Vec<f64>,
+    q_hat: Vec<f64>,
+    f_true: Vec<f64>,
+}
+
+impl Trace {
+    fn new(n: usize) -> Trace {
+        let zeros = || vec![0.0; n];
+        Trace {
+            y: zeros(),
+            u: zeros(),
+            z1: zeros(),
+            z2: zeros(),
+            q_hat: zeros(),
+            f_true: zeros(),
+        }
+    }
+}
