@@ -37,7 +37,7 @@ fn crate_paths(text: &str) -> Vec<(usize, String)> {
                 .take_while(|c| c.is_alphanumeric() || *c == '_')
                 .collect();
             out.push((n + 1, name));
-            rest = &tail[..];
+            rest = tail;
         }
     }
     out
