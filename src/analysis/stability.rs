@@ -13,7 +13,7 @@
 //! radians over the nonzero roots.
 //!
 //! **Cross-check.** The number of roots inside the sector is also counted by the argument
-//! principle on its boundary ([`winding_count`]); the rays `arg w = +-pi/(2q)` are the imaginary
+//! principle on its boundary (`winding_count`); the rays `arg w = +-pi/(2q)` are the imaginary
 //! `s` axis. Disagreement is reported in `notes`, not hidden.
 
 use crate::error::Result;

@@ -5,7 +5,7 @@ use crate::analysis::stability::StabilityReport;
 use crate::error::{Error, Result};
 use crate::math::order::Order;
 use crate::model::Controller;
-use crate::output::plot::{write_csv, Drawable, Figure, Panel, Series, Style};
+use crate::output::plot::{write_csv, Drawable, Figure, HeatMap, Panel, Series, Style};
 use crate::paper::figures::{
     self as data, BodeFigure, FrequencyFigure, Locus, MseFigure, TimeFigureData,
 };
@@ -163,7 +163,6 @@ pub const MAX_MAP_CELLS: usize = 300;
 /// Stability maps of a two-axis sweep: the margin as a colour map with the stability boundary,
 /// one map per controller, and an overlay of all boundaries. `csv` is the sweep table.
 pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Vec<FigureFiles>> {
-    use crate::output::plot::HeatMap;
     if spec.axes.len() != 2 {
         return Err(Error::invalid(
             "axis",
@@ -202,6 +201,17 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
     let mut out = Vec::new();
     let mut overlay = Vec::new();
     let (xname, yname) = (spec.axes[1].param.name(), spec.axes[0].param.name());
+    // What every map of this sweep shares: axes, labels, height.
+    let frame = HeatMap {
+        x_label: xname.into(),
+        y_label: yname.into(),
+        log_x: spec.axes[1].is_log(),
+        log_y: spec.axes[0].is_log(),
+        x: xs,
+        y: ys,
+        height: 750,
+        ..HeatMap::default()
+    };
     for (k, c) in spec.controllers.iter().enumerate() {
         let block = k * n..(k + 1) * n;
         if block.end > table.rows() {
@@ -222,55 +232,41 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
         );
         let map = HeatMap {
             title: title.clone(),
-            x_label: xname.into(),
-            y_label: yname.into(),
-            log_x: spec.axes[1].is_log(),
-            log_y: spec.axes[0].is_log(),
-            x: xs.clone(),
-            y: ys.clone(),
             z,
             scale,
             z_label: "margin (rad)".into(),
             boundaries: vec![("stability boundary".into(), stable.clone())],
             width: 1000,
-            height: 750,
+            ..frame.clone()
         };
-        let id = format!("map_{}", c.name());
-        map.write_png(&dir.join(format!("{id}.png")))?;
-        map.write_svg(&dir.join(format!("{id}.svg")))?;
-        out.push(FigureFiles {
-            id: id.clone(),
-            caption: format!("{title} (blue: stable, red: unstable, black: boundary)"),
-            csv: "sweep.csv".into(),
-            png: format!("{id}.png"),
-            svg: format!("{id}.svg"),
-        });
+        let caption = format!("{title} (blue: stable, red: unstable, black: boundary)");
+        out.push(write_map(
+            dir,
+            &format!("map_{}", c.name()),
+            &caption,
+            &map,
+        )?);
         overlay.push((c.name().to_uppercase(), stable));
     }
     let title = format!("Stability boundaries over {yname} and {xname}");
     let map = HeatMap {
         title: title.clone(),
-        x_label: xname.into(),
-        y_label: yname.into(),
-        log_x: spec.axes[1].is_log(),
-        log_y: spec.axes[0].is_log(),
-        x: xs,
-        y: ys,
         boundaries: overlay,
         width: 900,
-        height: 750,
-        ..HeatMap::default()
+        ..frame
     };
-    map.write_png(&dir.join("map_boundaries.png"))?;
-    map.write_svg(&dir.join("map_boundaries.svg"))?;
-    out.push(FigureFiles {
-        id: "map_boundaries".into(),
-        caption: title,
-        csv: "sweep.csv".into(),
-        png: "map_boundaries.png".into(),
-        svg: "map_boundaries.svg".into(),
-    });
+    out.push(write_map(dir, "map_boundaries", &title, &map)?);
     Ok(out)
+}
+
+/// A map's pictures; its data is the sweep table.
+fn write_map(dir: &Path, id: &str, caption: &str, map: &HeatMap) -> Result<FigureFiles> {
+    let files = FigureFiles {
+        csv: "sweep.csv".into(),
+        ..FigureFiles::named(id, caption)
+    };
+    write_pictures(dir, &files, map)?;
+    Ok(files)
 }
 
 /// Draw a time figure (Fig. 11-14): sampled curves (clamped to |y| <= 10 in the picture, not in
