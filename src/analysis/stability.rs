@@ -78,7 +78,7 @@ pub struct Term {
     /// Power of `w`.
     pub power: u32,
     /// Coefficient.
-    pub coef: f64,
+    pub coefficient: f64,
 }
 
 /// Classification of a root set against the sector.
@@ -117,6 +117,10 @@ pub struct RootAnalysis {
     pub threshold: f64,
     /// Stability margin `min |arg w| - pi/(2q)` in radians (`None` without nonzero roots).
     pub margin: Option<f64>,
+    /// The same margin in the `s` plane, `q * margin` (radians): how far the dominant root's
+    /// image `s = w^q` lies beyond the imaginary axis. Comparable across orders (it does not
+    /// shrink with `q`); `> 0` for a stable loop.
+    pub margin_s: Option<f64>,
     /// The verdict.
     pub verdict: Verdict,
     /// True when all roots are certified by disjoint inclusion discs.
@@ -595,7 +599,7 @@ pub fn analyze_polynomial(
         polynomial: poly
             .terms()
             .rev()
-            .map(|(power, coef)| Term { power, coef })
+            .map(|(power, coefficient)| Term { power, coefficient })
             .collect(),
         nominal_degree,
         degree,
@@ -604,6 +608,7 @@ pub fn analyze_polynomial(
         roots,
         threshold: theta,
         margin: class.margin,
+        margin_s: class.margin.map(|m| m * q as f64),
         verdict: class.verdict,
         certified: class.certified,
         zero_roots,
@@ -622,6 +627,8 @@ pub struct QuickVerdict {
     pub verdict: Verdict,
     /// Margin in radians (`None` without nonzero roots).
     pub margin: Option<f64>,
+    /// The margin in the `s` plane, `q * margin` (see [`RootAnalysis::margin_s`]).
+    pub margin_s: Option<f64>,
     /// Roots inside the sector.
     pub unstable_count: u32,
     /// Roots at `w = 0`.
@@ -695,6 +702,7 @@ impl VerdictSolver {
             damping: pole.map(|s| -s.re / s.norm()),
             verdict: class.verdict,
             margin: class.margin,
+            margin_s: class.margin.map(|m| m * self.charpoly.order.q as f64),
             unstable_count: class.unstable_count,
             zero_roots,
             certified: class.certified,

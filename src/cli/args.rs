@@ -90,6 +90,11 @@ pub struct PointArgs {
 }
 
 impl PointArgs {
+    /// The bound on `q` in force.
+    pub fn q_max(&self) -> u32 {
+        self.q_max.unwrap_or(foadrc::math::order::DEFAULT_Q_MAX)
+    }
+
     /// The validated order and parameters of one loop (unset flags: the paper's values).
     pub fn resolve(&self) -> Result<(Order, Params)> {
         let base = Base::default();

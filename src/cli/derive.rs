@@ -3,6 +3,7 @@
 use super::args::{parse_controller, to_json, OutputFormat, TEXT_JSON};
 use foadrc::math::order::DEFAULT_Q_MAX;
 use foadrc::model::PAPER;
+use foadrc::output::contract;
 use foadrc::{CharPoly, Controller, Order, Result};
 use serde_json::json;
 
@@ -35,15 +36,13 @@ pub fn run(a: Args) -> Result<String> {
             .rev()
             .map(|t| json!({"power": t.power, "coefficient": t.coefficient.to_string()}))
             .collect();
-        return to_json(&json!({
-            "controller": a.controller.name(),
-            "mu": order.mu,
-            "p": order.p,
-            "q": order.q,
-            "mu_error": order.error,
-            "characteristic_in_s": cp.in_s.to_string(),
-            "terms": terms,
-        }));
+        let mut params = contract::order_fields(&order, a.q_max);
+        params.insert("controller".into(), json!(a.controller));
+        return to_json(&contract::document(
+            serde_json::Value::Object(params),
+            &[],
+            json!({"characteristic_in_s": cp.in_s.to_string(), "terms": terms}),
+        ));
     }
     Ok(format!(
         "{} closed-loop characteristic polynomial\n\

@@ -3,6 +3,7 @@
 use super::args::{parse_controller, to_json, GridArgs, OutputFormat, PictureArgs, PointArgs, ANY};
 use clap::ValueEnum;
 use foadrc::analysis::frequency::{self, Object, Target};
+use foadrc::output::contract;
 use foadrc::output::plot::{csv_string, Figure, Panel, Series};
 use foadrc::{Controller, Error, Result};
 use serde_json::json;
@@ -88,8 +89,16 @@ pub fn run_bode(a: BodeArgs) -> Result<String> {
         width: 1000,
         height: 900,
     })?;
+    let echo = contract::loop_params(
+        a.controller,
+        &order,
+        a.point.q_max(),
+        &params,
+        &[("object", json!(a.object))],
+    );
     columns(
         a.format,
+        echo,
         &["omega", "magnitude_db", "phase_deg"],
         &[&r.omega, &r.magnitude_db, &r.phase_deg],
     )
@@ -121,15 +130,32 @@ pub fn run_mse(a: MseArgs) -> Result<String> {
         width: 1000,
         height: 650,
     })?;
+    let target = match a.target {
+        TargetArg::Integrator => "integrator",
+        TargetArg::Fractional => "fractional",
+    };
+    let echo = contract::loop_params(
+        a.controller,
+        &order,
+        a.point.q_max(),
+        &params,
+        &[("target", json!(target))],
+    );
     columns(
         a.format,
+        echo,
         &["omega", "delta_re", "delta_im", "mse"],
         &[&m.omega, &m.delta_re, &m.delta_im, &m.mse],
     )
 }
 
 /// Equal-length columns as aligned text, a JSON object of arrays, or CSV.
-fn columns(format: OutputFormat, names: &[&str], cols: &[&[f64]]) -> Result<String> {
+fn columns(
+    format: OutputFormat,
+    echo: serde_json::Value,
+    names: &[&str],
+    cols: &[&[f64]],
+) -> Result<String> {
     match format.require(ANY)? {
         OutputFormat::Json => {
             let map: serde_json::Map<String, serde_json::Value> = names
@@ -137,7 +163,11 @@ fn columns(format: OutputFormat, names: &[&str], cols: &[&[f64]]) -> Result<Stri
                 .zip(cols)
                 .map(|(n, c)| (n.to_string(), json!(c)))
                 .collect();
-            to_json(&serde_json::Value::Object(map))
+            to_json(&contract::document(
+                echo,
+                names,
+                serde_json::Value::Object(map),
+            ))
         }
         OutputFormat::Csv => csv_string(names, cols)
             .ok_or_else(|| Error::Numerical("CSV columns of unequal length".into())),

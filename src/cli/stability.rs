@@ -4,6 +4,8 @@ use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON}
 use clap::ValueEnum;
 use foadrc::analysis::stability::{self, StabilityReport};
 use foadrc::math::roots::Method;
+use foadrc::output::contract;
+use serde_json::json;
 use foadrc::{CharPoly, Controller, Result};
 use std::fmt::Write;
 
@@ -43,7 +45,22 @@ pub fn run(a: Args) -> Result<String> {
     let cp = CharPoly::derive(a.controller, order);
     let report = stability::analyze_with(&cp, &params, method)?;
     match format {
-        OutputFormat::Json => to_json(&report),
+        OutputFormat::Json => {
+            let echo = contract::loop_params(
+                a.controller,
+                &order,
+                a.point.q_max(),
+                &params,
+                &[("method", json!(report.method))],
+            );
+            let payload = serde_json::to_value(&report.analysis)
+                .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+            to_json(&contract::document(
+                echo,
+                &["margin", "margin_s", "threshold", "abs_arg"],
+                payload,
+            ))
+        }
         _ => Ok(text(&report)),
     }
 }
@@ -60,7 +77,7 @@ fn text(r: &StabilityReport) -> String {
     let poly: Vec<String> = r
         .polynomial
         .iter()
-        .map(|t| format!("{:+.6e} w^{}", t.coef, t.power))
+        .map(|t| format!("{:+.6e} w^{}", t.coefficient, t.power))
         .collect();
     let _ = writeln!(out, "P(w) = {}", poly.join(" "));
     let _ = writeln!(
@@ -77,9 +94,13 @@ fn text(r: &StabilityReport) -> String {
     } else {
         "roots NOT certified"
     };
+    let margin_s = r
+        .margin_s
+        .map(|m| format!("{m:+.6e} rad"))
+        .unwrap_or_else(|| "n/a".into());
     let _ = writeln!(
         out,
-        "verdict: {} (margin {margin}; sector |arg w| < pi/(2q) = {:.6} rad; {certified})",
+        "verdict: {} (margin {margin} in w, {margin_s} in s = q x margin; sector |arg w| < pi/(2q) = {:.6} rad; {certified})",
         r.verdict.to_string().to_uppercase(),
         r.threshold,
     );

@@ -83,9 +83,12 @@ pub fn run(a: Args) -> Result<String> {
         max_chunks: None,
     };
     let (summary, _maps) = sweep_dir::run(&spec, &opts)?;
+    for note in &summary.notes {
+        eprintln!("note: {note}");
+    }
     match (&a.out, summary.csv) {
         (None, Some(csv)) => match (format, &summary.table) {
-            (OutputFormat::Json, Some(table)) => Ok(table.to_json()),
+            (OutputFormat::Json, Some(table)) => Ok(table.to_json(&spec)),
             _ => Ok(csv),
         },
         (Some(dir), csv) => Ok(format!(
@@ -107,6 +110,9 @@ pub fn run(a: Args) -> Result<String> {
 /// Run `merge`.
 pub fn run_merge(a: MergeArgs) -> Result<String> {
     let summary = sweep_dir::merge(&a.dirs, &a.out)?;
+    for note in &summary.notes {
+        eprintln!("note: {note}");
+    }
     Ok(format!(
         "{} rows from {} chunks -> {}\n",
         summary.total_rows,

@@ -1,7 +1,9 @@
 //! `foadrc tune`: the `(K, omega_o)` with the largest worst-case margin over an uncertainty box.
 
 use super::args::{parse_controller, range_arg, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use foadrc::output::contract;
 use foadrc::sweep::{self, Base, TuneResult, UncertaintyBox};
+use serde_json::json;
 use foadrc::{Controller, Result};
 
 /// Flags of `tune`.
@@ -50,7 +52,23 @@ pub fn run(a: Args) -> Result<String> {
         a.at_omega_o,
     )?;
     match format {
-        OutputFormat::Json => to_json(&t),
+        OutputFormat::Json => {
+            let echo = contract::base_params(
+                a.controller,
+                &base,
+                &[
+                    ("uncertain", json!(uncertainty.ranges)),
+                    ("box_points", json!(a.box_points)),
+                    ("k_range", json!(a.k_range)),
+                    ("omega_o_range", json!(a.omega_o_range)),
+                    ("grid", json!(a.grid)),
+                    ("at_omega_o", json!(a.at_omega_o)),
+                ],
+            )?;
+            let payload = serde_json::to_value(&t)
+                .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+            to_json(&contract::document(echo, &["omega_o", "margin", "margin_s"], payload))
+        }
         _ => Ok(text(&t)),
     }
 }
@@ -58,10 +76,11 @@ pub fn run(a: Args) -> Result<String> {
 fn text(t: &TuneResult) -> String {
     let w = &t.best.worst_point;
     let mut s = format!(
-        "{}: best K = {:.6}, omega_o = {:.6} rad/s, worst-case margin {:+.6e} rad ({} at mu = {}, a0 = {}, b0 = {}, b = {})\n",
+        "{}: best K = {:.6}, omega_o = {:.6} rad/s, worst-case margin {:+.6e} rad in s (q x margin; {:+.6e} rad in w) ({} at mu = {}, a0 = {}, b0 = {}, b = {})\n",
         t.controller.name().to_uppercase(),
         t.best.k,
         t.best.omega_o,
+        t.best.worst_margin_s,
         t.best.worst_margin,
         t.best.worst_verdict,
         w.mu,

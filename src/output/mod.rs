@@ -4,3 +4,4 @@
 pub mod figures;
 pub mod plot;
 pub mod sweep_dir;
+pub mod contract;

@@ -4,6 +4,7 @@
 //! non-finite points (e.g. the log of 0) are left out of the curve.
 
 use crate::error::{Error, Result};
+use crate::format::push_number;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -313,7 +314,6 @@ fn draw_panel<DB: DrawingBackend>(
 
 /// `header` and columns as CSV text (columns of equal length; numbers in shortest round-trip form).
 pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> Option<String> {
-    use std::fmt::Write;
     let n = columns.first().map(|c| c.len()).unwrap_or(0);
     if columns.iter().any(|c| c.len() != n) || header.len() != columns.len() {
         return None;
@@ -325,7 +325,7 @@ pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> Option<String> {
             if j > 0 {
                 out.push(',');
             }
-            let _ = write!(out, "{}", c[i]);
+            push_number(&mut out, c[i]);
         }
         out.push('\n');
     }

@@ -25,6 +25,46 @@ pub struct Crossing {
     pub verdict_below: Verdict,
     /// Verdict at `upper`.
     pub verdict_above: Verdict,
+    /// For `mu`: the order analysed at `lower` (`"p/q"`); `lower` is its value. The verdict
+    /// is a function of `p/q`, so the bracket cannot be narrower than two neighbouring orders
+    /// with `q <= q_max`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lower_order: Option<String>,
+    /// For `mu`: the order analysed at `upper`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper_order: Option<String>,
+}
+
+impl Crossing {
+    /// Significant digits the bracket resolves (at least 3): `critical` printed with more
+    /// would claim a precision the computation does not have.
+    pub fn digits(&self) -> usize {
+        let width = (self.upper - self.lower).abs();
+        let scale = self.critical.abs().max(f64::MIN_POSITIVE);
+        if width == 0.0 {
+            return 15;
+        }
+        ((scale / width).log10().floor() as i64 + 1).clamp(3, 15) as usize
+    }
+}
+
+/// Every change of verdict along one parameter, with the verdicts at both ends of the range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Boundary {
+    /// The parameter varied.
+    pub parameter: String,
+    /// Range searched.
+    pub from: f64,
+    /// See `from`.
+    pub to: f64,
+    /// Initial samples.
+    pub samples: usize,
+    /// Verdict at `from`.
+    pub verdict_at_from: Verdict,
+    /// Verdict at `to`.
+    pub verdict_at_to: Verdict,
+    /// The changes between stable and not stable, in increasing order (empty: none found).
+    pub crossings: Vec<Crossing>,
 }
 
 /// Relative tolerance of the bisection.
@@ -43,6 +83,18 @@ pub fn boundaries(
     to: f64,
     samples: usize,
 ) -> Result<Vec<Crossing>> {
+    Ok(boundary(controller, base, param, from, to, samples)?.crossings)
+}
+
+/// [`boundaries`] with the verdicts at both ends (the verdict everywhere when nothing changes).
+pub fn boundary(
+    controller: Controller,
+    base: &Base,
+    param: Param,
+    from: f64,
+    to: f64,
+    samples: usize,
+) -> Result<Boundary> {
     if !(from.is_finite() && to.is_finite() && from < to) {
         return Err(Error::invalid(
             "from/to",
@@ -107,14 +159,38 @@ pub fn boundaries(
             &mut verdict_at,
             |v, w| stable(v) == stable(w),
         )?;
-        out.push(Crossing {
-            parameter: param.name().into(),
-            critical: b.centre(),
-            lower: b.lo,
-            upper: b.hi,
-            verdict_below: b.at_lo,
-            verdict_above: b.at_hi,
-        });
+        out.push(crossing(param, base.q_max, b)?);
     }
-    Ok(out)
+    Ok(Boundary {
+        parameter: param.name().into(),
+        from,
+        to,
+        samples,
+        verdict_at_from: verdicts[0],
+        verdict_at_to: verdicts[verdicts.len() - 1],
+        crossings: out,
+    })
+}
+
+/// The crossing of a final bracket; for `mu`, the ends are the orders actually analysed.
+fn crossing(param: Param, q_max: u32, b: Bracket<Verdict>) -> Result<Crossing> {
+    let mut c = Crossing {
+        parameter: param.name().into(),
+        critical: b.centre(),
+        lower: b.lo,
+        upper: b.hi,
+        verdict_below: b.at_lo,
+        verdict_above: b.at_hi,
+        lower_order: None,
+        upper_order: None,
+    };
+    if param == Param::Mu {
+        let (lo, hi) = (Order::from_f64(b.lo, q_max)?, Order::from_f64(b.hi, q_max)?);
+        c.lower = lo.value();
+        c.upper = hi.value();
+        c.critical = 0.5 * (c.lower + c.upper);
+        c.lower_order = Some(format!("{}/{}", lo.p, lo.q));
+        c.upper_order = Some(format!("{}/{}", hi.p, hi.q));
+    }
+    Ok(c)
 }

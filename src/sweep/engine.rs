@@ -9,6 +9,7 @@ use super::store::{
 use super::table::SweepTable;
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
+use crate::format::push_number;
 use crate::math::order::Order;
 use crate::model::{CharPoly, Controller, Params};
 use rayon::prelude::*;
@@ -117,8 +118,9 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
     let mut vals = std::mem::take(&mut cache.values);
     let (c, base) = plan.point(index, &mut vals);
     let _ = write!(line, "{index},{}", c.name());
-    for v in &vals {
-        let _ = write!(line, ",{v}");
+    for &v in &vals {
+        line.push(',');
+        push_number(line, v);
     }
     cache.values = vals;
     let resolved = cache.resolve(&base);
@@ -141,7 +143,8 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
                 let _ = match out.as_str() {
                     "verdict" => write!(line, "{}", v.verdict),
                     "margin" => write_opt(line, v.margin),
-                    "unstable_count" => write!(line, "{}", v.unstable_count),
+                    "margin_s" => write_opt(line, v.margin_s),
+                    "unstable_count_eig" => write!(line, "{}", v.unstable_count),
                     "zero_roots" => write!(line, "{}", v.zero_roots),
                     "certified" => write!(line, "{}", v.certified),
                     "pole_re" => write_opt(line, v.dominant_pole.map(|p| p.re)),
@@ -156,10 +159,10 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
 }
 
 fn write_opt(line: &mut String, v: Option<f64>) -> std::fmt::Result {
-    match v {
-        Some(x) => write!(line, "{x}"),
-        None => Ok(()),
+    if let Some(x) = v {
+        push_number(line, x);
     }
+    Ok(())
 }
 
 /// Rows evaluated together by one worker inside a chunk.
@@ -298,6 +301,8 @@ pub struct RunSummary {
     /// The same table, parsed once (maps, counts and JSON read it).
     #[serde(skip)]
     pub table: Option<SweepTable>,
+    /// What the run could not do as asked (a format limit, ...), in words.
+    pub notes: Vec<String>,
 }
 
 /// Compute (part of) a sweep.
@@ -368,13 +373,14 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         complete: false,
         csv: None,
         table: None,
+        notes: Vec::new(),
     };
     if let Some(dir) = &opts.out_dir {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
             let csv = assemble(dir, spec)?;
             write_atomic(&dir.join("sweep.csv"), &csv)?;
             let table = SweepTable::parse(&csv)?;
-            write_json_table(dir, &table)?;
+            write_json_table(dir, spec, &table, &mut summary.notes)?;
             summary.complete = true;
             summary.csv = Some(csv);
             summary.table = Some(table);

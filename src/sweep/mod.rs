@@ -19,7 +19,7 @@ pub mod store;
 pub mod table;
 pub mod tune;
 
-pub use boundary::{boundaries, Crossing, BOUNDARY_RTOL};
+pub use boundary::{boundaries, boundary, Boundary, Crossing, BOUNDARY_RTOL};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, OUTPUTS};

@@ -125,10 +125,11 @@ impl Axis {
 }
 
 /// The output columns a sweep can write.
-pub const OUTPUTS: [&str; 8] = [
+pub const OUTPUTS: [&str; 9] = [
     "verdict",
     "margin",
-    "unstable_count",
+    "margin_s",
+    "unstable_count_eig",
     "zero_roots",
     "certified",
     "pole_re",

@@ -73,13 +73,24 @@ pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
 /// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, CSV only).
 pub const MAX_JSON_ROWS: u64 = 200_000;
 
-pub(super) fn write_json_table(dir: &Path, table: &SweepTable) -> Result<()> {
+pub(super) fn write_json_table(
+    dir: &Path,
+    spec: &SweepSpec,
+    table: &SweepTable,
+    notes: &mut Vec<String>,
+) -> Result<()> {
     let path = dir.join("sweep.json");
     if table.rows() as u64 <= MAX_JSON_ROWS {
-        write_atomic(&path, &table.to_json())
+        write_atomic(&path, &table.to_json(spec))
     } else {
         // A stale JSON of an earlier, smaller sweep must not stay next to this table.
-        let _ = std::fs::remove_file(&path);
+        if path.exists() {
+            std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
+        }
+        notes.push(format!(
+            "sweep.json not written: {} rows is more than {MAX_JSON_ROWS} (JSON is ~3x the CSV); sweep.csv holds the table",
+            table.rows()
+        ));
         Ok(())
     }
 }
@@ -126,7 +137,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
     write_atomic(&out.join("spec.json"), &spec_text)?;
     write_atomic(&out.join("sweep.csv"), &csv)?;
     let table = SweepTable::parse(&csv)?;
-    write_json_table(out, &table)?;
+    let mut notes = Vec::new();
+    write_json_table(out, &spec, &table, &mut notes)?;
     Ok(RunSummary {
         total_rows: spec.total_rows(),
         chunks: spec.chunk_count(),
@@ -135,6 +147,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
         complete: true,
         csv: Some(csv),
         table: Some(table),
+        notes,
     })
 }
 

@@ -2,14 +2,15 @@
 //! the report and the JSON writer read.
 
 use crate::error::{Error, Result};
+use super::spec::SweepSpec;
 use crate::model::Controller;
 
 /// One typed column.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Column {
-    /// Counts and indices (`index, p, q, unstable_count, zero_roots`).
+    /// Counts and indices (`index, p, q, unstable_count_eig, zero_roots`).
     Int(Vec<Option<i64>>),
-    /// Axis values and measured quantities (`margin, pole_re, pole_im, damping`, the axes).
+    /// Axis values and measured quantities (`margin, margin_s, pole_re, pole_im, damping`, the axes).
     Float(Vec<Option<f64>>),
     /// `certified`.
     Bool(Vec<Option<bool>>),
@@ -20,7 +21,7 @@ pub enum Column {
 impl Column {
     fn kind(name: &str) -> fn() -> Column {
         match name {
-            "index" | "p" | "q" | "unstable_count" | "zero_roots" => || Column::Int(Vec::new()),
+            "index" | "p" | "q" | "unstable_count_eig" | "zero_roots" => || Column::Int(Vec::new()),
             "controller" | "verdict" => || Column::Text(Vec::new()),
             "certified" => || Column::Bool(Vec::new()),
             _ => || Column::Float(Vec::new()),
@@ -153,26 +154,49 @@ impl SweepTable {
             .collect()
     }
 
-    /// The table as a JSON array of row objects (numbers as numbers, empty fields as null).
-    pub fn to_json(&self) -> String {
-        let rows: Vec<serde_json::Value> = (0..self.rows())
+    /// The rows as JSON objects: numbers as numbers, empty fields as `null`, and the dominant
+    /// pole's `pole_re`, `pole_im` columns as one `dominant_pole: {re, im}` object.
+    pub fn json_rows(&self) -> Vec<serde_json::Value> {
+        use serde_json::Value;
+        let re = self.header.iter().position(|h| h == "pole_re");
+        let im = self.header.iter().position(|h| h == "pole_im");
+        (0..self.rows())
             .map(|i| {
-                let row: serde_json::Map<String, serde_json::Value> = self
-                    .header
-                    .iter()
-                    .zip(&self.columns)
-                    .map(|(h, c)| (h.clone(), c.json(i)))
-                    .collect();
-                serde_json::Value::Object(row)
+                let mut row = serde_json::Map::new();
+                for (k, (h, c)) in self.header.iter().zip(&self.columns).enumerate() {
+                    match (re, im) {
+                        (Some(r), Some(m)) if k == r => {
+                            let pole = match (c.json(i), self.columns[m].json(i)) {
+                                (Value::Null, _) | (_, Value::Null) => Value::Null,
+                                (x, y) => serde_json::json!({"re": x, "im": y}),
+                            };
+                            row.insert("dominant_pole".into(), pole);
+                        }
+                        (Some(_), Some(m)) if k == m => {}
+                        _ => {
+                            row.insert(h.clone(), c.json(i));
+                        }
+                    }
+                }
+                Value::Object(row)
             })
-            .collect();
-        serde_json::to_string_pretty(&rows).unwrap_or_default() + "\n"
+            .collect()
+    }
+
+    /// The output contract's JSON document: `{"params": spec, "units": .., "rows": [..]}`.
+    pub fn to_json(&self, spec: &SweepSpec) -> String {
+        let doc = serde_json::json!({
+            "params": spec,
+            "units": crate::format::units(&["margin", "margin_s", "omega_o"]),
+            "rows": self.json_rows(),
+        });
+        serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
     }
 }
 
-/// The sweep table as a JSON array of row objects (see [`SweepTable::to_json`]).
-pub fn csv_to_json(csv: &str) -> Result<String> {
-    Ok(SweepTable::parse(csv)?.to_json())
+/// The sweep table's JSON document (see [`SweepTable::to_json`]).
+pub fn csv_to_json(csv: &str, spec: &SweepSpec) -> Result<String> {
+    Ok(SweepTable::parse(csv)?.to_json(spec))
 }
 
 #[cfg(test)]
@@ -191,7 +215,8 @@ mod tests {
             [Controller::Iadrc, Controller::Ifadrc]
         );
         assert_eq!(t.floats("margin").unwrap(), [Some(0.25), None]);
-        let json: serde_json::Value = serde_json::from_str(&t.to_json()).unwrap();
+        let rows = serde_json::Value::Array(t.json_rows());
+        let json = &rows;
         assert_eq!(json[0]["K"], serde_json::json!(1));
         assert_eq!(json[1]["K"], serde_json::json!(2.5));
         assert_eq!(json[0]["certified"], serde_json::json!(true));

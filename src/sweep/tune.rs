@@ -90,7 +90,11 @@ pub struct WorstCase {
     pub k: f64,
     /// `omega_o`.
     pub omega_o: f64,
-    /// Smallest margin over the box (radians; negative: unstable somewhere).
+    /// Smallest s-plane margin `q * margin` over the box (radians; negative: unstable
+    /// somewhere). This is what [`tune`] maximises: unlike the w-margin it does not shrink with
+    /// `q`, so box points of different orders compare fairly.
+    pub worst_margin_s: f64,
+    /// The w-margin `min |arg w| - pi/(2q)` at the worst point (radians).
     pub worst_margin: f64,
     /// The box point where it occurs.
     pub worst_point: Base,
@@ -112,16 +116,19 @@ fn worst_case(
         b.omega_o = omega_o;
         let (order, params) = cache.resolve(&b)?;
         let v = cache.verdict(controller, order, &params)?;
-        let m = match (v.verdict, v.margin) {
+        // A marginal verdict counts as no margin at all.
+        let floor = |m: Option<f64>| match (v.verdict, m) {
             (Verdict::Marginal, Some(m)) => m.min(0.0),
             (_, Some(m)) => m,
             (_, None) => f64::NEG_INFINITY,
         };
-        if worst.as_ref().is_none_or(|w| m < w.worst_margin) {
+        let m = floor(v.margin_s);
+        if worst.as_ref().is_none_or(|w| m < w.worst_margin_s) {
             worst = Some(WorstCase {
                 k,
                 omega_o,
-                worst_margin: m,
+                worst_margin_s: m,
+                worst_margin: floor(v.margin),
                 worst_point: b,
                 worst_verdict: v.verdict,
             });
@@ -148,7 +155,7 @@ pub struct TuneResult {
     pub evaluations: u64,
 }
 
-/// Maximise the worst-case margin over the box on a log grid of `(K, omega_o)`, refine by a
+/// Maximise the worst-case s-plane margin (`q * margin`) over the box on a log grid of `(K, omega_o)`, refine by a
 /// compass search in log space, and find the K intervals that are stable over the whole box.
 pub fn tune(
     controller: Controller,
@@ -189,7 +196,7 @@ pub fn tune(
     let mut best = results
         .into_iter()
         .fold(None::<WorstCase>, |b, r| match b {
-            Some(b) if b.worst_margin >= r.worst_margin => Some(b),
+            Some(b) if b.worst_margin_s >= r.worst_margin_s => Some(b),
             _ => Some(r),
         })
         .ok_or_else(|| Error::Numerical("empty design grid".into()))?;
@@ -203,7 +210,7 @@ pub fn tune(
             let w = (best.omega_o * 10f64.powf(dw * step)).clamp(omega_o_range.0, omega_o_range.1);
             let cand = worst_case(controller, &points, k, w, &mut cache)?;
             evaluations += points.len() as u64;
-            if cand.worst_margin > best.worst_margin {
+            if cand.worst_margin_s > best.worst_margin_s {
                 best = cand;
                 improved = true;
             }
