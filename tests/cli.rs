@@ -33,8 +33,11 @@ fn derive_json_has_the_documented_schema() {
             "--format",
             "json",
         ]);
-        assert_eq!(v["controller"], c);
-        assert_eq!((v["p"].as_u64(), v["q"].as_u64()), (Some(4), Some(5)));
+        assert_eq!(v["params"]["controller"], c);
+        assert_eq!(
+            (v["params"]["p"].as_u64(), v["params"]["q"].as_u64()),
+            (Some(4), Some(5))
+        );
         let terms = v["terms"].as_array().unwrap();
         let powers: Vec<u64> = terms.iter().map(|t| t["power"].as_u64().unwrap()).collect();
         assert!(
@@ -96,7 +99,15 @@ fn stability_json_carries_the_documented_fields() {
         "p",
         "q",
         "mu_error",
+        "K",
+        "omega_o",
+        "method",
+    ] {
+        assert!(v["params"].get(key).is_some(), "missing params.{key}");
+    }
+    for key in [
         "polynomial",
+        "margin_s",
         "roots",
         "threshold",
         "margin",
@@ -114,7 +125,13 @@ fn stability_json_carries_the_documented_fields() {
             assert!(r[k].is_f64(), "root field {k}");
         }
     }
-    assert!(v["polynomial"][0]["coef"].is_f64() && v["polynomial"][0]["power"] == 14);
+    assert!(v["polynomial"][0]["coefficient"].is_f64() && v["polynomial"][0]["power"] == 14);
+    // margin_s = q x margin.
+    let (m, ms) = (
+        v["margin"].as_f64().unwrap(),
+        v["margin_s"].as_f64().unwrap(),
+    );
+    assert!((ms - 5.0 * m).abs() < 1e-15);
     assert!((v["threshold"].as_f64().unwrap() - std::f64::consts::PI / 10.0).abs() < 1e-15);
     // Defaults are the paper's Section V values: the same answer without flags.
     let d = json(&["stability", "--format", "json"]);
@@ -236,7 +253,10 @@ fn bode_and_mse_outputs() {
         "json",
     ]);
     let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
-    assert_eq!(keys, ["omega", "magnitude_db", "phase_deg"]);
+    assert_eq!(
+        keys,
+        ["params", "units", "omega", "magnitude_db", "phase_deg"]
+    );
     assert_eq!(v["omega"].as_array().unwrap().len(), 3);
     let v = json(&[
         "mse",
@@ -248,7 +268,10 @@ fn bode_and_mse_outputs() {
         "json",
     ]);
     let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
-    assert_eq!(keys, ["omega", "delta_re", "delta_im", "mse"]);
+    assert_eq!(
+        keys,
+        ["params", "units", "omega", "delta_re", "delta_im", "mse"]
+    );
     assert_eq!(v["mse"].as_array().unwrap().len(), 61);
     let out = foadrc(&["bode", "--omega", "1,2", "--format", "csv"]);
     let text = String::from_utf8(out.stdout).unwrap();
@@ -278,16 +301,16 @@ fn bode_draws_png_and_svg() {
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     // An unwritable path is an error naming the file, not a panic.
-    let out = foadrc(&["bode", "--png", "/nonexistent-dir/x.png"]);
+    let out = foadrc(&["bode", "--png", "/proc/foadrc/x.png"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent-dir/x.png"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/proc/foadrc"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn audit_lists_the_disagreements() {
     let v = json(&["audit", "--format", "json"]);
-    let bad: Vec<&str> = v
+    let bad: Vec<&str> = v["rows"]
         .as_array()
         .unwrap()
         .iter()
@@ -349,7 +372,7 @@ fn sweep_boundary_tune_merge_from_the_command_line() {
         "json",
         "--quiet",
     ]);
-    assert_eq!(v.as_array().unwrap().len(), 9);
+    assert_eq!(v["rows"].as_array().unwrap().len(), 9);
     let v = json(&[
         "boundary",
         "--controller",
@@ -548,4 +571,328 @@ fn simulate_outputs_and_bad_input() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+/// docs/output.md: every JSON output has `params` (echoing its inputs) and `units`, and the
+/// same quantity has the same name everywhere.
+#[test]
+fn every_json_output_follows_the_contract() {
+    let loop_keys = [
+        "controller",
+        "mu",
+        "p",
+        "q",
+        "mu_error",
+        "q_max",
+        "a0",
+        "b0",
+        "b",
+        "K",
+        "omega_o",
+        "beta1",
+        "beta2",
+    ];
+    let commands: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["derive", "--controller", "fadrc"],
+            vec!["controller", "mu", "p", "q"],
+        ),
+        (vec!["stability", "--k", "120"], loop_keys.to_vec()),
+        (vec!["bode", "--omega", "1,10"], loop_keys.to_vec()),
+        (vec!["mse", "--omega", "1,10"], loop_keys.to_vec()),
+        (vec!["simulate", "--t-end", "0.005"], loop_keys.to_vec()),
+        (
+            vec!["simulate", "--t-end", "0.005", "--continuous"],
+            loop_keys.to_vec(),
+        ),
+        (
+            vec![
+                "boundary",
+                "--vary",
+                "K",
+                "--from",
+                "1",
+                "--to",
+                "10",
+                "--samples",
+                "4",
+            ],
+            loop_keys.to_vec(),
+        ),
+        (
+            vec![
+                "tune",
+                "--uncertain",
+                "b0=0.5:2",
+                "--grid",
+                "3",
+                "--k-range",
+                "10:100",
+                "--omega-o-range",
+                "100:1000",
+            ],
+            loop_keys.to_vec(),
+        ),
+        (
+            vec!["sweep", "--axis", "K=1,10", "--quiet"],
+            vec!["base", "axes", "controllers"],
+        ),
+        (vec!["audit"], vec![]),
+    ];
+    for (args, echo) in commands {
+        let mut a = args.clone();
+        a.extend(["--format", "json"]);
+        let v = json(&a);
+        assert!(v["params"].is_object(), "{args:?}: no params object");
+        assert!(v["units"].is_object(), "{args:?}: no units object");
+        for k in echo {
+            assert!(v["params"].get(k).is_some(), "{args:?}: params.{k} missing");
+        }
+        // Shared names: no command uses the old spellings (the echoed spec may list CSV
+        // column names, so only the payload is read).
+        let mut payload = v.clone();
+        payload.as_object_mut().unwrap().remove("params");
+        let text = payload.to_string();
+        for old in [
+            "\"coef\"",
+            "\"unstable_count\"",
+            "\"rise_time_s\"",
+            "\"pole_re\"",
+        ] {
+            assert!(!text.contains(old), "{args:?} still writes {old}");
+        }
+        if v.get("margin").is_some() {
+            assert_eq!(v["units"]["margin"], "rad", "{args:?}");
+        }
+    }
+    // The K given is the K echoed; the paper's value when not given.
+    assert_eq!(
+        json(&["stability", "--k", "120", "--format", "json"])["params"]["K"],
+        120.0
+    );
+    assert_eq!(
+        json(&["bode", "--omega", "1", "--format", "json"])["params"]["K"],
+        150.0
+    );
+}
+
+#[test]
+fn a_closed_stdout_ends_the_program_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(["sweep", "--axis", "K=lin:1:1000:4000", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap(); // then the reader is dropped: the pipe closes, like `| head -1`
+    assert!(first.starts_with("index,controller"));
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.code() == Some(0) || out.status.code() == Some(141),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn pictures_create_directories_and_refuse_other_formats() {
+    let dir = std::env::temp_dir().join(format!("foadrc-pictures-{}", std::process::id()));
+    let png = dir.join("a/b/s.png");
+    let out = foadrc(&[
+        "simulate",
+        "--t-end",
+        "0.01",
+        "--format",
+        "csv",
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("t,y,u"));
+    for (flag, name) in [("--png", "x.jpg"), ("--svg", "x.png"), ("--png", "noext")] {
+        let out = foadrc(&["bode", flag, name]);
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(name) && err.contains("accepted"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_sweep_directory_of_another_run_is_refused_unless_resumed_or_forced() {
+    let dir = std::env::temp_dir().join(format!("foadrc-refuse-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let sweep = |axis: &str, extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            "--axis",
+            axis,
+            "--axis",
+            "omega_o=100,400",
+            "--out",
+            d,
+            "--quiet",
+        ];
+        a.extend_from_slice(extra);
+        foadrc(&a)
+    };
+    assert!(sweep("K=10,100", &[]).status.success());
+    assert!(dir.join("map_ifadrc.png").exists());
+    let again = sweep("K=10,100", &[]);
+    assert_eq!(again.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    assert!(sweep("K=10,100", &["--resume"]).status.success());
+    // Another sweep with --force: nothing of the first one stays (its map had 2 x 2 cells).
+    let other = foadrc(&[
+        "sweep", "--axis", "K=1,2,3", "--out", d, "--quiet", "--force",
+    ]);
+    assert!(
+        other.status.success(),
+        "{}",
+        String::from_utf8_lossy(&other.stderr)
+    );
+    assert!(!dir.join("map_ifadrc.png").exists(), "a stale map stayed");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 9);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn boundary_states_both_sides_and_the_resolution_it_has() {
+    let none = foadrc(&["boundary", "--vary", "K", "--from", "1", "--to", "10"]);
+    let text = String::from_utf8_lossy(&none.stdout);
+    assert!(
+        text.contains("no change")
+            && text.contains("stable at K = 1")
+            && text.contains("stable at K = 10"),
+        "{text}"
+    );
+    let v = json(&[
+        "boundary",
+        "--vary",
+        "mu",
+        "--from",
+        "0.05",
+        "--to",
+        "1.95",
+        "--a0",
+        "-10",
+        "--omega-o",
+        "20",
+        "--format",
+        "json",
+    ]);
+    let c = &v["crossings"][0];
+    let (lo, hi) = (
+        c["lower_order"].as_str().unwrap(),
+        c["upper_order"].as_str().unwrap(),
+    );
+    let value = |t: &str| {
+        let (p, q) = t.split_once('/').unwrap();
+        p.parse::<f64>().unwrap() / q.parse::<f64>().unwrap()
+    };
+    // The bracket is the two orders actually analysed, not a 1e-9 interval between them.
+    assert_eq!(c["lower"].as_f64().unwrap(), value(lo));
+    assert_eq!(c["upper"].as_f64().unwrap(), value(hi));
+    assert!(value(hi) - value(lo) > 1e-6);
+    assert_eq!(
+        (v["verdict_at_from"].as_str(), v["verdict_at_to"].as_str()),
+        (Some("stable"), Some("unstable"))
+    );
+}
+
+#[test]
+fn simulate_says_when_a_loop_diverges_and_withholds_its_metrics() {
+    let v = json(&[
+        "simulate",
+        "--k",
+        "1000",
+        "--omega-o",
+        "3000",
+        "--t-end",
+        "0.05",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["diverged"], true);
+    let t = v["diverged_at"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 0.05);
+    assert!(v["metrics"].is_null() && v["metrics_withheld"].as_str().unwrap().contains("diverged"));
+    // A loop that settles keeps its metrics; the IADRC has no q_hat: null in JSON, empty in CSV.
+    let ok = json(&[
+        "simulate",
+        "--controller",
+        "iadrc",
+        "--t-end",
+        "0.05",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(ok["diverged"], false);
+    assert!(ok["metrics"]["settling_time"].is_f64() && ok["q_hat"].is_null());
+    let csv = String::from_utf8(
+        foadrc(&[
+            "simulate",
+            "--controller",
+            "iadrc",
+            "--t-end",
+            "0.001",
+            "--format",
+            "csv",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    let row: Vec<&str> = csv.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(row[5], "", "q_hat of the IADRC: {csv}");
+    // Not a terminal here: JSON by default; the continuous loop has every series.
+    let c = json(&["simulate", "--continuous", "--t-end", "0.01"]);
+    for k in [
+        "t", "y", "u", "z1", "z2", "q_hat", "f_true", "notes", "metrics",
+    ] {
+        assert!(c.get(k).is_some(), "continuous: {k}");
+    }
+    assert_eq!(
+        c["u"].as_array().unwrap().len(),
+        c["t"].as_array().unwrap().len()
+    );
+}
+
+#[test]
+fn the_s_plane_margin_is_comparable_across_orders() {
+    // Both loops sit at ~97 % of their sector: the w-margins differ 20-fold, the s-margins not.
+    let m = |mu: &str| {
+        let v = json(&[
+            "stability",
+            "--mu",
+            mu,
+            "--k",
+            "100",
+            "--omega-o",
+            "500",
+            "--method",
+            "sparse",
+            "--format",
+            "json",
+        ]);
+        (
+            v["margin"].as_f64().unwrap(),
+            v["margin_s"].as_f64().unwrap(),
+        )
+    };
+    let ((w8, s8), (w71, s71)) = (m("0.8"), m("0.71"));
+    assert!(w8 / w71 > 10.0, "{w8} {w71}");
+    assert!((s8 / s71 - 1.0).abs() < 0.2, "{s8} {s71}");
 }

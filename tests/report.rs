@@ -17,7 +17,7 @@ const BOUNDARY_SAMPLES: usize = 40;
 
 fn options(out: PathBuf) -> ReportOptions {
     let mut opts = ReportOptions::new(out);
-    opts.analysis_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis");
+    opts.analysis_dir = Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis"));
     opts.map_points = Some(MAP_POINTS);
     opts.boundary_samples = BOUNDARY_SAMPLES;
     opts
@@ -333,7 +333,14 @@ fn numbers_in_the_report_are_the_librarys() {
     .unwrap();
     assert_eq!(line.crossings, fresh);
     assert!(!fresh.is_empty());
-    assert!(md.contains(&format!("{:.9e}", fresh[0].critical)));
+    // Printed with the digits its bracket resolves (~1e-9 relative here: 10 significant).
+    let digits = fresh[0].digits() as i32;
+    assert!(digits >= 9, "{digits}");
+    let shown = foadrc::format::number(foadrc::output::plot::round_significant(
+        fresh[0].critical,
+        digits,
+    ));
+    assert!(md.contains(&shown), "{shown}");
     // The sampled limit of the IFADRC at 8 kHz against a fresh search with the report's settings.
     let shown = report
         .sampled_limits
@@ -396,7 +403,7 @@ fn bad_report_options_are_errors() {
         "{e}"
     );
     let mut opts = options(out_dir("bad2"));
-    opts.analysis_dir = PathBuf::from("/nonexistent/analysis");
+    opts.analysis_dir = Some(PathBuf::from("/nonexistent/analysis"));
     let e = build(&opts).unwrap_err().to_string();
     assert!(e.contains("/nonexistent/analysis"), "{e}");
 }

@@ -37,6 +37,15 @@ fn map_rows_equal_single_point_analyses() {
         header[..6],
         ["index", "controller", "b", "omega_o", "p", "q"]
     );
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (verdict, margin, margin_s, count, certified, pole_re) = (
+        col("verdict"),
+        col("margin"),
+        col("margin_s"),
+        col("unstable_count_eig"),
+        col("certified"),
+        col("pole_re"),
+    );
     let mut kinds = std::collections::HashSet::new();
     for (i, line) in lines.enumerate() {
         let f: Vec<&str> = line.split(',').collect();
@@ -49,19 +58,24 @@ fn map_rows_equal_single_point_analyses() {
             &Params::with_omega_o(-10.0, 1.0, b, 150.0, w),
         )
         .unwrap();
-        assert_eq!(f[6], rep.verdict.to_string(), "row {i}");
-        let m: f64 = f[7].parse().unwrap();
+        assert_eq!(f[verdict], rep.verdict.to_string(), "row {i}");
+        let m: f64 = f[margin].parse().unwrap();
+        let ms: f64 = f[margin_s].parse().unwrap();
+        assert!(
+            (ms - 5.0 * m).abs() <= 1e-15 * ms.abs().max(1.0),
+            "row {i}: q x margin"
+        );
         assert!(
             (m - rep.margin.unwrap()).abs() < 1e-10,
             "row {i}: {m} vs {:?}",
             rep.margin
         );
-        assert_eq!(f[8].parse::<u32>().unwrap(), rep.unstable_count_eig);
-        kinds.insert(f[6].to_string());
+        assert_eq!(f[count].parse::<u32>().unwrap(), rep.unstable_count_eig);
+        kinds.insert(f[verdict].to_string());
         // The dominant pole is the rightmost of the principal-sheet poles of the full analysis.
-        assert_eq!(f[10], rep.certified.to_string());
-        if !f[11].is_empty() {
-            let re: f64 = f[11].parse().unwrap();
+        assert_eq!(f[certified], rep.certified.to_string());
+        if !f[pole_re].is_empty() {
+            let re: f64 = f[pole_re].parse().unwrap();
             let best = rep
                 .poles_s
                 .iter()
@@ -117,7 +131,11 @@ fn sequential_and_parallel_tables_are_identical() {
     assert_eq!(disk.csv.unwrap(), seq);
     let json: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
-    assert_eq!(json.as_array().unwrap().len() as u64, spec.total_rows());
+    assert_eq!(
+        json["rows"].as_array().unwrap().len() as u64,
+        spec.total_rows()
+    );
+    assert_eq!(json["params"]["chunk_size"], spec.chunk_size);
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -181,8 +181,36 @@ pub struct PictureArgs {
 }
 
 impl PictureArgs {
-    /// Draw `figure` into the requested files.
+    /// Check the file names before any work: `--png` takes a `.png` name, `--svg` an `.svg`
+    /// one (the format follows the extension; anything else is refused).
+    pub fn check(&self) -> Result<()> {
+        for (flag, path, ext) in [("png", &self.png, "png"), ("svg", &self.svg, "svg")] {
+            if let Some(p) = path {
+                let given = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+                if !given.eq_ignore_ascii_case(ext) {
+                    return Err(Error::invalid(
+                        flag,
+                        p.display(),
+                        if ext == "png" {
+                            "a file name ending in .png (accepted: --png FILE.png, --svg FILE.svg)"
+                        } else {
+                            "a file name ending in .svg (accepted: --png FILE.png, --svg FILE.svg)"
+                        },
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Draw `figure` into the requested files, creating missing directories.
     pub fn draw(&self, figure: &impl Drawable) -> Result<()> {
+        self.check()?;
+        for path in self.png.iter().chain(&self.svg) {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+            }
+        }
         if let Some(p) = &self.png {
             figure.write_png(p)?;
         }

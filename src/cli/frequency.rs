@@ -58,7 +58,8 @@ pub struct MseArgs {
 }
 
 /// Run `bode`.
-pub fn run_bode(a: BodeArgs) -> Result<String> {
+pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
+    a.pictures.check()?;
     let object: Object = a.object.parse()?;
     let (order, params) = a.point.resolve()?;
     let omega = a.grid.points(&params, order.mu)?;
@@ -84,11 +85,11 @@ pub fn run_bode(a: BodeArgs) -> Result<String> {
         series: vec![Series::new("", omega.clone(), r.phase_deg.clone())],
         ..Panel::default()
     };
-    a.pictures.draw(&Figure {
+    let figure = Figure {
         panels: vec![mag, phase],
         width: 1000,
         height: 900,
-    })?;
+    };
     let echo = contract::loop_params(
         a.controller,
         &order,
@@ -96,16 +97,18 @@ pub fn run_bode(a: BodeArgs) -> Result<String> {
         &params,
         &[("object", json!(a.object))],
     );
-    columns(
+    let text = columns(
         a.format,
         echo,
         &["omega", "magnitude_db", "phase_deg"],
         &[&r.omega, &r.magnitude_db, &r.phase_deg],
-    )
+    )?;
+    Ok(super::Outcome::with_figure(text, a.pictures, figure))
 }
 
 /// Run `mse`.
-pub fn run_mse(a: MseArgs) -> Result<String> {
+pub fn run_mse(a: MseArgs) -> Result<super::Outcome> {
+    a.pictures.check()?;
     let (order, params) = a.point.resolve()?;
     let omega = a.grid.points(&params, order.mu)?;
     let target = match a.target {
@@ -125,11 +128,11 @@ pub fn run_mse(a: MseArgs) -> Result<String> {
         log_y: true,
         series: vec![Series::new("", omega.clone(), m.mse.clone())],
     };
-    a.pictures.draw(&Figure {
+    let figure = Figure {
         panels: vec![panel],
         width: 1000,
         height: 650,
-    })?;
+    };
     let target = match a.target {
         TargetArg::Integrator => "integrator",
         TargetArg::Fractional => "fractional",
@@ -141,12 +144,13 @@ pub fn run_mse(a: MseArgs) -> Result<String> {
         &params,
         &[("target", json!(target))],
     );
-    columns(
+    let text = columns(
         a.format,
         echo,
         &["omega", "delta_re", "delta_im", "mse"],
         &[&m.omega, &m.delta_re, &m.delta_im, &m.mse],
-    )
+    )?;
+    Ok(super::Outcome::with_figure(text, a.pictures, figure))
 }
 
 /// Equal-length columns as aligned text, a JSON object of arrays, or CSV.

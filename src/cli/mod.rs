@@ -16,6 +16,7 @@ mod tune;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
+use std::io::Write;
 
 /// foadrc: stability and frequency analysis of fractional-order ADRC.
 #[derive(Debug, Parser)]
@@ -53,7 +54,38 @@ enum Command {
     Simulate(simulate::Args),
 }
 
-/// Run the CLI with the given arguments; returns the process exit code.
+/// What a command produced: the text for stdout, and pictures to draw after it is written
+/// (so a failing picture never loses the data).
+pub struct Outcome {
+    text: String,
+    pictures: Option<(args::PictureArgs, foadrc::output::plot::Figure)>,
+}
+
+impl Outcome {
+    /// Text and a figure for the `--png` / `--svg` files.
+    pub fn with_figure(
+        text: String,
+        pictures: args::PictureArgs,
+        figure: foadrc::output::plot::Figure,
+    ) -> Outcome {
+        Outcome {
+            text,
+            pictures: Some((pictures, figure)),
+        }
+    }
+}
+
+impl From<String> for Outcome {
+    fn from(text: String) -> Outcome {
+        Outcome {
+            text,
+            pictures: None,
+        }
+    }
+}
+
+/// Run the CLI with the given arguments; returns the process exit code. A closed stdout (a
+/// pipe into `head`) ends the program quietly with 0.
 pub fn run(args: impl IntoIterator<Item = OsString>) -> i32 {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
@@ -63,24 +95,42 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> i32 {
             return code;
         }
     };
-    match execute(cli.command) {
-        Ok(out) => {
-            print!("{out}");
-            0
-        }
+    let outcome = match execute(cli.command) {
+        Ok(o) => o,
         Err(e) => {
             eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    let mut stdout = std::io::stdout().lock();
+    let written = stdout
+        .write_all(outcome.text.as_bytes())
+        .and_then(|_| stdout.flush());
+    let mut code = match written {
+        Ok(()) => 0,
+        // The reader went away (`| head`): not an error of ours.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
+        Err(e) => {
+            eprintln!("error: writing to stdout: {e}");
             1
         }
+    };
+    if let Some((pictures, figure)) = outcome.pictures {
+        if let Err(e) = pictures.draw(&figure) {
+            eprintln!("error: {e} (the data was written to stdout first)");
+            code = 1;
+        }
     }
+    code
 }
 
-fn execute(command: Command) -> foadrc::Result<String> {
-    match command {
+fn execute(command: Command) -> foadrc::Result<Outcome> {
+    let text = match command {
+        Command::Bode(a) => return frequency::run_bode(a),
+        Command::Mse(a) => return frequency::run_mse(a),
+        Command::Simulate(a) => return simulate::run(a),
         Command::Derive(a) => derive::run(a),
         Command::Stability(a) => stability::run(a),
-        Command::Bode(a) => frequency::run_bode(a),
-        Command::Mse(a) => frequency::run_mse(a),
         Command::Audit(a) => audit::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => sweep::run_merge(a),
@@ -88,8 +138,8 @@ fn execute(command: Command) -> foadrc::Result<String> {
         Command::Tune(a) => tune::run(a),
         Command::Report(a) => report::run(a),
         Command::Figures(a) => figures::run(a),
-        Command::Simulate(a) => simulate::run(a),
-    }
+    };
+    text.map(Outcome::from)
 }
 
 #[cfg(test)]

@@ -10,9 +10,10 @@ pub struct Args {
     /// Output directory (README.md, report.json, figures/, sweeps/).
     #[arg(long, default_value = "reports")]
     out: PathBuf,
-    /// Directory of the sweep specs (*.toml) to run.
-    #[arg(long, default_value = "analysis")]
-    analysis: PathBuf,
+    /// Directory of the sweep specs (*.toml) to run (default: the paper's specs of analysis/,
+    /// compiled in, so the report runs from any directory).
+    #[arg(long)]
+    analysis: Option<PathBuf>,
     /// Resample every sweep axis to this many points (quick runs; default: the specs' grids).
     #[arg(long)]
     map_points: Option<usize>,

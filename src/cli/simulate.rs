@@ -1,11 +1,13 @@
 //! `foadrc simulate`: the sampled loop's step response, or the continuous loop's.
 
 use super::args::{
-    parse_controller, range_arg, to_json, OutputFormat, PictureArgs, PointArgs, JSON_CSV,
+    parse_controller, range_arg, to_json, OutputFormat, PictureArgs, PointArgs, ANY,
 };
 use clap::ValueEnum;
-use foadrc::analysis::simulate::{self, Disturbance, SimConfig, SimResult};
+use foadrc::analysis::simulate::{self, Disturbance, Metrics, SimConfig};
+use foadrc::format::number;
 use foadrc::math::fractional::FracMethod;
+use foadrc::output::contract;
 use foadrc::output::plot::{csv_string, Figure, Panel, Series};
 use foadrc::{Controller, Error, Result};
 use serde_json::json;
@@ -53,16 +55,25 @@ pub struct Args {
     /// The continuous-time closed loop alone (numerical inverse Laplace transform of Y/V), on the same grid.
     #[arg(long)]
     continuous: bool,
-    /// Output format: json (an object of arrays) or csv.
-    #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
-    format: OutputFormat,
+    /// Output format: text (a summary), json (the params echo, metrics and an object of arrays:
+    /// t, y, u, z1, z2, q_hat, f_true) or csv (the same series as columns). Default: text on a
+    /// terminal, json otherwise.
+    #[arg(long, value_enum)]
+    format: Option<OutputFormat>,
     #[command(flatten)]
     pictures: PictureArgs,
 }
 
 /// Run `simulate`.
-pub fn run(a: Args) -> Result<String> {
-    let format = a.format.require(JSON_CSV)?;
+pub fn run(a: Args) -> Result<super::Outcome> {
+    use std::io::IsTerminal;
+    let default = if std::io::stdout().is_terminal() {
+        OutputFormat::Text
+    } else {
+        OutputFormat::Json
+    };
+    let format = a.format.unwrap_or(default).require(ANY)?;
+    a.pictures.check()?;
     let (order, params) = a.point.resolve()?;
     let method = match a.method {
         MethodArg::Gl => FracMethod::Gl,
@@ -86,64 +97,193 @@ pub fn run(a: Args) -> Result<String> {
         reference: a.reference,
         disturbance: Disturbance::parse(&a.disturbance)?,
     };
-    if a.continuous {
-        return continuous(&cfg, format, &a.pictures);
-    }
-    let r = simulate::simulate(&cfg)?;
-    for note in &r.notes {
-        eprintln!("note: {note}");
-    }
-    a.pictures.draw(&sampled_figure(&cfg, &r))?;
-    match format {
-        OutputFormat::Json => to_json(&json!({
-            "t": r.t, "y": r.y, "u": r.u, "z1": r.z1, "z2": r.z2, "q_hat": r.q_hat,
-            "f_true": r.f_true, "metrics": r.metrics, "notes": r.notes,
-        })),
-        _ => {
-            let q = r.q_hat.clone().unwrap_or_else(|| vec![f64::NAN; r.t.len()]);
-            csv_string(
-                &["t", "y", "u", "z1", "z2", "q_hat", "f_true"],
-                &[&r.t, &r.y, &r.u, &r.z1, &r.z2, &q, &r.f_true],
-            )
-            .ok_or_else(|| Error::Numerical("CSV".into()))
-        }
-    }
-}
-
-fn continuous(cfg: &SimConfig, format: OutputFormat, pictures: &PictureArgs) -> Result<String> {
-    let t = cfg.time_grid()?;
-    let y = simulate::continuous_step(cfg.controller, cfg.mu, &cfg.params, cfg.reference, &t)?;
-    let m = simulate::metrics(&t, &y, cfg.reference);
-    let panel = Panel {
-        title: format!(
-            "{} continuous closed loop",
-            cfg.controller.name().to_uppercase()
-        ),
-        x_label: "t (s)".into(),
-        y_label: "y".into(),
-        series: vec![Series::new("y", t.clone(), y.clone())],
-        ..Panel::default()
+    let echo = contract::loop_params(
+        a.controller,
+        &order,
+        a.point.q_max(),
+        &params,
+        &[
+            ("fs", json!(cfg.fs)),
+            ("t_end", json!(cfg.t_end)),
+            ("method", json!(cfg.method)),
+            ("reference", json!(cfg.reference)),
+            ("disturbance", json!(a.disturbance)),
+            ("continuous", json!(a.continuous)),
+        ],
+    );
+    let run = if a.continuous {
+        continuous(&cfg)?
+    } else {
+        sampled(&cfg)?
     };
-    pictures.draw(&Figure {
-        panels: vec![panel],
-        width: 1000,
-        height: 520,
-    })?;
-    match format {
-        OutputFormat::Json => to_json(&json!({"t": t, "y": y, "metrics": m})),
-        _ => csv_string(&["t", "y"], &[&t, &y]).ok_or_else(|| Error::Numerical("CSV".into())),
+    let picture = figure(&cfg, &run, a.continuous);
+    let text = match format {
+        OutputFormat::Json => to_json(&contract::document(
+            echo,
+            &[
+                "t",
+                "fs",
+                "t_end",
+                "rise_time",
+                "settling_time",
+                "diverged_at",
+                "overshoot_percent",
+                "iae",
+                "itae",
+            ],
+            run.json(),
+        ))?,
+        OutputFormat::Csv => csv_string(
+            &["t", "y", "u", "z1", "z2", "q_hat", "f_true"],
+            &[
+                &run.t,
+                &run.y,
+                &run.u,
+                &run.z1,
+                &run.z2,
+                &run.q_hat,
+                &run.f_true,
+            ],
+        )
+        .ok_or_else(|| Error::Numerical("CSV".into()))?,
+        OutputFormat::Text => run.summary(&cfg, a.continuous),
+    };
+    Ok(super::Outcome::with_figure(text, a.pictures, picture))
+}
+
+/// A run's series (sampled or continuous) with what is said about it.
+struct Run {
+    t: Vec<f64>,
+    y: Vec<f64>,
+    u: Vec<f64>,
+    z1: Vec<f64>,
+    z2: Vec<f64>,
+    /// NaN where the loop has no `q_hat` (empty in CSV, null in JSON).
+    q_hat: Vec<f64>,
+    has_q_hat: bool,
+    f_true: Vec<f64>,
+    metrics: Metrics,
+    withheld: Option<String>,
+    diverged_at: Option<f64>,
+    notes: Vec<String>,
+}
+
+impl Run {
+    fn json(&self) -> serde_json::Value {
+        let q = self.has_q_hat.then_some(&self.q_hat);
+        json!({
+            "diverged": self.diverged_at.is_some(),
+            "diverged_at": self.diverged_at,
+            "metrics": if self.withheld.is_some() { serde_json::Value::Null } else { json!(self.metrics) },
+            "metrics_withheld": self.withheld,
+            "notes": self.notes,
+            "t": self.t, "y": self.y, "u": self.u, "z1": self.z1, "z2": self.z2,
+            "q_hat": q, "f_true": self.f_true,
+        })
+    }
+
+    fn summary(&self, cfg: &SimConfig, continuous: bool) -> String {
+        let mut s = format!(
+            "{} {} step response, {} samples to {} s ({})\n",
+            cfg.controller.name().to_uppercase(),
+            if continuous { "continuous" } else { "sampled" },
+            self.t.len(),
+            cfg.t_end,
+            if continuous {
+                "inverse Laplace transform".to_string()
+            } else {
+                format!("{} Hz, {:?}", cfg.fs, cfg.method)
+            }
+        );
+        match &self.withheld {
+            Some(why) => s.push_str(&format!("metrics withheld: {why}\n")),
+            None => {
+                let m = &self.metrics;
+                let opt = |v: Option<f64>| {
+                    v.map(|x| format!("{} s", number(x)))
+                        .unwrap_or_else(|| "not reached".into())
+                };
+                s.push_str(&format!(
+                    "rise time (10-90 %) {}, settling time (2 %) {}, overshoot {} %, steady-state error {}, IAE {}, ITAE {}\n",
+                    opt(m.rise_time), opt(m.settling_time), number(m.overshoot_percent),
+                    number(m.steady_state_error), number(m.iae), number(m.itae)
+                ));
+            }
+        }
+        for n in &self.notes {
+            s.push_str(&format!("note: {n}\n"));
+        }
+        s.push_str("(--format json or csv for the series)\n");
+        s
     }
 }
 
-fn sampled_figure(cfg: &SimConfig, r: &SimResult) -> Figure {
+fn sampled(cfg: &SimConfig) -> Result<Run> {
+    let r = simulate::simulate(cfg)?;
+    let has_q_hat = r.q_hat.is_some();
+    Ok(Run {
+        withheld: r.metrics_withheld(),
+        q_hat: r.q_hat.clone().unwrap_or_else(|| vec![f64::NAN; r.t.len()]),
+        has_q_hat,
+        diverged_at: r.diverged_at,
+        t: r.t,
+        y: r.y,
+        u: r.u,
+        z1: r.z1,
+        z2: r.z2,
+        f_true: r.f_true,
+        metrics: r.metrics,
+        notes: r.notes,
+    })
+}
+
+fn continuous(cfg: &SimConfig) -> Result<Run> {
+    let t = cfg.time_grid()?;
+    let r = simulate::continuous_response(cfg.controller, cfg.mu, &cfg.params, cfg.reference, &t)?;
+    let metrics = simulate::metrics(&t, &r.y, cfg.reference);
+    let rep = foadrc::analysis::stability::analyze(
+        cfg.controller,
+        foadrc::Order::from_f64(cfg.mu, 100)?,
+        &cfg.params,
+    )?;
+    let unstable = rep.verdict == foadrc::analysis::stability::Verdict::Unstable;
+    let mut notes = vec!["continuous closed loop: every series by inverse Laplace transform of its transfer function from v; no disturbance".to_string()];
+    if !matches!(cfg.disturbance, Disturbance::None) {
+        notes.push("--disturbance is ignored by --continuous".into());
+    }
+    let has_q_hat = r.q_hat.is_some();
+    Ok(Run {
+        withheld: unstable.then(|| "the continuous loop is unstable".to_string()),
+        q_hat: r.q_hat.unwrap_or_else(|| vec![f64::NAN; t.len()]),
+        has_q_hat,
+        diverged_at: None,
+        y: r.y,
+        u: r.u,
+        z1: r.z1,
+        z2: r.z2,
+        f_true: r.f_true,
+        t,
+        metrics,
+        notes,
+    })
+}
+
+fn figure(cfg: &SimConfig, r: &Run, continuous: bool) -> Figure {
     let clamped = |v: &[f64], limit: f64| v.iter().map(|x| x.clamp(-limit, limit)).collect();
     let ypanel = Panel {
-        title: format!(
-            "{} step response, {} Hz, {:?}",
-            cfg.controller.name().to_uppercase(),
-            cfg.fs,
-            cfg.method
-        ),
+        title: if continuous {
+            format!(
+                "{} continuous closed loop",
+                cfg.controller.name().to_uppercase()
+            )
+        } else {
+            format!(
+                "{} step response, {} Hz, {:?}",
+                cfg.controller.name().to_uppercase(),
+                cfg.fs,
+                cfg.method
+            )
+        },
         x_label: "t (s)".into(),
         y_label: "y".into(),
         series: vec![Series::new("y", r.t.clone(), clamped(&r.y, 1e3))],

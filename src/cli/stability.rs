@@ -5,8 +5,8 @@ use clap::ValueEnum;
 use foadrc::analysis::stability::{self, StabilityReport};
 use foadrc::math::roots::Method;
 use foadrc::output::contract;
-use serde_json::json;
 use foadrc::{CharPoly, Controller, Result};
+use serde_json::json;
 use std::fmt::Write;
 
 /// Root finder choice on the command line.

@@ -28,6 +28,9 @@ pub struct Args {
     /// Keep the chunks already in --out and compute only the missing ones.
     #[arg(long)]
     resume: bool,
+    /// Remove the files of an earlier run in --out first (without it they are refused).
+    #[arg(long)]
+    force: bool,
     /// Compute only shard i of n (0-based, i/n); default from SLURM_ARRAY_TASK_ID/COUNT if set.
     #[arg(long)]
     shard: Option<String>,
@@ -78,6 +81,7 @@ pub fn run(a: Args) -> Result<String> {
         out_dir: a.out.clone(),
         shard,
         resume: a.resume,
+        force: a.force,
         threads: a.threads,
         progress: !a.quiet,
         max_chunks: None,

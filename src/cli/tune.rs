@@ -3,8 +3,8 @@
 use super::args::{parse_controller, range_arg, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use foadrc::output::contract;
 use foadrc::sweep::{self, Base, TuneResult, UncertaintyBox};
-use serde_json::json;
 use foadrc::{Controller, Result};
+use serde_json::json;
 
 /// Flags of `tune`.
 #[derive(Debug, clap::Args)]
@@ -67,7 +67,11 @@ pub fn run(a: Args) -> Result<String> {
             )?;
             let payload = serde_json::to_value(&t)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
-            to_json(&contract::document(echo, &["omega_o", "margin", "margin_s"], payload))
+            to_json(&contract::document(
+                echo,
+                &["omega_o", "margin", "margin_s"],
+                payload,
+            ))
         }
         _ => Ok(text(&t)),
     }

@@ -2,10 +2,10 @@
 //! input that produced it, a `units` object for the quantities it holds, then the payload. The
 //! same quantity has the same name in every command and format.
 
+pub use crate::format::{units, UNITS};
 use crate::math::order::Order;
 use crate::model::{Controller, Params};
 use crate::sweep::Base;
-pub use crate::format::{units, UNITS};
 use serde_json::{json, Map, Value};
 
 /// `omega_o` when the gains are the bandwidth parametrisation `beta1 = 2 omega_o`,
@@ -95,8 +95,20 @@ mod tests {
             &[("fs", json!(8000.0))],
         );
         for key in [
-            "controller", "mu", "p", "q", "mu_error", "q_max", "a0", "b0", "b", "K", "omega_o",
-            "beta1", "beta2", "fs",
+            "controller",
+            "mu",
+            "p",
+            "q",
+            "mu_error",
+            "q_max",
+            "a0",
+            "b0",
+            "b",
+            "K",
+            "omega_o",
+            "beta1",
+            "beta2",
+            "fs",
         ] {
             assert!(v.get(key).is_some(), "{key}");
         }

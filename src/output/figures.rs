@@ -9,7 +9,7 @@ use crate::output::plot::{write_csv, Drawable, Figure, HeatMap, Panel, Series, S
 use crate::paper::figures::{
     self as data, BodeFigure, FrequencyFigure, Locus, MseFigure, TimeFigureData,
 };
-use crate::sweep::{SweepSpec, SweepTable};
+use crate::sweep::{Param, SweepSpec, SweepTable};
 use serde::Serialize;
 use std::path::Path;
 
@@ -180,7 +180,14 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
     };
     let controllers = table.controllers()?;
     let verdicts = table.texts("verdict").map_err(need)?;
-    let margins = table.floats("margin").map_err(need)?;
+    // Over mu the w-margin shrinks with q: colour by the s-plane margin q x margin there.
+    let over_mu = spec.axes.iter().any(|a| a.param == Param::Mu);
+    let (column, what) = if over_mu && table.floats("margin_s").is_ok() {
+        ("margin_s", "s-plane margin q (min|arg w| - pi/(2q))")
+    } else {
+        ("margin", "stability margin min|arg w| - pi/(2q)")
+    };
+    let margins = table.floats(column).map_err(need)?;
     let ys_all = spec.axes[0].values()?;
     let xs_all = spec.axes[1].values()?;
     let n = xs_all.len() * ys_all.len();
@@ -227,14 +234,14 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             .collect();
         let scale = z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         let title = format!(
-            "{}: stability margin min|arg w| - pi/(2q) over {yname} and {xname}",
+            "{}: {what} over {yname} and {xname}",
             c.name().to_uppercase()
         );
         let map = HeatMap {
             title: title.clone(),
             z,
             scale,
-            z_label: "margin (rad)".into(),
+            z_label: format!("{column} (rad)"),
             boundaries: vec![("stability boundary".into(), stable.clone())],
             width: 1000,
             ..frame.clone()

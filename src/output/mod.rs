@@ -1,7 +1,7 @@
 //! Edges (layer 6): plots ([`plot`]: PNG/SVG through plotters, CSV columns) and the drawing of
 //! the paper's figures and the sweep maps from computed data ([`figures`]).
 
+pub mod contract;
 pub mod figures;
 pub mod plot;
 pub mod sweep_dir;
-pub mod contract;

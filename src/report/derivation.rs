@@ -30,6 +30,8 @@ pub struct RootSummary {
     pub verdict: Verdict,
     /// Margin `min |arg w| - pi/(2q)` (rad).
     pub margin: Option<f64>,
+    /// The same in the s plane, `q * margin` (rad).
+    pub margin_s: Option<f64>,
     /// Roots in the sector: eigenvalues / argument principle.
     pub unstable_count_eig: u32,
     /// From the argument principle.
@@ -103,6 +105,7 @@ fn summarize(rep: &StabilityReport, poly: &SparsePoly) -> RootSummary {
         degree: rep.degree,
         verdict: rep.verdict,
         margin: rep.margin,
+        margin_s: rep.margin_s,
         unstable_count_eig: rep.unstable_count_eig,
         unstable_count_winding: rep.unstable_count_winding,
         certified: rep.certified,

@@ -103,27 +103,53 @@ pub(super) struct LoadedSpec {
     spec: SweepSpec,
 }
 
+/// The paper's sweep specs (`analysis/*.toml`), compiled in: `foadrc report` runs them from
+/// any directory; `--analysis DIR` runs another set.
+pub const BUNDLED_SPECS: [(&str, &str); 3] = [
+    ("gain_map", include_str!("../../analysis/gain_map.toml")),
+    ("order_map", include_str!("../../analysis/order_map.toml")),
+    (
+        "unstable_plant_b_map",
+        include_str!("../../analysis/unstable_plant_b_map.toml"),
+    ),
+];
+
 /// Read and check every spec before any work starts, so a bad file fails the run at once.
 pub(super) fn load_specs(opts: &ReportOptions) -> Result<Vec<LoadedSpec>> {
-    let dir = &opts.analysis_dir;
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| Error::io(dir, e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    paths.sort();
+    let sources: Vec<(String, String, String)> = match &opts.analysis_dir {
+        None => BUNDLED_SPECS
+            .iter()
+            .map(|(name, text)| {
+                let file = format!("analysis/{name}.toml (bundled)");
+                (name.to_string(), file, text.to_string())
+            })
+            .collect(),
+        Some(dir) => {
+            let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+                .map_err(|e| Error::io(dir, e))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            paths.sort();
+            let mut out = Vec::new();
+            for path in paths {
+                let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+                let name = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                out.push((name, path.display().to_string(), text));
+            }
+            out
+        }
+    };
     let mut out = Vec::new();
-    for path in paths {
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-        let mut spec = SweepSpec::from_toml(&text, &path.display().to_string())?;
+    for (name, file, text) in sources {
+        let mut spec = SweepSpec::from_toml(&text, &file)?;
         if let Some(n) = opts.map_points {
             spec.axes = spec.axes.iter().map(|a| resample(a, n)).collect();
         }
         spec.validate()?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
         out.push(LoadedSpec { name, text, spec });
     }
     Ok(out)
@@ -255,4 +281,35 @@ pub(super) fn boundary_lines(samples: usize) -> Result<Vec<BoundaryLine>> {
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_specs_are_the_repository_s_and_parse() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("analysis");
+        for (name, text) in BUNDLED_SPECS {
+            let on_disk = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
+            assert_eq!(on_disk, text, "{name}");
+        }
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".toml"))
+            .collect();
+        files.sort();
+        let bundled: Vec<String> = BUNDLED_SPECS
+            .iter()
+            .map(|(n, _)| format!("{n}.toml"))
+            .collect();
+        assert_eq!(
+            files, bundled,
+            "a spec in analysis/ that the binary does not bundle"
+        );
+        let opts = ReportOptions::new("unused");
+        assert_eq!(load_specs(&opts).unwrap().len(), 3);
+    }
 }

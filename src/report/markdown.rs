@@ -5,9 +5,11 @@ use super::verification::{
 };
 use super::{ClaimStatus, Report};
 use crate::analysis::simulate::SimConfig;
+use crate::format::number;
 use crate::model::Controller;
 use crate::model::PAPER;
 use crate::output::figures::FigureFiles;
+use crate::output::plot::round_significant;
 use crate::paper::audit::{audit_frequencies, AGREE_TOL, AUDIT_SETS};
 use crate::paper::cases::FIGURE_BAND;
 use crate::paper::figures::NYQUIST_8KHZ;
@@ -169,15 +171,16 @@ fn roots(o: &mut String, r: &Report) {
     if let Some(f) = find(r, "fig10") {
         figure(o, f);
     }
-    o.push_str("| controller | degree | verdict | margin (rad) | in sector: eigenvalues / argument principle | certified | largest disc radius | largest relative residual | dominant pole s | poles on the principal sheet |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    o.push_str("| controller | degree | verdict | margin in w (rad) | margin in s = q x margin (rad) | in sector: eigenvalues / argument principle | certified | largest disc radius | largest relative residual | dominant pole s | poles on the principal sheet |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for s in &r.paper_roots {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {} / {} | {} | {:.2e} | {:.2e} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} / {} | {} | {:.2e} | {:.2e} | {} | {} |",
             s.controller.name().to_uppercase(),
             s.degree,
             s.verdict,
             opt(s.margin, |m| format!("{m:+.6}")),
+            opt(s.margin_s, |m| format!("{m:+.6}")),
             s.unstable_count_eig,
             s.unstable_count_winding
                 .map(|n| n.to_string())
@@ -335,7 +338,7 @@ fn maps(o: &mut String, r: &Report) {
             figure(o, f);
         }
     }
-    let _ = write!(o, "### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to {BOUNDARY_RTOL:.0e} relative (`foadrc boundary`).\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
+    let _ = write!(o, "### Critical values along one parameter\n\nEvery change between stable and not stable in the range, bisected to {BOUNDARY_RTOL:.0e} relative (`foadrc boundary`) and printed with the digits the bracket resolves; along `mu` the verdict is a function of `p/q` (`q <= 100`), so the bracket is two neighbouring orders.\n\n| controller | at | parameter | range | critical values (verdict below -> above) |\n|---|---|---|---|---|\n");
     for b in &r.boundaries {
         let crossings = if b.crossings.is_empty() {
             format!("none: {} over the whole range", b.verdict_at_start)
@@ -343,10 +346,13 @@ fn maps(o: &mut String, r: &Report) {
             b.crossings
                 .iter()
                 .map(|c| {
-                    format!(
-                        "{:.9e} ({} -> {})",
-                        c.critical, c.verdict_below, c.verdict_above
-                    )
+                    // As many digits as the bracket resolves (along mu: two neighbouring p/q).
+                    let at = number(round_significant(c.critical, c.digits() as i32));
+                    let orders = match (&c.lower_order, &c.upper_order) {
+                        (Some(lo), Some(hi)) => format!(", between orders {lo} and {hi}"),
+                        _ => String::new(),
+                    };
+                    format!("{at} ({} -> {}{orders})", c.verdict_below, c.verdict_above)
                 })
                 .collect::<Vec<_>>()
                 .join("; ")

@@ -45,8 +45,9 @@ pub use verification::{CountCheck, ObserverGrid, PlantCheck};
 pub struct ReportOptions {
     /// Output directory (created if missing).
     pub out: PathBuf,
-    /// Directory of the sweep specs (`*.toml`, run in file-name order).
-    pub analysis_dir: PathBuf,
+    /// Directory of the sweep specs (`*.toml`, run in file-name order); `None`: the paper's
+    /// specs compiled into the binary (the repository's `analysis/`).
+    pub analysis_dir: Option<PathBuf>,
     /// `None`: the specs' own grids. `Some(n)`: every sweep axis resampled to `n` points over
     /// the same range (for quick runs and CI).
     pub map_points: Option<usize>,
@@ -61,7 +62,7 @@ impl ReportOptions {
     pub fn new(out: impl Into<PathBuf>) -> ReportOptions {
         ReportOptions {
             out: out.into(),
-            analysis_dir: PathBuf::from("analysis"),
+            analysis_dir: None,
             map_points: None,
             boundary_samples: 400,
             progress: false,

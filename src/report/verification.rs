@@ -7,6 +7,7 @@ use crate::analysis::simulate::{
 };
 use crate::analysis::stability::{analyze_polynomial, analyze_with, Verdict};
 use crate::error::Result;
+use crate::format::number;
 use crate::math::grid::log_space;
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
@@ -67,9 +68,9 @@ pub struct CountCheck {
 }
 
 pub(super) fn write_metrics_csv(path: &Path, metrics: &[CurveMetrics]) -> Result<()> {
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let opt = |v: Option<f64>| v.map(number).unwrap_or_default();
     let mut csv = String::from(
-        "figure,curve,rise_time_s,settling_time_s,overshoot_percent,steady_state_error,iae,itae,peak_abs\n",
+        "figure,curve,rise_time,settling_time,overshoot_percent,steady_state_error,iae,itae,peak_abs\n",
     );
     for m in metrics {
         csv.push_str(&format!(
@@ -78,11 +79,11 @@ pub(super) fn write_metrics_csv(path: &Path, metrics: &[CurveMetrics]) -> Result
             m.label.replace('"', "'"),
             opt(m.metrics.rise_time),
             opt(m.metrics.settling_time),
-            m.metrics.overshoot_percent,
-            m.metrics.steady_state_error,
-            m.metrics.iae,
-            m.metrics.itae,
-            m.metrics.peak_abs
+            number(m.metrics.overshoot_percent),
+            number(m.metrics.steady_state_error),
+            number(m.metrics.iae),
+            number(m.metrics.itae),
+            number(m.metrics.peak_abs)
         ));
     }
     write_atomic(path, &csv)

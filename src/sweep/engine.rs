@@ -240,6 +240,8 @@ pub struct RunOptions {
     pub shard: Shard,
     /// Skip chunks already on disk (they must belong to the same spec).
     pub resume: bool,
+    /// Remove the files of an earlier run in `out_dir` first (else they are an error).
+    pub force: bool,
     /// Threads (`0`: all cores).
     pub threads: usize,
     /// Show a progress bar on stderr.
@@ -256,6 +258,13 @@ impl RunOptions {
                 "shard",
                 format!("{}/{}", self.shard.index, self.shard.count),
                 "a sharded sweep needs --out DIR (merge the shard directories afterwards)",
+            ));
+        }
+        if self.resume && self.force {
+            return Err(Error::invalid(
+                "force",
+                "--force with --resume",
+                "one of them: --resume continues a run, --force starts over",
             ));
         }
         if self.out_dir.is_none() && self.resume {
@@ -275,6 +284,7 @@ impl Default for RunOptions {
             out_dir: None,
             shard: Shard::ALL,
             resume: false,
+            force: false,
             threads: 0,
             progress: false,
             max_chunks: None,
@@ -321,7 +331,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
     let plan = Plan::new(spec)?;
     let chunks = spec.chunk_count();
     if let Some(dir) = &opts.out_dir {
-        prepare_dir(dir, spec, opts.resume)?;
+        prepare_dir(dir, spec, opts.resume, opts.force)?;
     }
     let owned: Vec<u64> = (0..chunks).filter(|&c| opts.shard.owns(c)).collect();
     let (done, pending): (Vec<u64>, Vec<u64>) = owned

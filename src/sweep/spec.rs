@@ -20,6 +20,21 @@ pub enum Spacing {
     Values(Vec<f64>),
 }
 
+/// A lin-grid value rounded to the decimals its step resolves (9 digits below the step's
+/// leading digit), so `K = 50` reads `50`, not `49.99999999999999`, and `-0.3 + 0.6 / 2` is 0.
+fn tidy_lin(x: f64, step: f64) -> f64 {
+    if step == 0.0 || !step.is_finite() {
+        return x;
+    }
+    let decimals = (9 - step.log10().floor() as i64).clamp(0, 17) as usize;
+    format!("{x:.decimals$}").parse().unwrap_or(x)
+}
+
+/// A log-grid value rounded to 12 significant digits (the grid's own rounding is ~1e-15).
+fn tidy_log(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
 /// One axis of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
@@ -99,9 +114,11 @@ impl Axis {
                     ));
                 }
                 if log {
-                    log_space(*a, *b, *n)
+                    log_space(*a, *b, *n).into_iter().map(tidy_log).collect()
                 } else {
-                    lin_space(*a, *b, *n)
+                    let step = (b - a).abs() / (*n).max(2).saturating_sub(1) as f64;
+                    let v = lin_space(*a, *b, *n);
+                    v.into_iter().map(|x| tidy_lin(x, step)).collect()
                 }
             }
             Spacing::Values(v) => {
@@ -399,6 +416,27 @@ impl SweepSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grid_values_carry_the_precision_they_have() {
+        let k = Axis::parse("K=lin:0:100:11").unwrap().values().unwrap();
+        let decades: Vec<f64> = (0..=10).map(|i| 10.0 * i as f64).collect();
+        assert_eq!(k, decades); // 0.3 * 100 = 30.000000000000004 untidied
+        let k = Axis::parse("K=lin:1:1000:500").unwrap().values().unwrap();
+        assert!(k.iter().all(|x| format!("{x}").len() <= 14), "{k:?}");
+        let z = Axis::parse("a0=lin:-0.3:0.3:3").unwrap().values().unwrap();
+        assert_eq!(z, [-0.3, 0.0, 0.3]);
+        let mu = Axis::parse("mu=lin:0.05:0.95:91")
+            .unwrap()
+            .values()
+            .unwrap();
+        assert_eq!((mu[2], mu[50]), (0.07, 0.55));
+        let w = Axis::parse("omega_o=log:1:1e4:5")
+            .unwrap()
+            .values()
+            .unwrap();
+        assert_eq!(w, [1.0, 10.0, 100.0, 1000.0, 10000.0]);
+    }
 
     #[test]
     fn axes_parse_and_name_their_errors() {

@@ -27,28 +27,66 @@ fn spec_json(spec: &SweepSpec) -> String {
     serde_json::to_string_pretty(spec).unwrap_or_default() + "\n"
 }
 
-pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool) -> Result<()> {
-    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| Error::io(dir, e))?;
-    let spec_path = dir.join("spec.json");
-    let wanted = spec_json(spec);
-    match std::fs::read_to_string(&spec_path) {
-        Ok(existing) if existing == wanted => Ok(()),
-        Ok(_) if resume => Err(Error::io(
-            &spec_path,
-            "--resume: this directory holds a different sweep (spec.json differs)",
-        )),
-        Ok(_) | Err(_) => {
-            if !resume {
-                // A fresh run: drop chunks of any earlier sweep in this directory.
-                if let Ok(entries) = std::fs::read_dir(dir.join("chunks")) {
-                    for e in entries.flatten() {
-                        let _ = std::fs::remove_file(e.path());
-                    }
-                }
-            }
-            write_atomic(&spec_path, &wanted)
+/// The files of a sweep run in `dir`: `spec.json`, the chunks, the tables, the maps.
+fn run_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for name in ["spec.json", "sweep.csv", "sweep.json"] {
+        let p = dir.join(name);
+        if p.exists() {
+            out.push(p);
         }
     }
+    for sub in [dir.to_path_buf(), dir.join("chunks")] {
+        if let Ok(entries) = std::fs::read_dir(&sub) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                let ours = (sub != dir && name.starts_with("chunk-"))
+                    || (name.starts_with("map_")
+                        && (name.ends_with(".png") || name.ends_with(".svg")));
+                if ours {
+                    out.push(e.path());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Make `dir` ready for `spec`. A directory holding an earlier run's files is refused unless
+/// `resume` (continue it: the spec must be the same) or `force` (its files are removed first),
+/// so the files of two runs never stand side by side.
+pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: bool) -> Result<()> {
+    let spec_path = dir.join("spec.json");
+    let wanted = spec_json(spec);
+    let earlier = run_files(dir);
+    if force {
+        for p in &earlier {
+            std::fs::remove_file(p).map_err(|e| Error::io(p, e))?;
+        }
+    } else if resume {
+        if let Ok(existing) = std::fs::read_to_string(&spec_path) {
+            if existing != wanted {
+                return Err(Error::io(
+                    &spec_path,
+                    "--resume: this directory holds a different sweep (spec.json differs)",
+                ));
+            }
+        }
+    } else if !earlier.is_empty() {
+        let chunks = earlier
+            .iter()
+            .filter(|p| p.parent().is_some_and(|d| d.ends_with("chunks")))
+            .count();
+        return Err(Error::io(
+            dir,
+            format!(
+                "holds the files of an earlier run ({} files, {chunks} of them chunks): --resume to continue it, --force to remove them and start over, or another --out",
+                earlier.len()
+            ),
+        ));
+    }
+    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| Error::io(dir, e))?;
+    write_atomic(&spec_path, &wanted)
 }
 
 /// Is chunk `c` on disk with the right number of rows, starting at the right index?

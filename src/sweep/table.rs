@@ -1,8 +1,8 @@
 //! The sweep table as data: the CSV a run writes, parsed once into typed columns that the maps,
 //! the report and the JSON writer read.
 
-use crate::error::{Error, Result};
 use super::spec::SweepSpec;
+use crate::error::{Error, Result};
 use crate::model::Controller;
 
 /// One typed column.

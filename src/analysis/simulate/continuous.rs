@@ -5,8 +5,9 @@ use crate::analysis::stability;
 use crate::error::Result;
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
-use crate::model::{Controller, Params};
+use crate::model::{closed_loop, Controller, Params, Signal, TransferFunction};
 use num_complex::Complex64 as C;
+use serde::Serialize;
 
 /// The continuous-time closed-loop step response `y(t) = L^-1[T(s) v / s]` with `T = Y/V`
 /// derived from the block equations, by parabolic-contour inversion with the principal-sheet
@@ -21,16 +22,34 @@ pub fn continuous_step(
 ) -> Result<Vec<f64>> {
     let order = Order::from_f64(mu, 100)?;
     let rep = stability::analyze(controller, order, params)?;
-    let tf = CompiledTf::new(
-        &transfer_function(controller, Object::ClosedLoop)?,
-        order.value(),
-        params,
-    );
     let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
-    let f = |s: C| tf.at_complex(s) * reference / s;
+    let tf = transfer_function(controller, Object::ClosedLoop)?;
+    invert_step(&tf, order.value(), params, &poles, reference, times, false)
+}
+
+/// `L^-1[T(s) v / s]` (or `L^-1[T(s) v]`, the derivative, with `derivative`) at `times`, with
+/// the loop's principal-sheet poles removed first; 0 at `t <= 0`.
+fn invert_step(
+    tf: &TransferFunction,
+    mu: f64,
+    params: &Params,
+    poles: &[C],
+    reference: f64,
+    times: &[f64],
+    derivative: bool,
+) -> Result<Vec<f64>> {
+    let tf = CompiledTf::new(tf, mu, params);
+    let f = |s: C| {
+        let v = tf.at_complex(s) * reference;
+        if derivative {
+            v
+        } else {
+            v / s
+        }
+    };
     let mut out = invert_with_poles(
         f,
-        &poles,
+        poles,
         &times.iter().map(|&t| t.max(1e-300)).collect::<Vec<_>>(),
     )?;
     for (o, &t) in out.iter_mut().zip(times) {
@@ -39,4 +58,101 @@ pub fn continuous_step(
         }
     }
     Ok(out)
+}
+
+/// Every series of the continuous loop's step response, named as in the sampled run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContinuousResult {
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// Plant output.
+    pub y: Vec<f64>,
+    /// Plant input.
+    pub u: Vec<f64>,
+    /// Observer state `z1`.
+    pub z1: Vec<f64>,
+    /// Observer state `z2`.
+    pub z2: Vec<f64>,
+    /// IFESO's `q_hat` (IFADRC only).
+    pub q_hat: Option<Vec<f64>>,
+    /// True total disturbance as in the sampled run: `y' - b u` (IADRC) or
+    /// `-a0 y + (b0 - b) u` (FADRC, IFADRC; no external disturbance here).
+    pub f_true: Vec<f64>,
+}
+
+/// The continuous closed loop's response to a reference step `v`: every signal of the loop by
+/// inverse Laplace transform of its transfer function from `v` (derived by Cramer's rule).
+pub fn continuous_response(
+    controller: Controller,
+    mu: f64,
+    params: &Params,
+    reference: f64,
+    times: &[f64],
+) -> Result<ContinuousResult> {
+    let order = Order::from_f64(mu, 100)?;
+    let rep = stability::analyze(controller, order, params)?;
+    let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
+    let sys = closed_loop(controller);
+    let signal = |to: Signal, derivative: bool| -> Result<Vec<f64>> {
+        let tf = sys.transfer(Signal::V, to)?;
+        invert_step(
+            &tf,
+            order.value(),
+            params,
+            &poles,
+            reference,
+            times,
+            derivative,
+        )
+    };
+    let (y, u) = (signal(Signal::Y, false)?, signal(Signal::U, false)?);
+    let f_true = match controller {
+        Controller::Iadrc => {
+            let ydot = signal(Signal::Y, true)?;
+            ydot.iter().zip(&u).map(|(d, u)| d - params.b * u).collect()
+        }
+        _ => y
+            .iter()
+            .zip(&u)
+            .map(|(y, u)| -params.a0 * y + (params.b0 - params.b) * u)
+            .collect(),
+    };
+    Ok(ContinuousResult {
+        t: times.to_vec(),
+        z1: signal(Signal::Z1, false)?,
+        z2: signal(Signal::Z2, false)?,
+        q_hat: match controller {
+            Controller::Ifadrc => Some(signal(Signal::QHAT, false)?),
+            _ => None,
+        },
+        y,
+        u,
+        f_true,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_series_agrees_with_the_loop_equations() {
+        // IADRC at the paper's parameters: at the end the loop has settled, y -> v, and the
+        // proportional law gives u0 = K (v - z1), u = (u0 - z2) / b.
+        let p = Params::paper();
+        let t: Vec<f64> = (1..=40).map(|k| k as f64 * 0.005).collect();
+        let r = continuous_response(Controller::Iadrc, 0.8, &p, 1.0, &t).unwrap();
+        let y_only = continuous_step(Controller::Iadrc, 0.8, &p, 1.0, &t).unwrap();
+        for (i, y) in y_only.iter().enumerate() {
+            assert!((r.y[i] - y).abs() < 1e-12);
+            let u = (p.k * (1.0 - r.z1[i]) - r.z2[i]) / p.b;
+            assert!(
+                (u - r.u[i]).abs() < 1e-6 * (1.0 + u.abs()),
+                "{i}: {u} {}",
+                r.u[i]
+            );
+        }
+        assert!((r.y[39] - 1.0).abs() < 0.02);
+        assert!(r.q_hat.is_none());
+    }
 }

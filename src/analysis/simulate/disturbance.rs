@@ -114,6 +114,17 @@ impl Disturbance {
         }
     }
 
+    /// The largest `|w|` the disturbance reaches.
+    pub fn max_abs(&self) -> f64 {
+        match self {
+            Disturbance::None => 0.0,
+            Disturbance::Step { amplitude, .. } | Disturbance::Sine { amplitude, .. } => {
+                amplitude.abs()
+            }
+            Disturbance::Series(v) => v.iter().fold(0.0, |m, x| m.max(x.abs())),
+        }
+    }
+
     pub(super) fn at(&self, n: usize, t: f64) -> f64 {
         match self {
             Disturbance::None => 0.0,

@@ -23,19 +23,25 @@ mod limits;
 mod metrics;
 mod plant;
 
-pub use continuous::continuous_step;
+pub use continuous::{continuous_response, continuous_step, ContinuousResult};
 pub use disturbance::Disturbance;
 pub use limits::{sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, Metrics};
 pub use plant::plant_step;
 
+use crate::analysis::stability::{self, Verdict};
 use crate::error::{Error, Result};
 use crate::math::convolution::run_online;
 use crate::math::fractional::{gl_weights, FracMethod};
+use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::model::{Controller, Params};
 use laws::{DiscreteLaw, LawOutput};
 use plant::PlantKernel;
 use serde::Serialize;
+
+/// A run has diverged once `|y| > DIVERGENCE_BOUND (|v| + max |w|)` (or, with neither a
+/// reference nor a disturbance, `|y| > DIVERGENCE_BOUND`).
+pub const DIVERGENCE_BOUND: f64 = 1e3;
 
 /// Most samples one simulation may take (memory ~ 15 doubles per sample).
 pub const MAX_SAMPLES: usize = 20_000_000;
@@ -140,8 +146,13 @@ pub struct SimResult {
     /// True total disturbance: `-a0 y + (b0 - b) u + w` (FADRC, IFADRC) or `y' - b u` (IADRC,
     /// with `y'` by backward difference).
     pub f_true: Vec<f64>,
-    /// Step-response metrics.
+    /// Step-response metrics of the run as it is (see [`SimResult::metrics_withheld`]).
     pub metrics: Metrics,
+    /// When the run diverged: the first time `|y|` exceeded [`DIVERGENCE_BOUND`] times the
+    /// reference plus the largest disturbance, or a value stopped being finite.
+    pub diverged_at: Option<f64>,
+    /// The continuous loop's verdict at these parameters (`None` if it could not be analysed).
+    pub continuous_verdict: Option<Verdict>,
     /// Remarks (e.g. an unstable plant's growing kernel).
     pub notes: Vec<String>,
 }
@@ -178,6 +189,11 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
     let mut y_prev = 0.0;
     let mut mode = 0.0;
     let mut bad: Option<usize> = None;
+    let scale = match v.abs() + cfg.disturbance.max_abs() {
+        0.0 => 1.0,
+        s => s,
+    };
+    let mut diverged: Option<usize> = None;
     run_online(n, &kernels, |k, past, x| {
         let t = k as f64 * dt;
         let y = past[0] + mode;
@@ -185,6 +201,9 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         let LawOutput { u, z1, z2, q_hat } = law.step(k, y, past, x);
         if !(u.is_finite() && y.is_finite()) && bad.is_none() {
             bad = Some(k);
+        }
+        if diverged.is_none() && !(y.abs() <= DIVERGENCE_BOUND * scale && u.is_finite()) {
+            diverged = Some(k);
         }
         out.y[k] = y;
         out.u[k] = u;
@@ -202,12 +221,22 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         x[0] = if u.is_finite() { p.b0 * u + w } else { 0.0 };
         mode = plant.advance_mode(mode, x[0]);
     });
-    if let Some(k) = bad {
+    if let Some(k) = diverged {
         notes.push(format!(
-            "the loop diverged: non-finite values from t = {:.6} s on",
+            "the loop diverged: |y| exceeded {DIVERGENCE_BOUND:e} (|v| + max |w|) at t = {:.6} s",
             k as f64 * dt
         ));
     }
+    if let Some(k) = bad {
+        notes.push(format!(
+            "non-finite values from t = {:.6} s on",
+            k as f64 * dt
+        ));
+    }
+    let continuous_verdict = Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
+        .and_then(|o| stability::analyze(controller, o, &p))
+        .ok()
+        .map(|r| r.verdict);
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
     Ok(SimResult {
@@ -220,8 +249,24 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         q_hat: (controller == Controller::Ifadrc).then_some(out.q_hat),
         f_true: out.f_true,
         metrics: m,
+        diverged_at: diverged.map(|k| k as f64 * dt),
+        continuous_verdict,
         notes,
     })
+}
+
+impl SimResult {
+    /// Why the step-response metrics do not describe a step response, if they do not: the
+    /// run diverged, or the continuous loop is unstable (a finite horizon can hide growth).
+    pub fn metrics_withheld(&self) -> Option<String> {
+        if let Some(t) = self.diverged_at {
+            return Some(format!("the sampled loop diverged at t = {t:.6} s"));
+        }
+        match self.continuous_verdict {
+            Some(Verdict::Unstable) => Some("the continuous loop is unstable".into()),
+            _ => None,
+        }
+    }
 }
 
 /// The series a run records, one value per sample.
