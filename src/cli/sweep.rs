@@ -22,7 +22,7 @@ pub struct Args {
     /// Output directory (chunks, spec.json, sweep.csv, sweep.json, maps). Without it the table goes to stdout.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Table format on stdout: csv, or json (an array of row objects).
+    /// Table format on stdout: csv, or json ({"params": the spec, "units", "rows": [row objects]}).
     #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
     format: OutputFormat,
     /// Keep the chunks already in --out and compute only the missing ones.

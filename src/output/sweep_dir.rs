@@ -2,30 +2,47 @@
 //! margin maps. The command line and design scripts call these, not the two steps by hand.
 
 use crate::error::Result;
-use crate::output::figures::{sweep_maps, FigureFiles};
+use crate::output::figures::{sweep_maps, FigureFiles, MAX_MAP_CELLS};
 use crate::sweep::{self, RunOptions, RunSummary, SweepSpec};
 use std::path::{Path, PathBuf};
 
 /// [`sweep::run`], then the maps when the table in `opts.out_dir` is complete (returned with
 /// the summary; none without maps).
 pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<(RunSummary, Vec<FigureFiles>)> {
-    let summary = sweep::run(spec, opts)?;
+    let mut summary = sweep::run(spec, opts)?;
     let mut maps = Vec::new();
     if let (Some(dir), Some(table)) = (&opts.out_dir, &summary.table) {
         if spec.has_maps() {
             maps = sweep_maps(spec, table, dir)?;
+            summary.notes.extend(map_limit_note(spec));
         }
     }
     Ok((summary, maps))
 }
 
+/// Say so when the pictures show fewer cells than the table has rows.
+fn map_limit_note(spec: &SweepSpec) -> Option<String> {
+    let n: Vec<usize> = spec
+        .axes
+        .iter()
+        .map(|a| a.values().map(|v| v.len()).unwrap_or(0))
+        .collect();
+    n.iter().any(|&k| k > MAX_MAP_CELLS).then(|| {
+        format!(
+            "the maps show at most {MAX_MAP_CELLS} cells per axis (every k-th of {} x {} points); sweep.csv has them all",
+            n[0], n[1]
+        )
+    })
+}
+
 /// [`sweep::merge`], then the maps of the merged table.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
-    let summary = sweep::merge(dirs, out)?;
+    let mut summary = sweep::merge(dirs, out)?;
     let spec = sweep::read_spec(out)?;
     if let Some(table) = &summary.table {
         if spec.has_maps() {
             sweep_maps(&spec, table, out)?;
+            summary.notes.extend(map_limit_note(&spec));
         }
     }
     Ok(summary)

@@ -132,6 +132,33 @@ pub struct AuditRow {
     pub note: String,
 }
 
+impl AuditRow {
+    /// A row from a numeric comparison: `worst` is the largest relative difference and where;
+    /// the correction is shown only when the printed form disagrees.
+    fn numeric(
+        equation: &str,
+        claim: &str,
+        worst: (f64, String),
+        correction: Option<&str>,
+        note: String,
+    ) -> AuditRow {
+        let agrees = worst.0 < AGREE_TOL;
+        AuditRow {
+            equation: equation.into(),
+            claim: claim.into(),
+            agrees,
+            max_rel_diff: worst.0,
+            worst_at: worst.1,
+            corrected: if agrees {
+                None
+            } else {
+                correction.map(String::from)
+            },
+            note,
+        }
+    }
+}
+
 /// Relative difference under which a printed form counts as agreeing (rounding of two
 /// independent double-precision evaluations of rational functions with moderate conditioning).
 pub const AGREE_TOL: f64 = 1e-9;
@@ -270,19 +297,12 @@ fn observers(omega: &[f64], rows: &mut Vec<AuditRow>) {
                 }
             }
         }
-        rows.push(AuditRow {
-            equation: eq.into(),
-            claim: lines.into(),
-            agrees: worst.0 < AGREE_TOL,
-            max_rel_diff: worst.0,
-            worst_at: worst.1,
-            corrected: None,
-            note: if controller == Controller::Ifadrc {
-                "the printed Z2/Y numerator omega_o^2 s^alpha has an undefined alpha; it agrees with alpha = mu".into()
-            } else {
-                String::new()
-            },
-        });
+        let note = if controller == Controller::Ifadrc {
+            "the printed Z2/Y numerator omega_o^2 s^alpha has an undefined alpha; it agrees with alpha = mu".into()
+        } else {
+            String::new()
+        };
+        rows.push(AuditRow::numeric(eq, lines, worst, None, note));
     }
 }
 
@@ -330,7 +350,6 @@ fn compensated_objects(omega: &[f64], rows: &mut Vec<AuditRow>) {
                 }
             }
         }
-        let agrees = worst.0 < AGREE_TOL;
         let mut note = String::from(
             "the paper writes U_o(s)/Y(s) for what is Y(s)/U_o(s), the map from u0 to y",
         );
@@ -339,19 +358,7 @@ fn compensated_objects(omega: &[f64], rows: &mut Vec<AuditRow>) {
                 "; the corrected form matches the derivation to {corrected_worst:.1e} (relative)"
             ));
         }
-        rows.push(AuditRow {
-            equation: eq.into(),
-            claim: claim.into(),
-            agrees,
-            max_rel_diff: worst.0,
-            worst_at: worst.1,
-            corrected: if agrees {
-                None
-            } else {
-                correction.map(String::from)
-            },
-            note,
-        });
+        rows.push(AuditRow::numeric(eq, claim, worst, correction, note));
     }
 }
 
@@ -404,22 +411,10 @@ fn mse_closed_forms(omega: &[f64], rows: &mut Vec<AuditRow>) {
                 corrected_worst = corrected_worst.max(rel);
             }
         }
-        let agrees = worst.0 < AGREE_TOL;
-        rows.push(AuditRow {
-            equation: eq.into(),
-            claim: claim.into(),
-            agrees,
-            max_rel_diff: worst.0,
-            worst_at: worst.1,
-            corrected: if agrees {
-                None
-            } else {
-                Some(correction.into())
-            },
-            note: format!(
-                "the corrected form matches the derivation to {corrected_worst:.1e} (relative)"
-            ),
-        });
+        let note = format!(
+            "the corrected form matches the derivation to {corrected_worst:.1e} (relative)"
+        );
+        rows.push(AuditRow::numeric(eq, claim, worst, Some(correction), note));
     }
 }
 

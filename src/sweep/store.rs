@@ -215,4 +215,22 @@ mod tests {
         assert_eq!(summary.table.unwrap().rows(), 15);
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    #[test]
+    fn the_json_limit_is_stated_and_no_stale_json_stays() {
+        let dir = std::env::temp_dir().join(format!("foadrc-json-limit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("sweep.json"), "stale").unwrap();
+        let mut csv = String::from("index,margin\n");
+        for i in 0..=MAX_JSON_ROWS {
+            csv.push_str(&format!("{i},0.5\n"));
+        }
+        let table = SweepTable::parse(&csv).unwrap();
+        let mut notes = Vec::new();
+        let spec = SweepSpec::new(crate::sweep::Base::default());
+        write_json_table(&dir, &spec, &table, &mut notes).unwrap();
+        assert!(!dir.join("sweep.json").exists());
+        assert!(notes[0].contains("200000"), "{notes:?}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
