@@ -8,7 +8,7 @@ use foadrc::analysis::simulate::{self, Disturbance, Metrics, SimConfig};
 use foadrc::format::number;
 use foadrc::math::fractional::FracMethod;
 use foadrc::output::contract;
-use foadrc::output::plot::{csv_string, Figure, Panel, Series};
+use foadrc::output::plot::{csv_string, round_significant, Figure, Panel, Series};
 use foadrc::{Controller, Error, Result};
 use serde_json::json;
 
@@ -199,14 +199,15 @@ impl Run {
             Some(why) => s.push_str(&format!("metrics withheld: {why}\n")),
             None => {
                 let m = &self.metrics;
+                let short = |x: f64| number(round_significant(x, 6));
                 let opt = |v: Option<f64>| {
-                    v.map(|x| format!("{} s", number(x)))
+                    v.map(|x| format!("{} s", short(x)))
                         .unwrap_or_else(|| "not reached".into())
                 };
                 s.push_str(&format!(
                     "rise time (10-90 %) {}, settling time (2 %) {}, overshoot {} %, steady-state error {}, IAE {}, ITAE {}\n",
-                    opt(m.rise_time), opt(m.settling_time), number(m.overshoot_percent),
-                    number(m.steady_state_error), number(m.iae), number(m.itae)
+                    opt(m.rise_time), opt(m.settling_time), short(m.overshoot_percent),
+                    short(m.steady_state_error), short(m.iae), short(m.itae)
                 ));
             }
         }
