@@ -28,7 +28,7 @@
 //! 6. [`output`]: plots and CSV, drawing figures and maps from computed data.
 //! 7. [`report`]: the main job, `foadrc report`.
 //!
-//! [`error`] and [`format`] (how numbers are written) are shared by all. The command line lives in the binary (`src/main.rs`,
+//! [`error`] and [`format`](mod@format) (how numbers are written) are shared by all. The command line lives in the binary (`src/main.rs`,
 //! `src/cli/`), over this library. `tests/layers.rs` checks the import direction.
 //!
 //! ## Worked example: check a design end to end

@@ -9,7 +9,7 @@
 //!
 //! Rooms: [`point`] (parameters and base values), [`spec`] (axes, TOML specs), [`engine`]
 //! (parallel chunked runs), [`store`] (the output directory, merge), [`table`] (the table as
-//! data), [`boundary`] (critical values), [`tune`](mod@tune) (gain selection).
+//! data), [`boundary`](mod@boundary) (critical values), [`tune`](mod@tune) (gain selection).
 
 pub mod boundary;
 pub mod engine;
