@@ -28,7 +28,8 @@
 //! 6. [`output`]: plots and CSV, drawing figures and maps from computed data.
 //! 7. [`report`]: the main job, `foadrc report`.
 //!
-//! [`error`] and [`format`](mod@format) (how numbers are written) are shared by all. The command line lives in the binary (`src/main.rs`,
+//! [`error`], [`format`](mod@format) (how numbers are written) and [`io`] (atomic file
+//! writes) are shared by all. The command line lives in the binary (`src/main.rs`,
 //! `src/cli/`), over this library. `tests/layers.rs` checks the import direction.
 //!
 //! ## Worked example: check a design end to end
@@ -95,6 +96,8 @@
 pub mod error;
 
 pub mod format;
+
+pub mod io;
 
 pub mod math;
 

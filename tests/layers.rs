@@ -1,12 +1,12 @@
 //! The layer rule of `src/lib.rs`: a module may use only its own layer and the layers below it
-//! (`error` and `format` are shared by all). Read from every `crate::...` path in `src/` (use lines and inline
+//! (`error`, `format` and `io` are shared by all). Read from every `crate::...` path in `src/` (use lines and inline
 //! paths), so the rule stays true as the code grows.
 
 use std::path::{Path, PathBuf};
 
 /// Layers from the bottom up; the binary (`src/main.rs`, `src/cli/`) sits on top of all.
-const LAYERS: [&str; 9] = [
-    "error", "format", "math", "model", "analysis", "sweep", "paper", "output", "report",
+const LAYERS: [&str; 10] = [
+    "error", "format", "io", "math", "model", "analysis", "sweep", "paper", "output", "report",
 ];
 
 fn rank(module: &str) -> Option<usize> {
@@ -71,7 +71,7 @@ fn modules_import_only_from_their_layer_and_below() {
         for (line, module) in crate_paths(&text) {
             checked += 1;
             match rank(&module) {
-                Some(r) if r <= own || module == "error" || module == "format" => {}
+                Some(r) if r <= own || ["error", "format", "io"].contains(&module.as_str()) => {}
                 Some(_) => violations.push(format!(
                     "{}:{line}: layer `{top}` uses `crate::{module}` from above",
                     rel.display()

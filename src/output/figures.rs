@@ -415,7 +415,7 @@ fn draw_paper_roots(dir: &Path, roots: &[(Controller, StabilityReport)]) -> Resu
     };
     let files = FigureFiles::named("fig10", "Fig. 10: roots in w of the three loops at the paper's parameters (mu = 4/5, a0 = 10, b0 = b = 1, K = 150, omega_o = 400) with the sector |arg w| = pi/10");
     write_pictures(dir, &files, &fig)?;
-    crate::sweep::write_atomic(&dir.join(&files.csv), &csv)?;
+    crate::io::write_atomic(&dir.join(&files.csv), &csv)?;
     Ok(files)
 }
 
@@ -479,6 +479,6 @@ fn draw_root_loci(dir: &Path, loci: &[Locus]) -> Result<FigureFiles> {
     let caption = format!("Fig. 10 as a root locus: the roots in w of the three loops for K = 1..1e4 ({} log-spaced gains; omega_o = 400, a0 = 10, b0 = b = 1, mu = 4/5), the Section V roots marked, and the margin against K", data::LOCUS_GAINS);
     let files = FigureFiles::named("fig10_locus", &caption);
     write_pictures(dir, &files, &fig)?;
-    crate::sweep::write_atomic(&dir.join(&files.csv), &csv)?;
+    crate::io::write_atomic(&dir.join(&files.csv), &csv)?;
     Ok(files)
 }

@@ -1,7 +1,7 @@
 //! A sweep's output directory, complete: the table from [`crate::sweep`] and, for two axes, its
 //! margin maps. The command line and design scripts call these, not the two steps by hand.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::output::figures::{sweep_maps, FigureFiles, MAX_MAP_CELLS};
 use crate::sweep::{self, RunOptions, RunSummary, SweepSpec};
 use std::path::{Path, PathBuf};
@@ -39,6 +39,15 @@ fn map_limit_note(spec: &SweepSpec) -> Option<String> {
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
     let mut summary = sweep::merge(dirs, out)?;
     let spec = sweep::read_spec(out)?;
+    // Maps of an earlier table in `out` must not stay beside this one.
+    if let Ok(entries) = std::fs::read_dir(out) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with("map_") && (name.ends_with(".png") || name.ends_with(".svg")) {
+                std::fs::remove_file(e.path()).map_err(|err| Error::io(&e.path(), err))?;
+            }
+        }
+    }
     if let Some(table) = &summary.table {
         if spec.has_maps() {
             sweep_maps(&spec, table, out)?;

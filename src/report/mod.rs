@@ -16,13 +16,13 @@
 
 use crate::analysis::simulate::SampledLimit;
 use crate::error::{Error, Result};
+use crate::io::write_atomic;
 use crate::model::Controller;
 use crate::output::figures::{CurveMetrics, FigureFiles};
 use crate::paper::audit::{self, AuditRow};
 use crate::paper::verification::{
     behaviour_table, convergence_table, BehaviourRow, ConvergenceRow,
 };
-use crate::sweep::write_atomic;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;

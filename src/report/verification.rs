@@ -8,6 +8,7 @@ use crate::analysis::simulate::{
 use crate::analysis::stability::{analyze_polynomial, analyze_with, Verdict};
 use crate::error::Result;
 use crate::format::number;
+use crate::io::write_atomic;
 use crate::math::grid::log_space;
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
@@ -15,7 +16,6 @@ use crate::math::roots::Method;
 use crate::math::wpoly::SparsePoly;
 use crate::model::{observer_alone, CharPoly, Controller, Params};
 use crate::output::figures::CurveMetrics;
-use crate::sweep::write_atomic;
 use num_complex::Complex64 as C;
 use rayon::prelude::*;
 use serde::Serialize;

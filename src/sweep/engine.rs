@@ -3,13 +3,12 @@
 
 use super::point::Base;
 use super::spec::SweepSpec;
-use super::store::{
-    assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_atomic, write_json_table,
-};
+use super::store::{assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_json_table};
 use super::table::SweepTable;
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::format::push_number;
+use crate::io::write_atomic;
 use crate::math::order::Order;
 use crate::model::{CharPoly, Controller, Params};
 use rayon::prelude::*;

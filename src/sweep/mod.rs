@@ -23,6 +23,6 @@ pub use boundary::{boundaries, boundary, Boundary, Crossing, BOUNDARY_RTOL};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, OUTPUTS};
-pub use store::{merge, read_spec, write_atomic, MAX_JSON_ROWS};
+pub use store::{merge, read_spec, MAX_JSON_ROWS};
 pub use table::{csv_to_json, Column, SweepTable};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

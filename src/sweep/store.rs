@@ -5,6 +5,7 @@ use super::engine::RunSummary;
 use super::spec::SweepSpec;
 use super::table::SweepTable;
 use crate::error::{Error, Result};
+use crate::io::write_atomic;
 use std::path::{Path, PathBuf};
 
 pub(super) fn chunk_path(dir: &Path, chunk: u64) -> PathBuf {
@@ -14,13 +15,6 @@ pub(super) fn chunk_path(dir: &Path, chunk: u64) -> PathBuf {
 pub(super) fn chunk_rows(spec: &SweepSpec, chunk: u64) -> std::ops::Range<u64> {
     let start = chunk * spec.chunk_size as u64;
     start..(start + spec.chunk_size as u64).min(spec.total_rows())
-}
-
-/// Write `text` to `path` through a temporary file and a rename: readers never see a half file.
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 
 fn spec_json(spec: &SweepSpec) -> String {
