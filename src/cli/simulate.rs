@@ -242,12 +242,7 @@ fn continuous(cfg: &SimConfig) -> Result<Run> {
     let t = cfg.time_grid()?;
     let r = simulate::continuous_response(cfg.controller, cfg.mu, &cfg.params, cfg.reference, &t)?;
     let metrics = simulate::metrics(&t, &r.y, cfg.reference);
-    let rep = foadrc::analysis::stability::analyze(
-        cfg.controller,
-        foadrc::Order::from_f64(cfg.mu, 100)?,
-        &cfg.params,
-    )?;
-    let unstable = rep.verdict == foadrc::analysis::stability::Verdict::Unstable;
+    let unstable = r.verdict == foadrc::analysis::stability::Verdict::Unstable;
     let mut notes = vec!["continuous closed loop: every series by inverse Laplace transform of its transfer function from v; no disturbance".to_string()];
     if !matches!(cfg.disturbance, Disturbance::None) {
         notes.push("--disturbance is ignored by --continuous".into());

@@ -266,6 +266,13 @@ impl RunOptions {
                 "one of them: --resume continues a run, --force starts over",
             ));
         }
+        if self.out_dir.is_none() && self.force {
+            return Err(Error::invalid(
+                "force",
+                "--force",
+                "an --out DIR whose earlier run to remove",
+            ));
+        }
         if self.out_dir.is_none() && self.resume {
             return Err(Error::invalid(
                 "resume",

@@ -78,6 +78,8 @@ pub struct ContinuousResult {
     /// True total disturbance as in the sampled run: `y' - b u` (IADRC) or
     /// `-a0 y + (b0 - b) u` (FADRC, IFADRC; no external disturbance here).
     pub f_true: Vec<f64>,
+    /// The loop's verdict (from the analysis whose poles the inversion removed).
+    pub verdict: stability::Verdict,
 }
 
 /// The continuous closed loop's response to a reference step `v`: every signal of the loop by
@@ -128,6 +130,7 @@ pub fn continuous_response(
         y,
         u,
         f_true,
+        verdict: rep.verdict,
     })
 }
 

@@ -233,10 +233,11 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
             k as f64 * dt
         ));
     }
+    // The certified fast path (microseconds, also at large q): no roots report needed here.
     let continuous_verdict = Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
-        .and_then(|o| stability::analyze(controller, o, &p))
+        .and_then(|o| stability::VerdictSolver::new(controller, o).verdict(&p))
         .ok()
-        .map(|r| r.verdict);
+        .map(|v| v.verdict);
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
     Ok(SimResult {
