@@ -516,7 +516,7 @@ pub fn analyze(controller: Controller, order: Order, params: &Params) -> Result<
 pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<StabilityReport> {
     params.validate()?;
     let order = cp.order;
-    let analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), order.q, method)?;
+    let analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?;
     Ok(StabilityReport {
         controller: cp.controller,
         mu: order.mu,
@@ -695,14 +695,14 @@ impl VerdictSolver {
         let (zero_roots, g) = self.poly.reduce_into(&mut self.reduced);
         let doubtful = end_coefficients_doubtful(&self.poly);
         let set = self.finder.roots(&self.reduced, self.method);
-        let class = classify(set, g, self.charpoly.order.q, zero_roots, doubtful);
-        let pole = dominant_pole(set, g, self.charpoly.order.q);
+        let class = classify(set, g, self.charpoly.q, zero_roots, doubtful);
+        let pole = dominant_pole(set, g, self.charpoly.q);
         Ok(QuickVerdict {
             dominant_pole: pole.map(|s| Pole { re: s.re, im: s.im }),
             damping: pole.map(|s| -s.re / s.norm()),
             verdict: class.verdict,
             margin: class.margin,
-            margin_s: class.margin.map(|m| m * self.charpoly.order.q as f64),
+            margin_s: class.margin.map(|m| m * self.charpoly.q as f64),
             unstable_count: class.unstable_count,
             zero_roots,
             certified: class.certified,

@@ -81,14 +81,22 @@ pub fn scale_polynomial(p: &SparsePoly) -> (f64, SparsePoly) {
 
 /// Like [`scale_polynomial`], writing into `out`; returns `c`.
 pub(crate) fn scale_polynomial_into(p: &SparsePoly, out: &mut SparsePoly) -> f64 {
-    let n = p.degree();
     out.clear();
-    if n == 0 {
+    if p.degree() == 0 {
         for ((e, c), &m) in p.terms().zip(p.magnitudes()) {
             out.push_term(e, c, m);
         }
         return 1.0;
     }
+    let (log2c, norm) = scaling_of(p);
+    apply_scaling(p, log2c, norm, out);
+    ldexp(1.0, log2c)
+}
+
+/// The scaling [`scale_polynomial`] uses (degree >= 1): `c = 2^log2c` and the normalisation
+/// `2^norm` that brings the largest scaled coefficient to ~1.
+pub(crate) fn scaling_of(p: &SparsePoly) -> (i32, i32) {
+    let n = p.degree();
     let coefs = p.coefficients();
     let (a0, an) = (coefs[0].abs(), coefs[coefs.len() - 1].abs());
     let log2c = ((a0.log2() - an.log2()) / n as f64).round();
@@ -98,16 +106,20 @@ pub(crate) fn scale_polynomial_into(p: &SparsePoly, out: &mut SparsePoly) -> f64
     for (e, c) in p.terms() {
         max_log2 = max_log2.max(c.abs().log2() + e as f64 * log2c as f64);
     }
-    let norm = -(max_log2.round() as i32);
+    (log2c, -(max_log2.round() as i32))
+}
+
+/// `2^norm P(2^log2c y)` into `out` (exact: powers of two).
+pub(crate) fn apply_scaling(p: &SparsePoly, log2c: i32, norm: i32, out: &mut SparsePoly) {
+    out.clear();
     for ((e, c), &m) in p.terms().zip(p.magnitudes()) {
         let k = e as i32 * log2c + norm;
         out.push_term(e, ldexp(c, k), ldexp(m, k));
     }
-    ldexp(1.0, log2c)
 }
 
 /// `x * 2^k` without intermediate overflow for moderate `k`.
-fn ldexp(x: f64, k: i32) -> f64 {
+pub(crate) fn ldexp(x: f64, k: i32) -> f64 {
     let mut x = x;
     let mut k = k;
     while k > 1000 {

@@ -31,10 +31,17 @@ pub enum Var {
     Beta1,
     /// Observer gain `beta2` (= `omega_o^2` in the paper).
     Beta2,
+    /// A user plant's denominator `D(s)`, a formal symbol (the model layer's `Plant`).
+    PlantDen,
+    /// A user plant's numerator `N(s)` (with its delay factor), a formal symbol.
+    PlantNum,
 }
 
 /// Number of variables in a monomial.
-pub const NVARS: usize = 8;
+pub const NVARS: usize = 10;
+
+/// Index range of the six loop parameters in a [`Monomial`].
+pub const PARAMS: std::ops::Range<usize> = 2..8;
 
 impl Var {
     /// All variables in monomial order.
@@ -47,6 +54,8 @@ impl Var {
         Var::K,
         Var::Beta1,
         Var::Beta2,
+        Var::PlantDen,
+        Var::PlantNum,
     ];
 
     /// The printed name.
@@ -60,6 +69,8 @@ impl Var {
             Var::K => "K",
             Var::Beta1 => "beta1",
             Var::Beta2 => "beta2",
+            Var::PlantDen => "D",
+            Var::PlantNum => "N",
         }
     }
 
@@ -103,7 +114,7 @@ impl ParamValues {
             5 => self.k,
             6 => self.beta1,
             7 => self.beta2,
-            _ => unreachable!("s and r are not parameters"),
+            _ => f64::NAN, // s, r and the formal plant are not parameters
         }
     }
 }
@@ -215,9 +226,9 @@ impl SymPoly {
                     "eval_params on a polynomial with s or r"
                 );
                 let mut t = c as f64;
-                for (i, &e) in m.iter().enumerate().skip(2) {
-                    if e > 0 {
-                        t *= v.by_index(i).powi(e as i32);
+                for i in PARAMS {
+                    if m[i] > 0 {
+                        t *= v.by_index(i).powi(m[i] as i32);
                     }
                 }
                 t
@@ -226,17 +237,38 @@ impl SymPoly {
     }
 
     /// Evaluate at complex `s` and `r` (the caller chooses the branch of `r = s^mu`).
+    ///
+    /// A formal plant symbol (`D`, `N`) evaluates to NaN: use [`Self::eval_with_plant`].
     pub fn eval(&self, s: Complex64, r: Complex64, v: &ParamValues) -> Complex64 {
+        let nan = Complex64::new(f64::NAN, f64::NAN);
+        self.eval_with_plant(s, r, (nan, nan), v)
+    }
+
+    /// Evaluate at complex `s`, `r` and the values `(D, N)` of the formal plant symbols.
+    pub fn eval_with_plant(
+        &self,
+        s: Complex64,
+        r: Complex64,
+        (den, num): (Complex64, Complex64),
+        v: &ParamValues,
+    ) -> Complex64 {
         self.terms
             .iter()
             .map(|(m, &c)| {
                 let mut t = c as f64;
-                for (i, &e) in m.iter().enumerate().skip(2) {
-                    if e > 0 {
-                        t *= v.by_index(i).powi(e as i32);
+                for i in PARAMS {
+                    if m[i] > 0 {
+                        t *= v.by_index(i).powi(m[i] as i32);
                     }
                 }
-                Complex64::new(t, 0.0) * s.powi(m[0] as i32) * r.powi(m[1] as i32)
+                let mut z = Complex64::new(t, 0.0) * s.powi(m[0] as i32) * r.powi(m[1] as i32);
+                if m[Var::PlantDen as usize] > 0 {
+                    z *= den.powi(m[Var::PlantDen as usize] as i32);
+                }
+                if m[Var::PlantNum as usize] > 0 {
+                    z *= num.powi(m[Var::PlantNum as usize] as i32);
+                }
+                z
             })
             .sum()
     }

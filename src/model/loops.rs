@@ -156,7 +156,7 @@ impl ObserverModel for Ifeso {
     }
 }
 
-/// The plant, eq. 2: `y^(mu) + a0 y = b0 u + w`.
+/// The plant, eq. 2: `y^(mu) + a0 y = b0 u + d`.
 pub fn plant_equation() -> Equation {
     Equation::new(
         "plant (eq. 2)",
@@ -174,22 +174,32 @@ fn compensation_law(observer: &dyn ObserverModel) -> Equation {
     )
 }
 
-/// The compensated object (plant + observer + eq. 6), inputs `u0` and `w`: `G_o = Y/U0`.
+fn proportional_law() -> Equation {
+    Equation::new("proportional law", Sig::U0, k() * (Sig::V - Sig::Z1))
+}
+
+/// The compensated object (plant + observer + eq. 6), inputs `u0` and `d`: `G_o = Y/U0`.
 pub fn compensated_object(controller: Controller) -> BlockSystem {
+    compensated_object_with(controller, plant_equation())
+}
+
+/// [`compensated_object`] on another plant equation (see [`crate::model::Plant::symbolic`]).
+pub fn compensated_object_with(controller: Controller, plant: Equation) -> BlockSystem {
     let obs = controller.observer();
-    let mut eqs = vec![plant_equation(), compensation_law(obs.as_ref())];
+    let mut eqs = vec![plant, compensation_law(obs.as_ref())];
     eqs.extend(obs.equations());
     BlockSystem::new(eqs, &[Sig::U0, Sig::D]).expect("built-in compensated object is square")
 }
 
-/// The closed loop: compensated object + `u0 = K (v - z1)`, inputs `v` and `w`.
+/// The closed loop: compensated object + `u0 = K (v - z1)`, inputs `v` and `d`.
 pub fn closed_loop(controller: Controller) -> BlockSystem {
+    closed_loop_with(controller, plant_equation())
+}
+
+/// [`closed_loop`] on another plant equation (see [`crate::model::Plant::symbolic`]).
+pub fn closed_loop_with(controller: Controller, plant: Equation) -> BlockSystem {
     let obs = controller.observer();
-    let mut eqs = vec![
-        plant_equation(),
-        compensation_law(obs.as_ref()),
-        Equation::new("proportional law", Sig::U0, k() * (Sig::V - Sig::Z1)),
-    ];
+    let mut eqs = vec![plant, compensation_law(obs.as_ref()), proportional_law()];
     eqs.extend(obs.equations());
     BlockSystem::new(eqs, &[Sig::V, Sig::D]).expect("built-in closed loop is square")
 }
@@ -198,10 +208,7 @@ pub fn closed_loop(controller: Controller) -> BlockSystem {
 /// the reference `v`: `U/Y` is the feedback the plant sees (with the sign of `u = (U/Y) y`).
 pub fn controller_alone(controller: Controller) -> BlockSystem {
     let obs = controller.observer();
-    let mut eqs = vec![
-        compensation_law(obs.as_ref()),
-        Equation::new("proportional law", Sig::U0, k() * (Sig::V - Sig::Z1)),
-    ];
+    let mut eqs = vec![compensation_law(obs.as_ref()), proportional_law()];
     eqs.extend(obs.equations());
     BlockSystem::new(eqs, &[Sig::Y, Sig::V]).expect("built-in controller is square")
 }

@@ -230,7 +230,8 @@ fn eq15(rows: &mut Vec<AuditRow>) {
     let agrees15 = cp.terms.len() == PRINTED_EQ15.len()
         && PRINTED_EQ15.iter().all(|(p, e)| {
             cp.terms.iter().any(|t| {
-                t.power == *p && t.coefficient == SymPoly::parse(e).expect("printed eq. 15 parses")
+                t.power == *p
+                    && t.coefficient.exact() == Some(&SymPoly::parse(e).expect("printed eq. 15 parses"))
             })
         });
     rows.push(AuditRow {

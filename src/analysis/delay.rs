@@ -1,0 +1,414 @@
+//! Loops with an input delay: the quasi-polynomial `f(w) = P_0(w) + e^{-tau s} P_1(w)`,
+//! `s = w^q`, has infinitely many roots and no companion matrix. Its right-half-plane roots on the
+//! principal sheet (`|arg w| < pi/(2q)`) are counted by the argument principle, and the smallest
+//! delay at which a delay-free-stable loop turns unstable comes from the crossing frequencies.
+//!
+//! **Count.** The sector's boundary rays `w = t e^{+-i phi}`, `phi = pi/(2q)`, are the imaginary
+//! `s` axis (`s = +-i t^q`); `f` has real coefficients, so the count is
+//! `N = (n phi - Delta_up) / pi` with `Delta_up` the change of `arg f` along the upper ray and
+//! `n = deg P_0`: on a large arc in the sector `|e^{-tau s}| <= 1` and `P_0`'s leading term
+//! dominates when `deg P_1 < deg P_0` (a retarded quasi-polynomial, as for every strictly proper
+//! plant). A step from `t_1` to `t_2` is accepted only when
+//! `sum |a_k| (t_2^k - t_1^k) + sum |b_k| (t_2^k - t_1^k) + tau (t_2^q - t_1^q) sum |b_k| t_2^k`
+//! plus the rounding of both evaluations is below `|f(t_1)|`: then `f` stays in a disc that
+//! excludes 0 on the whole step (`|e^{ia} - e^{ib}| <= |a - b|`), so the principal argument of
+//! `f(t_2)/f(t_1)` is the true change. Both ends are closed analytically where one term dominates.
+//!
+//! **Critical delay.** A root reaches the imaginary axis at `s = i omega` for some delay exactly
+//! when `|P_1| = |P_0|` there; on the ray, `|P_0(w)|^2 - |P_1(w)|^2` is a real polynomial in `t`
+//! whose positive roots are all the crossing frequencies (`omega = t^q`). At each, the smallest
+//! delay that puts a root there solves `e^{-i omega tau} = -P_0/P_1`. For a loop stable without
+//! delay, the smallest of them is the critical delay (roots move continuously with `tau` and can
+//! only enter the right half-plane through the axis).
+
+use super::stability::Verdict;
+use crate::error::{Error, Result};
+use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
+use crate::math::wpoly::SparsePoly;
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// The method that gave a delayed loop's verdict, as printed.
+pub const DELAY_METHOD: &str = "argument principle on the imaginary axis (certified steps)";
+
+/// Largest number of steps along the ray before the count is given up as undecided.
+const MAX_STEPS: usize = 5_000_000;
+
+/// A frequency where `|L(j omega)| = 1` and the smallest delay that puts a root there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DelayCrossing {
+    /// Crossing frequency (rad/s).
+    pub omega: f64,
+    /// The smallest `tau > 0` with a root at `s = i omega` (seconds).
+    pub delay: f64,
+}
+
+/// The verdict of a loop with input delay.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DelayVerdict {
+    /// Stable, unstable, or marginal (a root on the axis within rounding, or undecided).
+    pub verdict: Verdict,
+    /// Roots with `Re s > 0` on the principal sheet (`None` when undecided).
+    pub unstable_count: Option<u32>,
+    /// How the verdict was obtained.
+    pub method: &'static str,
+    /// Steps taken along the imaginary axis.
+    pub steps: usize,
+    /// Why the verdict is what it is, when not plainly stable.
+    pub notes: Vec<String>,
+}
+
+/// Count the roots of `P_0(w) + e^{-tau w^q} P_1(w)` with `|arg w| < pi/(2q)`.
+///
+/// ```
+/// use foadrc::analysis::delay::delay_verdict;
+/// use foadrc::analysis::stability::Verdict;
+/// use foadrc::SparsePoly;
+/// // s + e^{-tau s} (q = 1): stable for tau < pi/2.
+/// let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(0, 1.0)]));
+/// assert_eq!(delay_verdict(&p0, &p1, 1, 1.5).unwrap().verdict, Verdict::Stable);
+/// assert_eq!(delay_verdict(&p0, &p1, 1, 1.6).unwrap().unstable_count, Some(2));
+/// ```
+pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Result<DelayVerdict> {
+    if q == 0 {
+        return Err(Error::invalid("q", q, "a positive integer"));
+    }
+    if !(tau.is_finite() && tau >= 0.0) {
+        return Err(Error::invalid("delay", tau, "a finite delay >= 0 (seconds)"));
+    }
+    if p0.is_empty() || p0.coefficients().iter().chain(p1.coefficients()).any(|c| !c.is_finite()) {
+        return Err(Error::Numerical(
+            "the characteristic function has a non-finite or vanishing delay-free part".into(),
+        ));
+    }
+    if !p1.is_empty() && p1.degree() >= p0.degree() {
+        return Err(Error::Numerical(format!(
+            "the delayed part has degree {} >= the delay-free part's {} in w (a neutral \
+             quasi-polynomial: the plant is not strictly proper); the argument-principle count \
+             needs a strictly proper plant",
+            p1.degree(),
+            p0.degree()
+        )));
+    }
+    let marginal = |reason: String, steps| DelayVerdict {
+        verdict: Verdict::Marginal,
+        unstable_count: None,
+        method: DELAY_METHOD,
+        steps,
+        notes: vec![reason],
+    };
+    let (f0, f0_mag) = (
+        p0.coefficient(0) + p1.coefficient(0),
+        magnitude_at(p0, 0) + magnitude_at(p1, 0),
+    );
+    if f0.abs() <= 16.0 * f64::EPSILON * f0_mag {
+        return Ok(marginal(
+            "f(0) = 0 within rounding: a pole at s = 0, not BIBO stable".into(),
+            0,
+        ));
+    }
+    let (log2c, norm) = scaling_of(p0);
+    let (mut a, mut b) = (SparsePoly::default(), SparsePoly::default());
+    apply_scaling(p0, log2c, norm, &mut a);
+    apply_scaling(p1, log2c, norm, &mut b);
+    // s = w^q = c^q v^q: the delay in the scaled variable.
+    let tau_v = ldexp(tau, log2c.saturating_mul(q as i32));
+    match count_on_ray(&a, &b, q, tau_v) {
+        Ok((count, steps)) => Ok(DelayVerdict {
+            verdict: if count == 0 {
+                Verdict::Stable
+            } else {
+                Verdict::Unstable
+            },
+            unstable_count: Some(count),
+            method: DELAY_METHOD,
+            steps,
+            notes: if count > 0 {
+                vec![format!(
+                    "{count} roots in the right half-plane (principal sheet), by the argument principle"
+                )]
+            } else {
+                vec![]
+            },
+        }),
+        Err((reason, steps)) => Ok(marginal(reason, steps)),
+    }
+}
+
+fn magnitude_at(p: &SparsePoly, e: u32) -> f64 {
+    p.exponents()
+        .iter()
+        .position(|&x| x == e)
+        .map(|i| p.magnitudes()[i])
+        .unwrap_or(0.0)
+}
+
+/// `sum |c_k| t^k` over the terms of `p`, skipping exponent `skip`.
+fn abs_sum(p: &SparsePoly, t: f64, skip: Option<u32>) -> f64 {
+    p.terms()
+        .filter(|(e, _)| Some(*e) != skip)
+        .map(|(e, c)| c.abs() * t.powi(e as i32))
+        .sum()
+}
+
+/// `sum |c_k| (t2^k - t1^k)`.
+fn abs_increment(p: &SparsePoly, t1: f64, t2: f64) -> f64 {
+    p.terms()
+        .map(|(e, c)| c.abs() * (t2.powi(e as i32) - t1.powi(e as i32)))
+        .sum()
+}
+
+/// The count on the scaled quasi-polynomial, or why it could not be decided.
+fn count_on_ray(
+    a: &SparsePoly,
+    b: &SparsePoly,
+    q: u32,
+    tau: f64,
+) -> std::result::Result<(u32, usize), (String, usize)> {
+    let phi = PI / (2.0 * q as f64);
+    let dir = C::from_polar(1.0, phi);
+    let n = a.degree();
+    let (ka, kb) = (a.rounding_factor(), b.rounding_factor());
+    // f(t) on the ray and a bound on its rounding error.
+    let f = |t: f64| -> (C, f64) {
+        let v = dir * t;
+        let ea = a.evaluate(v);
+        let eb = b.evaluate(v);
+        let rot = C::from_polar(1.0, -tau * t.powi(q as i32));
+        let err = ka * ea.abs_sum + (kb + 4.0 * f64::EPSILON) * eb.abs_sum;
+        (ea.value + rot * eb.value, err)
+    };
+    let f0 = a.coefficient(0) + b.coefficient(0);
+    // Near 0: |f(t) - f(0)| <= sum_{k>=1} (|a_k| + |b_k|) t^k + |b_0| tau t^q <= |f(0)| / 2.
+    let near_zero = |t: f64| {
+        abs_sum(a, t, Some(0)) + abs_sum(b, t, Some(0)) + b.coefficient(0).abs() * tau * t.powi(q as i32)
+    };
+    let mut t_lo: f64 = 1.0;
+    while f0.abs() <= 2.0 * near_zero(t_lo) {
+        t_lo *= 0.5;
+        if t_lo < 1e-300 {
+            return Err(("the count could not start near s = 0".into(), 0));
+        }
+    }
+    // Far out: |a_n| t^n >= 2 (rest of a + all of b): f within half of a's leading term.
+    let lead = a.coefficient(n);
+    let mut t_hi: f64 = t_lo.max(1.0);
+    while lead.abs() * t_hi.powi(n as i32) <= 2.0 * (abs_sum(a, t_hi, Some(n)) + abs_sum(b, t_hi, None)) {
+        t_hi *= 2.0;
+        if t_hi > 1e300 {
+            return Err(("the leading term never dominates".into(), 0));
+        }
+    }
+    let (mut ft, mut et) = f(t_lo);
+    let mut total = (ft / f0).arg();
+    let mut t = t_lo;
+    let mut h: f64 = 0.05;
+    let mut steps = 0usize;
+    while t < t_hi {
+        steps += 1;
+        if steps > MAX_STEPS {
+            return Err((
+                format!("undecided after {MAX_STEPS} steps along the imaginary axis (a very long delay for this loop's bandwidth)"),
+                steps,
+            ));
+        }
+        if ft.norm() <= et {
+            return Err((
+                format!(
+                    "a root on the imaginary axis within rounding (near omega = {:.6e} in the scaled variable)",
+                    t.powi(q as i32)
+                ),
+                steps,
+            ));
+        }
+        let t2 = (t * (1.0 + h)).min(t_hi);
+        let (f2, e2) = f(t2);
+        let drift = abs_increment(a, t, t2)
+            + abs_increment(b, t, t2)
+            + tau * (t2.powi(q as i32) - t.powi(q as i32)) * abs_sum(b, t2, None);
+        if drift + et + e2 < ft.norm() {
+            total += (f2 / ft).arg();
+            t = t2;
+            ft = f2;
+            et = e2;
+            h = (h * 2.0).min(1.0);
+        } else {
+            h *= 0.5;
+            if h < 1e-15 {
+                return Err((
+                    "a root on the imaginary axis within rounding (step size underflow)".into(),
+                    steps,
+                ));
+            }
+        }
+    }
+    let end = C::from_polar(1.0, n as f64 * phi) * lead;
+    total += (end / ft).arg();
+    let count = (n as f64 * phi - total) / PI;
+    let rounded = count.round();
+    if (count - rounded).abs() > 1e-6 || rounded < 0.0 {
+        return Err((format!("non-integer winding count {count} (a bug)"), steps));
+    }
+    Ok((rounded as u32, steps))
+}
+
+/// Every crossing frequency of `|P_1(i omega)| = |P_0(i omega)|` and its smallest delay, by
+/// frequency. `P_0`, `P_1` as in [`delay_verdict`].
+pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<DelayCrossing>> {
+    if p1.is_empty() {
+        return Ok(vec![]);
+    }
+    let phi = PI / (2.0 * q as f64);
+    // |P(t e^{i phi})|^2 = sum_jk c_j c_k cos((j - k) phi) t^(j+k).
+    let mut h: std::collections::BTreeMap<u32, (f64, f64)> = Default::default();
+    for (sign, p) in [(1.0, p0), (-1.0, p1)] {
+        for ((j, cj), mj) in p.terms().zip(p.magnitudes()) {
+            for ((k, ck), mk) in p.terms().zip(p.magnitudes()) {
+                let e = h.entry(j + k).or_insert((0.0, 0.0));
+                e.0 += sign * cj * ck * ((j as f64 - k as f64) * phi).cos();
+                e.1 += mj * mk;
+            }
+        }
+    }
+    let poly = SparsePoly::with_magnitudes(
+        h.into_iter()
+            .filter(|(_, (c, _))| *c != 0.0)
+            .map(|(e, (c, m))| (e, c, m)),
+    );
+    if poly.is_empty() {
+        return Err(Error::Numerical(
+            "|P_0| = |P_1| identically on the imaginary axis".into(),
+        ));
+    }
+    let (_, g, reduced) = poly.reduce();
+    let mut finder = RootFinder::new();
+    let set = finder.roots(&reduced, Method::Companion);
+    // log|P_1| - log|P_0| on the ray: its sign changes are the crossings.
+    let dir = C::from_polar(1.0, phi);
+    let gap = |t: f64| -> f64 {
+        let v = dir * t;
+        p1.eval(v).norm().ln() - p0.eval(v).norm().ln()
+    };
+    let mut ts: Vec<f64> = Vec::new();
+    for (x, &r) in set.roots.iter().zip(&set.radii) {
+        if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {
+            continue;
+        }
+        let t = x.re.powf(1.0 / g as f64);
+        if let Some(t) = refine_crossing(&gap, t) {
+            if ts.iter().all(|&u| (u - t).abs() > 1e-9 * t) {
+                ts.push(t);
+            }
+        }
+    }
+    let mut out: Vec<DelayCrossing> = ts
+        .into_iter()
+        .map(|t| {
+            let v = dir * t;
+            let omega = t.powi(q as i32);
+            let theta = (-p0.eval(v) / p1.eval(v)).arg();
+            let mut phase = (-theta).rem_euclid(2.0 * PI);
+            if phase == 0.0 {
+                phase = 2.0 * PI;
+            }
+            DelayCrossing {
+                omega,
+                delay: phase / omega,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+    Ok(out)
+}
+
+/// Bisection on the sign of `gap` in a bracket grown around `t`; `None` for a tangency (no sign
+/// change nearby: the root of `|P_0|^2 - |P_1|^2` is double and no root crosses there).
+fn refine_crossing(gap: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
+    let mut width = 1e-10;
+    let (mut lo, mut hi) = (t, t);
+    while width < 1e-2 {
+        lo = t * (1.0 - width);
+        hi = t * (1.0 + width);
+        if gap(lo).signum() != gap(hi).signum() {
+            break;
+        }
+        width *= 10.0;
+    }
+    let (mut g_lo, g_hi) = (gap(lo), gap(hi));
+    if !(g_lo.is_finite() && g_hi.is_finite()) || g_lo.signum() == g_hi.signum() {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let g = gap(mid);
+        if g == 0.0 {
+            return Some(mid);
+        }
+        if g.signum() == g_lo.signum() {
+            lo = mid;
+            g_lo = g;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// The smallest delay at which a delay-free-stable loop has a root on the imaginary axis:
+/// `None` when `|L(i omega)| < 1` at every frequency (stable for every delay).
+pub fn critical_delay(crossings: &[DelayCrossing]) -> Option<DelayCrossing> {
+    crossings
+        .iter()
+        .copied()
+        .min_by(|a, b| a.delay.total_cmp(&b.delay))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_order_loop_with_delay() {
+        // s + k e^{-tau s}: crossing at omega = k, critical delay pi / (2k).
+        let k = 3.0;
+        let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(0, k)]));
+        let c = delay_crossings(&p0, &p1, 1).unwrap();
+        assert_eq!(c.len(), 1);
+        assert!((c[0].omega - k).abs() < 1e-12 * k);
+        assert!((c[0].delay - PI / (2.0 * k)).abs() < 1e-12);
+        let tc = c[0].delay;
+        assert_eq!(delay_verdict(&p0, &p1, 1, 0.99 * tc).unwrap().verdict, Verdict::Stable);
+        assert_eq!(delay_verdict(&p0, &p1, 1, 1.01 * tc).unwrap().verdict, Verdict::Unstable);
+        assert_eq!(delay_verdict(&p0, &p1, 1, 0.0).unwrap().unstable_count, Some(0));
+    }
+
+    #[test]
+    fn fractional_loop_in_w() {
+        // s^0.5 + 2 e^{-tau s}, q = 2: P0 = w, P1 = 2. |i omega|^0.5 = 2 at omega = 4;
+        // arg(-P0/P1) = pi + pi/4 -> tau = (2 pi - 5 pi / 4) / 4 = 3 pi / 16.
+        let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(0, 2.0)]));
+        let c = delay_crossings(&p0, &p1, 2).unwrap();
+        assert!((c[0].omega - 4.0).abs() < 1e-12, "{c:?}");
+        assert!((c[0].delay - 3.0 * PI / 16.0).abs() < 1e-12, "{c:?}");
+        let tc = c[0].delay;
+        assert_eq!(delay_verdict(&p0, &p1, 2, 0.99 * tc).unwrap().verdict, Verdict::Stable);
+        assert_eq!(delay_verdict(&p0, &p1, 2, 1.01 * tc).unwrap().verdict, Verdict::Unstable);
+    }
+
+    #[test]
+    fn neutral_and_bad_input_are_errors() {
+        let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(1, 0.5)]));
+        assert!(delay_verdict(&p0, &p1, 1, 0.1).unwrap_err().to_string().contains("neutral"));
+        let p1 = SparsePoly::new([(0, 1.0)]);
+        assert!(delay_verdict(&p0, &p1, 1, -1.0).unwrap_err().to_string().contains("delay"));
+        // Root at s = 0.
+        let (p0, p1) = (SparsePoly::new([(0, 1.0), (1, 1.0)]), SparsePoly::new([(0, -1.0)]));
+        assert_eq!(delay_verdict(&p0, &p1, 1, 0.1).unwrap().verdict, Verdict::Marginal);
+    }
+}

@@ -1,0 +1,839 @@
+//! The true plant as data: a commensurate fractional-order transfer function `N(s)/D(s)`, with an
+//! optional input delay `e^{-s tau}`, written by the user as an expression.
+//!
+//! `N` and `D` are sums of terms `coefficient * s^exponent`. A coefficient is a number, one of the
+//! plant parameters `a0`, `b0`, or a product of both (`2*a0`); an exponent is a non-negative
+//! rational read *exactly* from a decimal (`1.31` is 131/100) or a fraction (`3/2`), or the name
+//! `mu`, the order the observer assumes. The default plant `b0/(s^mu + a0)` is the paper's.
+//!
+//! Grammar (spaces are ignored, `*` may be omitted between factors):
+//!
+//! ```text
+//! plant    := side [ '/' side ]
+//! side     := '(' sum ')' | term
+//! sum      := [sign] term { sign term }
+//! term     := factor { ['*'] factor }
+//! factor   := number | 'a0' | 'b0' | 's' [ '^' exponent ]
+//! exponent := digits ['.' digits] [ '/' digits ] | '(' exponent ')' | 'mu'
+//! ```
+//!
+//! The parser is total: any input gives a plant or an [`Error::Parse`] naming the column and what
+//! was expected; input length, term count and exponent size are bounded, so no input can make it
+//! loop or allocate without bound.
+
+use super::blocks::{Equation, Signal};
+use crate::error::{Error, Result};
+use crate::format::number;
+use crate::math::branch::principal_pow;
+use crate::math::symbolic::vars::{a0, b0, r, s};
+use crate::math::symbolic::{SymPoly, Var};
+use num_complex::Complex64;
+use std::fmt;
+
+/// The default plant, the paper's eq. 2: `b0 / (s^mu + a0)`.
+pub const DEFAULT_PLANT: &str = "b0/(s^mu + a0)";
+
+/// The label of the plant equation in messages.
+const PLANT_LABEL: &str = "plant (eq. 2)";
+
+/// Longest plant expression accepted (characters).
+pub const MAX_PLANT_LEN: usize = 2000;
+/// Most terms on either side of the fraction.
+pub const MAX_PLANT_TERMS: usize = 40;
+/// Largest exponent accepted (`s^20`).
+pub const MAX_EXPONENT: u32 = 20;
+/// Most digits of an exponent (numerator or denominator, decimals included).
+const MAX_EXPONENT_DIGITS: usize = 9;
+
+/// A plant parameter that may appear as a coefficient.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+pub enum PlantParameter {
+    /// `a0`
+    A0,
+    /// `b0`
+    B0,
+}
+
+impl PlantParameter {
+    /// The printed name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantParameter::A0 => "a0",
+            PlantParameter::B0 => "b0",
+        }
+    }
+}
+
+/// An exponent of `s`: an exact non-negative rational, or the observer's order `mu`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Power {
+    /// `num / den` in lowest terms (`den >= 1`).
+    Rational {
+        /// Numerator.
+        num: u32,
+        /// Denominator.
+        den: u32,
+    },
+    /// The order `mu` the observer assumes (the plant shares it).
+    Mu,
+}
+
+impl Power {
+    /// The exponent as a double, with `mu` for [`Power::Mu`].
+    pub fn value(self, mu: f64) -> f64 {
+        match self {
+            Power::Rational { num, den } => num as f64 / den as f64,
+            Power::Mu => mu,
+        }
+    }
+
+    /// The exponent in units of `1/q` (`s^e = w^(e q)`), given `s^mu = w^mu_power`; `None` when
+    /// `q` is not a multiple of the denominator.
+    pub fn in_w(self, q: u32, mu_power: u32) -> Option<u32> {
+        match self {
+            Power::Rational { num, den } => (q % den == 0).then(|| num * (q / den)),
+            Power::Mu => Some(mu_power),
+        }
+    }
+}
+
+impl fmt::Display for Power {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Power::Rational { num, den: 1 } => write!(f, "{num}"),
+            Power::Rational { num, den } => write!(f, "({num}/{den})"),
+            Power::Mu => f.write_str("mu"),
+        }
+    }
+}
+
+/// One term `coefficient * parameter * s^power`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PlantTerm {
+    /// The numeric factor (finite, nonzero).
+    pub coefficient: f64,
+    /// A plant parameter factor, if any.
+    pub parameter: Option<PlantParameter>,
+    /// The exponent of `s`.
+    pub power: Power,
+}
+
+impl PlantTerm {
+    /// The term's numeric coefficient at these plant parameters.
+    pub fn value(&self, a0: f64, b0: f64) -> f64 {
+        match self.parameter {
+            None => self.coefficient,
+            Some(PlantParameter::A0) => self.coefficient * a0,
+            Some(PlantParameter::B0) => self.coefficient * b0,
+        }
+    }
+}
+
+/// A plant `N(s) e^{-s delay} / D(s)`.
+///
+/// ```
+/// use foadrc::model::Plant;
+/// let g = Plant::parse("1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)").unwrap();
+/// assert_eq!(g.denominator.len(), 3);
+/// assert_eq!(g.common_denominator(), 100); // 1.31 = 131/100, 0.97 = 97/100
+/// assert!(Plant::parse("1/(s^ + 1)").unwrap_err().to_string().contains("column 7"));
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Plant {
+    /// The expression as given (trimmed).
+    pub text: String,
+    /// Terms of `N(s)`.
+    pub numerator: Vec<PlantTerm>,
+    /// Terms of `D(s)`.
+    pub denominator: Vec<PlantTerm>,
+    /// Input delay `tau` in seconds (`e^{-s tau}` on the plant input), `>= 0`.
+    pub delay: f64,
+}
+
+impl Default for Plant {
+    fn default() -> Plant {
+        Plant::paper()
+    }
+}
+
+impl Plant {
+    /// The paper's plant `b0 / (s^mu + a0)`, no delay.
+    pub fn paper() -> Plant {
+        Plant::parse(DEFAULT_PLANT).expect("the default plant parses")
+    }
+
+    /// Parse a plant expression (no delay; see [`Plant::with_delay`]).
+    pub fn parse(text: &str) -> Result<Plant> {
+        let (numerator, denominator) = Parser::new(text)?.plant()?;
+        let plant = Plant {
+            text: text.trim().to_string(),
+            numerator,
+            denominator,
+            delay: 0.0,
+        };
+        Ok(plant)
+    }
+
+    /// From coefficient / exponent lists, `N = sum c_k s^(e_k)`. Each exponent is read as the
+    /// shortest decimal that rounds to it (`0.97` stays 97/100), so lists typed in a script mean
+    /// what they say.
+    ///
+    /// ```
+    /// use foadrc::model::Plant;
+    /// let g = Plant::from_terms(&[(1.0, 0.0)], &[(1.0, 1.5), (3.0, 0.5), (4.0, 0.0)]).unwrap();
+    /// assert_eq!(g, Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap());
+    /// ```
+    pub fn from_terms(numerator: &[(f64, f64)], denominator: &[(f64, f64)]) -> Result<Plant> {
+        let side = |terms: &[(f64, f64)]| -> Result<String> {
+            if terms.is_empty() {
+                return Err(Error::invalid(
+                    "plant",
+                    "an empty term list",
+                    "at least one (coefficient, exponent) pair on each side",
+                ));
+            }
+            let mut text = String::new();
+            for &(c, e) in terms {
+                if !c.is_finite() {
+                    return Err(Error::invalid("plant coefficient", c, "a finite number"));
+                }
+                if !(e.is_finite() && e >= 0.0) {
+                    return Err(Error::invalid(
+                        "plant exponent",
+                        e,
+                        "a finite number >= 0",
+                    ));
+                }
+                let sign = if c < 0.0 { '-' } else { '+' };
+                let e = e + 0.0; // -0.0 prints as "-0"
+                text.push_str(&format!(" {sign} {:e}*s^{e}", c.abs()));
+            }
+            Ok(text)
+        };
+        let text = format!("({})/({})", side(numerator)?, side(denominator)?);
+        Plant::parse(&text)
+    }
+
+    /// The same plant with an input delay `tau` (seconds, finite, `>= 0`).
+    pub fn with_delay(mut self, tau: f64) -> Result<Plant> {
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(Error::invalid(
+                "delay",
+                tau,
+                "a finite delay >= 0 (seconds)",
+            ));
+        }
+        self.delay = tau;
+        Ok(self)
+    }
+
+    /// Is this the paper's plant `b0/(s^mu + a0)` without delay?
+    pub fn is_paper(&self) -> bool {
+        self.delay == 0.0 && *self == Plant::paper()
+    }
+
+    /// Does the plant contain `mu` as an exponent?
+    pub fn uses_mu(&self) -> bool {
+        self.terms().any(|t| t.power == Power::Mu)
+    }
+
+    /// Does the plant use parameter `p` as a coefficient?
+    pub fn uses(&self, p: PlantParameter) -> bool {
+        self.terms().any(|t| t.parameter == Some(p))
+    }
+
+    fn terms(&self) -> impl Iterator<Item = &PlantTerm> {
+        self.numerator.iter().chain(&self.denominator)
+    }
+
+    /// The least common denominator of the rational exponents (1 if all are integers or `mu`).
+    pub fn common_denominator(&self) -> u64 {
+        self.terms().fold(1u64, |l, t| match t.power {
+            Power::Rational { den, .. } => lcm(l, den as u64),
+            Power::Mu => l,
+        })
+    }
+
+    /// The first exponent at which the common denominator with `q0` exceeds `q_max`, and that
+    /// common denominator; `None` when it never does.
+    pub fn exponent_beyond(&self, q0: u64, q_max: u64) -> Option<(Power, u64)> {
+        let mut l = q0;
+        for t in self.terms() {
+            if let Power::Rational { den, .. } = t.power {
+                l = lcm(l, den as u64);
+                if l > q_max {
+                    return Some((t.power, l));
+                }
+            }
+        }
+        None
+    }
+
+    /// The plant equation `D y = N u + d` exactly in the symbolic engine, when every coefficient
+    /// is an integer (times `a0` or `b0`) and every exponent an integer or `mu`; `None` otherwise.
+    /// The delay is not part of it.
+    pub fn symbolic(&self) -> Option<Equation> {
+        let side = |terms: &[PlantTerm]| -> Option<SymPoly> {
+            let mut sum = SymPoly::zero();
+            for t in terms {
+                let c = t.coefficient;
+                if c.fract() != 0.0 || c.abs() > 9.007_199_254_740_992e15 {
+                    return None;
+                }
+                let mut term = SymPoly::constant(c as i128);
+                term = match t.parameter {
+                    Some(PlantParameter::A0) => term * a0(),
+                    Some(PlantParameter::B0) => term * b0(),
+                    None => term,
+                };
+                term = match t.power {
+                    Power::Mu => term * r(),
+                    Power::Rational { num, den: 1 } => term * s().pow(num),
+                    Power::Rational { .. } => return None,
+                };
+                sum = sum + term;
+            }
+            Some(sum)
+        };
+        let (den, num) = (side(&self.denominator)?, side(&self.numerator)?);
+        Some(Equation::new(PLANT_LABEL, den * Signal::Y, num * Signal::U + Signal::D))
+    }
+
+    /// The plant equation with formal symbols, `D y = N u + d`, for any plant.
+    pub fn formal_equation() -> Equation {
+        Equation::new(
+            PLANT_LABEL,
+            SymPoly::var(Var::PlantDen) * Signal::Y,
+            SymPoly::var(Var::PlantNum) * Signal::U + Signal::D,
+        )
+    }
+
+    /// `N(s) e^{-s tau}` and `D(s)` at complex `s` (principal branch of every power).
+    pub fn eval(&self, s: Complex64, mu: f64, a0: f64, b0: f64) -> (Complex64, Complex64) {
+        let side = |terms: &[PlantTerm]| -> Complex64 {
+            terms
+                .iter()
+                .map(|t| {
+                    let c = t.value(a0, b0);
+                    match t.power {
+                        Power::Rational { num: 0, .. } => Complex64::new(c, 0.0),
+                        p => c * principal_pow(s, p.value(mu)),
+                    }
+                })
+                .sum()
+        };
+        let delay = if self.delay > 0.0 {
+            (-s * self.delay).exp()
+        } else {
+            Complex64::new(1.0, 0.0)
+        };
+        (side(&self.numerator) * delay, side(&self.denominator))
+    }
+
+    /// The frequency response `G(s) = N(s) e^{-s tau} / D(s)`.
+    pub fn response(&self, s: Complex64, mu: f64, a0: f64, b0: f64) -> Complex64 {
+        let (n, d) = self.eval(s, mu, a0, b0);
+        n / d
+    }
+}
+
+impl fmt::Display for Plant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)?;
+        if self.delay > 0.0 {
+            write!(f, " with input delay {} s", number(self.delay))?;
+        }
+        Ok(())
+    }
+}
+
+impl std::str::FromStr for Plant {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Plant> {
+        Plant::parse(s)
+    }
+}
+
+fn gcd(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// Least common multiple, saturating at `u64::MAX`.
+pub(crate) fn lcm(a: u64, b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return 0;
+    }
+    (a / gcd(a, b)).saturating_mul(b)
+}
+
+struct Parser<'a> {
+    text: &'a str,
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+const EXPECTED_PLANT: &str =
+    "N/D with N, D sums of coefficient*s^exponent, e.g. \"1/(s^1.5 + 3*s^0.5 + 4)\"";
+
+impl<'a> Parser<'a> {
+    fn new(text: &'a str) -> Result<Parser<'a>> {
+        let parser = Parser {
+            text,
+            bytes: text.as_bytes(),
+            pos: 0,
+        };
+        if text.chars().count() > MAX_PLANT_LEN {
+            return Err(parser.error_at(
+                MAX_PLANT_LEN,
+                &format!("longer than {MAX_PLANT_LEN} characters"),
+            ));
+        }
+        if let Some((i, c)) = text.char_indices().find(|(_, c)| !c.is_ascii()) {
+            let column = text[..i].chars().count();
+            return Err(parser.error_at(column, &format!("unexpected character {c:?}")));
+        }
+        Ok(parser)
+    }
+
+    fn error_at(&self, byte: usize, reason: &str) -> Error {
+        Error::Parse {
+            name: "plant",
+            input: self.text.to_string(),
+            reason: format!("column {}: {reason}; expected {EXPECTED_PLANT}", byte + 1),
+        }
+    }
+
+    fn error(&self, reason: &str) -> Error {
+        self.error_at(self.pos, reason)
+    }
+
+    fn skip_spaces(&mut self) {
+        while self.pos < self.bytes.len() && self.bytes[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+    }
+
+    fn peek(&mut self) -> Option<u8> {
+        self.skip_spaces();
+        self.bytes.get(self.pos).copied()
+    }
+
+    fn eat(&mut self, c: u8) -> bool {
+        if self.peek() == Some(c) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn found(&mut self) -> String {
+        match self.peek() {
+            None => "end of input".into(),
+            Some(c) => format!("{:?}", c as char),
+        }
+    }
+
+    fn plant(&mut self) -> Result<(Vec<PlantTerm>, Vec<PlantTerm>)> {
+        if self.peek().is_none() {
+            return Err(self.error("empty plant"));
+        }
+        let numerator = self.side()?;
+        let denominator = if self.eat(b'/') {
+            self.side()?
+        } else {
+            vec![PlantTerm {
+                coefficient: 1.0,
+                parameter: None,
+                power: Power::Rational { num: 0, den: 1 },
+            }]
+        };
+        if self.peek().is_some() {
+            let what = format!("unexpected {} after the plant", self.found());
+            return Err(self.error(&what));
+        }
+        if numerator.is_empty() {
+            return Err(self.error_at(0, "the numerator is zero"));
+        }
+        if denominator.is_empty() {
+            return Err(self.error_at(0, "the denominator is zero"));
+        }
+        Ok((numerator, denominator))
+    }
+
+    fn side(&mut self) -> Result<Vec<PlantTerm>> {
+        if self.eat(b'(') {
+            let terms = self.sum()?;
+            if !self.eat(b')') {
+                let what = format!("expected ')' or a sign, found {}", self.found());
+                return Err(self.error(&what));
+            }
+            Ok(terms)
+        } else {
+            let mut terms = Vec::new();
+            let start = self.pos;
+            let t = self.term(1.0)?;
+            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            Ok(terms)
+        }
+    }
+
+    fn sum(&mut self) -> Result<Vec<PlantTerm>> {
+        let mut terms: Vec<PlantTerm> = Vec::new();
+        let mut sign = if self.eat(b'-') {
+            -1.0
+        } else {
+            self.eat(b'+');
+            1.0
+        };
+        loop {
+            let start = self.pos;
+            let t = self.term(sign)?;
+            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            sign = if self.eat(b'+') {
+                1.0
+            } else if self.eat(b'-') {
+                -1.0
+            } else {
+                break;
+            };
+        }
+        Ok(terms)
+    }
+
+    /// `factor { ['*'] factor }`: at most one `s` factor and one parameter.
+    fn term(&mut self, sign: f64) -> Result<PlantTerm> {
+        let mut coefficient = sign;
+        let mut parameter = None;
+        let mut power = None;
+        let mut factors = 0;
+        loop {
+            let starred = factors > 0 && self.eat(b'*');
+            let start = {
+                self.skip_spaces();
+                self.pos
+            };
+            match self.peek() {
+                Some(c) if c.is_ascii_digit() || c == b'.' => {
+                    coefficient *= self.number()?;
+                    if !coefficient.is_finite() {
+                        return Err(self.error_at(start, "the coefficient overflows a double"));
+                    }
+                }
+                Some(b's') if !self.name_follows("s") => {
+                    self.pos += 1;
+                    if power.is_some() {
+                        return Err(self.error_at(start, "s appears twice in one term"));
+                    }
+                    power = Some(if self.eat(b'^') {
+                        self.exponent()?
+                    } else {
+                        Power::Rational { num: 1, den: 1 }
+                    });
+                }
+                Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
+                    let name = self.name();
+                    let p = match name {
+                        "a0" => PlantParameter::A0,
+                        "b0" => PlantParameter::B0,
+                        "mu" => {
+                            return Err(self.error_at(start, "mu may only be an exponent (s^mu)"))
+                        }
+                        "b" | "K" | "k" | "beta1" | "beta2" | "omega_o" => {
+                            let what = format!(
+                                "{name} is a controller parameter; a plant coefficient may use a0 and b0"
+                            );
+                            return Err(self.error_at(start, &what));
+                        }
+                        _ => {
+                            let what = format!(
+                                "unknown name {name:?}; a plant uses s, numbers, a0, b0 and the exponent mu"
+                            );
+                            return Err(self.error_at(start, &what));
+                        }
+                    };
+                    if parameter.is_some() {
+                        return Err(self.error_at(
+                            start,
+                            "at most one parameter (a0 or b0) per term",
+                        ));
+                    }
+                    parameter = Some(p);
+                }
+                _ => {
+                    if factors == 0 || starred {
+                        let what = format!("expected a number, a0, b0 or s, found {}", self.found());
+                        return Err(self.error(&what));
+                    }
+                    break;
+                }
+            }
+            factors += 1;
+        }
+        Ok(PlantTerm {
+            coefficient,
+            parameter,
+            power: power.unwrap_or(Power::Rational { num: 0, den: 1 }),
+        })
+    }
+
+    /// Is the identifier at the cursor longer than `name` (so `s` is not the Laplace variable)?
+    fn name_follows(&self, name: &str) -> bool {
+        self.bytes
+            .get(self.pos + name.len())
+            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
+    }
+
+    fn name(&mut self) -> &'a str {
+        let start = self.pos;
+        while self
+            .bytes
+            .get(self.pos)
+            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
+        {
+            self.pos += 1;
+        }
+        &self.text[start..self.pos]
+    }
+
+    /// A decimal number with optional exponent (`1.5e-3`), as a double.
+    fn number(&mut self) -> Result<f64> {
+        let start = self.pos;
+        let digits = |p: &mut Self| {
+            let s = p.pos;
+            while p.bytes.get(p.pos).is_some_and(u8::is_ascii_digit) {
+                p.pos += 1;
+            }
+            p.pos - s
+        };
+        let mut n = digits(self);
+        if self.bytes.get(self.pos) == Some(&b'.') {
+            self.pos += 1;
+            n += digits(self);
+        }
+        if n == 0 {
+            return Err(self.error_at(start, "a number needs a digit"));
+        }
+        if matches!(self.bytes.get(self.pos), Some(b'e' | b'E')) {
+            let mark = self.pos;
+            self.pos += 1;
+            if matches!(self.bytes.get(self.pos), Some(b'+' | b'-')) {
+                self.pos += 1;
+            }
+            if digits(self) == 0 {
+                self.pos = mark;
+                return Err(self.error_at(mark, "an exponent of ten needs digits (1e-3)"));
+            }
+        }
+        self.text[start..self.pos]
+            .parse::<f64>()
+            .map_err(|_| self.error_at(start, "not a number"))
+    }
+
+    /// `digits ['.' digits] ['/' digits] | '(' exponent ')' | mu`, exact.
+    fn exponent(&mut self) -> Result<Power> {
+        let start = {
+            self.skip_spaces();
+            self.pos
+        };
+        if self.eat(b'(') {
+            let p = self.exponent()?;
+            if !self.eat(b')') {
+                let what = format!("expected ')' after the exponent, found {}", self.found());
+                return Err(self.error(&what));
+            }
+            return Ok(p);
+        }
+        if self.bytes.get(self.pos).is_some_and(u8::is_ascii_alphabetic) {
+            let name = self.name();
+            if name == "mu" {
+                return Ok(Power::Mu);
+            }
+            let what = format!("an exponent is a number >= 0, p/q or mu, not {name:?}");
+            return Err(self.error_at(start, &what));
+        }
+        if self.bytes.get(self.pos) == Some(&b'-') {
+            return Err(self.error_at(start, "exponents must be >= 0"));
+        }
+        let (mut num, mut den) = self.exact_decimal(start)?;
+        // `p/q` when the slash is followed by a digit (`s^3/2`); `s^1/(...)` is a division.
+        let slash = self.pos;
+        self.skip_spaces();
+        if self.bytes.get(self.pos) == Some(&b'/')
+            && self.bytes.get(self.pos + 1).is_some_and(u8::is_ascii_digit)
+        {
+            self.pos += 1;
+            let (dn, dd) = self.exact_decimal(self.pos)?;
+            if dn == 0 {
+                return Err(self.error_at(slash, "division by zero in the exponent"));
+            }
+            num *= dd;
+            den *= dn;
+        } else {
+            self.pos = slash;
+        }
+        let g = gcd(num, den);
+        let (num, den) = (num / g, den / g);
+        if num > MAX_EXPONENT as u64 * den {
+            let what = format!("exponent above the largest accepted, {MAX_EXPONENT}");
+            return Err(self.error_at(start, &what));
+        }
+        let den = u32::try_from(den).map_err(|_| self.error_at(start, "exponent too finely resolved"))?;
+        Ok(Power::Rational {
+            num: num as u32,
+            den,
+        })
+    }
+
+    /// Digits with an optional decimal point as an exact `(num, den)`.
+    fn exact_decimal(&mut self, start: usize) -> Result<(u64, u64)> {
+        let (mut num, mut den, mut digits) = (0u64, 1u64, 0usize);
+        let mut seen_point = false;
+        while let Some(&c) = self.bytes.get(self.pos) {
+            if c.is_ascii_digit() {
+                digits += 1;
+                if digits > MAX_EXPONENT_DIGITS {
+                    let what = format!("an exponent has at most {MAX_EXPONENT_DIGITS} digits");
+                    return Err(self.error_at(start, &what));
+                }
+                num = num * 10 + (c - b'0') as u64;
+                if seen_point {
+                    den *= 10;
+                }
+            } else if c == b'.' && !seen_point {
+                seen_point = true;
+            } else {
+                break;
+            }
+            self.pos += 1;
+        }
+        if digits == 0 {
+            let what = format!("expected an exponent, found {}", self.found());
+            return Err(self.error_at(start, &what));
+        }
+        Ok((num, den))
+    }
+}
+
+/// Add a term, merging it into an equal power and parameter (`s + 2*s` is `3*s`); drops terms
+/// that cancel; bounded by [`MAX_PLANT_TERMS`].
+fn push_term(terms: &mut Vec<PlantTerm>, t: PlantTerm, too_many: impl Fn() -> Error) -> Result<()> {
+    if let Some(old) = terms
+        .iter_mut()
+        .find(|o| o.power == t.power && o.parameter == t.parameter)
+    {
+        old.coefficient += t.coefficient;
+        if old.coefficient == 0.0 {
+            terms.retain(|o| o.coefficient != 0.0);
+        }
+        return Ok(());
+    }
+    if t.coefficient == 0.0 {
+        return Ok(());
+    }
+    if terms.len() >= MAX_PLANT_TERMS {
+        return Err(too_many());
+    }
+    terms.push(t);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(num: u32, den: u32) -> Power {
+        Power::Rational { num, den }
+    }
+
+    #[test]
+    fn the_default_plant() {
+        let g = Plant::paper();
+        assert_eq!(g.numerator.len(), 1);
+        assert_eq!(g.numerator[0].parameter, Some(PlantParameter::B0));
+        assert_eq!(g.numerator[0].power, r(0, 1));
+        assert_eq!(g.denominator[0].power, Power::Mu);
+        assert_eq!(g.denominator[1].parameter, Some(PlantParameter::A0));
+        assert!(g.is_paper());
+        assert!(!g.clone().with_delay(0.1).unwrap().is_paper());
+    }
+
+    #[test]
+    fn exponents_are_exact() {
+        let g = Plant::parse("1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)").unwrap();
+        assert_eq!(g.denominator[0].power, r(131, 100));
+        assert_eq!(g.denominator[1].power, r(97, 100));
+        assert_eq!(g.denominator[1].coefficient, 6009.5);
+        let h = Plant::parse("(2s^(1/2) + 1)/(s^3/2 + 3 s^0.5 + 4)").unwrap();
+        assert_eq!(h.numerator[0].power, r(1, 2));
+        assert_eq!(h.denominator[0].power, r(3, 2));
+        assert_eq!(h.denominator[1].power, r(1, 2));
+        assert_eq!(h.common_denominator(), 2);
+        let k = Plant::parse("1/s^1/(s + 1)");
+        assert!(k.is_err(), "two divisions");
+        let m = Plant::parse("2.5/(s - 10)").unwrap();
+        assert_eq!(m.denominator[1].coefficient, -10.0);
+    }
+
+    #[test]
+    fn like_terms_merge() {
+        let g = Plant::parse("1/(s + 2*s + 1 - 1 + a0)").unwrap();
+        assert_eq!(g.denominator.len(), 2);
+        assert_eq!(g.denominator[0].coefficient, 3.0);
+    }
+
+    #[test]
+    fn rejections_name_the_column() {
+        for (text, column, what) in [
+            ("", 1, "empty"),
+            ("1/(s^ + 1)", 7, "expected an exponent"),
+            ("1/(s^0.8 + K)", 12, "controller parameter"),
+            ("1/(s^-1 + 1)", 6, ">= 0"),
+            ("1/(s^0.8 + 1", 13, "expected ')'"),
+            ("1/(x + 1)", 4, "unknown name"),
+            ("1/(s^21 + 1)", 6, "largest"),
+            ("1/(s^0.1234567891 + 1)", 6, "digits"),
+            ("1/(s s + 1)", 6, "twice"),
+            ("1/(1 - 1)", 1, "denominator is zero"),
+            ("1/(s^0.8 + 1) x", 15, "unexpected"),
+            ("1/(s^0.5 + 1é)", 13, "unexpected character"),
+            ("1/(2e+ s)", 5, "exponent of ten"),
+            ("1/(s^(1/0))", 8, "division by zero"),
+            ("1/(s*)", 6, "expected a number"),
+            ("1/(1e400*s + 1)", 4, "overflows"),
+        ] {
+            let e = Plant::parse(text).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("column {column}:")) && e.contains(what),
+                "{text:?}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn evaluation_on_the_principal_branch() {
+        let g = Plant::parse("(2*s^0.5 + 1)/(s^1.5 + 3*s^0.5 + 4)")
+            .unwrap()
+            .with_delay(0.25)
+            .unwrap();
+        let s = Complex64::new(0.0, 2.0);
+        let r = principal_pow(s, 0.5);
+        let expected = (2.0 * r + 1.0) * (-s * 0.25).exp() / (principal_pow(s, 1.5) + 3.0 * r + 4.0);
+        assert!((g.response(s, 0.8, 10.0, 1.0) - expected).norm() < 1e-15);
+        assert!(Plant::paper().with_delay(-1.0).is_err());
+        assert!(Plant::paper().with_delay(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn from_lists_reads_the_shortest_decimal() {
+        let g = Plant::from_terms(&[(1.0, 0.0)], &[(14994.0, 1.31), (6009.5, 0.97), (1.69, 0.0)])
+            .unwrap();
+        assert_eq!(g.denominator[0].power, r(131, 100));
+        assert!(Plant::from_terms(&[], &[(1.0, 1.0)]).is_err());
+        assert!(Plant::from_terms(&[(f64::NAN, 0.0)], &[(1.0, 1.0)]).is_err());
+        assert!(Plant::from_terms(&[(1.0, -0.5)], &[(1.0, 1.0)]).is_err());
+    }
+}
