@@ -21,8 +21,9 @@
 //! delay, the smallest of them is the critical delay (roots move continuously with `tau` and can
 //! only enter the right half-plane through the axis).
 
-use super::stability::Verdict;
+use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
+use crate::model::{CharPoly, Controller, Params};
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
 use num_complex::Complex64;
@@ -367,6 +368,132 @@ pub fn critical_delay(crossings: &[DelayCrossing]) -> Option<DelayCrossing> {
         .iter()
         .copied()
         .min_by(|a, b| a.delay.total_cmp(&b.delay))
+}
+
+/// The loop without its delay, as the companion roots see it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DelayFree {
+    /// Verdict at `tau = 0`.
+    pub verdict: Verdict,
+    /// Sector margin at `tau = 0` (radians in `w`).
+    pub margin: Option<f64>,
+    /// The same in the `s` plane, `q * margin`.
+    pub margin_s: Option<f64>,
+    /// Roots inside the sector at `tau = 0` (eigenvalues).
+    pub unstable_count: u32,
+}
+
+/// Everything `foadrc stability` reports for a loop with an input delay.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DelayReport {
+    /// Controller name.
+    pub controller: Controller,
+    /// The observer's order as given.
+    pub mu: f64,
+    /// `s^mu = w^p`.
+    pub p: u32,
+    /// `w = s^(1/q)`.
+    pub q: u32,
+    /// `|mu - p/q|` of the observer's order.
+    pub mu_error: f64,
+    /// The plant expression.
+    pub plant: String,
+    /// The input delay (s).
+    pub delay: f64,
+    /// The parameters used.
+    pub params: Params,
+    /// The verdict at this delay.
+    pub verdict: Verdict,
+    /// Right-half-plane roots on the principal sheet (`None` when undecided).
+    pub unstable_count: Option<u32>,
+    /// How the verdict was obtained.
+    pub method: &'static str,
+    /// Steps of the certified walk along the imaginary axis.
+    pub steps: usize,
+    /// The delay-free loop.
+    pub delay_free: DelayFree,
+    /// Every crossing frequency `|L(j omega)| = 1` with the smallest delay that puts a root there.
+    pub crossings: Vec<DelayCrossing>,
+    /// The smallest delay at which the delay-free-stable loop turns unstable (s); `None` when the
+    /// delay-free loop is not stable or no delay destabilises it.
+    pub critical_delay: Option<f64>,
+    /// The frequency of the root that crosses at the critical delay (rad/s).
+    pub critical_omega: Option<f64>,
+    /// True when the delay-free loop is stable and `|L(j omega)| < 1` everywhere: stable for
+    /// every delay.
+    pub delay_independent: bool,
+    /// Remarks (counts, disagreements, why a verdict is marginal).
+    pub notes: Vec<String>,
+}
+
+/// The full delayed-loop analysis of `cp` (a plant with delay) at `params`.
+///
+/// ```
+/// use foadrc::analysis::{delay::analyze_delayed, stability::Verdict};
+/// use foadrc::model::Plant;
+/// use foadrc::{CharPoly, Controller, Order, Params};
+/// let plant = Plant::paper().with_delay(1e-4).unwrap();
+/// let cp = CharPoly::with_plant(Controller::Ifadrc, Order::parse("0.8").unwrap(), &plant, 100).unwrap();
+/// let rep = analyze_delayed(&cp, &Params::paper()).unwrap();
+/// assert_eq!(rep.delay_free.verdict, Verdict::Stable);
+/// let tc = rep.critical_delay.unwrap();
+/// assert_eq!(rep.verdict == Verdict::Stable, 1e-4 < tc);
+/// ```
+pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
+    params.validate()?;
+    let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
+        Error::System("analyze_delayed needs a characteristic function with a delay part".into())
+    })?;
+    let free = analyze_with(cp, params, Method::Companion)?;
+    let v = delay_verdict(&p0, &p1, cp.q, cp.plant.delay)?;
+    let crossings = delay_crossings(&p0, &p1, cp.q)?;
+    let stable_free = free.verdict == Verdict::Stable;
+    let critical = critical_delay(&crossings).filter(|_| stable_free);
+    let mut notes = v.notes.clone();
+    if let Some(c) = critical {
+        let expect_stable = cp.plant.delay < c.delay;
+        let close = (cp.plant.delay - c.delay).abs() <= 1e-9 * c.delay;
+        if !close && v.verdict != Verdict::Marginal && (v.verdict == Verdict::Stable) != expect_stable {
+            notes.push(format!(
+                "DISAGREEMENT: the critical delay {} s predicts {}, the argument principle says {}",
+                c.delay,
+                if expect_stable { "stable" } else { "unstable" },
+                v.verdict
+            ));
+        }
+    }
+    if !stable_free {
+        notes.push(format!(
+            "the delay-free loop is {}: no critical delay",
+            free.verdict
+        ));
+    }
+    let order = cp.order;
+    Ok(DelayReport {
+        controller: cp.controller,
+        mu: order.mu,
+        p: cp.mu_power,
+        q: cp.q,
+        mu_error: order.error,
+        plant: cp.plant.text.clone(),
+        delay: cp.plant.delay,
+        params: *params,
+        verdict: v.verdict,
+        unstable_count: v.unstable_count,
+        method: v.method,
+        steps: v.steps,
+        delay_free: DelayFree {
+            verdict: free.verdict,
+            margin: free.margin,
+            margin_s: free.margin_s,
+            unstable_count: free.unstable_count_eig,
+        },
+        delay_independent: stable_free && crossings.is_empty(),
+        critical_delay: critical.map(|c| c.delay),
+        critical_omega: critical.map(|c| c.omega),
+        crossings,
+        notes,
+    })
 }
 
 #[cfg(test)]

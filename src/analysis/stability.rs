@@ -146,9 +146,11 @@ pub struct StabilityReport {
     pub controller: Controller,
     /// The order as given.
     pub mu: f64,
-    /// Numerator of `mu ~ p/q`.
+    /// Numerator of `mu ~ p/q` (`s^mu = w^p`; not in lowest terms when a user plant's exponents
+    /// make `q` larger than `mu`'s own denominator).
     pub p: u32,
-    /// Denominator of `mu ~ p/q`.
+    /// `w = s^(1/q)`: the denominator of `mu ~ p/q`, or the least common denominator of `mu` and
+    /// a user plant's exponents.
     pub q: u32,
     /// `|mu - p/q|`.
     pub mu_error: f64,
@@ -520,8 +522,8 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
     Ok(StabilityReport {
         controller: cp.controller,
         mu: order.mu,
-        p: order.p,
-        q: order.q,
+        p: cp.mu_power,
+        q: cp.q,
         mu_error: order.error,
         params: *params,
         analysis,
@@ -683,9 +685,13 @@ impl VerdictSolver {
         }
     }
 
-    /// Verdict, margin and unstable count at `params`.
+    /// Verdict, margin and unstable count at `params`. For a plant with delay: the
+    /// argument-principle verdict and count (no roots, so no margin or pole).
     pub fn verdict(&mut self, params: &Params) -> Result<QuickVerdict> {
         params.validate()?;
+        if self.charpoly.has_delay() {
+            return self.verdict_delayed(params, self.charpoly.plant.delay);
+        }
         self.charpoly.numeric_into(params, &mut self.poly);
         if self.poly.is_empty() {
             return Err(crate::Error::Numerical(
@@ -707,6 +713,30 @@ impl VerdictSolver {
             zero_roots,
             certified: class.certified,
             method: set.method,
+        })
+    }
+}
+
+impl VerdictSolver {
+    /// The verdict with input delay `tau` (seconds) by the argument principle; the polynomial
+    /// must have been derived for a plant with delay (any value: only the structure counts).
+    pub fn verdict_delayed(&mut self, params: &Params, tau: f64) -> Result<QuickVerdict> {
+        params.validate()?;
+        let cp = &self.charpoly;
+        let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
+            crate::Error::System("the polynomial was derived without a delay part".into())
+        })?;
+        let v = super::delay::delay_verdict(&p0, &p1, cp.q, tau)?;
+        Ok(QuickVerdict {
+            verdict: v.verdict,
+            margin: None,
+            margin_s: None,
+            unstable_count: v.unstable_count.unwrap_or(0),
+            zero_roots: 0,
+            certified: v.unstable_count.is_some(),
+            method: Method::ArgumentPrinciple,
+            dominant_pole: None,
+            damping: None,
         })
     }
 }

@@ -2,10 +2,10 @@
 
 use clap::ValueEnum;
 use foadrc::analysis::frequency::Grid;
-use foadrc::model::PAPER;
+use foadrc::model::{Plant, PAPER};
 use foadrc::output::plot::Drawable;
 use foadrc::sweep::Base;
-use foadrc::{Controller, Error, Order, Params, Result};
+use foadrc::{CharPoly, Controller, Error, Order, Params, Result};
 use std::path::PathBuf;
 
 /// Parse a controller name for clap.
@@ -87,9 +87,31 @@ pub struct PointArgs {
     /// Bound on the denominator q of the rational approximation of mu [default: 100].
     #[arg(long)]
     pub q_max: Option<u32>,
+    /// The true plant N/D, sums of coefficient*s^exponent, e.g. "1/(s^1.5 + 3*s^0.5 + 4)";
+    /// coefficients may use a0, b0, exponents mu [default: "b0/(s^mu + a0)"]. The controller keeps
+    /// its design model: --mu is the order the observer assumes, --b its gain estimate.
+    #[arg(long)]
+    pub plant: Option<String>,
+    /// Input delay of the plant in seconds, e^(-s tau) [default: 0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub delay: Option<f64>,
 }
 
 impl PointArgs {
+    /// The plant in force (the paper's unless `--plant` / `--delay` are given).
+    pub fn plant(&self) -> Result<Plant> {
+        let plant = match &self.plant {
+            Some(text) => Plant::parse(text)?,
+            None => Plant::paper(),
+        };
+        plant.with_delay(self.delay.unwrap_or(0.0))
+    }
+
+    /// The characteristic polynomial of `controller` at `order` on the plant in force.
+    pub fn charpoly(&self, controller: Controller, order: Order) -> Result<CharPoly> {
+        CharPoly::with_plant(controller, order, &self.plant()?, self.q_max())
+    }
+
     /// The bound on `q` in force.
     pub fn q_max(&self) -> u32 {
         self.q_max.unwrap_or(foadrc::math::order::DEFAULT_Q_MAX)
@@ -145,7 +167,13 @@ impl PointArgs {
         if let Some(q) = self.q_max {
             base.q_max = q;
         }
-        base.resolve()?;
+        if self.plant.is_some() {
+            base.plant = self.plant.clone();
+        }
+        if let Some(d) = self.delay {
+            base.delay = d;
+        }
+        base.validate()?;
         Ok(base)
     }
 }

@@ -2,10 +2,13 @@
 
 use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use clap::ValueEnum;
+use foadrc::analysis::delay::analyze_delayed;
 use foadrc::analysis::stability::{self, StabilityReport};
+use foadrc::format::number;
+use foadrc::model::Plant;
 use foadrc::math::roots::Method;
 use foadrc::output::contract;
-use foadrc::{CharPoly, Controller, Result};
+use foadrc::{CharPoly, Controller, Params, Result};
 use serde_json::json;
 use std::fmt::Write;
 
@@ -42,17 +45,16 @@ pub fn run(a: Args) -> Result<String> {
         RootMethod::Companion => Method::Companion,
         RootMethod::Sparse => Method::Sparse,
     };
-    let cp = CharPoly::derive(a.controller, order);
+    let cp = a.point.charpoly(a.controller, order)?;
+    if cp.has_delay() {
+        return delayed(&a, &cp, &params, format);
+    }
     let report = stability::analyze_with(&cp, &params, method)?;
     match format {
         OutputFormat::Json => {
-            let echo = contract::loop_params(
-                a.controller,
-                &order,
-                a.point.q_max(),
-                &params,
-                &[("method", json!(report.method))],
-            );
+            let mut extra = vec![("method", json!(report.method))];
+            extra.extend(contract::plant_fields(&cp.plant));
+            let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
             let payload = serde_json::to_value(&report.analysis)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
             to_json(&contract::document(
@@ -61,13 +63,95 @@ pub fn run(a: Args) -> Result<String> {
                 payload,
             ))
         }
-        _ => Ok(text(&report)),
+        _ => Ok(text(&report, &cp.plant)),
     }
 }
 
-fn text(r: &StabilityReport) -> String {
+/// A loop with input delay: the argument-principle verdict and the critical delay.
+fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Result<String> {
+    let report = analyze_delayed(cp, params)?;
+    if format == OutputFormat::Json {
+        let mut extra = vec![("method", json!(report.method))];
+        extra.extend(contract::plant_fields(&cp.plant));
+        let echo = contract::loop_params(a.controller, &cp.order, a.point.q_max(), params, &extra);
+        let mut payload = serde_json::to_value(&report)
+            .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+        if let serde_json::Value::Object(m) = &mut payload {
+            for echoed in ["controller", "mu", "mu_error", "plant", "delay", "params"] {
+                m.remove(echoed);
+            }
+        }
+        return to_json(&contract::document(
+            echo,
+            &["delay", "critical_delay", "critical_omega", "omega", "margin", "margin_s"],
+            payload,
+        ));
+    }
+    let r = &report;
+    let p = &r.params;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} designed for mu = {} (s^mu = w^{}, w = s^(1/{})), b = {}, K = {}, beta1 = {}, beta2 = {}",
+        r.controller.name().to_uppercase(),
+        r.mu, r.p, r.q, p.b, p.k, p.beta1, p.beta2
+    );
+    let _ = writeln!(out, "plant: {} (a0 = {}, b0 = {}) with input delay {} s", r.plant, p.a0, p.b0, number(r.delay));
+    let count = r
+        .unstable_count
+        .map(|c| c.to_string())
+        .unwrap_or_else(|| "undecided".into());
+    let _ = writeln!(
+        out,
+        "verdict: {} ({count} roots with Re s > 0 on the principal sheet; method: {}, {} steps)",
+        r.verdict.to_string().to_uppercase(),
+        r.method,
+        r.steps
+    );
+    let free_margin = r
+        .delay_free
+        .margin_s
+        .map(|m| format!("{m:+.6e} rad in s"))
+        .unwrap_or_else(|| "n/a".into());
+    let _ = writeln!(
+        out,
+        "without the delay: {} (margin {free_margin}; companion roots)",
+        r.delay_free.verdict
+    );
+    match (r.critical_delay, r.critical_omega) {
+        (Some(tc), Some(wc)) => {
+            let _ = writeln!(
+                out,
+                "critical delay: {} s (a root crosses the imaginary axis at omega = {} rad/s)",
+                number(tc),
+                number(wc)
+            );
+        }
+        _ if r.delay_independent => {
+            let _ = writeln!(out, "critical delay: none (|L(j omega)| < 1 at every frequency: stable for every delay)");
+        }
+        _ => {
+            let _ = writeln!(out, "critical delay: n/a");
+        }
+    }
+    if !r.crossings.is_empty() {
+        let _ = writeln!(out, "\n{:>16} {:>16}", "omega (rad/s)", "delay (s)");
+        for c in &r.crossings {
+            let _ = writeln!(out, "{:>16} {:>16}", number(c.omega), number(c.delay));
+        }
+    }
+    for n in &r.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    Ok(out)
+}
+
+fn text(r: &StabilityReport, plant: &Plant) -> String {
     let mut out = String::new();
     let p = &r.params;
+    if !plant.is_paper() {
+        let _ = writeln!(out, "plant: {plant}");
+    }
     let _ = writeln!(
         out,
         "{} with mu = {} ~ {}/{} (|mu - p/q| = {:.2e}), a0 = {}, b0 = {}, b = {}, K = {}, beta1 = {}, beta2 = {}",

@@ -27,6 +27,9 @@ pub enum Method {
     Companion,
     /// Newton-polygon starts + Newton + Aberth on the sparse polynomial.
     Sparse,
+    /// No roots: a count by the argument principle (a loop with delay, a quasi-polynomial).
+    /// [`RootFinder::roots`] treats it as [`Method::Companion`].
+    ArgumentPrinciple,
 }
 
 /// Roots of a polynomial with nonzero constant term, with inclusion radii.

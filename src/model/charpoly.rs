@@ -197,6 +197,8 @@ pub struct CharPoly {
     compiled: Vec<CompiledCoefficient>,
     /// `P_0` (terms of `D`) and `P_1` (terms of `N`, multiplied by `e^{-tau s}`), for a delay.
     split: Option<[Vec<CompiledCoefficient>; 2]>,
+    /// The terms of `P_1` (empty for a plant handled exactly).
+    delayed: Vec<SymTerm>,
 }
 
 impl CharPoly {
@@ -242,7 +244,7 @@ impl CharPoly {
         }
         let q = q64 as u32;
         let mu_power = order.p * (q / order.q);
-        let (in_s, terms, split) = match plant.symbolic().filter(|_| plant.delay == 0.0) {
+        let (in_s, terms, split, delayed) = match plant.symbolic().filter(|_| plant.delay == 0.0) {
             Some(equation) => {
                 let in_s = closed_loop_with(controller, equation).characteristic();
                 let terms: Vec<SymTerm> = in_s
@@ -253,7 +255,7 @@ impl CharPoly {
                         coefficient: Coefficient::Exact(c),
                     })
                     .collect();
-                (in_s, terms, None)
+                (in_s, terms, None, vec![])
             }
             None => {
                 let in_s = closed_loop_with(controller, Plant::formal_equation()).characteristic();
@@ -274,8 +276,9 @@ impl CharPoly {
                         })
                         .collect()
                 };
-                let split = [compile(&as_terms(free)), compile(&as_terms(delayed))];
-                (in_s, as_terms(merged), Some(split))
+                let delayed = as_terms(delayed);
+                let split = [compile(&as_terms(free)), compile(&delayed)];
+                (in_s, as_terms(merged), Some(split), delayed)
             }
         };
         let degree = terms.last().map(|t| t.power).unwrap_or(0);
@@ -297,7 +300,14 @@ impl CharPoly {
             terms,
             compiled,
             split,
+            delayed,
         })
+    }
+
+    /// The terms of `P_1` in `P_0(w) + e^{-tau s} P_1(w)` (those of the plant's numerator), in
+    /// ascending power; empty for a plant handled exactly in the symbolic engine.
+    pub fn delayed_terms(&self) -> &[SymTerm] {
+        &self.delayed
     }
 
     /// The highest power of `w` for generic parameters.

@@ -229,7 +229,8 @@ impl Plant {
 
     /// Is this the paper's plant `b0/(s^mu + a0)` without delay?
     pub fn is_paper(&self) -> bool {
-        self.delay == 0.0 && *self == Plant::paper()
+        let paper = Plant::paper();
+        self.delay == 0.0 && self.numerator == paper.numerator && self.denominator == paper.denominator
     }
 
     /// Does the plant contain `mu` as an exponent?

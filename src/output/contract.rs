@@ -4,7 +4,7 @@
 
 pub use crate::format::{units, UNITS};
 use crate::math::order::Order;
-use crate::model::{Controller, Params};
+use crate::model::{Controller, Params, Plant};
 use crate::sweep::Base;
 use serde_json::{json, Map, Value};
 
@@ -44,6 +44,15 @@ pub fn loop_params(
     Value::Object(m)
 }
 
+/// The plant inputs to echo: `plant` and `delay` when the plant is not the paper's (so every
+/// output of the paper's loop stays as it was).
+pub fn plant_fields(plant: &Plant) -> Vec<(&'static str, Value)> {
+    if plant.is_paper() {
+        return vec![];
+    }
+    vec![("plant", json!(plant.text)), ("delay", json!(plant.delay))]
+}
+
 /// The `params` echo of a sweep's base point (sweeps, boundaries, tuning).
 pub fn base_params(
     controller: Controller,
@@ -51,7 +60,9 @@ pub fn base_params(
     extra: &[(&str, Value)],
 ) -> crate::error::Result<Value> {
     let (order, params) = base.resolve()?;
-    Ok(loop_params(controller, &order, base.q_max, &params, extra))
+    let mut extra = extra.to_vec();
+    extra.extend(plant_fields(&base.plant()?));
+    Ok(loop_params(controller, &order, base.q_max, &params, &extra))
 }
 
 /// `mu` as given, `p`, `q`, `|mu - p/q|` and the bound `q_max`.

@@ -108,10 +108,10 @@ pub fn boundary(
     let mut cache = SolverCache::default();
     let base = &base.with_b_fixed();
     let mut verdict_at = |x: f64| -> Result<Verdict> {
-        let mut b = *base;
+        let mut b = base.clone();
         b.set(param, x);
         let (order, params) = cache.resolve(&b)?;
-        Ok(cache.verdict(controller, order, &params)?.verdict)
+        Ok(cache.verdict(controller, order, &b, &params)?.verdict)
     };
     let xs = Axis {
         param,

@@ -59,42 +59,64 @@ impl Plan {
     }
 }
 
-/// Characteristic polynomials derived once per (controller, p, q) and shared by all workers.
-type Derived = std::sync::Mutex<HashMap<(Controller, u32, u32), std::sync::Arc<CharPoly>>>;
+/// Which polynomial: controller, `p`, `q` of the order, the plant's text, and whether it has a
+/// delay (the delay's value does not change the polynomial's structure).
+type DerivedKey = (Controller, u32, u32, Option<String>, bool);
+
+/// Characteristic polynomials derived once per key and shared by all workers.
+type Derived = std::sync::Mutex<HashMap<DerivedKey, std::sync::Arc<CharPoly>>>;
 
 static DERIVED: std::sync::OnceLock<Derived> = std::sync::OnceLock::new();
 
-fn derived(c: Controller, order: Order) -> std::sync::Arc<CharPoly> {
+fn derived(c: Controller, order: Order, base: &Base) -> Result<std::sync::Arc<CharPoly>> {
+    let key = (c, order.p, order.q, base.plant.clone(), base.delay > 0.0);
     let map = DERIVED.get_or_init(Default::default);
     let mut guard = map.lock().unwrap_or_else(|e| e.into_inner());
-    guard
-        .entry((c, order.p, order.q))
-        .or_insert_with(|| std::sync::Arc::new(CharPoly::derive(c, order)))
-        .clone()
+    if let Some(cp) = guard.get(&key) {
+        return Ok(cp.clone());
+    }
+    let cp = std::sync::Arc::new(CharPoly::with_plant(c, order, &base.plant()?, base.q_max)?);
+    guard.insert(key, cp.clone());
+    Ok(cp)
 }
 
 /// Per-thread cache of solvers (buffers) and rational orders; polynomials come from [`derived`].
 #[derive(Default)]
 pub(super) struct SolverCache {
-    solvers: HashMap<(Controller, u32, u32), VerdictSolver>,
+    /// The plant the solvers were built for (they are dropped when it changes).
+    plant: Option<String>,
+    solvers: HashMap<(Controller, u32, u32, bool), VerdictSolver>,
     orders: HashMap<(u64, u32), Order>,
     values: Vec<f64>,
 }
 
 impl SolverCache {
+    /// The verdict of `c` at `order`, `params` on the plant and delay of `base`.
     pub(super) fn verdict(
         &mut self,
         c: Controller,
         order: Order,
+        base: &Base,
         params: &Params,
     ) -> Result<QuickVerdict> {
-        let solver = self
-            .solvers
-            .entry((c, order.p, order.q))
-            .or_insert_with(|| {
-                VerdictSolver::shared(derived(c, order), crate::math::roots::Method::Sparse)
-            });
-        solver.verdict(params)
+        if self.plant != base.plant {
+            self.solvers.clear();
+            self.plant = base.plant.clone();
+        }
+        let delayed = base.delay > 0.0;
+        let key = (c, order.p, order.q, delayed);
+        let solver = match self.solvers.entry(key) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => e.insert(VerdictSolver::shared(
+                derived(c, order, base)?,
+                crate::math::roots::Method::Sparse,
+            )),
+        };
+        if delayed {
+            solver.verdict_delayed(params, base.delay)
+        } else {
+            solver.verdict(params)
+        }
     }
 
     /// [`Base::resolve`] with the continued-fraction approximation of `mu` cached.
@@ -129,7 +151,7 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
         }
         Err(_) => line.push_str(",,"),
     }
-    let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &params));
+    let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &base, &params));
     for out in &plan.spec.outputs {
         line.push(',');
         match &result {

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
-use crate::model::{validate_omega_o, Params, PAPER};
+use crate::model::{validate_omega_o, Params, Plant, PAPER};
 use serde::{Deserialize, Serialize};
 
 /// A sweepable parameter. Names are the same everywhere: `mu a0 b0 b K omega_o`.
@@ -26,9 +26,12 @@ pub enum Param {
     /// Observer bandwidth.
     #[serde(rename = "omega_o")]
     OmegaO,
+    /// Input delay of the plant (s).
+    #[serde(rename = "delay")]
+    Delay,
 }
 
-pub(super) const PARAM_NAMES: &str = "one of mu, a0, b0, b, K, omega_o";
+pub(super) const PARAM_NAMES: &str = "one of mu, a0, b0, b, K, omega_o, delay";
 
 impl Param {
     /// The canonical name.
@@ -40,6 +43,7 @@ impl Param {
             Param::B => "b",
             Param::K => "K",
             Param::OmegaO => "omega_o",
+            Param::Delay => "delay",
         }
     }
 }
@@ -54,13 +58,14 @@ impl std::str::FromStr for Param {
             "b" => Param::B,
             "K" | "k" => Param::K,
             "omega_o" | "omega-o" => Param::OmegaO,
+            "delay" => Param::Delay,
             _ => return Err(Error::invalid("parameter", s, PARAM_NAMES)),
         })
     }
 }
 
 /// The fixed values of a sweep (defaults: Section V of the paper; `b = b0` unless set).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Base {
     /// Order.
     pub mu: f64,
@@ -78,6 +83,16 @@ pub struct Base {
     pub omega_o: f64,
     /// Bound on `q` for the rational approximation of `mu`.
     pub q_max: u32,
+    /// The true plant's expression (`None`: the paper's `b0/(s^mu + a0)`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<String>,
+    /// The plant's input delay in seconds.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub delay: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for Base {
@@ -90,15 +105,18 @@ impl Default for Base {
             k: PAPER.k,
             omega_o: PAPER.omega_o,
             q_max: DEFAULT_Q_MAX,
+            plant: None,
+            delay: 0.0,
         }
     }
 }
 
 impl Base {
     /// `b` fixed at its value (the base `b0` if unset), so later changes of `b0` leave it alone.
-    pub fn with_b_fixed(mut self) -> Base {
-        self.b = Some(self.b.unwrap_or(self.b0));
-        self
+    pub fn with_b_fixed(&self) -> Base {
+        let mut b = self.clone();
+        b.b = Some(self.b.unwrap_or(self.b0));
+        b
     }
 
     /// Set one parameter (`b` becomes fixed when set).
@@ -110,7 +128,17 @@ impl Base {
             Param::B => self.b = Some(v),
             Param::K => self.k = v,
             Param::OmegaO => self.omega_o = v,
+            Param::Delay => self.delay = v,
         }
+    }
+
+    /// The plant of this point, parsed and with its delay (validated).
+    pub fn plant(&self) -> Result<Plant> {
+        let plant = match &self.plant {
+            Some(text) => Plant::parse(text)?,
+            None => Plant::paper(),
+        };
+        plant.with_delay(self.delay)
     }
 
     /// The order and validated parameters of this point.
@@ -129,8 +157,17 @@ impl Base {
 
     /// Check one value of a parameter on its own (for axes, before any work starts).
     pub(super) fn check(&self, p: Param, v: f64) -> Result<()> {
-        let mut b = *self;
+        let mut b = self.clone();
         b.set(p, v);
-        b.resolve().map(|_| ())
+        b.validate()
+    }
+
+    /// Check everything: order, parameters, plant and delay, and that the plant's exponents fit
+    /// `q_max` with this order.
+    pub fn validate(&self) -> Result<()> {
+        let (order, _) = self.resolve()?;
+        let plant = self.plant()?;
+        crate::model::CharPoly::with_plant(crate::model::Controller::Iadrc, order, &plant, self.q_max)
+            .map(|_| ())
     }
 }

@@ -191,6 +191,8 @@ struct BaseFile {
     k: Option<f64>,
     omega_o: Option<f64>,
     q_max: Option<u32>,
+    plant: Option<String>,
+    delay: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -259,8 +261,10 @@ impl SweepSpec {
             if let Some(q) = b.q_max {
                 base.q_max = q;
             }
+            base.plant = b.plant;
+            base.delay = b.delay.unwrap_or(0.0);
         }
-        base.resolve().map_err(|e| {
+        base.validate().map_err(|e| {
             spec_error(
                 line_of(text, text.find("[base]").unwrap_or(0)),
                 "base",

@@ -65,13 +65,13 @@ impl UncertaintyBox {
 
     /// Every point of the box grid (`points` per range, corners included), around `base`.
     fn grid_points(&self, base: &Base) -> Vec<Base> {
-        let mut out = vec![*base];
+        let mut out = vec![base.clone()];
         for &(p, lo, hi) in &self.ranges {
             let n = self.points;
             let mut next = Vec::with_capacity(out.len() * n);
             for b in &out {
                 for k in 0..n {
-                    let mut c = *b;
+                    let mut c = b.clone();
                     c.set(p, lo + (hi - lo) * k as f64 / (n - 1) as f64);
                     next.push(c);
                 }
@@ -111,11 +111,11 @@ fn worst_case(
 ) -> Result<WorstCase> {
     let mut worst: Option<WorstCase> = None;
     for p in points {
-        let mut b = *p;
+        let mut b = p.clone();
         b.k = k;
         b.omega_o = omega_o;
         let (order, params) = cache.resolve(&b)?;
-        let v = cache.verdict(controller, order, &params)?;
+        let v = cache.verdict(controller, order, &b, &params)?;
         // A marginal verdict counts as no margin at all.
         let floor = |m: Option<f64>| match (v.verdict, m) {
             (Verdict::Marginal, Some(m)) => m.min(0.0),
