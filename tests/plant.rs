@@ -1,44 +1,200 @@
-//! User plants and delays: verdicts, critical delays, consistency with the delay-free analysis.
+//! User plants and delays against an independent 60-digit reference
+//! (`tests/reference/make_plant_reference.py`), and the delay verdict against the critical delay.
 
 use foadrc::analysis::delay::{analyze_delayed, delay_verdict};
-use foadrc::analysis::stability::{analyze_with, Verdict};
+use foadrc::analysis::stability::{analyze_with, Verdict, VerdictSolver};
 use foadrc::math::roots::Method;
 use foadrc::model::Plant;
 use foadrc::{CharPoly, Controller, Order, Params};
+use num_complex::Complex64;
+use serde_json::Value;
 
-fn order() -> Order {
-    Order::parse("0.8").unwrap()
+fn reference() -> Value {
+    serde_json::from_str(include_str!("reference/plant_reference.json")).unwrap()
+}
+
+fn params_of(v: &Value) -> Params {
+    let get = |k: &str| v[k].as_f64().unwrap();
+    Params {
+        a0: 10.0,
+        b0: 1.0,
+        b: get("b"),
+        k: get("K"),
+        beta1: get("beta1"),
+        beta2: get("beta2"),
+    }
+}
+
+fn verdict_of(s: &str) -> Verdict {
+    match s {
+        "stable" => Verdict::Stable,
+        "unstable" => Verdict::Unstable,
+        _ => Verdict::Marginal,
+    }
 }
 
 #[test]
-fn paper_loops_have_a_critical_delay_that_splits_the_verdicts() {
-    for c in Controller::ALL {
-        let plant = Plant::paper().with_delay(1e-6).unwrap();
-        let cp = CharPoly::with_plant(c, order(), &plant, 100).unwrap();
-        let t = std::time::Instant::now();
-        let rep = analyze_delayed(&cp, &Params::paper()).unwrap();
-        eprintln!("{c}: {:?} crossings {:?} steps {} in {:?}", rep.critical_delay, rep.crossings, rep.steps, t.elapsed());
-        let tc = rep.critical_delay.expect("a critical delay");
-        for (f, want) in [(0.99, Verdict::Stable), (1.01, Verdict::Unstable)] {
-            let plant = Plant::paper().with_delay(f * tc).unwrap();
-            let cp = CharPoly::with_plant(c, order(), &plant, 100).unwrap();
-            let (p0, p1) = cp.numeric_parts(&Params::paper()).unwrap();
-            let t = std::time::Instant::now();
-            let v = delay_verdict(&p0, &p1, cp.q, f * tc).unwrap();
-            eprintln!("  {f}: {:?} {:?} steps {} {:?}", v.verdict, v.unstable_count, v.steps, t.elapsed());
-            assert_eq!(v.verdict, want, "{c} at {f} x {tc}");
+fn user_plants_match_the_high_precision_reference() {
+    let reference = reference();
+    let cases = reference["cases"].as_array().unwrap();
+    let (mut plants, mut near, mut max_degree) = (std::collections::BTreeSet::new(), 0, 0);
+    let mut verdicts = std::collections::BTreeSet::new();
+    for case in cases {
+        let controller: Controller = case["controller"].as_str().unwrap().parse().unwrap();
+        let text = case["plant"].as_str().unwrap();
+        plants.insert(text.to_string());
+        let plant = Plant::parse(text).unwrap();
+        let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
+        let params = params_of(&case["params"]);
+        let label = format!("{controller} on {text}, mu = {}, {params:?}", order.mu);
+        let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
+        assert_eq!(cp.q as u64, case["q"].as_u64().unwrap(), "{label}");
+        assert_eq!(cp.nominal_degree() as u64, case["degree"].as_u64().unwrap(), "{label}");
+        max_degree = max_degree.max(cp.nominal_degree());
+        let expected = verdict_of(case["verdict"].as_str().unwrap());
+        verdicts.insert(case["verdict"].as_str().unwrap().to_string());
+        let ref_margin: f64 = case["margin"].as_str().unwrap().parse().unwrap();
+        if case.get("near_boundary").is_some() {
+            near += 1;
+            assert!(ref_margin.abs() < 1e-6, "{label}: not near the boundary");
+        }
+        let refs: Vec<Complex64> = case["roots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                Complex64::new(
+                    p[0].as_str().unwrap().parse().unwrap(),
+                    p[1].as_str().unwrap().parse().unwrap(),
+                )
+            })
+            .collect();
+        for method in [Method::Companion, Method::Sparse] {
+            let rep = analyze_with(&cp, &params, method).unwrap();
+            assert_eq!(rep.verdict, expected, "{label} {method:?}: {:?}", rep.notes);
+            // Root angles carry errors of ~bound/|w|; the margin is good to 1e-10 rad.
+            assert!(
+                (rep.margin.unwrap() - ref_margin).abs() < 1e-10,
+                "{label} {method:?}: margin {:?} vs {ref_margin}",
+                rep.margin
+            );
+            assert_eq!(
+                rep.unstable_count_eig as u64,
+                case["unstable_count"].as_u64().unwrap(),
+                "{label}"
+            );
+            assert_eq!(rep.unstable_count_winding, Some(rep.unstable_count_eig), "{label}");
+            assert_eq!(rep.roots.len(), refs.len(), "{label}");
+            assert!(rep.certified, "{label} {method:?}: not certified");
+            // Every reference root lies in the disc claimed for some root.
+            for z in &refs {
+                assert!(
+                    rep.roots
+                        .iter()
+                        .any(|r| (Complex64::new(r.re, r.im) - z).norm() <= r.error_bound),
+                    "{label} {method:?}: reference root {z} outside every claimed disc"
+                );
+            }
+        }
+        let quick = VerdictSolver::with_method(cp.clone(), Method::Sparse)
+            .verdict(&params)
+            .unwrap();
+        assert_eq!(quick.verdict, expected, "{label} (verdict path)");
+    }
+    assert!(plants.len() >= 12, "only {} plants", plants.len());
+    assert!(near >= 6, "only {near} near-boundary cases");
+    assert!(max_degree >= 330, "largest degree {max_degree}");
+    assert_eq!(verdicts.len(), 2, "stable and unstable cases: {verdicts:?}");
+}
+
+#[test]
+fn critical_delays_match_the_reference_and_split_the_verdicts() {
+    let reference = reference();
+    for case in reference["delays"].as_array().unwrap() {
+        let controller: Controller = case["controller"].as_str().unwrap().parse().unwrap();
+        let text = case["plant"].as_str().unwrap();
+        let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
+        let params = params_of(&case["params"]);
+        let label = format!("{controller} on {text}");
+        let plant = Plant::parse(text).unwrap().with_delay(1e-9).unwrap();
+        let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
+        let rep = analyze_delayed(&cp, &params).unwrap();
+        let ref_crossings = case["crossings"].as_array().unwrap();
+        assert_eq!(rep.crossings.len(), ref_crossings.len(), "{label}: {:?}", rep.crossings);
+        for (c, r) in rep.crossings.iter().zip(ref_crossings) {
+            let omega: f64 = r["omega"].as_str().unwrap().parse().unwrap();
+            let delay: f64 = r["delay"].as_str().unwrap().parse().unwrap();
+            assert!((c.omega - omega).abs() <= 1e-8 * omega, "{label}: {c:?} vs {omega}");
+            assert!((c.delay - delay).abs() <= 1e-8 * delay, "{label}: {c:?} vs {delay}");
+        }
+        let free = verdict_of(case["delay_free"].as_str().unwrap());
+        assert_eq!(rep.delay_free.verdict, free, "{label}");
+        if free != Verdict::Stable {
+            assert!(rep.critical_delay.is_none(), "{label}");
+            continue;
+        }
+        let tc = rep.critical_delay.unwrap();
+        let (p0, p1) = cp.numeric_parts(&params).unwrap();
+        for (factor, want) in [(0.99, Verdict::Stable), (1.01, Verdict::Unstable)] {
+            let v = delay_verdict(&p0, &p1, cp.q, factor * tc).unwrap();
+            assert_eq!(v.verdict, want, "{label} at {factor} x {tc}: {:?}", v.notes);
         }
     }
 }
 
-#[test]
-fn winding_at_zero_delay_equals_the_eigenvalue_count() {
-    for c in Controller::ALL {
-        let cp = CharPoly::with_plant(c, order(), &Plant::paper().with_delay(1e-300).unwrap(), 100).unwrap();
-        let p = Params::paper();
-        let (p0, p1) = cp.numeric_parts(&p).unwrap();
-        let v = delay_verdict(&p0, &p1, cp.q, 0.0).unwrap();
-        let r = analyze_with(&cp, &p, Method::Companion).unwrap();
-        assert_eq!(v.unstable_count, Some(r.unstable_count_eig), "{c}");
+/// A small deterministic generator (no extra dependency for the random loops).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
+    }
+}
+
+#[test]
+fn winding_at_zero_delay_equals_the_eigenvalue_count_on_random_loops() {
+    let mut rng = Lcg(20261215);
+    let plants = [
+        "b0/(s^mu + a0)",
+        "1/(s^1.5 + 3*s^0.5 + 4)",
+        "(2*s^0.5 + 1)/(s^1.5 + 3*s^0.5 + 4)",
+        "1/(s^0.9 + a0)",
+        "b0/(s^1.2 + 0.5*s^0.6 + a0)",
+    ];
+    let mut compared = 0;
+    let mut unstable = 0;
+    for i in 0..300 {
+        let controller = Controller::ALL[i % 3];
+        let text = plants[(i / 3) % plants.len()];
+        let mu = ["0.5", "0.6", "0.8"][(i / 15) % 3];
+        let order = Order::parse(mu).unwrap();
+        let plant = Plant::parse(text).unwrap().with_delay(1.0).unwrap();
+        let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
+        let a0 = if rng.next() < 0.5 { -rng.log_uniform(0.1, 50.0) } else { rng.log_uniform(0.1, 50.0) };
+        let params = Params::with_omega_o(
+            a0,
+            rng.log_uniform(0.2, 5.0),
+            rng.log_uniform(0.01, 100.0),
+            rng.log_uniform(1.0, 500.0),
+            rng.log_uniform(1.0, 2000.0),
+        );
+        let eig = analyze_with(&cp, &params, Method::Companion).unwrap();
+        if !eig.certified || eig.zero_roots > 0 {
+            continue;
+        }
+        let (p0, p1) = cp.numeric_parts(&params).unwrap();
+        let v = delay_verdict(&p0, &p1, cp.q, 0.0).unwrap();
+        assert_eq!(
+            v.unstable_count,
+            Some(eig.unstable_count_eig),
+            "{controller} on {text}, mu = {mu}, {params:?}"
+        );
+        compared += 1;
+        unstable += (eig.unstable_count_eig > 0) as u32;
+    }
+    assert!(compared >= 280, "only {compared} loops compared");
+    assert!(unstable >= 20, "only {unstable} unstable loops among {compared}");
 }
