@@ -198,3 +198,37 @@ fn winding_at_zero_delay_equals_the_eigenvalue_count_on_random_loops() {
     assert!(compared >= 280, "only {compared} loops compared");
     assert!(unstable >= 20, "only {unstable} unstable loops among {compared}");
 }
+
+#[test]
+fn sampled_user_plants_match_the_reference_inversion() {
+    let reference: Value =
+        serde_json::from_str(include_str!("reference/plant_step_reference.json")).unwrap();
+    for case in reference["cases"].as_array().unwrap() {
+        let text = case["plant"].as_str().unwrap();
+        let tau = case["delay"].as_f64().unwrap();
+        let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
+        let fs = 1.0 / case["dt"].as_f64().unwrap();
+        let expected: Vec<f64> = case["y"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().parse().unwrap())
+            .collect();
+        let y = foadrc::analysis::simulate::plant_samples(
+            &plant,
+            0.8,
+            &Params::paper(),
+            fs,
+            &vec![1.0; expected.len()],
+        )
+        .unwrap();
+        for (n, (a, b)) in y.iter().zip(&expected).enumerate() {
+            // The inversion is good to ~1e-12 of the response's scale; 1e-9 leaves room.
+            let scale = expected.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            assert!(
+                (a - b).abs() <= 1e-9 * scale,
+                "{text} (delay {tau}) at n = {n}: {a} vs {b}"
+            );
+        }
+    }
+}

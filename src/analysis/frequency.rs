@@ -10,8 +10,8 @@ use crate::math::symbolic::{ParamValues, SymPoly};
 use crate::model::Params;
 use crate::model::TransferFunction;
 use crate::model::{
-    closed_loop, compensated_object, controller_alone, observer_alone, plant_equation, BlockSystem,
-    Controller, Signal,
+    closed_loop_with, compensated_object_with, controller_alone, observer_alone, plant_equation,
+    BlockSystem, Controller, Equation, Plant, Signal,
 };
 use num_complex::Complex64;
 use serde::Serialize;
@@ -221,13 +221,34 @@ impl std::str::FromStr for Object {
     }
 }
 
-/// The derived transfer function of `object` for `controller`.
+/// The derived transfer function of `object` for `controller` on the paper's plant.
 pub fn transfer_function(controller: Controller, object: Object) -> Result<TransferFunction> {
+    transfer_function_on(controller, object, &Plant::paper())
+}
+
+/// The derived transfer function of `object` for `controller` on `plant`: exact for a plant the
+/// symbolic engine holds, otherwise in the formal `D`, `N` of the plant row (evaluate it with
+/// [`CompiledTf::with_plant`]).
+pub fn transfer_function_on(
+    controller: Controller,
+    object: Object,
+    plant: &Plant,
+) -> Result<TransferFunction> {
+    let equation = if plant.is_paper() {
+        plant_equation()
+    } else {
+        match plant.symbolic().filter(|_| plant.delay == 0.0) {
+            Some(eq) => eq,
+            None => Plant::formal_equation(),
+        }
+    };
     match object {
-        Object::Plant => plant_system().transfer(Signal::U, Signal::Y),
-        Object::Compensated => compensated_object(controller).transfer(Signal::U0, Signal::Y),
-        Object::ClosedLoop => closed_loop(controller).transfer(Signal::V, Signal::Y),
-        Object::Disturbance => closed_loop(controller).transfer(Signal::D, Signal::Y),
+        Object::Plant => plant_system(equation).transfer(Signal::U, Signal::Y),
+        Object::Compensated => {
+            compensated_object_with(controller, equation).transfer(Signal::U0, Signal::Y)
+        }
+        Object::ClosedLoop => closed_loop_with(controller, equation).transfer(Signal::V, Signal::Y),
+        Object::Disturbance => closed_loop_with(controller, equation).transfer(Signal::D, Signal::Y),
         Object::Feedback => controller_alone(controller).transfer(Signal::Y, Signal::U),
         Object::Observer { from, to } => {
             let sys = observer_alone(controller);
@@ -243,36 +264,54 @@ pub fn transfer_function(controller: Controller, object: Object) -> Result<Trans
     }
 }
 
-fn plant_system() -> BlockSystem {
-    BlockSystem::new(vec![plant_equation()], &[Signal::U, Signal::D]).expect("plant is square")
+fn plant_system(equation: Equation) -> BlockSystem {
+    BlockSystem::new(vec![equation], &[Signal::U, Signal::D]).expect("plant is square")
 }
+
+/// One compiled term `c s^i r^j D^kd N^kn`.
+type CompiledTerm = (i32, i32, [u8; 2], f64);
 
 /// A transfer function compiled at fixed parameters: `sum c_ij s^i r^j` for numerator and
-/// denominator, so evaluating at many frequencies costs a few complex products each.
+/// denominator (times the formal plant `D`, `N` for a user plant), so evaluating at many
+/// frequencies costs a few complex products each.
 #[derive(Debug, Clone)]
 pub struct CompiledTf {
-    num: Vec<(i32, i32, f64)>,
-    den: Vec<(i32, i32, f64)>,
+    num: Vec<CompiledTerm>,
+    den: Vec<CompiledTerm>,
     mu: f64,
+    /// The plant behind `D`, `N` with its `a0`, `b0` (`None`: no formal symbols).
+    plant: Option<(Plant, f64, f64)>,
 }
 
-fn compile(p: &SymPoly, v: &ParamValues) -> Vec<(i32, i32, f64)> {
-    p.by_operator()
+fn compile(p: &SymPoly, v: &ParamValues) -> Vec<CompiledTerm> {
+    p.by_operator_and_plant()
         .into_iter()
-        .map(|((i, j), c)| (i as i32, j as i32, c.eval_params(v)))
-        .filter(|t| t.2 != 0.0)
+        .map(|([i, j, kd, kn], c)| (i as i32, j as i32, [kd, kn], c.eval_params(v)))
+        .filter(|t| t.3 != 0.0)
         .collect()
 }
 
 impl CompiledTf {
-    /// Compile `tf` at `params` for the order `mu`.
+    /// Compile `tf` at `params` for the order `mu` (a transfer function of the paper's plant or
+    /// of a plant the symbolic engine holds).
     pub fn new(tf: &TransferFunction, mu: f64, params: &Params) -> CompiledTf {
         let v = params.values();
         CompiledTf {
             num: compile(&tf.num, &v),
             den: compile(&tf.den, &v),
             mu,
+            plant: None,
         }
+    }
+
+    /// Compile a transfer function of [`transfer_function_on`] for `plant`.
+    pub fn with_plant(tf: &TransferFunction, mu: f64, params: &Params, plant: &Plant) -> CompiledTf {
+        let mut c = CompiledTf::new(tf, mu, params);
+        let formal = c.num.iter().chain(&c.den).any(|t| t.2 != [0, 0]);
+        if formal {
+            c.plant = Some((plant.clone(), params.a0, params.b0));
+        }
+        c
     }
 
     /// The value at `s = j omega`.
@@ -288,10 +327,23 @@ impl CompiledTf {
     }
 
     fn ratio(&self, s: C, r: C) -> C {
-        let eval = |terms: &[(i32, i32, f64)]| -> C {
+        let (den, num) = match &self.plant {
+            Some((plant, a0, b0)) => {
+                let (n, d) = plant.eval(s, self.mu, *a0, *b0);
+                (d, n)
+            }
+            None => (C::new(f64::NAN, 0.0), C::new(f64::NAN, 0.0)),
+        };
+        let eval = |terms: &[CompiledTerm]| -> C {
             terms
                 .iter()
-                .map(|&(i, j, c)| s.powi(i) * r.powi(j) * c)
+                .map(|&(i, j, [kd, kn], c)| {
+                    let t = s.powi(i) * r.powi(j) * c;
+                    match (kd, kn) {
+                        (0, 0) => t,
+                        _ => t * den.powi(kd as i32) * num.powi(kn as i32),
+                    }
+                })
                 .sum()
         };
         eval(&self.num) / eval(&self.den)
@@ -363,9 +415,31 @@ pub fn response(
     params: &Params,
     omega: &[f64],
 ) -> Result<FrequencyResponse> {
+    response_on(controller, object, mu, params, &Plant::paper(), omega)
+}
+
+/// [`response`] on a user plant (with its delay; `mu` is the order the observer assumes).
+///
+/// ```
+/// use foadrc::analysis::frequency::{response_on, Object};
+/// use foadrc::model::Plant;
+/// use foadrc::{Controller, Params};
+/// let g = Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap().with_delay(0.1).unwrap();
+/// let r = response_on(Controller::Ifadrc, Object::Plant, 0.8, &Params::paper(), &g, &[1e-6]).unwrap();
+/// assert!((r.magnitude[0] - 0.25).abs() < 1e-3); // 1/4 at low frequency
+/// ```
+pub fn response_on(
+    controller: Controller,
+    object: Object,
+    mu: f64,
+    params: &Params,
+    plant: &Plant,
+    omega: &[f64],
+) -> Result<FrequencyResponse> {
     check_mu(mu)?;
     params.validate()?;
-    let tf = CompiledTf::new(&transfer_function(controller, object)?, mu, params);
+    let tf = transfer_function_on(controller, object, plant)?;
+    let tf = CompiledTf::with_plant(&tf, mu, params, plant);
     let values: Vec<C> = omega.iter().map(|&w| tf.at(w)).collect();
     Ok(FrequencyResponse::from_values(omega.to_vec(), &values))
 }
@@ -421,13 +495,23 @@ pub fn mismatch(
     omega: &[f64],
     target: Target,
 ) -> Result<Mismatch> {
+    mismatch_on(controller, mu, params, &Plant::paper(), omega, target)
+}
+
+/// [`mismatch`] on a user plant: with a plant unlike the observer's model the compensated object
+/// is no longer `1/s`, and `Delta` says how far.
+pub fn mismatch_on(
+    controller: Controller,
+    mu: f64,
+    params: &Params,
+    plant: &Plant,
+    omega: &[f64],
+    target: Target,
+) -> Result<Mismatch> {
     check_mu(mu)?;
     params.validate()?;
-    let tf = CompiledTf::new(
-        &transfer_function(controller, Object::Compensated)?,
-        mu,
-        params,
-    );
+    let tf = transfer_function_on(controller, Object::Compensated, plant)?;
+    let tf = CompiledTf::with_plant(&tf, mu, params, plant);
     let mut out = Mismatch {
         omega: omega.to_vec(),
         delta_re: vec![],

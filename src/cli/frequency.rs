@@ -3,6 +3,7 @@
 use super::args::{parse_controller, to_json, GridArgs, OutputFormat, PictureArgs, PointArgs, ANY};
 use clap::ValueEnum;
 use foadrc::analysis::frequency::{self, Object, Target};
+use foadrc::model::Plant;
 use foadrc::output::contract;
 use foadrc::output::plot::{csv_string, Figure, Panel, Series};
 use foadrc::{Controller, Error, Result};
@@ -63,12 +64,14 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
     let object: Object = a.object.parse()?;
     let (order, params) = a.point.resolve()?;
     let omega = a.grid.points(&params, order.mu)?;
-    let r = frequency::response(a.controller, object, order.mu, &params, &omega)?;
+    let plant = a.point.plant()?;
+    let r = frequency::response_on(a.controller, object, order.mu, &params, &plant, &omega)?;
     let title = format!(
-        "{} {}, mu = {}",
+        "{} {}, mu = {}{}",
         a.controller.name().to_uppercase(),
         object.description(),
-        order.mu
+        order.mu,
+        on_plant(&plant)
     );
     let mag = Panel {
         title,
@@ -95,7 +98,7 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         &order,
         a.point.q_max(),
         &params,
-        &[("object", json!(a.object))],
+        &with_plant(vec![("object", json!(a.object))], &plant),
     );
     let text = columns(
         a.format,
@@ -104,6 +107,24 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         &[&r.omega, &r.magnitude_db, &r.phase_deg],
     )?;
     Ok(super::Outcome::with_figure(text, a.pictures, figure))
+}
+
+/// `", plant ..."` for a user plant, nothing for the paper's.
+fn on_plant(plant: &Plant) -> String {
+    if plant.is_paper() {
+        String::new()
+    } else {
+        format!(", plant {plant}")
+    }
+}
+
+/// The command's own echo fields plus the plant's.
+fn with_plant(
+    mut extra: Vec<(&'static str, serde_json::Value)>,
+    plant: &Plant,
+) -> Vec<(&'static str, serde_json::Value)> {
+    extra.extend(contract::plant_fields(plant));
+    extra
 }
 
 /// Run `mse`.
@@ -115,12 +136,14 @@ pub fn run_mse(a: MseArgs) -> Result<super::Outcome> {
         TargetArg::Integrator => Target::Integrator,
         TargetArg::Fractional => Target::FractionalIntegrator,
     };
-    let m = frequency::mismatch(a.controller, order.mu, &params, &omega, target)?;
+    let plant = a.point.plant()?;
+    let m = frequency::mismatch_on(a.controller, order.mu, &params, &plant, &omega, target)?;
     let panel = Panel {
         title: format!(
-            "{} MSE |Delta|^2, mu = {}",
+            "{} MSE |Delta|^2, mu = {}{}",
             a.controller.name().to_uppercase(),
-            order.mu
+            order.mu,
+            on_plant(&plant)
         ),
         x_label: "omega (rad/s)".into(),
         y_label: "e = |Delta|^2".into(),
@@ -142,7 +165,7 @@ pub fn run_mse(a: MseArgs) -> Result<super::Outcome> {
         &order,
         a.point.q_max(),
         &params,
-        &[("target", json!(target))],
+        &with_plant(vec![("target", json!(target))], &plant),
     );
     let text = columns(
         a.format,

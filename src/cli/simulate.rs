@@ -96,21 +96,18 @@ pub fn run(a: Args) -> Result<super::Outcome> {
         method,
         reference: a.reference,
         disturbance: Disturbance::parse(&a.disturbance)?,
+        plant: a.point.plant()?,
     };
-    let echo = contract::loop_params(
-        a.controller,
-        &order,
-        a.point.q_max(),
-        &params,
-        &[
-            ("fs", json!(cfg.fs)),
-            ("t_end", json!(cfg.t_end)),
-            ("method", json!(cfg.method)),
-            ("reference", json!(cfg.reference)),
-            ("disturbance", json!(a.disturbance)),
-            ("continuous", json!(a.continuous)),
-        ],
-    );
+    let mut extra = vec![
+        ("fs", json!(cfg.fs)),
+        ("t_end", json!(cfg.t_end)),
+        ("method", json!(cfg.method)),
+        ("reference", json!(cfg.reference)),
+        ("disturbance", json!(a.disturbance)),
+        ("continuous", json!(a.continuous)),
+    ];
+    extra.extend(contract::plant_fields(&cfg.plant));
+    let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
     let run = if a.continuous {
         continuous(&cfg)?
     } else {
@@ -240,7 +237,14 @@ fn sampled(cfg: &SimConfig) -> Result<Run> {
 
 fn continuous(cfg: &SimConfig) -> Result<Run> {
     let t = cfg.time_grid()?;
-    let r = simulate::continuous_response(cfg.controller, cfg.mu, &cfg.params, cfg.reference, &t)?;
+    let r = simulate::continuous_response_on(
+        cfg.controller,
+        cfg.mu,
+        &cfg.params,
+        &cfg.plant,
+        cfg.reference,
+        &t,
+    )?;
     let metrics = simulate::metrics(&t, &r.y, cfg.reference);
     let unstable = r.verdict == foadrc::analysis::stability::Verdict::Unstable;
     let mut notes = vec!["continuous closed loop: every series by inverse Laplace transform of its transfer function from v; no disturbance".to_string()];

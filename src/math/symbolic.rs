@@ -216,6 +216,22 @@ impl SymPoly {
         groups
     }
 
+    /// Group by monomials in `(s, r, D, N)` (the operators and the formal plant):
+    /// `(exp_s, exp_r, exp_D, exp_N) -> coefficient in the parameters`.
+    pub fn by_operator_and_plant(&self) -> BTreeMap<[u8; 4], SymPoly> {
+        let mut groups: BTreeMap<[u8; 4], SymPoly> = BTreeMap::new();
+        for (m, &c) in &self.terms {
+            let (d, n) = (Var::PlantDen as usize, Var::PlantNum as usize);
+            let key = [m[Var::S as usize], m[Var::R as usize], m[d], m[n]];
+            let mut rest = *m;
+            for i in [Var::S as usize, Var::R as usize, d, n] {
+                rest[i] = 0;
+            }
+            groups.entry(key).or_default().add_term(rest, c);
+        }
+        groups
+    }
+
     /// Evaluate a parameter-only polynomial (no `s`, `r`).
     pub fn eval_params(&self, v: &ParamValues) -> f64 {
         self.terms

@@ -27,6 +27,7 @@ use crate::format::number;
 use crate::math::branch::principal_pow;
 use crate::math::symbolic::vars::{a0, b0, r, s};
 use crate::math::symbolic::{SymPoly, Var};
+use crate::math::wpoly::SparsePoly;
 use num_complex::Complex64;
 use std::fmt;
 
@@ -268,6 +269,27 @@ impl Plant {
             }
         }
         None
+    }
+
+    /// `D(w)` as a numeric polynomial in `w = s^(1/q)` at `a0`, `b0`, with `q` the least common
+    /// denominator of the plant's exponents (and of `mu ~ mu_p/mu_q` when the plant uses `mu`).
+    pub fn denominator_in_w(&self, mu_p: u32, mu_q: u32, a0: f64, b0: f64) -> (u32, SparsePoly) {
+        let mut q = self.common_denominator();
+        if self.uses_mu() {
+            q = lcm(q, mu_q as u64);
+        }
+        let q = q as u32;
+        let mu_power = mu_p * (q / mu_q.max(1));
+        let mut terms: Vec<(u32, f64)> = Vec::new();
+        for t in &self.denominator {
+            let e = t.power.in_w(q, mu_power).expect("q is a multiple of every denominator");
+            match terms.iter_mut().find(|(f, _)| *f == e) {
+                Some((_, c)) => *c += t.value(a0, b0),
+                None => terms.push((e, t.value(a0, b0))),
+            }
+        }
+        terms.retain(|(_, c)| *c != 0.0);
+        (q, SparsePoly::new(terms))
     }
 
     /// The plant equation `D y = N u + d` exactly in the symbolic engine, when every coefficient

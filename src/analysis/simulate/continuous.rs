@@ -5,7 +5,9 @@ use crate::analysis::stability;
 use crate::error::Result;
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
-use crate::model::{closed_loop, Controller, Params, Signal, TransferFunction};
+use crate::analysis::delay::analyze_delayed;
+use crate::math::branch::principal_pow;
+use crate::model::{closed_loop_with, CharPoly, Controller, Params, Plant, Signal};
 use num_complex::Complex64 as C;
 use serde::Serialize;
 
@@ -24,27 +26,28 @@ pub fn continuous_step(
     let rep = stability::analyze(controller, order, params)?;
     let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
     let tf = transfer_function(controller, Object::ClosedLoop)?;
-    invert_step(&tf, order.value(), params, &poles, reference, times, false)
+    let tf = CompiledTf::new(&tf, order.value(), params);
+    invert_step(&tf, &poles, reference, times, 0.0)
 }
 
-/// `L^-1[T(s) v / s]` (or `L^-1[T(s) v]`, the derivative, with `derivative`) at `times`, with
-/// the loop's principal-sheet poles removed first; 0 at `t <= 0`.
+/// `L^-1[s^power T(s) v / s]` at `times` (`power` 0: the step response, 1: its derivative, `mu`:
+/// its fractional derivative), with the loop's principal-sheet poles removed first; 0 at
+/// `t <= 0`.
 fn invert_step(
-    tf: &TransferFunction,
-    mu: f64,
-    params: &Params,
+    tf: &CompiledTf,
     poles: &[C],
     reference: f64,
     times: &[f64],
-    derivative: bool,
+    power: f64,
 ) -> Result<Vec<f64>> {
-    let tf = CompiledTf::new(tf, mu, params);
     let f = |s: C| {
         let v = tf.at_complex(s) * reference;
-        if derivative {
+        if power == 0.0 {
+            v / s
+        } else if power == 1.0 {
             v
         } else {
-            v / s
+            v * principal_pow(s, power - 1.0)
         }
     };
     let mut out = invert_with_poles(
@@ -91,27 +94,52 @@ pub fn continuous_response(
     reference: f64,
     times: &[f64],
 ) -> Result<ContinuousResult> {
+    continuous_response_on(controller, mu, params, &Plant::paper(), reference, times)
+}
+
+/// [`continuous_response`] on a user plant (`mu` is the order the observer assumes). With an
+/// input delay the loop's poles are the roots of a quasi-polynomial: none is removed, and the
+/// inversion relies on the parabolic contour enclosing them (checked by the caller against the
+/// sampled loop as `fs` grows).
+pub fn continuous_response_on(
+    controller: Controller,
+    mu: f64,
+    params: &Params,
+    plant: &Plant,
+    reference: f64,
+    times: &[f64],
+) -> Result<ContinuousResult> {
     let order = Order::from_f64(mu, 100)?;
-    let rep = stability::analyze(controller, order, params)?;
-    let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
-    let sys = closed_loop(controller);
-    let signal = |to: Signal, derivative: bool| -> Result<Vec<f64>> {
-        let tf = sys.transfer(Signal::V, to)?;
-        invert_step(
-            &tf,
-            order.value(),
-            params,
-            &poles,
-            reference,
-            times,
-            derivative,
-        )
+    let cp = CharPoly::with_plant(controller, order, plant, 100)?;
+    let (poles, verdict) = if cp.has_delay() {
+        (vec![], analyze_delayed(&cp, params)?.verdict)
+    } else {
+        let rep = stability::analyze_with(&cp, params, crate::math::roots::Method::Companion)?;
+        let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
+        (poles, rep.verdict)
     };
-    let (y, u) = (signal(Signal::Y, false)?, signal(Signal::U, false)?);
+    let equation = if plant.is_paper() {
+        crate::model::plant_equation()
+    } else {
+        plant
+            .symbolic()
+            .filter(|_| plant.delay == 0.0)
+            .unwrap_or_else(Plant::formal_equation)
+    };
+    let sys = closed_loop_with(controller, equation);
+    let signal = |to: Signal, power: f64| -> Result<Vec<f64>> {
+        let tf = CompiledTf::with_plant(&sys.transfer(Signal::V, to)?, order.value(), params, plant);
+        invert_step(&tf, &poles, reference, times, power)
+    };
+    let (y, u) = (signal(Signal::Y, 0.0)?, signal(Signal::U, 0.0)?);
     let f_true = match controller {
         Controller::Iadrc => {
-            let ydot = signal(Signal::Y, true)?;
+            let ydot = signal(Signal::Y, 1.0)?;
             ydot.iter().zip(&u).map(|(d, u)| d - params.b * u).collect()
+        }
+        _ if !plant.is_paper() => {
+            let d_mu = signal(Signal::Y, order.value())?;
+            d_mu.iter().zip(&u).map(|(d, u)| d - params.b * u).collect()
         }
         _ => y
             .iter()
@@ -121,16 +149,16 @@ pub fn continuous_response(
     };
     Ok(ContinuousResult {
         t: times.to_vec(),
-        z1: signal(Signal::Z1, false)?,
-        z2: signal(Signal::Z2, false)?,
+        z1: signal(Signal::Z1, 0.0)?,
+        z2: signal(Signal::Z2, 0.0)?,
         q_hat: match controller {
-            Controller::Ifadrc => Some(signal(Signal::QHAT, false)?),
+            Controller::Ifadrc => Some(signal(Signal::QHAT, 0.0)?),
             _ => None,
         },
         y,
         u,
         f_true,
-        verdict: rep.verdict,
+        verdict,
     })
 }
 

@@ -23,7 +23,7 @@ mod limits;
 mod metrics;
 mod plant;
 
-pub use continuous::{continuous_response, continuous_step, ContinuousResult};
+pub use continuous::{continuous_response, continuous_response_on, continuous_step, ContinuousResult};
 pub use disturbance::Disturbance;
 pub use limits::{sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, Metrics};
@@ -34,9 +34,9 @@ use crate::error::{Error, Result};
 use crate::math::convolution::run_online;
 use crate::math::fractional::{gl_weights, FracMethod};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
-use crate::model::{Controller, Params};
+use crate::model::{CharPoly, Controller, Params, Plant};
 use laws::{DiscreteLaw, LawOutput};
-use plant::PlantKernel;
+use plant::{GeneralKernel, PlantKernel};
 use serde::Serialize;
 
 /// A run has diverged once `|y| > DIVERGENCE_BOUND (|v| + max |w|)` (or, with neither a
@@ -65,6 +65,10 @@ pub struct SimConfig {
     pub reference: f64,
     /// External disturbance.
     pub disturbance: Disturbance,
+    /// The true plant (the paper's `b0/(s^mu + a0)` unless set), with its input delay; `mu` is
+    /// then the order the observer assumes.
+    #[serde(skip_serializing_if = "Plant::is_paper")]
+    pub plant: Plant,
 }
 
 impl SimConfig {
@@ -79,6 +83,7 @@ impl SimConfig {
             method: FracMethod::Gl,
             reference: 1.0,
             disturbance: Disturbance::None,
+            plant: Plant::paper(),
         }
     }
 
@@ -172,13 +177,8 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
     let dt = 1.0 / cfg.fs;
     let (p, v, controller) = (cfg.params, cfg.reference, cfg.controller);
     let mut notes = Vec::new();
-    let plant = PlantKernel::new(cfg.mu, p.a0, dt, n, cfg.t_end)?;
-    if let Some((lambda, _)) = plant.unstable {
-        notes.push(format!(
-            "unstable plant: its mode e^({lambda:.4} t) is simulated by an exact recursion, the rest by convolution"
-        ));
-    }
-    let mut kernels = vec![plant.h.clone()];
+    let mut plant = SampledPlant::new(cfg, n, &mut notes)?;
+    let mut kernels = vec![plant.kernel().to_vec()];
     let gl_inputs = DiscreteLaw::gl_inputs(cfg);
     if gl_inputs > 0 {
         let gl = gl_weights(cfg.mu, n);
@@ -196,7 +196,7 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
     let mut diverged: Option<usize> = None;
     run_online(n, &kernels, |k, past, x| {
         let t = k as f64 * dt;
-        let y = past[0] + mode;
+        let y = plant.output(k, past[0], mode);
         let w = cfg.disturbance.at(k, t);
         let LawOutput { u, z1, z2, q_hat } = law.step(k, y, past, x);
         if !(u.is_finite() && y.is_finite()) && bad.is_none() {
@@ -215,12 +215,19 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
                 let ydot = if k > 0 { (y - y_prev) / dt } else { 0.0 };
                 ydot - p.b * u
             }
+            _ if plant.is_general() => -p.b * u, // D^mu y is added after the run
             _ => -p.a0 * y + (p.b0 - p.b) * u + w,
         };
         y_prev = y;
-        x[0] = if u.is_finite() { p.b0 * u + w } else { 0.0 };
-        mode = plant.advance_mode(mode, x[0]);
+        x[0] = plant.input(u, w, &p);
+        mode = plant.advance(mode, x[0]);
     });
+    if plant.is_general() && controller != Controller::Iadrc {
+        let d_mu = gl_derivative(&out.y, cfg.mu, dt);
+        for (f, d) in out.f_true.iter_mut().zip(d_mu) {
+            *f += d;
+        }
+    }
     if let Some(k) = diverged {
         notes.push(format!(
             "the loop diverged: |y| exceeded {DIVERGENCE_BOUND:e} (|v| + max |w|) at t = {:.6} s",
@@ -234,10 +241,21 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         ));
     }
     // The certified fast path (microseconds, also at large q): no roots report needed here.
-    let continuous_verdict = Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
-        .and_then(|o| stability::VerdictSolver::new(controller, o).verdict(&p))
-        .ok()
-        .map(|v| v.verdict);
+    let continuous_verdict = if cfg.plant.is_paper() {
+        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
+            .and_then(|o| stability::VerdictSolver::new(controller, o).verdict(&p))
+            .ok()
+            .map(|v| v.verdict)
+    } else {
+        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
+            .and_then(|o| CharPoly::with_plant(controller, o, &cfg.plant, DEFAULT_Q_MAX))
+            .and_then(|cp| {
+                stability::VerdictSolver::with_method(cp, crate::math::roots::Method::Sparse)
+                    .verdict(&p)
+            })
+            .ok()
+            .map(|v| v.verdict)
+    };
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
     Ok(SimResult {
@@ -268,6 +286,182 @@ impl SimResult {
             _ => None,
         }
     }
+}
+
+/// The plant as the sampled loop sees it: the paper's (Mittag-Leffler kernel, unchanged) or a
+/// general one ([`GeneralKernel`], with the disturbance's response computed ahead: it does not
+/// depend on the loop).
+enum SampledPlant {
+    Paper(PlantKernel),
+    General {
+        kernel: GeneralKernel,
+        /// The response to the disturbance alone, `L^-1[W(s)/D(s)]` at the samples.
+        disturbance_response: Vec<f64>,
+    },
+}
+
+impl SampledPlant {
+    fn new(cfg: &SimConfig, n: usize, notes: &mut Vec<String>) -> Result<SampledPlant> {
+        let dt = 1.0 / cfg.fs;
+        let p = cfg.params;
+        if cfg.plant.is_paper() {
+            let plant = PlantKernel::new(cfg.mu, p.a0, dt, n, cfg.t_end)?;
+            if let Some((lambda, _)) = plant.unstable {
+                notes.push(format!(
+                    "unstable plant: its mode e^({lambda:.4} t) is simulated by an exact recursion, the rest by convolution"
+                ));
+            }
+            return Ok(SampledPlant::Paper(plant));
+        }
+        let (kernel, poles) = general_kernel(&cfg.plant, cfg.mu, &p, dt, n)?;
+        let plant = cfg.plant.clone().with_delay(0.0)?;
+        let (mu, a0, b0) = (cfg.mu, p.a0, p.b0);
+        let growing = kernel.growing_modes();
+        if !growing.is_empty() {
+            notes.push(format!(
+                "plant modes with Re s >= 0 ({}) are simulated by exact recursions, the rest by convolution",
+                growing.iter().map(|p| format!("{:.4}{:+.4}i", p.re * cfg.fs, p.im * cfg.fs)).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        let mut disturbance_response = vec![0.0; n];
+        if cfg.disturbance != Disturbance::None {
+            let one_over_d = |s| {
+                let (_, d) = plant.eval(s, mu, a0, b0);
+                d.inv()
+            };
+            let mut wk = GeneralKernel::new(one_over_d, &poles, 0.0, dt, n)?;
+            let h = std::mem::take(&mut wk.h);
+            run_online(n, &[h], |k, past, x| {
+                disturbance_response[k] = past[0] + wk.mode_output(k);
+                x[0] = cfg.disturbance.at(k, k as f64 * dt);
+                wk.push(x[0]);
+            });
+        }
+        Ok(SampledPlant::General {
+            kernel,
+            disturbance_response,
+        })
+    }
+
+    fn kernel(&self) -> &[f64] {
+        match self {
+            SampledPlant::Paper(k) => &k.h,
+            SampledPlant::General { kernel, .. } => &kernel.h,
+        }
+    }
+
+    fn is_general(&self) -> bool {
+        matches!(self, SampledPlant::General { .. })
+    }
+
+    /// `y_k` from the convolution sum `past` (and the paper plant's mode state).
+    fn output(&mut self, k: usize, past: f64, mode: f64) -> f64 {
+        match self {
+            SampledPlant::Paper(_) => past + mode,
+            SampledPlant::General {
+                kernel,
+                disturbance_response,
+            } => past + kernel.mode_output(k) + disturbance_response[k],
+        }
+    }
+
+    /// The convolution input of the held `u` and disturbance `w` (0 once `u` is not finite).
+    fn input(&self, u: f64, w: f64, p: &Params) -> f64 {
+        match self {
+            SampledPlant::Paper(_) if u.is_finite() => p.b0 * u + w,
+            SampledPlant::General { .. } if u.is_finite() => u,
+            _ => 0.0,
+        }
+    }
+
+    /// Advance the paper plant's mode, record the general plant's input.
+    fn advance(&mut self, mode: f64, x: f64) -> f64 {
+        match self {
+            SampledPlant::Paper(k) => k.advance_mode(mode, x),
+            SampledPlant::General { kernel, .. } => {
+                kernel.push(x);
+                0.0
+            }
+        }
+    }
+}
+
+/// The kernel of a general plant and the principal-sheet poles of its denominator.
+fn general_kernel(
+    plant: &Plant,
+    mu: f64,
+    p: &Params,
+    dt: f64,
+    n: usize,
+) -> Result<(GeneralKernel, Vec<num_complex::Complex64>)> {
+    let order = Order::from_f64(mu, DEFAULT_Q_MAX)?;
+    let (q, den) = plant.denominator_in_w(order.p, order.q, p.a0, p.b0);
+    let poles: Vec<num_complex::Complex64> = if den.degree() == 0 {
+        vec![]
+    } else {
+        stability::analyze_polynomial(&den, den.degree(), q, crate::math::roots::Method::Companion)?
+            .poles_s
+            .iter()
+            .map(|s| num_complex::Complex64::new(s.re, s.im))
+            .collect()
+    };
+    let free = plant.clone().with_delay(0.0)?;
+    let (a0, b0) = (p.a0, p.b0);
+    let transfer = |s| free.response(s, mu, a0, b0);
+    Ok((GeneralKernel::new(transfer, &poles, plant.delay, dt, n)?, poles))
+}
+
+/// The plant's exact output at the samples `t_n = n / fs` for inputs held over each sample
+/// (`inputs[n]` on `[t_n, t_(n+1))`), with its delay: no discretisation error.
+///
+/// ```
+/// use foadrc::analysis::simulate::plant_samples;
+/// use foadrc::model::Plant;
+/// use foadrc::Params;
+/// // 1/(s + 1) with a unit step: 1 - e^-t at the samples.
+/// let g = Plant::parse("1/(s + 1)").unwrap();
+/// let y = plant_samples(&g, 0.8, &Params::paper(), 10.0, &[1.0; 11]).unwrap();
+/// assert!((y[10] - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+/// ```
+pub fn plant_samples(
+    plant: &Plant,
+    mu: f64,
+    params: &Params,
+    fs: f64,
+    inputs: &[f64],
+) -> Result<Vec<f64>> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(Error::invalid("fs", fs, "a sampling rate > 0 (Hz)"));
+    }
+    if let Some(bad) = inputs.iter().find(|x| !x.is_finite()) {
+        return Err(Error::invalid("inputs", bad, "finite held inputs"));
+    }
+    let n = inputs.len();
+    if n == 0 {
+        return Ok(vec![]);
+    }
+    let (mut kernel, _) = general_kernel(plant, mu, params, 1.0 / fs, n)?;
+    let h = std::mem::take(&mut kernel.h);
+    let mut y = vec![0.0; n];
+    run_online(n, &[h], |k, past, x| {
+        y[k] = past[0] + kernel.mode_output(k);
+        x[0] = inputs[k];
+        kernel.push(x[0]);
+    });
+    Ok(y)
+}
+
+/// `D^mu y` at the samples by Grünwald–Letnikov (`T^-mu sum_j g_j y_(n-j)`).
+fn gl_derivative(y: &[f64], mu: f64, dt: f64) -> Vec<f64> {
+    let n = y.len();
+    let g = gl_weights(mu, n);
+    let scale = dt.powf(-mu);
+    let mut out = vec![0.0; n];
+    run_online(n, std::slice::from_ref(&g), |k, past, x| {
+        out[k] = scale * (g[0] * y[k] + past[0]);
+        x[0] = y[k];
+    });
+    out
 }
 
 /// The series a run records, one value per sample.

@@ -77,3 +77,131 @@ impl PlantKernel {
         grow * mode + gain * x
     }
 }
+
+/// A growing (or undamped) mode `R e^{p t}` of a general plant's step response, run as an exact
+/// recursion on the delayed held input (see [`GeneralKernel`]).
+#[derive(Debug, Clone, Copy)]
+struct Mode {
+    residue: C,
+    /// `e^{p T}`.
+    rho: C,
+    /// `e^{p theta}`, `theta = lag T - tau` in `(0, T]`.
+    entry: C,
+}
+
+/// Any commensurate plant `N(s) e^{-s tau} / D(s)` under a zero-order hold, exactly at the
+/// samples: `y_n = sum_j x_j [S(nT - jT - tau) - S(nT - (j+1)T - tau)]` with `S` the step
+/// response of `N/D` (`S = 0` for `t <= 0`).
+///
+/// `S` comes from the Laplace inversion of `N(s)/(s D(s))` ([`crate::math::laplace`]) with the
+/// principal-sheet poles of `D` (roots of `D(w)`, `w = s^(1/q)`, `|arg w| < pi/q`) removed and
+/// added back as exact modes `R e^{p t}`: decaying ones inside the kernel, growing or undamped ones
+/// (`Re p >= 0`) as recursions `A_n = e^{pT} A_{n-1} + e^{p theta} x_{n-lag}`, output
+/// `R (A_n - A_{n-1})`, so no digits are lost to a growing kernel. The delay
+/// `tau = (lag - 1) T + (T - theta)` is a shift of `lag` samples and a fractional remainder,
+/// both exact: the kernel samples `S` at `mT - tau`.
+pub(super) struct GeneralKernel {
+    /// Convolution kernel (increments of the bounded part), `h[0] = 0`.
+    pub h: Vec<f64>,
+    modes: Vec<Mode>,
+    /// `floor(tau / T) + 1`.
+    lag: usize,
+    /// Mode states `A_{n-1}`.
+    state: Vec<C>,
+    /// Held inputs so far (for the delayed mode input).
+    inputs: Vec<f64>,
+}
+
+/// Poles closer than this (relative) to the negative real axis are left inside the contour.
+const CUT_TOLERANCE: f64 = 1e-9;
+
+impl GeneralKernel {
+    /// The kernel of `numerator / denominator` (closures giving `N(s)`, `D(s)` on the principal
+    /// branch) with denominator poles `poles` on the principal sheet, delay `tau`.
+    pub(super) fn new(
+        transfer: impl Fn(C) -> C,
+        poles: &[C],
+        tau: f64,
+        dt: f64,
+        n: usize,
+    ) -> Result<GeneralKernel> {
+        let lag = (tau / dt).floor() as usize + 1;
+        let theta = lag as f64 * dt - tau;
+        // Remove every pole but those on (or rounding-close to) the negative real axis and 0.
+        let removed: Vec<C> = poles
+            .iter()
+            .copied()
+            .filter(|p| p.norm() > 0.0 && !(p.re < 0.0 && p.im.abs() <= CUT_TOLERANCE * p.norm()))
+            .collect();
+        let step = |s: C| transfer(s) / s;
+        // Sample times t_m = m T - tau > 0 for m >= lag: theta + (m - lag) T.
+        let times: Vec<f64> = (lag..n).map(|m| theta + (m - lag) as f64 * dt).collect();
+        let (residues, rest) = if times.is_empty() {
+            (vec![C::new(0.0, 0.0); removed.len()], vec![])
+        } else {
+            invert_smooth(step, &removed, &times)?
+        };
+        let mut modes = Vec::new();
+        let mut value = vec![0.0; n]; // S(m T - tau) without the growing modes
+        for (i, &t) in times.iter().enumerate() {
+            let mut v = rest[i];
+            for (&p, &r) in removed.iter().zip(&residues) {
+                if p.re < 0.0 {
+                    v += (r * (p * t).exp()).re;
+                }
+            }
+            value[lag + i] = v;
+        }
+        for (&p, &r) in removed.iter().zip(&residues) {
+            if p.re >= 0.0 {
+                modes.push(Mode {
+                    residue: r,
+                    rho: (p * dt).exp(),
+                    entry: (p * theta).exp(),
+                });
+            }
+        }
+        let mut h = vec![0.0; n];
+        for m in 1..n {
+            h[m] = value[m] - value[m - 1];
+        }
+        if h.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical(
+                "the plant's step response is not finite at the samples".into(),
+            ));
+        }
+        Ok(GeneralKernel {
+            h,
+            state: vec![C::new(0.0, 0.0); modes.len()],
+            modes,
+            lag,
+            inputs: Vec::with_capacity(n),
+        })
+    }
+
+    /// Does the plant have growing or undamped modes?
+    pub(super) fn growing_modes(&self) -> Vec<C> {
+        self.modes.iter().map(|m| m.rho.ln()).collect()
+    }
+
+    /// The modes' part of `y_n` (call once per step, before [`Self::push`] of `x_n`).
+    pub(super) fn mode_output(&mut self, n: usize) -> f64 {
+        let x = n
+            .checked_sub(self.lag)
+            .and_then(|j| self.inputs.get(j))
+            .copied()
+            .unwrap_or(0.0);
+        let mut y = 0.0;
+        for (m, a) in self.modes.iter().zip(self.state.iter_mut()) {
+            let next = m.rho * *a + m.entry * x;
+            y += (m.residue * (next - *a)).re;
+            *a = next;
+        }
+        y
+    }
+
+    /// Record the held input `x_n`.
+    pub(super) fn push(&mut self, x: f64) {
+        self.inputs.push(x);
+    }
+}
