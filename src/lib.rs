@@ -52,7 +52,7 @@
 //! // 1. eq. 15: highest term b w^(2q+p), constant term b0 beta2 K.
 //! let cp = CharPoly::derive(Controller::Ifadrc, order);
 //! assert_eq!(cp.nominal_degree(), 14);
-//! assert_eq!(cp.terms[0].coefficient, SymPoly::parse("b0*beta2*K")?);
+//! assert_eq!(cp.terms[0].coefficient.exact(), Some(&SymPoly::parse("b0*beta2*K")?));
 //!
 //! // 2. Matignon: every root outside |arg w| <= pi/(2q), with a margin in radians.
 //! let report = analyze(Controller::Ifadrc, order, &params)?;
@@ -77,6 +77,16 @@
 //! cfg.t_end = 0.05;
 //! let settling = simulate(&cfg)?.metrics.settling_time.unwrap();
 //! assert!(settling < 0.03);
+//!
+//! // 6. Your plant: the same IFADRC (designed for mu = 0.8, b = 1) on a two-term plant with a
+//! //    0.2 ms input delay: a certified verdict by the argument principle, and the critical delay.
+//! use foadrc::analysis::delay::analyze_delayed;
+//! use foadrc::model::Plant;
+//! let plant = Plant::parse("1/(s^0.9 + 10)")?.with_delay(2e-4)?;
+//! let cp = CharPoly::with_plant(Controller::Ifadrc, order, &plant, 100)?; // w = s^(1/10)
+//! let delayed = analyze_delayed(&cp, &params)?;
+//! assert_eq!(delayed.verdict, Verdict::Stable);
+//! assert!((delayed.critical_delay.unwrap() - 2.783016e-3).abs() < 1e-8);
 //! # Ok(())
 //! # }
 //! ```
@@ -89,7 +99,7 @@
 //! // eq. 15 of the paper, highest power: b w^(2q+p)
 //! let top = cp.terms.last().unwrap();
 //! assert_eq!(top.power, 14);
-//! assert_eq!(top.coefficient, SymPoly::parse("b").unwrap());
+//! assert_eq!(top.coefficient.exact(), Some(&SymPoly::parse("b").unwrap()));
 //! ```
 #![warn(missing_docs)]
 

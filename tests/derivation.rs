@@ -56,7 +56,7 @@ fn ifadrc_polynomial_equals_printed_eq15_term_by_term() {
                 .expect("power present");
             assert_eq!(
                 term.coefficient,
-                SymPoly::parse(expr).unwrap(),
+                foadrc::model::Coefficient::Exact(SymPoly::parse(expr).unwrap()),
                 "w^{label}, mu = {mu}"
             );
         }
@@ -258,7 +258,7 @@ fn json_expressions_parse_back_to_the_same_polynomials() {
             assert!(text
                 .chars()
                 .all(|ch| ch.is_ascii_alphanumeric() || " +-*^()_".contains(ch)));
-            assert_eq!(SymPoly::parse(&text).unwrap(), t.coefficient);
+            assert_eq!(Some(&SymPoly::parse(&text).unwrap()), t.coefficient.exact());
         }
     }
 }

@@ -232,3 +232,32 @@ fn sampled_user_plants_match_the_reference_inversion() {
         }
     }
 }
+
+#[test]
+fn a_delayed_loops_sampled_response_converges_to_the_continuous_one() {
+    use foadrc::analysis::simulate::{continuous_response_on, simulate, SimConfig};
+    for (text, tau) in [("1/(s^0.9 + 10)", 2e-4), ("b0/(s^mu + a0)", 3.3e-4)] {
+        let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
+        let mut errors = Vec::new();
+        for fs in [8e3, 16e3, 32e3, 64e3] {
+            let mut cfg = SimConfig::paper(Controller::Ifadrc);
+            cfg.plant = plant.clone();
+            cfg.fs = fs;
+            cfg.t_end = 0.04;
+            let run = simulate(&cfg).unwrap();
+            let stride = (fs / 8e3) as usize;
+            let t: Vec<f64> = run.t.iter().step_by(stride).copied().collect();
+            let y: Vec<f64> = run.y.iter().step_by(stride).copied().collect();
+            let c = continuous_response_on(cfg.controller, cfg.mu, &cfg.params, &plant, 1.0, &t)
+                .unwrap();
+            let err = y.iter().zip(&c.y).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            errors.push(err);
+        }
+        // First order in T (explicit Euler / Grünwald–Letnikov in the controller): each doubling
+        // of fs halves the distance; a wrong continuous reference would make it level off.
+        for w in errors.windows(2) {
+            assert!(w[1] < 0.6 * w[0], "{text}: not converging: {errors:?}");
+        }
+        assert!(errors[3] < 0.16 * errors[0], "{text}: {errors:?}");
+    }
+}

@@ -253,6 +253,7 @@ fn boundaries_match_the_high_precision_reference() {
             k: get("K", 150.0),
             omega_o: get("omega_o", 400.0),
             q_max: 100,
+            ..Base::default()
         };
         let param: Param = b["vary"].as_str().unwrap().parse().unwrap();
         let crossings = boundaries(

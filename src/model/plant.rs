@@ -182,7 +182,8 @@ impl Plant {
     /// ```
     /// use foadrc::model::Plant;
     /// let g = Plant::from_terms(&[(1.0, 0.0)], &[(1.0, 1.5), (3.0, 0.5), (4.0, 0.0)]).unwrap();
-    /// assert_eq!(g, Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap());
+    /// let h = Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap();
+    /// assert_eq!((&g.numerator, &g.denominator), (&h.numerator, &h.denominator));
     /// ```
     pub fn from_terms(numerator: &[(f64, f64)], denominator: &[(f64, f64)]) -> Result<Plant> {
         let side = |terms: &[(f64, f64)]| -> Result<String> {
@@ -205,9 +206,19 @@ impl Plant {
                         "a finite number >= 0",
                     ));
                 }
-                let sign = if c < 0.0 { '-' } else { '+' };
                 let e = e + 0.0; // -0.0 prints as "-0"
-                text.push_str(&format!(" {sign} {:e}*s^{e}", c.abs()));
+                let magnitude = number(c.abs());
+                let body = if e == 0.0 {
+                    magnitude
+                } else {
+                    format!("{magnitude}*s^{e}")
+                };
+                match (text.is_empty(), c < 0.0) {
+                    (true, false) => text.push_str(&body),
+                    (true, true) => text.push_str(&format!("-{body}")),
+                    (false, false) => text.push_str(&format!(" + {body}")),
+                    (false, true) => text.push_str(&format!(" - {body}")),
+                }
             }
             Ok(text)
         };

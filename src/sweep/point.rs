@@ -159,7 +159,11 @@ impl Base {
     pub(super) fn check(&self, p: Param, v: f64) -> Result<()> {
         let mut b = self.clone();
         b.set(p, v);
-        b.validate()
+        b.resolve()?;
+        if p == Param::Delay {
+            b.plant()?;
+        }
+        Ok(())
     }
 
     /// Check everything: order, parameters, plant and delay, and that the plant's exponents fit

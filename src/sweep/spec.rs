@@ -82,14 +82,14 @@ impl Axis {
             Spacing::Values(rest.split(',').map(num).collect::<Result<Vec<f64>>>()?)
         };
         let axis = Axis { param, spacing };
-        axis.values()?;
+        axis.check_shape()?;
         Ok(axis)
     }
 
-    /// The axis values, validated for shape (finite, n >= 1, log bounds > 0).
-    pub fn values(&self) -> Result<Vec<f64>> {
+    /// Check the axis's shape (finite, `1 <= n <= 1e8`, log bounds > 0) without building it.
+    pub fn check_shape(&self) -> Result<()> {
         let name = "axis";
-        let v = match &self.spacing {
+        match &self.spacing {
             Spacing::Lin(a, b, n) | Spacing::Log(a, b, n) => {
                 if !(a.is_finite() && b.is_finite()) {
                     return Err(Error::invalid(
@@ -105,20 +105,12 @@ impl Axis {
                         "1 <= n <= 100000000 points",
                     ));
                 }
-                let log = matches!(self.spacing, Spacing::Log(..));
-                if log && !(*a > 0.0 && *b > 0.0) {
+                if matches!(self.spacing, Spacing::Log(..)) && !(*a > 0.0 && *b > 0.0) {
                     return Err(Error::invalid(
                         name,
                         format!("{}: log:{a}:{b}", self.param.name()),
                         "log spacing needs bounds > 0",
                     ));
-                }
-                if log {
-                    log_space(*a, *b, *n).into_iter().map(tidy_log).collect()
-                } else {
-                    let step = (b - a).abs() / (*n).max(2).saturating_sub(1) as f64;
-                    let v = lin_space(*a, *b, *n);
-                    v.into_iter().map(|x| tidy_lin(x, step)).collect()
                 }
             }
             Spacing::Values(v) => {
@@ -129,10 +121,23 @@ impl Axis {
                         "a non-empty list of finite values",
                     ));
                 }
-                v.clone()
             }
-        };
-        Ok(v)
+        }
+        Ok(())
+    }
+
+    /// The axis values, validated for shape ([`Self::check_shape`]).
+    pub fn values(&self) -> Result<Vec<f64>> {
+        self.check_shape()?;
+        Ok(match &self.spacing {
+            Spacing::Log(a, b, n) => log_space(*a, *b, *n).into_iter().map(tidy_log).collect(),
+            Spacing::Lin(a, b, n) => {
+                let step = (b - a).abs() / (*n).max(2).saturating_sub(1) as f64;
+                let v = lin_space(*a, *b, *n);
+                v.into_iter().map(|x| tidy_lin(x, step)).collect()
+            }
+            Spacing::Values(v) => v.clone(),
+        })
     }
 
     /// Is this a logarithmic axis (for maps)?
