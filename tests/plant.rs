@@ -49,7 +49,11 @@ fn user_plants_match_the_high_precision_reference() {
         let label = format!("{controller} on {text}, mu = {}, {params:?}", order.mu);
         let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
         assert_eq!(cp.q as u64, case["q"].as_u64().unwrap(), "{label}");
-        assert_eq!(cp.nominal_degree() as u64, case["degree"].as_u64().unwrap(), "{label}");
+        assert_eq!(
+            cp.nominal_degree() as u64,
+            case["degree"].as_u64().unwrap(),
+            "{label}"
+        );
         max_degree = max_degree.max(cp.nominal_degree());
         let expected = verdict_of(case["verdict"].as_str().unwrap());
         verdicts.insert(case["verdict"].as_str().unwrap().to_string());
@@ -83,7 +87,11 @@ fn user_plants_match_the_high_precision_reference() {
                 case["unstable_count"].as_u64().unwrap(),
                 "{label}"
             );
-            assert_eq!(rep.unstable_count_winding, Some(rep.unstable_count_eig), "{label}");
+            assert_eq!(
+                rep.unstable_count_winding,
+                Some(rep.unstable_count_eig),
+                "{label}"
+            );
             assert_eq!(rep.roots.len(), refs.len(), "{label}");
             assert!(rep.certified, "{label} {method:?}: not certified");
             // Every reference root lies in the disc claimed for some root.
@@ -120,12 +128,23 @@ fn critical_delays_match_the_reference_and_split_the_verdicts() {
         let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
         let rep = analyze_delayed(&cp, &params).unwrap();
         let ref_crossings = case["crossings"].as_array().unwrap();
-        assert_eq!(rep.crossings.len(), ref_crossings.len(), "{label}: {:?}", rep.crossings);
+        assert_eq!(
+            rep.crossings.len(),
+            ref_crossings.len(),
+            "{label}: {:?}",
+            rep.crossings
+        );
         for (c, r) in rep.crossings.iter().zip(ref_crossings) {
             let omega: f64 = r["omega"].as_str().unwrap().parse().unwrap();
             let delay: f64 = r["delay"].as_str().unwrap().parse().unwrap();
-            assert!((c.omega - omega).abs() <= 1e-8 * omega, "{label}: {c:?} vs {omega}");
-            assert!((c.delay - delay).abs() <= 1e-8 * delay, "{label}: {c:?} vs {delay}");
+            assert!(
+                (c.omega - omega).abs() <= 1e-8 * omega,
+                "{label}: {c:?} vs {omega}"
+            );
+            assert!(
+                (c.delay - delay).abs() <= 1e-8 * delay,
+                "{label}: {c:?} vs {delay}"
+            );
         }
         let free = verdict_of(case["delay_free"].as_str().unwrap());
         assert_eq!(rep.delay_free.verdict, free, "{label}");
@@ -146,7 +165,10 @@ fn critical_delays_match_the_reference_and_split_the_verdicts() {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
@@ -173,7 +195,11 @@ fn winding_at_zero_delay_equals_the_eigenvalue_count_on_random_loops() {
         let order = Order::parse(mu).unwrap();
         let plant = Plant::parse(text).unwrap().with_delay(1.0).unwrap();
         let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
-        let a0 = if rng.next() < 0.5 { -rng.log_uniform(0.1, 50.0) } else { rng.log_uniform(0.1, 50.0) };
+        let a0 = if rng.next() < 0.5 {
+            -rng.log_uniform(0.1, 50.0)
+        } else {
+            rng.log_uniform(0.1, 50.0)
+        };
         let params = Params::with_omega_o(
             a0,
             rng.log_uniform(0.2, 5.0),
@@ -196,7 +222,10 @@ fn winding_at_zero_delay_equals_the_eigenvalue_count_on_random_loops() {
         unstable += (eig.unstable_count_eig > 0) as u32;
     }
     assert!(compared >= 280, "only {compared} loops compared");
-    assert!(unstable >= 20, "only {unstable} unstable loops among {compared}");
+    assert!(
+        unstable >= 20,
+        "only {unstable} unstable loops among {compared}"
+    );
 }
 
 #[test]
@@ -250,7 +279,10 @@ fn a_delayed_loops_sampled_response_converges_to_the_continuous_one() {
             let y: Vec<f64> = run.y.iter().step_by(stride).copied().collect();
             let c = continuous_response_on(cfg.controller, cfg.mu, &cfg.params, &plant, 1.0, &t)
                 .unwrap();
-            let err = y.iter().zip(&c.y).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let err = y
+                .iter()
+                .zip(&c.y)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             errors.push(err);
         }
         // First order in T (explicit Euler / Grünwald–Letnikov in the controller): each doubling

@@ -23,9 +23,9 @@
 
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
-use crate::model::{CharPoly, Controller, Params};
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
+use crate::model::{CharPoly, Controller, Params};
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -78,9 +78,19 @@ pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Resu
         return Err(Error::invalid("q", q, "a positive integer"));
     }
     if !(tau.is_finite() && tau >= 0.0) {
-        return Err(Error::invalid("delay", tau, "a finite delay >= 0 (seconds)"));
+        return Err(Error::invalid(
+            "delay",
+            tau,
+            "a finite delay >= 0 (seconds)",
+        ));
     }
-    if p0.is_empty() || p0.coefficients().iter().chain(p1.coefficients()).any(|c| !c.is_finite()) {
+    if p0.is_empty()
+        || p0
+            .coefficients()
+            .iter()
+            .chain(p1.coefficients())
+            .any(|c| !c.is_finite())
+    {
         return Err(Error::Numerical(
             "the characteristic function has a non-finite or vanishing delay-free part".into(),
         ));
@@ -185,7 +195,9 @@ fn count_on_ray(
     let f0 = a.coefficient(0) + b.coefficient(0);
     // Near 0: |f(t) - f(0)| <= sum_{k>=1} (|a_k| + |b_k|) t^k + |b_0| tau t^q <= |f(0)| / 2.
     let near_zero = |t: f64| {
-        abs_sum(a, t, Some(0)) + abs_sum(b, t, Some(0)) + b.coefficient(0).abs() * tau * t.powi(q as i32)
+        abs_sum(a, t, Some(0))
+            + abs_sum(b, t, Some(0))
+            + b.coefficient(0).abs() * tau * t.powi(q as i32)
     };
     let mut t_lo: f64 = 1.0;
     while f0.abs() <= 2.0 * near_zero(t_lo) {
@@ -197,7 +209,9 @@ fn count_on_ray(
     // Far out: |a_n| t^n >= 2 (rest of a + all of b): f within half of a's leading term.
     let lead = a.coefficient(n);
     let mut t_hi: f64 = t_lo.max(1.0);
-    while lead.abs() * t_hi.powi(n as i32) <= 2.0 * (abs_sum(a, t_hi, Some(n)) + abs_sum(b, t_hi, None)) {
+    while lead.abs() * t_hi.powi(n as i32)
+        <= 2.0 * (abs_sum(a, t_hi, Some(n)) + abs_sum(b, t_hi, None))
+    {
         t_hi *= 2.0;
         if t_hi > 1e300 {
             return Err(("the leading term never dominates".into(), 0));
@@ -453,7 +467,10 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
     if let Some(c) = critical {
         let expect_stable = cp.plant.delay < c.delay;
         let close = (cp.plant.delay - c.delay).abs() <= 1e-9 * c.delay;
-        if !close && v.verdict != Verdict::Marginal && (v.verdict == Verdict::Stable) != expect_stable {
+        if !close
+            && v.verdict != Verdict::Marginal
+            && (v.verdict == Verdict::Stable) != expect_stable
+        {
             notes.push(format!(
                 "DISAGREEMENT: the critical delay {} s predicts {}, the argument principle says {}",
                 c.delay,
@@ -510,9 +527,18 @@ mod tests {
         assert!((c[0].omega - k).abs() < 1e-12 * k);
         assert!((c[0].delay - PI / (2.0 * k)).abs() < 1e-12);
         let tc = c[0].delay;
-        assert_eq!(delay_verdict(&p0, &p1, 1, 0.99 * tc).unwrap().verdict, Verdict::Stable);
-        assert_eq!(delay_verdict(&p0, &p1, 1, 1.01 * tc).unwrap().verdict, Verdict::Unstable);
-        assert_eq!(delay_verdict(&p0, &p1, 1, 0.0).unwrap().unstable_count, Some(0));
+        assert_eq!(
+            delay_verdict(&p0, &p1, 1, 0.99 * tc).unwrap().verdict,
+            Verdict::Stable
+        );
+        assert_eq!(
+            delay_verdict(&p0, &p1, 1, 1.01 * tc).unwrap().verdict,
+            Verdict::Unstable
+        );
+        assert_eq!(
+            delay_verdict(&p0, &p1, 1, 0.0).unwrap().unstable_count,
+            Some(0)
+        );
     }
 
     #[test]
@@ -524,18 +550,36 @@ mod tests {
         assert!((c[0].omega - 4.0).abs() < 1e-12, "{c:?}");
         assert!((c[0].delay - 3.0 * PI / 16.0).abs() < 1e-12, "{c:?}");
         let tc = c[0].delay;
-        assert_eq!(delay_verdict(&p0, &p1, 2, 0.99 * tc).unwrap().verdict, Verdict::Stable);
-        assert_eq!(delay_verdict(&p0, &p1, 2, 1.01 * tc).unwrap().verdict, Verdict::Unstable);
+        assert_eq!(
+            delay_verdict(&p0, &p1, 2, 0.99 * tc).unwrap().verdict,
+            Verdict::Stable
+        );
+        assert_eq!(
+            delay_verdict(&p0, &p1, 2, 1.01 * tc).unwrap().verdict,
+            Verdict::Unstable
+        );
     }
 
     #[test]
     fn neutral_and_bad_input_are_errors() {
         let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(1, 0.5)]));
-        assert!(delay_verdict(&p0, &p1, 1, 0.1).unwrap_err().to_string().contains("neutral"));
+        assert!(delay_verdict(&p0, &p1, 1, 0.1)
+            .unwrap_err()
+            .to_string()
+            .contains("neutral"));
         let p1 = SparsePoly::new([(0, 1.0)]);
-        assert!(delay_verdict(&p0, &p1, 1, -1.0).unwrap_err().to_string().contains("delay"));
+        assert!(delay_verdict(&p0, &p1, 1, -1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("delay"));
         // Root at s = 0.
-        let (p0, p1) = (SparsePoly::new([(0, 1.0), (1, 1.0)]), SparsePoly::new([(0, -1.0)]));
-        assert_eq!(delay_verdict(&p0, &p1, 1, 0.1).unwrap().verdict, Verdict::Marginal);
+        let (p0, p1) = (
+            SparsePoly::new([(0, 1.0), (1, 1.0)]),
+            SparsePoly::new([(0, -1.0)]),
+        );
+        assert_eq!(
+            delay_verdict(&p0, &p1, 1, 0.1).unwrap().verdict,
+            Verdict::Marginal
+        );
     }
 }

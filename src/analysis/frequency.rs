@@ -248,7 +248,9 @@ pub fn transfer_function_on(
             compensated_object_with(controller, equation).transfer(Signal::U0, Signal::Y)
         }
         Object::ClosedLoop => closed_loop_with(controller, equation).transfer(Signal::V, Signal::Y),
-        Object::Disturbance => closed_loop_with(controller, equation).transfer(Signal::D, Signal::Y),
+        Object::Disturbance => {
+            closed_loop_with(controller, equation).transfer(Signal::D, Signal::Y)
+        }
         Object::Feedback => controller_alone(controller).transfer(Signal::Y, Signal::U),
         Object::Observer { from, to } => {
             let sys = observer_alone(controller);
@@ -305,7 +307,12 @@ impl CompiledTf {
     }
 
     /// Compile a transfer function of [`transfer_function_on`] for `plant`.
-    pub fn with_plant(tf: &TransferFunction, mu: f64, params: &Params, plant: &Plant) -> CompiledTf {
+    pub fn with_plant(
+        tf: &TransferFunction,
+        mu: f64,
+        params: &Params,
+        plant: &Plant,
+    ) -> CompiledTf {
         let mut c = CompiledTf::new(tf, mu, params);
         let formal = c.num.iter().chain(&c.den).any(|t| t.2 != [0, 0]);
         if formal {

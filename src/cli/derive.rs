@@ -119,7 +119,11 @@ fn user_plant(a: &Args, cp: &CharPoly, format: OutputFormat) -> Result<String> {
             foadrc::format::number(cp.plant.delay)
         ));
         for t in delayed_terms(cp) {
-            out.push_str(&format!("  ({}) * w^{}\n", t["coefficient"].as_str().unwrap_or(""), t["power"]));
+            out.push_str(&format!(
+                "  ({}) * w^{}\n",
+                t["coefficient"].as_str().unwrap_or(""),
+                t["power"]
+            ));
         }
     }
     Ok(out)

@@ -5,8 +5,8 @@ use clap::ValueEnum;
 use foadrc::analysis::delay::analyze_delayed;
 use foadrc::analysis::stability::{self, StabilityReport};
 use foadrc::format::number;
-use foadrc::model::Plant;
 use foadrc::math::roots::Method;
+use foadrc::model::Plant;
 use foadrc::output::contract;
 use foadrc::{CharPoly, Controller, Params, Result};
 use serde_json::json;
@@ -54,7 +54,8 @@ pub fn run(a: Args) -> Result<String> {
         OutputFormat::Json => {
             let mut extra = vec![("method", json!(report.method))];
             extra.extend(contract::plant_fields(&cp.plant));
-            let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+            let echo =
+                contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
             let payload = serde_json::to_value(&report.analysis)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
             to_json(&contract::document(
@@ -83,7 +84,14 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
         }
         return to_json(&contract::document(
             echo,
-            &["delay", "critical_delay", "critical_omega", "omega", "margin", "margin_s"],
+            &[
+                "delay",
+                "critical_delay",
+                "critical_omega",
+                "omega",
+                "margin",
+                "margin_s",
+            ],
             payload,
         ));
     }
@@ -96,7 +104,14 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
         r.controller.name().to_uppercase(),
         r.mu, r.p, r.q, p.b, p.k, p.beta1, p.beta2
     );
-    let _ = writeln!(out, "plant: {} (a0 = {}, b0 = {}) with input delay {} s", r.plant, p.a0, p.b0, number(r.delay));
+    let _ = writeln!(
+        out,
+        "plant: {} (a0 = {}, b0 = {}) with input delay {} s",
+        r.plant,
+        p.a0,
+        p.b0,
+        number(r.delay)
+    );
     let count = r
         .unstable_count
         .map(|c| c.to_string())

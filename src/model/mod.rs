@@ -11,8 +11,8 @@ pub mod plant;
 pub use blocks::{BlockSystem, Equation, Lin, Signal, TransferFunction};
 pub use charpoly::{CharPoly, Coefficient, SymTerm};
 pub use loops::{
-    closed_loop, closed_loop_with, compensated_object, compensated_object_with, controller_alone, observer_alone, plant_equation, Controller,
-    Feso, Ieso, Ifeso, ObserverModel,
+    closed_loop, closed_loop_with, compensated_object, compensated_object_with, controller_alone,
+    observer_alone, plant_equation, Controller, Feso, Ieso, Ifeso, ObserverModel,
 };
 pub use params::{validate_omega_o, Params, PAPER};
 pub use plant::{Plant, PlantParameter, PlantTerm, Power, DEFAULT_PLANT};

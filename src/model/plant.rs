@@ -200,11 +200,7 @@ impl Plant {
                     return Err(Error::invalid("plant coefficient", c, "a finite number"));
                 }
                 if !(e.is_finite() && e >= 0.0) {
-                    return Err(Error::invalid(
-                        "plant exponent",
-                        e,
-                        "a finite number >= 0",
-                    ));
+                    return Err(Error::invalid("plant exponent", e, "a finite number >= 0"));
                 }
                 let e = e + 0.0; // -0.0 prints as "-0"
                 let magnitude = number(c.abs());
@@ -242,7 +238,9 @@ impl Plant {
     /// Is this the paper's plant `b0/(s^mu + a0)` without delay?
     pub fn is_paper(&self) -> bool {
         let paper = Plant::paper();
-        self.delay == 0.0 && self.numerator == paper.numerator && self.denominator == paper.denominator
+        self.delay == 0.0
+            && self.numerator == paper.numerator
+            && self.denominator == paper.denominator
     }
 
     /// Does the plant contain `mu` as an exponent?
@@ -293,7 +291,10 @@ impl Plant {
         let mu_power = mu_p * (q / mu_q.max(1));
         let mut terms: Vec<(u32, f64)> = Vec::new();
         for t in &self.denominator {
-            let e = t.power.in_w(q, mu_power).expect("q is a multiple of every denominator");
+            let e = t
+                .power
+                .in_w(q, mu_power)
+                .expect("q is a multiple of every denominator");
             match terms.iter_mut().find(|(f, _)| *f == e) {
                 Some((_, c)) => *c += t.value(a0, b0),
                 None => terms.push((e, t.value(a0, b0))),
@@ -330,7 +331,11 @@ impl Plant {
             Some(sum)
         };
         let (den, num) = (side(&self.denominator)?, side(&self.numerator)?);
-        Some(Equation::new(PLANT_LABEL, den * Signal::Y, num * Signal::U + Signal::D))
+        Some(Equation::new(
+            PLANT_LABEL,
+            den * Signal::Y,
+            num * Signal::U + Signal::D,
+        ))
     }
 
     /// The plant equation with formal symbols, `D y = N u + d`, for any plant.
@@ -590,16 +595,16 @@ impl<'a> Parser<'a> {
                         }
                     };
                     if parameter.is_some() {
-                        return Err(self.error_at(
-                            start,
-                            "at most one parameter (a0 or b0) per term",
-                        ));
+                        return Err(
+                            self.error_at(start, "at most one parameter (a0 or b0) per term")
+                        );
                     }
                     parameter = Some(p);
                 }
                 _ => {
                     if factors == 0 || starred {
-                        let what = format!("expected a number, a0, b0 or s, found {}", self.found());
+                        let what =
+                            format!("expected a number, a0, b0 or s, found {}", self.found());
                         return Err(self.error(&what));
                     }
                     break;
@@ -681,7 +686,11 @@ impl<'a> Parser<'a> {
             }
             return Ok(p);
         }
-        if self.bytes.get(self.pos).is_some_and(u8::is_ascii_alphabetic) {
+        if self
+            .bytes
+            .get(self.pos)
+            .is_some_and(u8::is_ascii_alphabetic)
+        {
             let name = self.name();
             if name == "mu" {
                 return Ok(Power::Mu);
@@ -715,7 +724,8 @@ impl<'a> Parser<'a> {
             let what = format!("exponent above the largest accepted, {MAX_EXPONENT}");
             return Err(self.error_at(start, &what));
         }
-        let den = u32::try_from(den).map_err(|_| self.error_at(start, "exponent too finely resolved"))?;
+        let den =
+            u32::try_from(den).map_err(|_| self.error_at(start, "exponent too finely resolved"))?;
         Ok(Power::Rational {
             num: num as u32,
             den,
@@ -855,7 +865,8 @@ mod tests {
             .unwrap();
         let s = Complex64::new(0.0, 2.0);
         let r = principal_pow(s, 0.5);
-        let expected = (2.0 * r + 1.0) * (-s * 0.25).exp() / (principal_pow(s, 1.5) + 3.0 * r + 4.0);
+        let expected =
+            (2.0 * r + 1.0) * (-s * 0.25).exp() / (principal_pow(s, 1.5) + 3.0 * r + 4.0);
         assert!((g.response(s, 0.8, 10.0, 1.0) - expected).norm() < 1e-15);
         assert!(Plant::paper().with_delay(-1.0).is_err());
         assert!(Plant::paper().with_delay(f64::NAN).is_err());
@@ -863,8 +874,11 @@ mod tests {
 
     #[test]
     fn from_lists_reads_the_shortest_decimal() {
-        let g = Plant::from_terms(&[(1.0, 0.0)], &[(14994.0, 1.31), (6009.5, 0.97), (1.69, 0.0)])
-            .unwrap();
+        let g = Plant::from_terms(
+            &[(1.0, 0.0)],
+            &[(14994.0, 1.31), (6009.5, 0.97), (1.69, 0.0)],
+        )
+        .unwrap();
         assert_eq!(g.denominator[0].power, r(131, 100));
         assert!(Plant::from_terms(&[], &[(1.0, 1.0)]).is_err());
         assert!(Plant::from_terms(&[(f64::NAN, 0.0)], &[(1.0, 1.0)]).is_err());

@@ -231,7 +231,8 @@ fn eq15(rows: &mut Vec<AuditRow>) {
         && PRINTED_EQ15.iter().all(|(p, e)| {
             cp.terms.iter().any(|t| {
                 t.power == *p
-                    && t.coefficient.exact() == Some(&SymPoly::parse(e).expect("printed eq. 15 parses"))
+                    && t.coefficient.exact()
+                        == Some(&SymPoly::parse(e).expect("printed eq. 15 parses"))
             })
         });
     rows.push(AuditRow {

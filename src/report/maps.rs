@@ -246,8 +246,20 @@ pub(super) fn boundary_lines(samples: usize) -> Result<Vec<BoundaryLine>> {
         ..Base::default()
     };
     let lines: [(&str, Base, Param, f64, f64); 5] = [
-        ("paper plant, omega_o = 400", paper.clone(), Param::K, 1e-2, 1e6),
-        ("paper plant, K = 150", paper.clone(), Param::OmegaO, 1e-1, 1e6),
+        (
+            "paper plant, omega_o = 400",
+            paper.clone(),
+            Param::K,
+            1e-2,
+            1e6,
+        ),
+        (
+            "paper plant, K = 150",
+            paper.clone(),
+            Param::OmegaO,
+            1e-1,
+            1e6,
+        ),
         ("paper gains, mu = 0.8", paper, Param::A0, -1000.0, 1000.0),
         (
             "1/(s^0.8 - 10), K = 150, omega_o = 20",

@@ -171,7 +171,12 @@ impl Base {
     pub fn validate(&self) -> Result<()> {
         let (order, _) = self.resolve()?;
         let plant = self.plant()?;
-        crate::model::CharPoly::with_plant(crate::model::Controller::Iadrc, order, &plant, self.q_max)
-            .map(|_| ())
+        crate::model::CharPoly::with_plant(
+            crate::model::Controller::Iadrc,
+            order,
+            &plant,
+            self.q_max,
+        )
+        .map(|_| ())
     }
 }

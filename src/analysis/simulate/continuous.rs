@@ -1,12 +1,12 @@
 //! The continuous closed loop, the reference the sampled loops converge to.
 
+use crate::analysis::delay::analyze_delayed;
 use crate::analysis::frequency::{transfer_function, CompiledTf, Object};
 use crate::analysis::stability;
 use crate::error::Result;
+use crate::math::branch::principal_pow;
 use crate::math::laplace::invert_with_poles;
 use crate::math::order::Order;
-use crate::analysis::delay::analyze_delayed;
-use crate::math::branch::principal_pow;
 use crate::model::{closed_loop_with, CharPoly, Controller, Params, Plant, Signal};
 use num_complex::Complex64 as C;
 use serde::Serialize;
@@ -128,7 +128,8 @@ pub fn continuous_response_on(
     };
     let sys = closed_loop_with(controller, equation);
     let signal = |to: Signal, power: f64| -> Result<Vec<f64>> {
-        let tf = CompiledTf::with_plant(&sys.transfer(Signal::V, to)?, order.value(), params, plant);
+        let tf =
+            CompiledTf::with_plant(&sys.transfer(Signal::V, to)?, order.value(), params, plant);
         invert_step(&tf, &poles, reference, times, power)
     };
     let (y, u) = (signal(Signal::Y, 0.0)?, signal(Signal::U, 0.0)?);

@@ -23,7 +23,9 @@ mod limits;
 mod metrics;
 mod plant;
 
-pub use continuous::{continuous_response, continuous_response_on, continuous_step, ContinuousResult};
+pub use continuous::{
+    continuous_response, continuous_response_on, continuous_step, ContinuousResult,
+};
 pub use disturbance::Disturbance;
 pub use limits::{sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, Metrics};
@@ -408,7 +410,10 @@ fn general_kernel(
     let free = plant.clone().with_delay(0.0)?;
     let (a0, b0) = (p.a0, p.b0);
     let transfer = |s| free.response(s, mu, a0, b0);
-    Ok((GeneralKernel::new(transfer, &poles, plant.delay, dt, n)?, poles))
+    Ok((
+        GeneralKernel::new(transfer, &poles, plant.delay, dt, n)?,
+        poles,
+    ))
 }
 
 /// The plant's exact output at the samples `t_n = n / fs` for inputs held over each sample
