@@ -37,7 +37,7 @@ pub fn push_number(out: &mut String, x: f64) {
 }
 
 /// Units of the quantities the outputs hold (the names are the contract's).
-pub const UNITS: [(&str, &str); 17] = [
+pub const UNITS: [(&str, &str); 20] = [
     ("omega", "rad/s"),
     ("omega_o", "rad/s"),
     ("magnitude_db", "dB"),
@@ -55,6 +55,9 @@ pub const UNITS: [(&str, &str); 17] = [
     ("overshoot_percent", "%"),
     ("iae", "s (times the unit of y)"),
     ("itae", "s^2 (times the unit of y)"),
+    ("delay", "s"),
+    ("critical_delay", "s"),
+    ("critical_omega", "rad/s"),
 ];
 
 /// The `units` object for the given quantity names (each must be in [`UNITS`]).

@@ -896,3 +896,184 @@ fn the_s_plane_margin_is_comparable_across_orders() {
     assert!(w8 / w71 > 10.0, "{w8} {w71}");
     assert!((s8 / s71 - 1.0).abs() < 0.2, "{s8} {s71}");
 }
+
+#[test]
+fn every_command_takes_a_user_plant_and_a_delay() {
+    let plant = "1/(s^0.9 + 10)";
+    // stability without delay: companion roots in w = s^(1/10), echo of the plant.
+    let v = json(&["stability", "--plant", plant, "--format", "json"]);
+    assert_eq!(v["params"]["plant"], plant);
+    assert_eq!(v["params"]["w_denominator"], 10);
+    assert_eq!(v["params"]["q"], 5, "params.q stays mu's own");
+    assert_eq!(v["verdict"], "stable");
+    assert_eq!(v["method"], "companion");
+    // with a delay: the argument principle, and the critical delay on both sides of it.
+    let v = json(&[
+        "stability",
+        "--plant",
+        plant,
+        "--delay",
+        "2e-4",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["verdict"], "stable");
+    assert_eq!(
+        v["params"]["method"]
+            .as_str()
+            .unwrap()
+            .contains("argument principle"),
+        true
+    );
+    let tc = v["critical_delay"].as_f64().unwrap();
+    assert!((tc - 2.783016106316e-3).abs() < 1e-12, "{tc}");
+    for (factor, want) in [(0.99, "stable"), (1.01, "unstable")] {
+        let d = format!("{}", factor * tc);
+        let w = json(&[
+            "stability",
+            "--plant",
+            plant,
+            "--delay",
+            &d,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(w["verdict"], want, "{factor}");
+    }
+    let text =
+        String::from_utf8(foadrc(&["stability", "--plant", plant, "--delay", "2e-4"]).stdout)
+            .unwrap();
+    assert!(
+        text.contains("method: argument principle") && text.contains("critical delay"),
+        "{text}"
+    );
+    // derive prints the plant row and the delayed part.
+    let out = foadrc(&[
+        "derive",
+        "--controller",
+        "iadrc",
+        "--plant",
+        plant,
+        "--delay",
+        "1e-3",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("[D, -N, ...]") && text.contains("exp(-1e-3 s) P1(w)"),
+        "{text}"
+    );
+    // bode of the plant includes the delay's phase; mse says how far from 1/s.
+    let v = json(&[
+        "bode", "--object", "plant", "--plant", plant, "--delay", "1e-3", "--omega", "100",
+        "--format", "json",
+    ]);
+    let g = num_complex::Complex64::new(0.0, 100.0);
+    let expected = ((-g * 1e-3).exp() / (g.powf(0.9) + 10.0))
+        .arg()
+        .to_degrees();
+    assert!(
+        (v["phase_deg"][0].as_f64().unwrap() - expected).abs() < 1e-9,
+        "{v}"
+    );
+    let v = json(&[
+        "mse", "--plant", plant, "--omega", "1000", "--format", "json",
+    ]);
+    assert!(
+        v["mse"][0].as_f64().unwrap() > 1e-3,
+        "a mismatched plant is not 1/s: {v}"
+    );
+    // simulate the sampled loop and its continuous reference, both with the delay.
+    for extra in [&[][..], &["--continuous"][..]] {
+        let mut args = vec![
+            "simulate", "--plant", plant, "--delay", "2e-4", "--t-end", "0.03", "--format", "json",
+        ];
+        args.extend_from_slice(extra);
+        let v = json(&args);
+        assert_eq!(v["params"]["delay"], 2e-4);
+        assert!(
+            v["metrics"]["settling_time"].as_f64().unwrap() < 0.03,
+            "{extra:?}"
+        );
+    }
+    // sweep over the delay; boundary on it finds the critical delay.
+    let out = foadrc(&[
+        "sweep",
+        "--controller",
+        "ifadrc",
+        "--plant",
+        plant,
+        "--axis",
+        "delay=0,0.002,0.003",
+        "--format",
+        "csv",
+    ]);
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let verdicts: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap())
+        .collect();
+    assert_eq!(verdicts, ["stable", "stable", "unstable"], "{csv}");
+    let v = json(&[
+        "boundary",
+        "--controller",
+        "ifadrc",
+        "--plant",
+        plant,
+        "--vary",
+        "delay",
+        "--from",
+        "1e-4",
+        "--to",
+        "1e-2",
+        "--format",
+        "json",
+    ]);
+    let critical = v["crossings"][0]["critical"].as_f64().unwrap();
+    assert!((critical - tc).abs() < 1e-8 * tc, "{critical} vs {tc}");
+}
+
+#[test]
+fn bad_plants_are_refused_with_the_column() {
+    for (plant, what) in [
+        ("1/(s^ + 1)", "column 7"),
+        ("1/(s^0.8 + K)", "controller parameter"),
+        ("1/(s^0.123 + 1)", "q_max"),
+    ] {
+        let out = foadrc(&["stability", "--plant", plant]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(what), "{plant}: {err}");
+    }
+    let out = foadrc(&["stability", "--delay", "-1"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("delay"));
+    let out = foadrc(&["stability", "--plant", "(s + 1)/(s + 2)", "--delay", "0.1"]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("strictly proper"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn spec_files_take_a_plant_and_a_delay() {
+    let dir = std::env::temp_dir().join(format!("foadrc-plant-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "controllers = [\"iadrc\"]\n[base]\nplant = \"b0/(s^0.9 + a0)\"\ndelay = 5e-4\n[[axis]]\nparam = \"b0\"\nvalues = [0.5, 1.0, 2.0]\n",
+    )
+    .unwrap();
+    let out = foadrc(&["sweep", spec.to_str().unwrap(), "--format", "json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["params"]["base"]["plant"], "b0/(s^0.9 + a0)");
+    assert_eq!(v["params"]["base"]["delay"], 5e-4);
+    assert_eq!(v["rows"].as_array().unwrap().len(), 3);
+    std::fs::remove_dir_all(&dir).ok();
+}

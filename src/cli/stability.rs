@@ -53,7 +53,7 @@ pub fn run(a: Args) -> Result<String> {
     match format {
         OutputFormat::Json => {
             let mut extra = vec![("method", json!(report.method))];
-            extra.extend(contract::plant_fields(&cp.plant));
+            extra.extend(contract::plant_fields_with_q(&cp.plant, cp.q));
             let echo =
                 contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
             let payload = serde_json::to_value(&report.analysis)
@@ -73,13 +73,23 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
     let report = analyze_delayed(cp, params)?;
     if format == OutputFormat::Json {
         let mut extra = vec![("method", json!(report.method))];
-        extra.extend(contract::plant_fields(&cp.plant));
+        extra.extend(contract::plant_fields_with_q(&cp.plant, cp.q));
         let echo = contract::loop_params(a.controller, &cp.order, a.point.q_max(), params, &extra);
         let mut payload = serde_json::to_value(&report)
             .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
         if let serde_json::Value::Object(m) = &mut payload {
-            for echoed in ["controller", "mu", "mu_error", "plant", "delay", "params"] {
-                m.remove(echoed);
+            for echoed in [
+                "controller",
+                "mu",
+                "p",
+                "q",
+                "mu_error",
+                "plant",
+                "delay",
+                "params",
+                "method",
+            ] {
+                m.shift_remove(echoed);
             }
         }
         return to_json(&contract::document(

@@ -53,6 +53,16 @@ pub fn plant_fields(plant: &Plant) -> Vec<(&'static str, Value)> {
     vec![("plant", json!(plant.text)), ("delay", json!(plant.delay))]
 }
 
+/// [`plant_fields`] plus `w_denominator`, the `q` of `w = s^(1/q)` the analysis used (the least
+/// common denominator of `mu` and the plant's exponents; `params.q` stays `mu`'s own).
+pub fn plant_fields_with_q(plant: &Plant, q: u32) -> Vec<(&'static str, Value)> {
+    let mut out = plant_fields(plant);
+    if !out.is_empty() {
+        out.push(("w_denominator", json!(q)));
+    }
+    out
+}
+
 /// The `params` echo of a sweep's base point (sweeps, boundaries, tuning).
 pub fn base_params(
     controller: Controller,

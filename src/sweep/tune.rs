@@ -115,7 +115,20 @@ fn worst_case(
         b.k = k;
         b.omega_o = omega_o;
         let (order, params) = cache.resolve(&b)?;
-        let v = cache.verdict(controller, order, &b, &params)?;
+        let mut v = cache.verdict(controller, order, &b, &params)?;
+        if b.delay > 0.0 {
+            // A delayed loop has no roots and so no sector margin: take the delay-free loop's
+            // margin, and count it only while the delayed loop is stable.
+            let mut free = b.clone();
+            free.delay = 0.0;
+            let f = cache.verdict(controller, order, &free, &params)?;
+            v.margin = f.margin;
+            v.margin_s = f.margin_s;
+            if v.verdict != Verdict::Stable {
+                v.margin = v.margin.map(|m| m.min(0.0));
+                v.margin_s = v.margin_s.map(|m| m.min(0.0));
+            }
+        }
         // A marginal verdict counts as no margin at all.
         let floor = |m: Option<f64>| match (v.verdict, m) {
             (Verdict::Marginal, Some(m)) => m.min(0.0),
