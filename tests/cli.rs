@@ -918,13 +918,10 @@ fn every_command_takes_a_user_plant_and_a_delay() {
         "json",
     ]);
     assert_eq!(v["verdict"], "stable");
-    assert_eq!(
-        v["params"]["method"]
-            .as_str()
-            .unwrap()
-            .contains("argument principle"),
-        true
-    );
+    assert!(v["params"]["method"]
+        .as_str()
+        .unwrap()
+        .contains("argument principle"));
     let tc = v["critical_delay"].as_f64().unwrap();
     assert!((tc - 2.783016106316e-3).abs() < 1e-12, "{tc}");
     for (factor, want) in [(0.99, "stable"), (1.01, "unstable")] {
