@@ -400,3 +400,46 @@ fn feedback_controller_matches_hand_derivation_and_its_high_frequency_gain() {
         }
     }
 }
+
+/// On a user plant with delay, the closed loop `Y/V` and the compensated object from the block
+/// equations (formal plant row) equal the loop closed by hand around the controller alone:
+/// `u = C_v v + C_y y`, `y = G u`, so `Y/V = G C_v / (1 - G C_y)` with `G` evaluated from the
+/// plant expression directly.
+#[test]
+fn user_plant_responses_equal_the_loop_closed_by_hand() {
+    use foadrc::analysis::frequency::response_on;
+    use foadrc::model::Plant;
+    let plants = [
+        "(2*s^0.5 + 1)/(s^1.5 + 3*s^0.5 + 4)",
+        "1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)",
+        "b0/(s^1.2 + 0.5*s^0.6 + a0)",
+    ];
+    let omega = grid();
+    for text in plants {
+        for tau in [0.0, 3e-3] {
+            let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
+            for c in Controller::ALL {
+                for (mu, p) in param_sets() {
+                    let cl = response_on(c, Object::ClosedLoop, mu, &p, &plant, &omega).unwrap();
+                    let fb = response(c, Object::Feedback, mu, &p, &omega).unwrap();
+                    // C_v: U/V of the controller alone, by the same engine (no plant in it).
+                    let cv_tf = foadrc::model::controller_alone(c)
+                        .transfer(foadrc::Signal::V, foadrc::Signal::U)
+                        .unwrap();
+                    let cv = CompiledTf::new(&cv_tf, mu, &p);
+                    for (i, &w) in omega.iter().enumerate() {
+                        let s = C::new(0.0, w);
+                        let g = plant.response(s, mu, p.a0, p.b0);
+                        let cy = C::new(fb.re[i], fb.im[i]);
+                        let hand = g * cv.at(w) / (1.0 - g * cy);
+                        let got = C::new(cl.re[i], cl.im[i]);
+                        assert!(
+                            (got - hand).norm() <= 1e-9 * hand.norm().max(1e-12) + 1e-300,
+                            "{c} on {text} (delay {tau}), mu {mu}, omega {w}: {got} vs {hand}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
