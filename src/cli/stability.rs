@@ -175,7 +175,11 @@ fn text(r: &StabilityReport, plant: &Plant) -> String {
     let mut out = String::new();
     let p = &r.params;
     if !plant.is_paper() {
-        let _ = writeln!(out, "plant: {plant}");
+        let _ = writeln!(
+            out,
+            "plant: {plant}; the observer assumes mu below, s^mu = w^{}, w = s^(1/{}) (common denominator of mu and the plant's exponents)",
+            r.p, r.q
+        );
     }
     let _ = writeln!(
         out,
