@@ -21,8 +21,10 @@
 //! 1. [`math`]: exact orders, symbolic and sparse polynomials, certified roots, the principal
 //!    branch, grids and bisection, convolution, fractional operators, Laplace inversion.
 //! 2. [`model`]: loops as data: block equations, the paper's plant, observers and laws,
-//!    [`Params`] with the paper's values ([`PAPER`], written once), characteristic polynomials.
-//! 3. [`analysis`]: stability (verdict, margin), frequency (Bode, mismatch), simulation.
+//!    [`Params`] with the paper's values ([`PAPER`], written once), a user's plant and delay
+//!    ([`model::Plant`]), characteristic polynomials.
+//! 3. [`analysis`]: stability (verdict, margin), delayed loops (argument principle, critical
+//!    delay), frequency (Bode, mismatch), simulation.
 //! 4. [`sweep`]: grids of loops in parallel (spec, engine, chunk store), boundaries, tuning.
 //! 5. [`paper`]: the paper's printed formulas (audit) and the cases behind its figures.
 //! 6. [`output`]: plots and CSV, drawing figures and maps from computed data.

@@ -1,6 +1,7 @@
 //! Models (layer 2): loops as data. Block equations ([`blocks`]), the paper's plant, observers and
-//! laws ([`loops`]), numeric parameters with the paper's defaults ([`params`]) and the derived
-//! characteristic polynomials in `w = s^(1/q)` ([`charpoly`]).
+//! laws ([`loops`]), numeric parameters with the paper's defaults ([`params`]), the true plant a
+//! user writes, with its delay ([`plant`]), and the derived characteristic polynomials in
+//! `w = s^(1/q)` ([`charpoly`]).
 
 pub mod blocks;
 pub mod charpoly;

@@ -1,7 +1,7 @@
 //! The sweep engine: rows computed in parallel chunks (rayon), each row a certified verdict
 //! from a cached [`VerdictSolver`]; finished chunks go to the store at once.
 
-use super::point::Base;
+use super::point::{Base, Param};
 use super::spec::SweepSpec;
 use super::store::{assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_json_table};
 use super::table::SweepTable;
@@ -184,6 +184,16 @@ fn write_opt(line: &mut String, v: Option<f64>) -> std::fmt::Result {
         push_number(line, x);
     }
     Ok(())
+}
+
+/// What a sweep with an input delay should say: its verdicts come from the argument principle,
+/// which gives no roots, so the margin and pole columns of those rows are empty.
+fn delay_notes(spec: &SweepSpec) -> Vec<String> {
+    let delayed = spec.base.delay > 0.0 || spec.axes.iter().any(|a| a.param == Param::Delay);
+    if !delayed {
+        return vec![];
+    }
+    vec!["rows with a delay > 0: verdict and unstable count by the argument principle on the imaginary axis (a quasi-polynomial has no companion roots), so margin, margin_s, pole and damping are empty there".into()]
 }
 
 /// Rows evaluated together by one worker inside a chunk.
@@ -411,7 +421,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         complete: false,
         csv: None,
         table: None,
-        notes: Vec::new(),
+        notes: delay_notes(spec),
     };
     if let Some(dir) = &opts.out_dir {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
