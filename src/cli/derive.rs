@@ -2,7 +2,7 @@
 
 use super::args::{parse_controller, to_json, OutputFormat, TEXT_JSON};
 use foadrc::math::order::DEFAULT_Q_MAX;
-use foadrc::model::{Plant, PAPER};
+use foadrc::model::{Plant, SymTerm, PAPER};
 use foadrc::output::contract;
 use foadrc::{CharPoly, Controller, Order, Result};
 use serde_json::json;
@@ -45,12 +45,7 @@ pub fn run(a: Args) -> Result<String> {
         return user_plant(&a, &cp, format);
     }
     if format == OutputFormat::Json {
-        let terms: Vec<_> = cp
-            .terms
-            .iter()
-            .rev()
-            .map(|t| json!({"power": t.power, "coefficient": t.coefficient.to_string()}))
-            .collect();
+        let terms = terms_json(&cp.terms);
         let mut params = contract::order_fields(&order, a.q_max);
         params.insert("controller".into(), json!(a.controller));
         return to_json(&contract::document(
@@ -79,12 +74,7 @@ pub fn run(a: Args) -> Result<String> {
 /// A user plant (or a delay): the plant row is `[D, -N, ...]`, expanded into powers of `w`.
 fn user_plant(a: &Args, cp: &CharPoly, format: OutputFormat) -> Result<String> {
     let order = cp.order;
-    let terms: Vec<_> = cp
-        .terms
-        .iter()
-        .rev()
-        .map(|t| json!({"power": t.power, "coefficient": t.coefficient.to_string()}))
-        .collect();
+    let terms = terms_json(&cp.terms);
     if format == OutputFormat::Json {
         let mut params = contract::order_fields(&order, a.q_max);
         params.insert("controller".into(), json!(a.controller));
@@ -131,7 +121,12 @@ fn user_plant(a: &Args, cp: &CharPoly, format: OutputFormat) -> Result<String> {
 
 /// The terms of `P1` (those carrying `N`, hence the delay), highest power first.
 fn delayed_terms(cp: &CharPoly) -> Vec<serde_json::Value> {
-    cp.delayed_terms()
+    terms_json(cp.delayed_terms())
+}
+
+/// `{power, coefficient}` objects, highest power first.
+fn terms_json(terms: &[SymTerm]) -> Vec<serde_json::Value> {
+    terms
         .iter()
         .rev()
         .map(|t| json!({"power": t.power, "coefficient": t.coefficient.to_string()}))
