@@ -37,7 +37,7 @@ pub fn push_number(out: &mut String, x: f64) {
 }
 
 /// Units of the quantities the outputs hold (the names are the contract's).
-pub const UNITS: [(&str, &str); 20] = [
+pub const UNITS: [(&str, &str); 28] = [
     ("omega", "rad/s"),
     ("omega_o", "rad/s"),
     ("magnitude_db", "dB"),
@@ -58,6 +58,14 @@ pub const UNITS: [(&str, &str); 20] = [
     ("delay", "s"),
     ("critical_delay", "s"),
     ("critical_omega", "rad/s"),
+    ("phase_margin_deg", "deg"),
+    ("gain_margin_db", "dB"),
+    ("delay_margin", "s"),
+    ("wpc", "rad/s"),
+    ("wgc", "rad/s"),
+    ("omega_ms", "rad/s"),
+    ("omega_mt", "rad/s"),
+    ("bandwidth", "rad/s"),
 ];
 
 /// The `units` object for the given quantity names (each must be in [`UNITS`]).

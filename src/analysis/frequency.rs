@@ -321,6 +321,34 @@ impl CompiledTf {
         c
     }
 
+    /// `lim |G(j omega)|` as omega -> infinity from the leading terms (`s^i r^j` has exponent
+    /// `i + j mu`): `0`, a finite ratio, or infinity. Only for transfer functions without the
+    /// formal plant (the plant's own degree is not in the terms).
+    pub fn high_frequency_gain(&self) -> f64 {
+        let mu = self.mu;
+        let leading = |terms: &[CompiledTerm]| -> (f64, f64) {
+            let top = terms
+                .iter()
+                .map(|&(i, j, _, _)| i as f64 + j as f64 * mu)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let sum: f64 = terms
+                .iter()
+                .filter(|&&(i, j, _, _)| (i as f64 + j as f64 * mu - top).abs() <= 1e-12)
+                .map(|t| t.3)
+                .sum();
+            (top, sum)
+        };
+        let (en, cn) = leading(&self.num);
+        let (ed, cd) = leading(&self.den);
+        if en > ed + 1e-12 {
+            f64::INFINITY
+        } else if en < ed - 1e-12 {
+            0.0
+        } else {
+            (cn / cd).abs()
+        }
+    }
+
     /// The value at `s = j omega`.
     pub fn at(&self, omega: f64) -> C {
         let s = C::new(0.0, omega);

@@ -3,10 +3,12 @@
 //!
 //! - [`stability`]: certified roots in `w`, Matignon verdict and margin, argument-principle count.
 //! - [`delay`]: loops with an input delay: argument-principle verdict and critical delay.
+//! - [`margins`]: gain, phase and delay margins, Ms, Mt, bandwidth, noise gain.
 //! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
 //! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
 
 pub mod delay;
 pub mod frequency;
+pub mod margins;
 pub mod simulate;
 pub mod stability;

@@ -8,6 +8,7 @@ mod boundary;
 mod derive;
 mod figures;
 mod frequency;
+mod margins;
 mod report;
 mod simulate;
 mod stability;
@@ -32,6 +33,8 @@ enum Command {
     Derive(derive::Args),
     /// Roots of the characteristic polynomial, Matignon verdict and margin, poles in s.
     Stability(stability::Args),
+    /// Gain, phase and delay margins at every crossing, Ms, Mt, bandwidth and noise gain.
+    Margins(margins::Args),
     /// Frequency response (magnitude in dB, unwrapped phase in degrees) of a derived transfer function.
     Bode(frequency::BodeArgs),
     /// Mismatch Delta = 1 - j w G_o(j w) of the compensated object against 1/s and its MSE |Delta|^2.
@@ -131,6 +134,7 @@ fn execute(command: Command) -> foadrc::Result<Outcome> {
         Command::Simulate(a) => return simulate::run(a),
         Command::Derive(a) => derive::run(a),
         Command::Stability(a) => stability::run(a),
+        Command::Margins(a) => margins::run(a),
         Command::Audit(a) => audit::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => sweep::run_merge(a),

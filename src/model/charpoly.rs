@@ -231,6 +231,28 @@ impl CharPoly {
         plant: &Plant,
         q_max: u32,
     ) -> Result<CharPoly> {
+        Self::build(controller, order, plant, q_max, false)
+    }
+
+    /// Like [`Self::with_plant`], but always through the formal plant row, so that the two parts
+    /// `P_0` (terms of `D`) and `P_1` (terms of `N`) are available ([`Self::numeric_parts`]) even
+    /// for the paper's plant: the loop broken at the plant input is `L = e^{-tau s} P_1 / P_0`.
+    pub fn with_plant_split(
+        controller: Controller,
+        order: Order,
+        plant: &Plant,
+        q_max: u32,
+    ) -> Result<CharPoly> {
+        Self::build(controller, order, plant, q_max, true)
+    }
+
+    fn build(
+        controller: Controller,
+        order: Order,
+        plant: &Plant,
+        q_max: u32,
+        formal: bool,
+    ) -> Result<CharPoly> {
         let q64 = lcm(order.q as u64, plant.common_denominator());
         if let Some((power, needed)) = plant.exponent_beyond(order.q as u64, q_max as u64) {
             return Err(Error::InvalidParameter {
@@ -244,7 +266,8 @@ impl CharPoly {
         }
         let q = q64 as u32;
         let mu_power = order.p * (q / order.q);
-        let (in_s, terms, split, delayed) = match plant.symbolic().filter(|_| plant.delay == 0.0) {
+        let exact = plant.symbolic().filter(|_| plant.delay == 0.0 && !formal);
+        let (in_s, terms, split, delayed) = match exact {
             Some(equation) => {
                 let in_s = closed_loop_with(controller, equation).characteristic();
                 let terms: Vec<SymTerm> = in_s

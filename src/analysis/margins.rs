@@ -1,0 +1,575 @@
+//! Robustness figures of the loop broken at the plant input: gain, phase and delay margins at
+//! every crossing, peak sensitivities `Ms`, `Mt`, closed-loop bandwidth and the feedback's
+//! high-frequency (noise) gain.
+//!
+//! **The loop.** With `u = -H y + (terms in v)` the loop gain is `L = G H`, and the
+//! characteristic function is `P_0 (1 + L)`: `L(j omega) = e^{-j omega tau} P_1(w) / P_0(w)` on
+//! the ray `w = omega^(1/q) e^{j pi/(2q)}` (principal branch), with `P_0` the terms of the plant's
+//! denominator and `P_1` those of its numerator in the characteristic function
+//! ([`CharPoly::with_plant_split`]). `S = 1/(1 + L)`, `T = L/(1 + L)`.
+//!
+//! **Crossings.** Gain crossovers (`|L| = 1`) are the positive roots of the real polynomial
+//! `|P_0|^2 - |P_1|^2` in `t = omega^(1/q)` (the delay does not change `|L|`), found as certified
+//! companion roots and refined by bisection ([`super::delay::delay_crossings`]). Phase crossovers
+//! (`L` real and negative) without delay are the positive roots of `Im(P_1 conj P_0)`, a real
+//! polynomial in `t`, found the same way; with a delay, `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` is
+//! scanned with steps whose change bound `sum |c_k| (t_2^k - t_1^k) + tau (t_2^q - t_1^q) sum |c_k|
+//! t_2^k` stays below `|g(t_1)|` (so no root is skipped), each sign change bisected to rounding.
+//! Phase crossovers where `|L| < 1e-3` (gain margins above 60 dB) are not listed: with a delay
+//! they repeat every `2 pi / tau` rad/s for ever.
+//!
+//! **Conventions** (python-control's `stability_margins`): phase margin `PM = 180 + arg L` in
+//! degrees, wrapped to `(-180, 180]`; gain margin `GM = 1/|L|` at a phase crossover (dB:
+//! `-20 log10 |L|`); the summary values are those nearest to instability (smallest `|PM|`,
+//! `|log GM|`); `sm = 1/Ms`. The delay margin of a crossover is `PM'/omega_c` with `PM'` the phase
+//! margin taken in `(0, 2 pi]`: the extra input delay that puts a root on the axis there; the
+//! loop's delay margin is the smallest over its crossovers (for a stable loop).
+//!
+//! **Peaks** `Ms = sup |S|`, `Mt = sup |T|` on a logarithmic grid (100 points per decade over the
+//! band two decades beyond every crossing and characteristic frequency), each local maximum refined
+//! by golden section to `1e-10` relative in `omega`; the limits at `omega -> 0` and `omega -> inf`
+//! are included and said so (`omega_ms = null`). This part is a refined scan, not a proof.
+
+use super::delay::{delay_crossings, delay_verdict};
+use super::frequency::{transfer_function, transfer_function_on, CompiledTf, Object};
+use super::stability::{analyze_with, Verdict};
+use crate::error::{Error, Result};
+use crate::math::grid::log_space;
+use crate::math::roots::{Method, RootFinder};
+use crate::math::wpoly::SparsePoly;
+use crate::model::{CharPoly, Controller, Params, Plant};
+use num_complex::Complex64;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// Phase crossovers with `|L|` below this are not listed (gain margin above 60 dB; with a delay
+/// they repeat every `2 pi / tau` rad/s up to infinity).
+pub const MIN_PHASE_CROSSOVER_GAIN: f64 = 1e-3;
+/// Grid density of the peak scan (points per decade).
+pub const PEAK_POINTS_PER_DECADE: usize = 100;
+
+/// A frequency where `|L(j omega)| = 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GainCrossover {
+    /// Frequency (rad/s).
+    pub omega: f64,
+    /// `180 + arg L` in `(-180, 180]` degrees.
+    pub phase_margin_deg: f64,
+    /// Extra input delay that puts a root at `j omega` (s), `PM' / omega` with `PM'` in `(0, 2 pi]`.
+    pub delay_margin: f64,
+}
+
+/// A frequency where `L(j omega)` is real and negative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseCrossover {
+    /// Frequency (rad/s).
+    pub omega: f64,
+    /// `-20 log10 |L|` (dB): the gain factor `1/|L|` that puts a root at `j omega`.
+    pub gain_margin_db: f64,
+}
+
+/// Every robustness figure of one loop.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Margins {
+    /// The closed loop's verdict (with its delay).
+    pub verdict: Verdict,
+    /// Every gain crossover, by frequency.
+    pub gain_crossovers: Vec<GainCrossover>,
+    /// Every phase crossover with `|L| >= 1e-3` (gain margin up to 60 dB), by frequency.
+    pub phase_crossovers: Vec<PhaseCrossover>,
+    /// Gain margin nearest to instability (linear factor, `1/|L|`), `None` without phase crossover.
+    pub gm: Option<f64>,
+    /// The same in dB.
+    pub gain_margin_db: Option<f64>,
+    /// Its phase crossover frequency (rad/s).
+    pub wpc: Option<f64>,
+    /// Phase margin nearest to instability (degrees), `None` without gain crossover.
+    pub phase_margin_deg: Option<f64>,
+    /// Its gain crossover frequency (rad/s).
+    pub wgc: Option<f64>,
+    /// The loop's delay margin (s): the smallest over its crossovers; `None` when the loop is not
+    /// stable or `|L| < 1` everywhere (any delay is tolerated).
+    pub delay_margin: Option<f64>,
+    /// Peak sensitivity `sup |1/(1 + L)|`.
+    pub ms: f64,
+    /// Where it is reached (`None`: approached as omega -> 0 or infinity).
+    pub omega_ms: Option<f64>,
+    /// Stability margin `1/Ms`, the distance of `L` from -1.
+    pub sm: f64,
+    /// Peak complementary sensitivity `sup |L/(1 + L)|`.
+    pub mt: f64,
+    /// Where it is reached (`None`: at a limit).
+    pub omega_mt: Option<f64>,
+    /// Closed-loop bandwidth of `V -> Y`: the lowest frequency where `|Y/V|` falls `3 dB` below
+    /// its low-frequency value (rad/s), `None` if it never does on the scanned band.
+    pub bandwidth: Option<f64>,
+    /// `|U/Y|` of the feedback as omega -> infinity (how much sensor noise reaches `u`).
+    pub noise_gain_hf: f64,
+    /// `|U/Y|` at the Nyquist frequency `pi fs` of a given sampling rate.
+    pub noise_gain_nyquist: Option<f64>,
+    /// Remarks.
+    pub notes: Vec<String>,
+}
+
+/// The margins of `controller` at `order`, `params` on `plant`, with `fs` for the Nyquist noise
+/// gain.
+///
+/// ```
+/// use foadrc::analysis::margins::margins;
+/// use foadrc::model::Plant;
+/// use foadrc::{Controller, Order, Params};
+/// let m = margins(Controller::Ifadrc, Order::parse("0.8").unwrap(), &Params::paper(), &Plant::paper(), Some(8000.0)).unwrap();
+/// assert!(m.phase_margin_deg.unwrap() > 30.0 && m.ms < 2.0);
+/// let dm = m.delay_margin.unwrap(); // about 0.7 ms, the critical delay of `stability --delay`
+/// assert!((dm - 6.997026804820851e-4).abs() < 1e-12);
+/// ```
+pub fn margins(
+    controller: Controller,
+    order: crate::math::order::Order,
+    params: &Params,
+    plant: &Plant,
+    fs: Option<f64>,
+) -> Result<Margins> {
+    params.validate()?;
+    if let Some(f) = fs {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(Error::invalid("fs", f, "a sampling rate > 0 (Hz)"));
+        }
+    }
+    let cp = CharPoly::with_plant_split(controller, order, plant, u32::MAX)?;
+    let (p0, p1) = cp
+        .numeric_parts(params)
+        .ok_or_else(|| Error::System("a split characteristic function without parts".into()))?;
+    if p1.is_empty() {
+        return Err(Error::Numerical(
+            "the loop gain vanishes identically (no feedback through the plant)".into(),
+        ));
+    }
+    let q = cp.q;
+    let tau = plant.delay;
+    let mut notes = Vec::new();
+    let ray = Ray {
+        p0: &p0,
+        p1: &p1,
+        q,
+        tau,
+    };
+    let verdict = if tau > 0.0 {
+        delay_verdict(&p0, &p1, q, tau)?.verdict
+    } else {
+        analyze_with(
+            &CharPoly::with_plant(controller, order, plant, u32::MAX)?,
+            params,
+            Method::Companion,
+        )?
+        .verdict
+    };
+    // Gain crossovers: |L| = 1 (the delay only rotates L).
+    let mut gain_crossovers = Vec::new();
+    for c in delay_crossings(&p0, &p1, q)? {
+        let l = ray.loop_gain(c.omega);
+        let pm = wrap_deg(180.0 + l.arg().to_degrees());
+        let mut pm_positive = (PI + l.arg()).rem_euclid(2.0 * PI);
+        if pm_positive == 0.0 {
+            pm_positive = 2.0 * PI;
+        }
+        gain_crossovers.push(GainCrossover {
+            omega: c.omega,
+            phase_margin_deg: pm,
+            delay_margin: pm_positive / c.omega,
+        });
+    }
+    let phase_crossovers = phase_crossovers(&ray)?;
+    let nearest_pm = gain_crossovers.iter().min_by(|a, b| {
+        a.phase_margin_deg
+            .abs()
+            .total_cmp(&b.phase_margin_deg.abs())
+    });
+    let nearest_gm = phase_crossovers
+        .iter()
+        .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
+    let delay_margin = if verdict == Verdict::Stable {
+        gain_crossovers
+            .iter()
+            .map(|c| c.delay_margin)
+            .min_by(f64::total_cmp)
+    } else {
+        notes.push(format!("the closed loop is {verdict}: no delay margin"));
+        None
+    };
+    if verdict == Verdict::Stable && gain_crossovers.is_empty() {
+        notes.push("|L(j omega)| < 1 at every frequency: any input delay is tolerated".into());
+    }
+    let band = band(
+        &ray,
+        params,
+        &gain_crossovers,
+        &phase_crossovers,
+        order.value(),
+    );
+    let closed = CompiledTf::with_plant(
+        &transfer_function_on(controller, Object::ClosedLoop, plant)?,
+        order.value(),
+        params,
+        plant,
+    );
+    // A strictly proper plant: L -> 0 as omega -> infinity, so |S| -> 1 and |T| -> 0 there.
+    let (ms, omega_ms) = peak(&ray, &band, 1.0, |l| (C::new(1.0, 0.0) + l).inv().norm());
+    let (mt, omega_mt) = peak(&ray, &band, 0.0, |l| (l / (C::new(1.0, 0.0) + l)).norm());
+    let feedback = CompiledTf::new(
+        &transfer_function(controller, Object::Feedback)?,
+        order.value(),
+        params,
+    );
+    let noise_gain_hf = feedback.high_frequency_gain();
+    let noise_gain_nyquist = fs.map(|f| feedback.at(PI * f).norm());
+    Ok(Margins {
+        verdict,
+        gm: nearest_gm.map(|c| 10f64.powf(c.gain_margin_db / 20.0)),
+        gain_margin_db: nearest_gm.map(|c| c.gain_margin_db),
+        wpc: nearest_gm.map(|c| c.omega),
+        phase_margin_deg: nearest_pm.map(|c| c.phase_margin_deg),
+        wgc: nearest_pm.map(|c| c.omega),
+        delay_margin,
+        ms,
+        omega_ms,
+        sm: 1.0 / ms,
+        mt,
+        omega_mt,
+        bandwidth: bandwidth(|w| closed.at(w).norm(), &band),
+        noise_gain_hf,
+        noise_gain_nyquist,
+        gain_crossovers,
+        phase_crossovers,
+        notes,
+    })
+}
+
+/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`.
+struct Ray<'a> {
+    p0: &'a SparsePoly,
+    p1: &'a SparsePoly,
+    q: u32,
+    tau: f64,
+}
+
+impl Ray<'_> {
+    fn w(&self, omega: f64) -> C {
+        C::from_polar(omega.powf(1.0 / self.q as f64), PI / (2.0 * self.q as f64))
+    }
+
+    /// `e^{-j tau t^q} P_1(w) conj(P_0(w))` at `w = t e^{j pi/(2q)}`: the phase of `L`.
+    fn rotated_cross(&self, t: f64) -> C {
+        let w = C::from_polar(t, PI / (2.0 * self.q as f64));
+        C::from_polar(1.0, -self.tau * t.powi(self.q as i32))
+            * self.p1.eval(w)
+            * self.p0.eval(w).conj()
+    }
+
+    /// `(sum |b_j| t^j)(sum |a_k| t^k)`: bounds `|P_1 conj P_0|` and, by differences, its change.
+    fn abs_bound(&self, t: f64) -> f64 {
+        let sum =
+            |p: &SparsePoly| -> f64 { p.terms().map(|(e, c)| c.abs() * t.powi(e as i32)).sum() };
+        sum(self.p1) * sum(self.p0)
+    }
+
+    fn loop_gain(&self, omega: f64) -> C {
+        let w = self.w(omega);
+        C::from_polar(1.0, -omega * self.tau) * self.p1.eval(w) / self.p0.eval(w)
+    }
+}
+
+fn wrap_deg(a: f64) -> f64 {
+    let mut a = a.rem_euclid(360.0);
+    if a > 180.0 {
+        a -= 360.0;
+    }
+    a
+}
+
+/// `P_1(w) conj(P_0(w))` on the ray as a polynomial in `t`: complex coefficients by power.
+fn cross_product(ray: &Ray) -> Vec<(u32, C, f64)> {
+    let phi = PI / (2.0 * ray.q as f64);
+    let mut out: std::collections::BTreeMap<u32, (C, f64)> = Default::default();
+    for ((j, b), mb) in ray.p1.terms().zip(ray.p1.magnitudes()) {
+        for ((k, a), ma) in ray.p0.terms().zip(ray.p0.magnitudes()) {
+            let e = out.entry(j + k).or_insert((C::new(0.0, 0.0), 0.0));
+            e.0 += C::from_polar(b * a, (j as f64 - k as f64) * phi);
+            e.1 += mb * ma;
+        }
+    }
+    out.into_iter().map(|(e, (c, m))| (e, c, m)).collect()
+}
+
+fn phase_crossovers(ray: &Ray) -> Result<Vec<PhaseCrossover>> {
+    let candidates: Vec<f64> = if ray.tau == 0.0 {
+        // Im(P_1 conj P_0) is a real polynomial in t: its positive roots, refined on the direct
+        // evaluation (the expanded coefficients cancel at large t).
+        let f = cross_product(ray);
+        let g = SparsePoly::with_magnitudes(
+            f.iter()
+                .filter(|(_, c, _)| c.im != 0.0)
+                .map(|&(e, c, m)| (e, c.im, m)),
+        );
+        if g.is_empty() {
+            vec![]
+        } else {
+            real_positive_roots(&g, |t| ray.rotated_cross(t).im)?
+        }
+    } else {
+        delayed_phase_roots(ray)?
+    };
+    let mut out: Vec<PhaseCrossover> = candidates
+        .into_iter()
+        .map(|t| t.powi(ray.q as i32))
+        .filter_map(|omega| {
+            let l = ray.loop_gain(omega);
+            (l.re < 0.0 && l.norm() >= MIN_PHASE_CROSSOVER_GAIN).then(|| PhaseCrossover {
+                omega,
+                gain_margin_db: -20.0 * l.norm().log10(),
+            })
+        })
+        .collect();
+    out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+    out.dedup_by(|a, b| (a.omega - b.omega).abs() <= 1e-9 * b.omega);
+    Ok(out)
+}
+
+/// Positive real roots of `poly` (after removing `t = 0`), refined by bisection on `value`.
+fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64) -> Result<Vec<f64>> {
+    let (_, g, reduced) = poly.reduce();
+    if reduced.degree() == 0 {
+        return Ok(vec![]);
+    }
+    let mut finder = RootFinder::new();
+    let set = finder.roots(&reduced, Method::Companion);
+    let mut out = Vec::new();
+    for (x, &r) in set.roots.iter().zip(&set.radii) {
+        if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {
+            continue;
+        }
+        let t = x.re.powf(1.0 / g as f64);
+        if let Some(t) = bisect_sign(&value, t) {
+            out.push(t);
+        }
+    }
+    Ok(out)
+}
+
+/// Bisection on the sign of `f` in a bracket grown around `t` (`None`: no sign change nearby).
+fn bisect_sign(f: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
+    let mut width = 1e-10;
+    let (mut lo, mut hi) = (t, t);
+    while width < 1e-2 {
+        lo = t * (1.0 - width);
+        hi = t * (1.0 + width);
+        if f(lo).signum() != f(hi).signum() {
+            break;
+        }
+        width *= 10.0;
+    }
+    let (mut f_lo, f_hi) = (f(lo), f(hi));
+    if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo.signum() == f_hi.signum() {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let fm = f(mid);
+        if fm == 0.0 {
+            return Some(mid);
+        }
+        if fm.signum() == f_lo.signum() {
+            lo = mid;
+            f_lo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Roots of `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` by a scan that cannot skip one (see the
+/// module documentation; `B(t) = (sum |b_j| t^j)(sum |a_k| t^k)` bounds the change of the product,
+/// `tau (t_2^q - t_1^q) B(t_2)` that of the rotation), from twelve decades of omega below to where
+/// `|L|` stays below [`MIN_PHASE_CROSSOVER_GAIN`].
+fn delayed_phase_roots(ray: &Ray) -> Result<Vec<f64>> {
+    let q = ray.q as i32;
+    let tau = ray.tau;
+    let g = |t: f64| ray.rotated_cross(t).im;
+    let terms = (ray.p0.len() + ray.p1.len()) as f64;
+    let kappa = ray.p0.rounding_factor() + ray.p1.rounding_factor() + 8.0 * terms * f64::EPSILON;
+    let drift = |t1: f64, t2: f64| -> f64 {
+        ray.abs_bound(t2) - ray.abs_bound(t1) + tau * (t2.powi(q) - t1.powi(q)) * ray.abs_bound(t2)
+    };
+    // |L| <= sum |b| t^k / (|a_n| t^n - rest of P_0) beyond where that denominator is positive.
+    let lead = ray.p0.coefficient(ray.p0.degree()).abs();
+    let n0 = ray.p0.degree();
+    let upper_l = |t: f64| -> f64 {
+        let num: f64 = ray
+            .p1
+            .terms()
+            .map(|(e, c)| c.abs() * t.powi(e as i32))
+            .sum();
+        let rest: f64 = ray
+            .p0
+            .terms()
+            .filter(|(e, _)| *e != n0)
+            .map(|(e, c)| c.abs() * t.powi(e as i32))
+            .sum();
+        let den = lead * t.powi(n0 as i32) - rest;
+        if den > 0.0 {
+            num / den
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut t_hi: f64 = 1.0;
+    while upper_l(t_hi) >= MIN_PHASE_CROSSOVER_GAIN {
+        t_hi *= 2.0;
+        if t_hi > 1e150 {
+            return Err(Error::Numerical("the loop gain does not decay".into()));
+        }
+    }
+    let t_lo = t_hi * 1e-12f64.powf(1.0 / q as f64);
+    let mut roots = Vec::new();
+    let (mut t, mut gt) = (t_lo, g(t_lo));
+    let mut h: f64 = 0.01;
+    let mut steps = 0usize;
+    while t < t_hi {
+        steps += 1;
+        if steps > 5_000_000 {
+            return Err(Error::Numerical(
+                "phase crossovers: the scan along the imaginary axis did not finish".into(),
+            ));
+        }
+        let t2 = (t * (1.0 + h)).min(t_hi);
+        let g2 = g(t2);
+        if g2 != 0.0 && gt != 0.0 && g2.signum() != gt.signum() {
+            roots.push(bisect_between(&g, t, t2));
+            t = t2;
+            gt = g2;
+            h = (h * 2.0).min(0.05);
+        } else if drift(t, t2) + kappa * (ray.abs_bound(t) + ray.abs_bound(t2)) < gt.abs() {
+            t = t2;
+            gt = g2;
+            h = (h * 2.0).min(0.05);
+        } else {
+            h *= 0.5;
+            if h < 1e-13 {
+                // |g| at rounding level without a sign change: a tangency; step over it.
+                t = t2;
+                gt = g2;
+                h = 1e-6;
+            }
+        }
+    }
+    Ok(roots)
+}
+
+/// The band of the peak and bandwidth scans: two decades beyond every crossing and the loop's
+/// characteristic frequencies.
+fn band(
+    ray: &Ray,
+    params: &Params,
+    gc: &[GainCrossover],
+    pc: &[PhaseCrossover],
+    mu: f64,
+) -> Vec<f64> {
+    let mut freqs: Vec<f64> = gc
+        .iter()
+        .map(|c| c.omega)
+        .chain(pc.iter().map(|c| c.omega))
+        .collect();
+    freqs.extend([
+        params.a0.abs().powf(1.0 / mu),
+        params.k.abs(),
+        params.beta1.abs(),
+        params.beta2.abs().sqrt(),
+    ]);
+    if ray.tau > 0.0 {
+        freqs.push(1.0 / ray.tau);
+    }
+    freqs.retain(|f| f.is_finite() && *f > 0.0);
+    let lo = freqs
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-12);
+    let hi = freqs.iter().cloned().fold(0.0, f64::max).max(lo * 10.0);
+    let (lo, hi) = (lo / 100.0, hi * 100.0);
+    let n = ((hi / lo).log10() * PEAK_POINTS_PER_DECADE as f64).ceil() as usize + 1;
+    log_space(lo, hi, n.max(2))
+}
+
+/// `sup` of `f(L(j omega))` over the band, refined around each local maximum; the value at the
+/// band's low end and `at_infinity` (the limit as omega -> infinity) included, with no frequency.
+fn peak(ray: &Ray, band: &[f64], at_infinity: f64, f: impl Fn(C) -> f64) -> (f64, Option<f64>) {
+    let values: Vec<f64> = band.iter().map(|&w| f(ray.loop_gain(w))).collect();
+    let mut best = (values[0].max(at_infinity), None);
+    for i in 1..values.len() - 1 {
+        if values[i] >= values[i - 1] && values[i] >= values[i + 1] {
+            let (w, v) = golden_max(|w| f(ray.loop_gain(w)), band[i - 1], band[i + 1]);
+            if v > best.0 {
+                best = (v, Some(w));
+            }
+        }
+    }
+    best
+}
+
+/// Golden-section search for the maximum of a unimodal `f` on `[a, b]` (log scale), to `1e-10`.
+fn golden_max(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (a.ln(), b.ln());
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let (mut fc, mut fd) = (f(c.exp()), f(d.exp()));
+    while (b - a).abs() > 1e-10 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c.exp());
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d.exp());
+        }
+    }
+    let w = (0.5 * (a + b)).exp();
+    (w, f(w))
+}
+
+/// The lowest frequency where `|Y/V|` is 3 dB below its value at the band's low end.
+fn bandwidth(gain: impl Fn(f64) -> f64, band: &[f64]) -> Option<f64> {
+    let level = gain(band[0]) / 2f64.sqrt();
+    let below = |w: f64| gain(w) - level;
+    (1..band.len())
+        .find(|&k| below(band[k]) < 0.0)
+        .map(|k| bisect_between(&below, band[k - 1], band[k]))
+}
+
+/// Bisection of a sign change of `f` on `[lo, hi]` (geometric midpoints) to rounding.
+fn bisect_between(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let f_lo = f(lo);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if f(mid).signum() == f_lo.signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo * hi).sqrt()
+}

@@ -1,0 +1,132 @@
+//! `foadrc margins`: gain, phase and delay margins at every crossing, Ms, Mt, bandwidth and the
+//! feedback's noise gain, for the loop broken at the plant input.
+
+use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use foadrc::analysis::margins::{margins, Margins};
+use foadrc::format::number;
+use foadrc::output::contract;
+use foadrc::{Controller, Result};
+use serde_json::json;
+use std::fmt::Write;
+
+/// Flags of `margins`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Controller: iadrc, fadrc or ifadrc.
+    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+    controller: Controller,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Sampling rate (Hz) for the noise gain at the Nyquist frequency pi fs.
+    #[arg(long)]
+    fs: Option<f64>,
+    /// Output format: text or json.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+/// Run `margins`.
+pub fn run(a: Args) -> Result<String> {
+    let format = a.format.require(TEXT_JSON)?;
+    let (order, params) = a.point.resolve()?;
+    let plant = a.point.plant()?;
+    let m = margins(a.controller, order, &params, &plant, a.fs)?;
+    if format == OutputFormat::Json {
+        let mut extra = vec![("fs", json!(a.fs))];
+        extra.extend(contract::plant_fields(&plant));
+        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let payload = serde_json::to_value(&m)
+            .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+        return to_json(&contract::document(
+            echo,
+            &[
+                "omega",
+                "phase_margin_deg",
+                "gain_margin_db",
+                "delay_margin",
+                "wpc",
+                "wgc",
+                "omega_ms",
+                "omega_mt",
+                "bandwidth",
+            ],
+            payload,
+        ));
+    }
+    Ok(text(a.controller, &m))
+}
+
+fn text(controller: Controller, m: &Margins) -> String {
+    let opt = |v: Option<f64>, unit: &str| {
+        v.map(|x| {
+            format!(
+                "{}{unit}",
+                number(foadrc::output::plot::round_significant(x, 6))
+            )
+        })
+        .unwrap_or_else(|| "none".into())
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} loop broken at the plant input (L = G H), closed loop {}",
+        controller.name().to_uppercase(),
+        m.verdict
+    );
+    let _ = writeln!(
+        out,
+        "phase margin {} at {}, gain margin {} at {}, delay margin {}",
+        opt(m.phase_margin_deg, " deg"),
+        opt(m.wgc, " rad/s"),
+        opt(m.gain_margin_db, " dB"),
+        opt(m.wpc, " rad/s"),
+        opt(m.delay_margin, " s")
+    );
+    let _ = writeln!(
+        out,
+        "Ms {} at {} (sm = 1/Ms = {}), Mt {} at {}, bandwidth (V -> Y, -3 dB) {}",
+        opt(Some(m.ms), ""),
+        opt(m.omega_ms, " rad/s").replace("none", "a limit"),
+        opt(Some(m.sm), ""),
+        opt(Some(m.mt), ""),
+        opt(m.omega_mt, " rad/s").replace("none", "a limit"),
+        opt(m.bandwidth, " rad/s")
+    );
+    let _ = writeln!(
+        out,
+        "noise gain |U/Y|: {} as omega -> infinity{}",
+        opt(Some(m.noise_gain_hf), ""),
+        m.noise_gain_nyquist
+            .map(|g| format!(", {} at the Nyquist frequency", opt(Some(g), "")))
+            .unwrap_or_default()
+    );
+    let _ = writeln!(out, "\ngain crossovers (|L| = 1):");
+    if m.gain_crossovers.is_empty() {
+        let _ = writeln!(out, "  none");
+    }
+    for c in &m.gain_crossovers {
+        let _ = writeln!(
+            out,
+            "  omega {} rad/s: phase margin {} deg, delay margin {} s",
+            number(c.omega),
+            number(c.phase_margin_deg),
+            number(c.delay_margin)
+        );
+    }
+    let _ = writeln!(out, "phase crossovers (L real < 0, gain margin <= 60 dB):");
+    if m.phase_crossovers.is_empty() {
+        let _ = writeln!(out, "  none");
+    }
+    for c in &m.phase_crossovers {
+        let _ = writeln!(
+            out,
+            "  omega {} rad/s: gain margin {} dB",
+            number(c.omega),
+            number(c.gain_margin_db)
+        );
+    }
+    for n in &m.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    out
+}

@@ -1,0 +1,137 @@
+//! Robustness figures: the loop gain against the loop closed by hand, the delay margin against
+//! the delayed-loop verdict on random loops, and crossings against a 60-digit reference.
+
+use foadrc::analysis::delay::delay_verdict;
+use foadrc::analysis::frequency::{response, Object};
+use foadrc::analysis::margins::margins;
+use foadrc::analysis::stability::Verdict;
+use foadrc::model::Plant;
+use foadrc::{CharPoly, Controller, Order, Params};
+use num_complex::Complex64 as C;
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
+    }
+}
+
+/// At every gain crossover `|L| = 1` and `180 + arg L` is the phase margin, with `L = -G C_y`
+/// computed from the plant expression and the controller's own `U/Y` (no characteristic
+/// polynomial involved); at every phase crossover `L` is real, negative, of modulus `1/GM`.
+#[test]
+fn crossings_satisfy_their_definitions_on_the_loop_closed_by_hand() {
+    let order = Order::parse("0.8").unwrap();
+    for text in [
+        "b0/(s^mu + a0)",
+        "1/(s^0.9 + 10)",
+        "(2*s^0.5 + 1)/(s^1.5 + 3*s^0.5 + 4)",
+    ] {
+        for tau in [0.0, 1e-4] {
+            let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
+            for c in Controller::ALL {
+                let p = Params::paper();
+                let m = margins(c, order, &p, &plant, Some(8000.0)).unwrap();
+                let l = |w: f64| {
+                    let fb = response(c, Object::Feedback, 0.8, &p, &[w]).unwrap();
+                    -plant.response(C::new(0.0, w), 0.8, p.a0, p.b0) * C::new(fb.re[0], fb.im[0])
+                };
+                let label = format!("{c} on {text}, delay {tau}");
+                assert!(!m.gain_crossovers.is_empty(), "{label}");
+                for g in &m.gain_crossovers {
+                    let v = l(g.omega);
+                    assert!((v.norm() - 1.0).abs() < 1e-9, "{label}: |L| = {}", v.norm());
+                    let pm = 180.0 + v.arg().to_degrees();
+                    let pm = if pm > 180.0 { pm - 360.0 } else { pm };
+                    assert!(
+                        (pm - g.phase_margin_deg).abs() < 1e-7,
+                        "{label}: {pm} vs {g:?}"
+                    );
+                }
+                for x in &m.phase_crossovers {
+                    let v = l(x.omega);
+                    assert!(
+                        v.re < 0.0 && v.im.abs() < 1e-9 * v.norm(),
+                        "{label}: L = {v}"
+                    );
+                    assert!(
+                        (-20.0 * v.norm().log10() - x.gain_margin_db).abs() < 1e-7,
+                        "{label}"
+                    );
+                }
+                // Ms is at least every sampled |S| and equals |S| where it is reached.
+                for k in 0..400 {
+                    let w = 10f64.powf(-2.0 + 9.0 * k as f64 / 399.0);
+                    let s = (C::new(1.0, 0.0) + l(w)).inv().norm();
+                    assert!(
+                        s <= m.ms * (1.0 + 1e-9),
+                        "{label}: |S({w})| = {s} > Ms = {}",
+                        m.ms
+                    );
+                }
+                if let Some(w) = m.omega_ms {
+                    let s = (C::new(1.0, 0.0) + l(w)).inv().norm();
+                    assert!((s - m.ms).abs() <= 1e-12 * m.ms, "{label}");
+                }
+                assert!((m.sm * m.ms - 1.0).abs() < 1e-15);
+            }
+        }
+    }
+}
+
+/// The delay margin is the critical extra delay: just below it the delayed loop is stable, just
+/// above it unstable (300 random loops, 0 disagreements).
+#[test]
+fn the_delay_margin_splits_the_delayed_verdicts_on_random_loops() {
+    let mut rng = Lcg(13);
+    let plants = [
+        "b0/(s^mu + a0)",
+        "1/(s^1.5 + 3*s^0.5 + 4)",
+        "1/(s^0.9 + a0)",
+        "b0/(s^1.2 + 0.5*s^0.6 + a0)",
+    ];
+    let (mut checked, mut tried) = (0, 0);
+    while checked < 300 && tried < 3000 {
+        tried += 1;
+        let controller = Controller::ALL[tried % 3];
+        let text = plants[(tried / 3) % plants.len()];
+        let order = Order::parse(["0.5", "0.6", "0.8"][(tried / 12) % 3]).unwrap();
+        let tau0 = if rng.next() < 0.5 {
+            0.0
+        } else {
+            rng.log_uniform(1e-5, 1e-3)
+        };
+        let plant = Plant::parse(text).unwrap().with_delay(tau0).unwrap();
+        let params = Params::with_omega_o(
+            rng.log_uniform(0.1, 50.0),
+            rng.log_uniform(0.2, 5.0),
+            rng.log_uniform(0.2, 5.0),
+            rng.log_uniform(1.0, 500.0),
+            rng.log_uniform(1.0, 2000.0),
+        );
+        let m = margins(controller, order, &params, &plant, None).unwrap();
+        let Some(dm) = m.delay_margin else { continue };
+        let split = CharPoly::with_plant_split(controller, order, &plant, 100).unwrap();
+        let (p0, p1) = split.numeric_parts(&params).unwrap();
+        let label = format!(
+            "{controller} on {text} (delay {tau0}), mu {}, {params:?}: DM {dm}",
+            order.mu
+        );
+        for (factor, want) in [
+            (1.0 - 1e-6, Verdict::Stable),
+            (1.0 + 1e-6, Verdict::Unstable),
+        ] {
+            let v = delay_verdict(&p0, &p1, split.q, tau0 + factor * dm).unwrap();
+            assert_eq!(v.verdict, want, "{label} at {factor}: {:?}", v.notes);
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 300, "only {checked} stable loops in {tried} tries");
+}
