@@ -135,3 +135,90 @@ fn the_delay_margin_splits_the_delayed_verdicts_on_random_loops() {
     }
     assert_eq!(checked, 300, "only {checked} stable loops in {tried} tries");
 }
+
+#[test]
+fn margins_match_the_high_precision_reference() {
+    let reference: serde_json::Value =
+        serde_json::from_str(include_str!("reference/margins_reference.json")).unwrap();
+    let num = |v: &serde_json::Value| -> f64 { v.as_str().unwrap().parse().unwrap() };
+    let mut conditional = 0;
+    for case in reference["cases"].as_array().unwrap() {
+        let c: Controller = case["controller"].as_str().unwrap().parse().unwrap();
+        let text = case["plant"].as_str().unwrap();
+        let tau = case["delay"].as_f64().unwrap();
+        let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
+        let pr = &case["params"];
+        let get = |k: &str| pr[k].as_f64().unwrap();
+        let params = Params {
+            a0: 10.0,
+            b0: 1.0,
+            b: get("b"),
+            k: get("K"),
+            beta1: get("beta1"),
+            beta2: get("beta2"),
+        };
+        let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
+        let m = margins(c, order, &params, &plant, None).unwrap();
+        let label = format!("{c} on {text} (delay {tau})");
+        let gains = case["gain_crossovers"].as_array().unwrap();
+        assert_eq!(
+            m.gain_crossovers.len(),
+            gains.len(),
+            "{label}: {:?}",
+            m.gain_crossovers
+        );
+        for (g, r) in m.gain_crossovers.iter().zip(gains) {
+            let (w, pm) = (num(&r["omega"]), num(&r["phase_margin_deg"]));
+            assert!((g.omega - w).abs() <= 1e-8 * w, "{label}: {g:?} vs {w}");
+            assert!(
+                (g.phase_margin_deg - pm).abs() <= 1e-8 * pm.abs().max(1.0),
+                "{label}: {g:?} vs {pm}"
+            );
+        }
+        // With a delay the reference grid resolves the crossovers (2 pi / tau apart) up to 1e6.
+        let limit = if tau > 0.0 { 1e6 } else { f64::INFINITY };
+        let phases: Vec<(f64, f64)> = case["phase_crossovers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| (num(&r["omega"]), num(&r["gain_margin_db"])))
+            .filter(|r| r.0 <= limit)
+            .collect();
+        let mine: Vec<_> = m
+            .phase_crossovers
+            .iter()
+            .filter(|p| p.omega <= limit)
+            .collect();
+        assert_eq!(mine.len(), phases.len(), "{label}: {mine:?} vs {phases:?}");
+        for (p, (w, gm)) in mine.iter().zip(&phases) {
+            assert!((p.omega - w).abs() <= 1e-8 * w, "{label}: {p:?} vs {w}");
+            assert!(
+                (p.gain_margin_db - gm).abs() <= 1e-8 * gm.abs().max(1.0),
+                "{label}: {p:?} vs {gm}"
+            );
+        }
+        conditional += (phases.len() >= 3) as u32;
+        let ms = num(&case["ms"]);
+        assert!(
+            (m.ms - ms).abs() <= 1e-8 * ms,
+            "{label}: Ms {} vs {ms}",
+            m.ms
+        );
+        match case["omega_ms"].as_str() {
+            Some(w) => {
+                let w: f64 = w.parse().unwrap();
+                // The peak's location is flat to second order: 1e-4 relative.
+                assert!(
+                    (m.omega_ms.unwrap() - w).abs() <= 1e-4 * w,
+                    "{label}: {:?} vs {w}",
+                    m.omega_ms
+                );
+            }
+            None => assert!(m.omega_ms.is_none(), "{label}: {:?}", m.omega_ms),
+        }
+    }
+    assert!(
+        conditional >= 2,
+        "conditionally stable cases: {conditional}"
+    );
+}

@@ -13,8 +13,10 @@
 //! companion roots and refined by bisection ([`super::delay::delay_crossings`]). Phase crossovers
 //! (`L` real and negative) without delay are the positive roots of `Im(P_1 conj P_0)`, a real
 //! polynomial in `t`, found the same way; with a delay, `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` is
-//! scanned with steps whose change bound `sum |c_k| (t_2^k - t_1^k) + tau (t_2^q - t_1^q) sum |c_k|
-//! t_2^k` stays below `|g(t_1)|` (so no root is skipped), each sign change bisected to rounding.
+//! scanned: a step is root-free when the change bound `B(t_2) - B(t_1) + tau (t_2^q - t_1^q) B(t_2)`
+//! (`B = (sum |b_j| t^j)(sum |a_k| t^k)`) stays below `|g(t_1)|`, and holds exactly one root when `g`
+//! changes sign and the phase of `e^{-j tau omega} P_1 conj P_0` provably turns by less than `pi`
+//! (roots are `pi` apart in it); other steps are halved. Each root is bisected to rounding.
 //! Phase crossovers where `|L| < 1e-3` (gain margins above 60 dB) are not listed: with a delay
 //! they repeat every `2 pi / tau` rad/s for ever.
 //!
@@ -47,6 +49,11 @@ type C = Complex64;
 /// Phase crossovers with `|L|` below this are not listed (gain margin above 60 dB; with a delay
 /// they repeat every `2 pi / tau` rad/s up to infinity).
 pub const MIN_PHASE_CROSSOVER_GAIN: f64 = 1e-3;
+/// With a delay, phase crossovers repeat every `2 pi / tau` rad/s: the scan stops after this many
+/// (or [`MAX_SCAN_STEPS`] steps) and says where.
+pub const MAX_DELAYED_PHASE_CROSSOVERS: usize = 200;
+/// Step budget of the delayed phase-crossover scan.
+pub const MAX_SCAN_STEPS: usize = 2_000_000;
 /// Grid density of the peak scan (points per decade).
 pub const PEAK_POINTS_PER_DECADE: usize = 100;
 
@@ -181,7 +188,7 @@ pub fn margins(
             delay_margin: pm_positive / c.omega,
         });
     }
-    let phase_crossovers = phase_crossovers(&ray)?;
+    let phase_crossovers = phase_crossovers(&ray, &mut notes)?;
     let nearest_pm = gain_crossovers.iter().min_by(|a, b| {
         a.phase_margin_deg
             .abs()
@@ -303,7 +310,7 @@ fn cross_product(ray: &Ray) -> Vec<(u32, C, f64)> {
     out.into_iter().map(|(e, (c, m))| (e, c, m)).collect()
 }
 
-fn phase_crossovers(ray: &Ray) -> Result<Vec<PhaseCrossover>> {
+fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCrossover>> {
     let candidates: Vec<f64> = if ray.tau == 0.0 {
         // Im(P_1 conj P_0) is a real polynomial in t: its positive roots, refined on the direct
         // evaluation (the expanded coefficients cancel at large t).
@@ -319,7 +326,13 @@ fn phase_crossovers(ray: &Ray) -> Result<Vec<PhaseCrossover>> {
             real_positive_roots(&g, |t| ray.rotated_cross(t).im)?
         }
     } else {
-        delayed_phase_roots(ray)?
+        let (roots, stopped) = delayed_phase_roots(ray)?;
+        if let Some(omega) = stopped {
+            notes.push(format!(
+                "phase crossovers listed up to omega = {omega:.6e} rad/s only (with the delay they repeat every 2 pi / tau; the scan stops after {MAX_DELAYED_PHASE_CROSSOVERS} crossovers or {MAX_SCAN_STEPS} steps)"
+            ));
+        }
+        roots
     };
     let mut out: Vec<PhaseCrossover> = candidates
         .into_iter()
@@ -397,7 +410,7 @@ fn bisect_sign(f: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
 /// module documentation; `B(t) = (sum |b_j| t^j)(sum |a_k| t^k)` bounds the change of the product,
 /// `tau (t_2^q - t_1^q) B(t_2)` that of the rotation), from twelve decades of omega below to where
 /// `|L|` stays below [`MIN_PHASE_CROSSOVER_GAIN`].
-fn delayed_phase_roots(ray: &Ray) -> Result<Vec<f64>> {
+fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
     let q = ray.q as i32;
     let tau = ray.tau;
     let g = |t: f64| ray.rotated_cross(t).im;
@@ -442,18 +455,29 @@ fn delayed_phase_roots(ray: &Ray) -> Result<Vec<f64>> {
     let mut steps = 0usize;
     while t < t_hi {
         steps += 1;
-        if steps > 5_000_000 {
-            return Err(Error::Numerical(
-                "phase crossovers: the scan along the imaginary axis did not finish".into(),
-            ));
+        if steps > MAX_SCAN_STEPS || roots.len() >= MAX_DELAYED_PHASE_CROSSOVERS {
+            return Ok((roots, Some(t.powi(q))));
         }
         let t2 = (t * (1.0 + h)).min(t_hi);
         let g2 = g(t2);
         if g2 != 0.0 && gt != 0.0 && g2.signum() != gt.signum() {
-            roots.push(bisect_between(&g, t, t2));
-            t = t2;
-            gt = g2;
-            h = (h * 2.0).min(0.05);
+            // An odd number of roots: exactly one when the phase of e^{-j tau omega} P_1 conj P_0
+            // turns by less than pi on the step (consecutive roots are pi apart in it).
+            let f1 = ray.rotated_cross(t).norm();
+            let df = ray.abs_bound(t2) - ray.abs_bound(t);
+            let turn = if f1 > 2.0 * df {
+                std::f64::consts::FRAC_PI_2 * df / (f1 - df) + tau * (t2.powi(q) - t.powi(q))
+            } else {
+                f64::INFINITY
+            };
+            if turn < PI || h < 1e-13 {
+                roots.push(bisect_between(&g, t, t2));
+                t = t2;
+                gt = g2;
+                h = (h * 2.0).min(0.05);
+            } else {
+                h *= 0.5;
+            }
         } else if drift(t, t2) + kappa * (ray.abs_bound(t) + ray.abs_bound(t2)) < gt.abs() {
             t = t2;
             gt = g2;
@@ -468,7 +492,7 @@ fn delayed_phase_roots(ray: &Ray) -> Result<Vec<f64>> {
             }
         }
     }
-    Ok(roots)
+    Ok((roots, None))
 }
 
 /// The band of the peak and bandwidth scans: two decades beyond every crossing and the loop's
