@@ -92,7 +92,7 @@ fn run(args: &[String]) -> Result<Findings, Error> {
         println!(
             "with {delay} s of delay: {} ({} roots with Re s > 0; {})",
             d.verdict,
-            d.unstable_count
+            d.unstable_count_winding
                 .map(|c| c.to_string())
                 .unwrap_or_else(|| "undecided".into()),
             d.method

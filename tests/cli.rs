@@ -598,6 +598,15 @@ fn every_json_output_follows_the_contract() {
             vec!["controller", "mu", "p", "q"],
         ),
         (vec!["stability", "--k", "120"], loop_keys.to_vec()),
+        (vec!["margins", "--fs", "8000"], loop_keys.to_vec()),
+        (
+            vec!["margins", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
+            loop_keys.to_vec(),
+        ),
+        (
+            vec!["stability", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
+            loop_keys.to_vec(),
+        ),
         (vec!["bode", "--omega", "1,10"], loop_keys.to_vec()),
         (vec!["mse", "--omega", "1,10"], loop_keys.to_vec()),
         (vec!["simulate", "--t-end", "0.005"], loop_keys.to_vec()),
@@ -1073,4 +1082,51 @@ fn spec_files_take_a_plant_and_a_delay() {
     assert_eq!(v["params"]["base"]["delay"], 5e-4);
     assert_eq!(v["rows"].as_array().unwrap().len(), 3);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn margins_of_the_paper_loops_and_of_a_conditionally_stable_one() {
+    let v = json(&[
+        "margins",
+        "--controller",
+        "ifadrc",
+        "--fs",
+        "8000",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["verdict"], "stable");
+    assert!((v["delay_margin"].as_f64().unwrap() - 6.997026804820851e-4).abs() < 1e-12);
+    assert_eq!(v["noise_gain_hf"], 800.0);
+    assert!((v["noise_gain_nyquist"].as_f64().unwrap() - 699.5).abs() < 0.1);
+    assert_eq!(v["units"]["delay_margin"], "s");
+    // IADRC on 1/(s^1.5 + 3 s^0.5 + 4) with b = 0.2: lower and upper gain margins.
+    let v = json(&[
+        "margins",
+        "--controller",
+        "iadrc",
+        "--plant",
+        "1/(s^1.5 + 3*s^0.5 + 4)",
+        "--b",
+        "0.2",
+        "--format",
+        "json",
+    ]);
+    let pc = v["phase_crossovers"].as_array().unwrap();
+    assert_eq!(pc.len(), 3);
+    let lower = pc
+        .iter()
+        .filter(|c| c["gain_margin_db"].as_f64().unwrap() < 0.0)
+        .count();
+    assert_eq!(lower, 2, "{pc:?}");
+    // The summary is the one nearest to instability: the -6 dB lower margin.
+    assert!(
+        (v["gain_margin_db"].as_f64().unwrap() + 5.9595526).abs() < 1e-6,
+        "{v}"
+    );
+    let text = String::from_utf8(foadrc(&["margins"]).stdout).unwrap();
+    assert!(
+        text.contains("phase margin 122.434 deg") && text.contains("delay margin 6.99703e-4 s"),
+        "{text}"
+    );
 }

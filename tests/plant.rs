@@ -214,7 +214,7 @@ fn winding_at_zero_delay_equals_the_eigenvalue_count_on_random_loops() {
         let (p0, p1) = cp.numeric_parts(&params).unwrap();
         let v = delay_verdict(&p0, &p1, cp.q, 0.0).unwrap();
         assert_eq!(
-            v.unstable_count,
+            v.unstable_count_winding,
             Some(eig.unstable_count_eig),
             "{controller} on {text}, mu = {mu}, {params:?}"
         );

@@ -53,7 +53,7 @@ pub struct DelayVerdict {
     /// Stable, unstable, or marginal (a root on the axis within rounding, or undecided).
     pub verdict: Verdict,
     /// Roots with `Re s > 0` on the principal sheet (`None` when undecided).
-    pub unstable_count: Option<u32>,
+    pub unstable_count_winding: Option<u32>,
     /// How the verdict was obtained.
     pub method: &'static str,
     /// Steps taken along the imaginary axis.
@@ -71,7 +71,7 @@ pub struct DelayVerdict {
 /// // s + e^{-tau s} (q = 1): stable for tau < pi/2.
 /// let (p0, p1) = (SparsePoly::new([(1, 1.0)]), SparsePoly::new([(0, 1.0)]));
 /// assert_eq!(delay_verdict(&p0, &p1, 1, 1.5).unwrap().verdict, Verdict::Stable);
-/// assert_eq!(delay_verdict(&p0, &p1, 1, 1.6).unwrap().unstable_count, Some(2));
+/// assert_eq!(delay_verdict(&p0, &p1, 1, 1.6).unwrap().unstable_count_winding, Some(2));
 /// ```
 pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Result<DelayVerdict> {
     if q == 0 {
@@ -106,7 +106,7 @@ pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Resu
     }
     let marginal = |reason: String, steps| DelayVerdict {
         verdict: Verdict::Marginal,
-        unstable_count: None,
+        unstable_count_winding: None,
         method: DELAY_METHOD,
         steps,
         notes: vec![reason],
@@ -134,7 +134,7 @@ pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Resu
             } else {
                 Verdict::Unstable
             },
-            unstable_count: Some(count),
+            unstable_count_winding: Some(count),
             method: DELAY_METHOD,
             steps,
             notes: if count > 0 {
@@ -394,7 +394,7 @@ pub struct DelayFree {
     /// The same in the `s` plane, `q * margin`.
     pub margin_s: Option<f64>,
     /// Roots inside the sector at `tau = 0` (eigenvalues).
-    pub unstable_count: u32,
+    pub unstable_count_eig: u32,
 }
 
 /// Everything `foadrc stability` reports for a loop with an input delay.
@@ -419,7 +419,7 @@ pub struct DelayReport {
     /// The verdict at this delay.
     pub verdict: Verdict,
     /// Right-half-plane roots on the principal sheet (`None` when undecided).
-    pub unstable_count: Option<u32>,
+    pub unstable_count_winding: Option<u32>,
     /// How the verdict was obtained.
     pub method: &'static str,
     /// Steps of the certified walk along the imaginary axis.
@@ -496,14 +496,14 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
         delay: cp.plant.delay,
         params: *params,
         verdict: v.verdict,
-        unstable_count: v.unstable_count,
+        unstable_count_winding: v.unstable_count_winding,
         method: v.method,
         steps: v.steps,
         delay_free: DelayFree {
             verdict: free.verdict,
             margin: free.margin,
             margin_s: free.margin_s,
-            unstable_count: free.unstable_count_eig,
+            unstable_count_eig: free.unstable_count_eig,
         },
         delay_independent: stable_free && crossings.is_empty(),
         critical_delay: critical.map(|c| c.delay),
@@ -536,7 +536,9 @@ mod tests {
             Verdict::Unstable
         );
         assert_eq!(
-            delay_verdict(&p0, &p1, 1, 0.0).unwrap().unstable_count,
+            delay_verdict(&p0, &p1, 1, 0.0)
+                .unwrap()
+                .unstable_count_winding,
             Some(0)
         );
     }

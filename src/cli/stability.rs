@@ -123,7 +123,7 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
         number(r.delay)
     );
     let count = r
-        .unstable_count
+        .unstable_count_winding
         .map(|c| c.to_string())
         .unwrap_or_else(|| "undecided".into());
     let _ = writeln!(
