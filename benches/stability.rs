@@ -3,6 +3,7 @@
 //! (degree 331) and the paper's loop with an input delay (argument principle, no roots).
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use foadrc::analysis::delay::{analyze_delayed, delay_verdict};
+use foadrc::analysis::margins::margins;
 use foadrc::analysis::stability::{self, VerdictSolver};
 use foadrc::math::roots::Method;
 use foadrc::model::{CharPoly, Plant};
@@ -25,6 +26,19 @@ fn bench(c: &mut Criterion) {
         });
     }
     user_plants(c);
+    for controller in Controller::ALL {
+        let order = Order::parse("0.8").unwrap();
+        for (label, plant) in [
+            ("paper", Plant::paper()),
+            ("paper_0.1ms", Plant::paper().with_delay(1e-4).unwrap()),
+        ] {
+            c.bench_function(&format!("margins/{controller}/{label}"), |b| {
+                b.iter(|| {
+                    margins(controller, order, black_box(&params), &plant, Some(8000.0)).unwrap()
+                })
+            });
+        }
+    }
 }
 
 fn user_plants(c: &mut Criterion) {
