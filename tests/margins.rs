@@ -9,19 +9,8 @@ use foadrc::model::Plant;
 use foadrc::{CharPoly, Controller, Order, Params};
 use num_complex::Complex64 as C;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
-    }
-}
+mod common;
+use common::Lcg;
 
 /// At every gain crossover `|L| = 1` and `180 + arg L` is the phase margin, with `L = -G C_y`
 /// computed from the plant expression and the controller's own `U/Y` (no characteristic

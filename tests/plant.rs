@@ -9,6 +9,9 @@ use foadrc::{CharPoly, Controller, Order, Params};
 use num_complex::Complex64;
 use serde_json::Value;
 
+mod common;
+use common::Lcg;
+
 fn reference() -> Value {
     serde_json::from_str(include_str!("reference/plant_reference.json")).unwrap()
 }
@@ -158,21 +161,6 @@ fn critical_delays_match_the_reference_and_split_the_verdicts() {
             let v = delay_verdict(&p0, &p1, cp.q, factor * tc).unwrap();
             assert_eq!(v.verdict, want, "{label} at {factor} x {tc}: {:?}", v.notes);
         }
-    }
-}
-
-/// A small deterministic generator (no extra dependency for the random loops).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
     }
 }
 

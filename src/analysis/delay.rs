@@ -341,7 +341,7 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
 
 /// Bisection on the sign of `gap` in a bracket grown around `t`; `None` for a tangency (no sign
 /// change nearby: the root of `|P_0|^2 - |P_1|^2` is double and no root crosses there).
-fn refine_crossing(gap: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
+pub(crate) fn refine_crossing(gap: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
     let mut width = 1e-10;
     let (mut lo, mut hi) = (t, t);
     while width < 1e-2 {

@@ -32,7 +32,7 @@
 //! by golden section to `1e-10` relative in `omega`; the limits at `omega -> 0` and `omega -> inf`
 //! are included and said so (`omega_ms = null`). This part is a refined scan, not a proof.
 
-use super::delay::{delay_crossings, delay_verdict};
+use super::delay::{delay_crossings, delay_verdict, refine_crossing};
 use super::frequency::{transfer_function, transfer_function_on, CompiledTf, Object};
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
@@ -364,46 +364,11 @@ fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64) -> Result<
             continue;
         }
         let t = x.re.powf(1.0 / g as f64);
-        if let Some(t) = bisect_sign(&value, t) {
+        if let Some(t) = refine_crossing(&value, t) {
             out.push(t);
         }
     }
     Ok(out)
-}
-
-/// Bisection on the sign of `f` in a bracket grown around `t` (`None`: no sign change nearby).
-fn bisect_sign(f: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
-    let mut width = 1e-10;
-    let (mut lo, mut hi) = (t, t);
-    while width < 1e-2 {
-        lo = t * (1.0 - width);
-        hi = t * (1.0 + width);
-        if f(lo).signum() != f(hi).signum() {
-            break;
-        }
-        width *= 10.0;
-    }
-    let (mut f_lo, f_hi) = (f(lo), f(hi));
-    if !(f_lo.is_finite() && f_hi.is_finite()) || f_lo.signum() == f_hi.signum() {
-        return None;
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let fm = f(mid);
-        if fm == 0.0 {
-            return Some(mid);
-        }
-        if fm.signum() == f_lo.signum() {
-            lo = mid;
-            f_lo = fm;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
 }
 
 /// Roots of `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` by a scan that cannot skip one (see the

@@ -82,3 +82,22 @@ pub fn hand_closed_loop(c: Controller, s: C, r: C, p: &ParamValues) -> C {
     let _: &DMatrix<C> = &m;
     m.lu().solve(&bv).expect("nonsingular")[0]
 }
+
+/// A small deterministic generator for random loops (no extra dependency, reproducible).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Log-uniform in [lo, hi).
+    pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
+    }
+}
