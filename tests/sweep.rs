@@ -447,3 +447,36 @@ fn shards_from_arguments_and_slurm() {
     ]))
     .is_err());
 }
+
+#[test]
+fn margin_columns_are_the_margins_of_each_row() {
+    use foadrc::analysis::margins::margins;
+    use foadrc::model::Plant;
+    let text = "controllers = [\"iadrc\", \"ifadrc\"]\noutputs = [\"verdict\", \"gain_margin_db\", \"phase_margin_deg\", \"delay_margin\", \"ms\", \"noise_gain\"]\n[base]\nplant = \"1/(s^1.5 + 3*s^0.5 + 4)\"\nb = 0.2\n[[axis]]\nparam = \"K\"\nvalues = [50.0, 150.0]\n";
+    let spec = foadrc::sweep::SweepSpec::from_toml(text, "margins.toml").unwrap();
+    let summary = foadrc::sweep::run(&spec, &foadrc::sweep::RunOptions::default()).unwrap();
+    let table = foadrc::sweep::SweepTable::parse(summary.csv.as_deref().unwrap()).unwrap();
+    let plant = Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap();
+    let order = Order::parse("0.8").unwrap();
+    let (pm, gm, dm, ms) = (
+        table.floats("phase_margin_deg").unwrap(),
+        table.floats("gain_margin_db").unwrap(),
+        table.floats("delay_margin").unwrap(),
+        table.floats("ms").unwrap(),
+    );
+    let mut row = 0;
+    for c in [Controller::Iadrc, Controller::Ifadrc] {
+        for k in [50.0, 150.0] {
+            let p = Params::with_omega_o(10.0, 1.0, 0.2, k, 400.0);
+            let m = margins(c, order, &p, &plant, None).unwrap();
+            assert_eq!(pm[row], m.phase_margin_deg, "{c} K {k}");
+            assert_eq!(gm[row], m.gain_margin_db, "{c} K {k}");
+            assert_eq!(dm[row], m.delay_margin, "{c} K {k}");
+            assert_eq!(ms[row], Some(m.ms), "{c} K {k}");
+            row += 1;
+        }
+    }
+    // A spec that names no outputs keeps the root-analysis columns only.
+    let plain = foadrc::sweep::SweepSpec::new(Base::default());
+    assert_eq!(plain.outputs.len(), foadrc::sweep::DEFAULT_OUTPUTS);
+}

@@ -2,7 +2,7 @@
 //! from a cached [`VerdictSolver`]; finished chunks go to the store at once.
 
 use super::point::{Base, Param};
-use super::spec::SweepSpec;
+use super::spec::{SweepSpec, MARGIN_OUTPUTS};
 use super::store::{assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_json_table};
 use super::table::SweepTable;
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
@@ -151,8 +151,34 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
         }
         Err(_) => line.push_str(",,"),
     }
+    let figures = plan
+        .spec
+        .outputs
+        .iter()
+        .any(|o| MARGIN_OUTPUTS.contains(&o.as_str()))
+        .then(|| {
+            resolved.clone().and_then(|(order, params)| {
+                crate::analysis::margins::margins(c, order, &params, &base.plant()?, None)
+            })
+        });
     let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &base, &params));
     for out in &plan.spec.outputs {
+        if let Some(m) = figures
+            .as_ref()
+            .filter(|_| MARGIN_OUTPUTS.contains(&out.as_str()))
+        {
+            line.push(',');
+            if let Ok(m) = m {
+                let _ = match out.as_str() {
+                    "gain_margin_db" => write_opt(line, m.gain_margin_db),
+                    "phase_margin_deg" => write_opt(line, m.phase_margin_deg),
+                    "delay_margin" => write_opt(line, m.delay_margin),
+                    "ms" => write_opt(line, Some(m.ms)),
+                    _ => write_opt(line, Some(m.noise_gain_hf).filter(|g| g.is_finite())),
+                };
+            }
+            continue;
+        }
         line.push(',');
         match &result {
             Err(_) => {

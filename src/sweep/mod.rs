@@ -22,7 +22,7 @@ pub mod tune;
 pub use boundary::{boundaries, boundary, Boundary, Crossing, BOUNDARY_RTOL};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
-pub use spec::{Axis, Spacing, SweepSpec, OUTPUTS};
+pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};
 pub use store::{merge, read_spec, MAX_JSON_ROWS};
 pub use table::{csv_to_json, Column, SweepTable};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

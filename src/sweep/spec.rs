@@ -146,8 +146,10 @@ impl Axis {
     }
 }
 
-/// The output columns a sweep can write.
-pub const OUTPUTS: [&str; 9] = [
+/// The output columns a sweep can write: the root analysis's, then the robustness figures of
+/// [`crate::analysis::margins`] (summary values; `noise_gain` is `|U/Y|` as omega -> infinity),
+/// which cost ~1 ms per row and are written only when asked for.
+pub const OUTPUTS: [&str; 14] = [
     "verdict",
     "margin",
     "margin_s",
@@ -157,6 +159,23 @@ pub const OUTPUTS: [&str; 9] = [
     "pole_re",
     "pole_im",
     "damping",
+    "gain_margin_db",
+    "phase_margin_deg",
+    "delay_margin",
+    "ms",
+    "noise_gain",
+];
+
+/// The columns of a sweep that does not name its outputs (the root analysis's).
+pub const DEFAULT_OUTPUTS: usize = 9;
+
+/// The robustness-figure columns (see [`OUTPUTS`]).
+pub const MARGIN_OUTPUTS: [&str; 5] = [
+    "gain_margin_db",
+    "phase_margin_deg",
+    "delay_margin",
+    "ms",
+    "noise_gain",
 ];
 
 /// A complete sweep specification.
@@ -220,7 +239,10 @@ impl SweepSpec {
             base,
             axes: vec![],
             controllers: Controller::ALL.to_vec(),
-            outputs: OUTPUTS.iter().map(|s| s.to_string()).collect(),
+            outputs: OUTPUTS[..DEFAULT_OUTPUTS]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
             chunk_size: 4096,
         }
     }

@@ -187,7 +187,14 @@ impl SweepTable {
     pub fn to_json(&self, spec: &SweepSpec) -> String {
         let doc = serde_json::json!({
             "params": spec,
-            "units": crate::format::units(&["margin", "margin_s", "omega_o"]),
+            "units": crate::format::units(
+                &["margin", "margin_s", "omega_o", "gain_margin_db", "phase_margin_deg", "delay_margin"]
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(i, n)| *i < 3 || self.header.iter().any(|h| h == n))
+                    .map(|(_, n)| n)
+                    .collect::<Vec<_>>(),
+            ),
             "rows": self.json_rows(),
         });
         serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
