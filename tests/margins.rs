@@ -211,3 +211,23 @@ fn margins_match_the_high_precision_reference() {
         "conditionally stable cases: {conditional}"
     );
 }
+
+/// An integrator in the plant leaves no spurious phase crossover at omega ~ 0 (the quarter turns
+/// of the ray are exact, so the terms that must cancel do): python-control agrees
+/// (`tests/reference/crosscheck_python_control.py`).
+#[test]
+fn an_integrating_plant_has_no_phase_crossover_at_zero() {
+    let plant = Plant::parse("4/(s^2 + 2*s)").unwrap();
+    let p = Params::with_omega_o(10.0, 1.0, 4.0, 10.0, 50.0);
+    let m = margins(
+        Controller::Iadrc,
+        Order::parse("1").unwrap(),
+        &p,
+        &plant,
+        None,
+    )
+    .unwrap();
+    assert!(m.phase_crossovers.is_empty(), "{:?}", m.phase_crossovers);
+    assert!((m.gain_crossovers[0].omega - 6.67518415905).abs() < 1e-9);
+    assert!((m.phase_margin_deg.unwrap() + 33.7319705898).abs() < 1e-8);
+}

@@ -23,6 +23,7 @@
 
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
+use crate::math::branch::quarter_turn_polar;
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params};
@@ -283,7 +284,7 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
         for ((j, cj), mj) in p.terms().zip(p.magnitudes()) {
             for ((k, ck), mk) in p.terms().zip(p.magnitudes()) {
                 let e = h.entry(j + k).or_insert((0.0, 0.0));
-                e.0 += sign * cj * ck * ((j as f64 - k as f64) * phi).cos();
+                e.0 += sign * cj * ck * quarter_turn_polar(j as i64 - k as i64, q).re;
                 e.1 += mj * mk;
             }
         }

@@ -36,6 +36,7 @@ use super::delay::{delay_crossings, delay_verdict, refine_crossing};
 use super::frequency::{transfer_function, transfer_function_on, CompiledTf, Object};
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
+use crate::math::branch::quarter_turn_polar;
 use crate::math::grid::log_space;
 use crate::math::roots::{Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
@@ -298,12 +299,11 @@ fn wrap_deg(a: f64) -> f64 {
 
 /// `P_1(w) conj(P_0(w))` on the ray as a polynomial in `t`: complex coefficients by power.
 fn cross_product(ray: &Ray) -> Vec<(u32, C, f64)> {
-    let phi = PI / (2.0 * ray.q as f64);
     let mut out: std::collections::BTreeMap<u32, (C, f64)> = Default::default();
     for ((j, b), mb) in ray.p1.terms().zip(ray.p1.magnitudes()) {
         for ((k, a), ma) in ray.p0.terms().zip(ray.p0.magnitudes()) {
             let e = out.entry(j + k).or_insert((C::new(0.0, 0.0), 0.0));
-            e.0 += C::from_polar(b * a, (j as f64 - k as f64) * phi);
+            e.0 += quarter_turn_polar(j as i64 - k as i64, ray.q) * (b * a);
             e.1 += mb * ma;
         }
     }

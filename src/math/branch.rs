@@ -16,9 +16,34 @@ pub fn jw_pow(omega: f64, mu: f64) -> Complex64 {
     Complex64::from_polar(omega.powf(mu), mu * std::f64::consts::FRAC_PI_2)
 }
 
+/// `e^{j k pi / (2q)}` with the quarter turns exact (`cos(pi/2)` is `6e-17` in floating point,
+/// which would leave spurious tiny terms in polynomials that must cancel exactly).
+pub fn quarter_turn_polar(k: i64, q: u32) -> Complex64 {
+    let period = 4 * q as i64;
+    let r = k.rem_euclid(period);
+    let q = q as i64;
+    match r {
+        0 => Complex64::new(1.0, 0.0),
+        _ if r == q => Complex64::new(0.0, 1.0),
+        _ if r == 2 * q => Complex64::new(-1.0, 0.0),
+        _ if r == 3 * q => Complex64::new(0.0, -1.0),
+        _ => Complex64::from_polar(1.0, k as f64 * std::f64::consts::PI / (2.0 * q as f64)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quarter_turns_are_exact() {
+        use super::quarter_turn_polar as e;
+        assert_eq!(e(5, 5), Complex64::new(0.0, 1.0));
+        assert_eq!(e(-10, 5), Complex64::new(-1.0, 0.0));
+        assert_eq!(e(15, 5), Complex64::new(0.0, -1.0));
+        assert_eq!(e(40, 5), Complex64::new(1.0, 0.0));
+        assert!((e(1, 5) - Complex64::from_polar(1.0, std::f64::consts::PI / 10.0)).norm() < 1e-16);
+    }
 
     #[test]
     fn imaginary_axis_forms_agree() {
