@@ -1130,3 +1130,48 @@ fn margins_of_the_paper_loops_and_of_a_conditionally_stable_one() {
         "{text}"
     );
 }
+
+#[test]
+fn tune_designs_on_a_user_plant_with_delay_and_the_design_holds() {
+    let plant = "1/(s^0.9 + 10)";
+    let v = json(&[
+        "tune",
+        "--controller",
+        "ifadrc",
+        "--plant",
+        plant,
+        "--delay",
+        "1e-4",
+        "--grid",
+        "4",
+        "--k-range",
+        "10:500",
+        "--omega-o-range",
+        "50:2000",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["params"]["plant"], plant);
+    assert_eq!(v["best"]["worst_point"]["delay"], 1e-4);
+    assert_eq!(v["best"]["worst_verdict"], "stable");
+    // The returned design, checked with the delay by the argument principle.
+    let (k, w) = (
+        v["best"]["K"].as_f64().unwrap(),
+        v["best"]["omega_o"].as_f64().unwrap(),
+    );
+    let s = json(&[
+        "stability",
+        "--plant",
+        plant,
+        "--delay",
+        "1e-4",
+        "--k",
+        &k.to_string(),
+        "--omega-o",
+        &w.to_string(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(s["verdict"], "stable");
+    assert!(s["critical_delay"].as_f64().unwrap() > 1e-4);
+}

@@ -281,3 +281,38 @@ fn a_delayed_loops_sampled_response_converges_to_the_continuous_one() {
         assert!(errors[3] < 0.16 * errors[0], "{text}: {errors:?}");
     }
 }
+
+/// The paper's plant written with an exact exponent (`s^0.8`, not `s^mu`) goes through the general
+/// kernel (Laplace inversion, poles as modes, the disturbance through `1/D`); the paper's own path
+/// uses the Mittag-Leffler step response. Two independent routes to the same samples, for a stable
+/// and an unstable plant, with a disturbance step.
+#[test]
+fn the_general_kernel_reproduces_the_mittag_leffler_path() {
+    use foadrc::analysis::simulate::{simulate, Disturbance, SimConfig};
+    for a0 in [10.0, -10.0] {
+        let mut paper = SimConfig::paper(Controller::Ifadrc);
+        paper.t_end = 0.05;
+        paper.params = Params::with_omega_o(a0, 1.0, 1.0, 150.0, 400.0);
+        paper.disturbance = Disturbance::Step {
+            t0: 0.02,
+            amplitude: 0.5,
+        };
+        let mut general = paper.clone();
+        general.plant = Plant::parse("b0/(s^0.8 + a0)").unwrap();
+        assert!(!general.plant.is_paper());
+        let (a, b) = (simulate(&paper).unwrap(), simulate(&general).unwrap());
+        for (k, (ya, yb)) in a.y.iter().zip(&b.y).enumerate() {
+            assert!(
+                (ya - yb).abs() < 1e-9 * (1.0 + ya.abs()),
+                "a0 = {a0}, sample {k}: {ya} vs {yb}"
+            );
+        }
+        for (ua, ub) in a.u.iter().zip(&b.u) {
+            assert!(
+                (ua - ub).abs() < 1e-7 * (1.0 + ua.abs()),
+                "a0 = {a0}: u {ua} vs {ub}"
+            );
+        }
+        assert_eq!(a.continuous_verdict, b.continuous_verdict);
+    }
+}
