@@ -231,3 +231,37 @@ fn an_integrating_plant_has_no_phase_crossover_at_zero() {
     assert!((m.gain_crossovers[0].omega - 6.67518415905).abs() < 1e-9);
     assert!((m.phase_margin_deg.unwrap() + 33.7319705898).abs() < 1e-8);
 }
+
+/// A biproper plant: `L` tends to `b_n/a_n`, so `|S|` tends to `1/|1 + L(inf)|`, not to 1; the
+/// supremum reported must be at least what the loop reaches at high frequency.
+#[test]
+fn a_biproper_plant_has_its_own_limit_at_infinity() {
+    let plant = Plant::parse("(s + 1)/(s + 2)").unwrap();
+    let p = Params::paper();
+    let m = margins(
+        Controller::Ifadrc,
+        Order::parse("0.8").unwrap(),
+        &p,
+        &plant,
+        None,
+    )
+    .unwrap();
+    let fb = response(Controller::Ifadrc, Object::Feedback, 0.8, &p, &[1e9]).unwrap();
+    let l = -plant.response(C::new(0.0, 1e9), 0.8, p.a0, p.b0) * C::new(fb.re[0], fb.im[0]);
+    let s_inf = (C::new(1.0, 0.0) + l).inv().norm();
+    assert!(
+        m.ms >= s_inf * (1.0 - 1e-6),
+        "Ms {} below |S| at 1e9 rad/s {s_inf}",
+        m.ms
+    );
+    // With the IFESO's constant high-frequency feedback (800) an improper plant makes L grow.
+    let improper = Plant::parse("(s^2 + 1)/(s + 2)").unwrap();
+    let e = margins(
+        Controller::Ifadrc,
+        Order::parse("0.8").unwrap(),
+        &p,
+        &improper,
+        None,
+    );
+    assert!(e.unwrap_err().to_string().contains("improper"));
+}

@@ -223,9 +223,9 @@ pub fn margins(
         params,
         plant,
     );
-    // A strictly proper plant: L -> 0 as omega -> infinity, so |S| -> 1 and |T| -> 0 there.
-    let (ms, omega_ms) = peak(&ray, &band, 1.0, |l| (C::new(1.0, 0.0) + l).inv().norm());
-    let (mt, omega_mt) = peak(&ray, &band, 0.0, |l| (l / (C::new(1.0, 0.0) + l)).norm());
+    let (s_inf, t_inf) = limits_at_infinity(&p0, &p1, tau)?;
+    let (ms, omega_ms) = peak(&ray, &band, s_inf, |l| (C::new(1.0, 0.0) + l).inv().norm());
+    let (mt, omega_mt) = peak(&ray, &band, t_inf, |l| (l / (C::new(1.0, 0.0) + l)).norm());
     let feedback = CompiledTf::new(
         &transfer_function(controller, Object::Feedback)?,
         order.value(),
@@ -253,6 +253,30 @@ pub fn margins(
         phase_crossovers,
         notes,
     })
+}
+
+/// `lim |S|` and `lim |T|` as omega -> infinity. A strictly proper loop has `L -> 0` (1 and 0);
+/// a biproper one `L -> b_n / a_n` (the leading coefficients; real on the ray), and with a delay
+/// that limit keeps turning, so the suprema are `1/(1 - |L|)` and `|L|/(1 - |L|)`.
+fn limits_at_infinity(p0: &SparsePoly, p1: &SparsePoly, tau: f64) -> Result<(f64, f64)> {
+    let (n0, n1) = (p0.degree(), p1.degree());
+    if n1 < n0 {
+        return Ok((1.0, 0.0));
+    }
+    if n1 > n0 {
+        return Err(Error::Numerical(format!(
+            "the loop gain grows without bound (degree {n1} over {n0} in w): an improper plant has no margins"
+        )));
+    }
+    let l = p1.coefficient(n1) / p0.coefficient(n0);
+    if tau > 0.0 {
+        let m = l.abs();
+        if m >= 1.0 {
+            return Ok((f64::INFINITY, f64::INFINITY));
+        }
+        return Ok((1.0 / (1.0 - m), m / (1.0 - m)));
+    }
+    Ok((1.0 / (1.0 + l).abs(), (l / (1.0 + l)).abs()))
 }
 
 /// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`.
@@ -496,7 +520,8 @@ fn band(
 }
 
 /// `sup` of `f(L(j omega))` over the band, refined around each local maximum; the value at the
-/// band's low end and `at_infinity` (the limit as omega -> infinity) included, with no frequency.
+/// band's low end and `at_infinity` (the limit or supremum as omega -> infinity, see
+/// [`limits_at_infinity`]) included, with no frequency.
 fn peak(ray: &Ray, band: &[f64], at_infinity: f64, f: impl Fn(C) -> f64) -> (f64, Option<f64>) {
     let values: Vec<f64> = band.iter().map(|&w| f(ray.loop_gain(w))).collect();
     let mut best = (values[0].max(at_infinity), None);

@@ -18,7 +18,7 @@ pub struct Args {
     #[command(flatten)]
     point: PointArgs,
     /// Sampling rate (Hz) for the noise gain at the Nyquist frequency pi fs.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     fs: Option<f64>,
     /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
