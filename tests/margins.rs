@@ -136,16 +136,7 @@ fn margins_match_the_high_precision_reference() {
         let text = case["plant"].as_str().unwrap();
         let tau = case["delay"].as_f64().unwrap();
         let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
-        let pr = &case["params"];
-        let get = |k: &str| pr[k].as_f64().unwrap();
-        let params = Params {
-            a0: 10.0,
-            b0: 1.0,
-            b: get("b"),
-            k: get("K"),
-            beta1: get("beta1"),
-            beta2: get("beta2"),
-        };
+        let params = common::reference_gains(&case["params"]);
         let plant = Plant::parse(text).unwrap().with_delay(tau).unwrap();
         let m = margins(c, order, &params, &plant, None).unwrap();
         let label = format!("{c} on {text} (delay {tau})");

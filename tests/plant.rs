@@ -16,18 +16,6 @@ fn reference() -> Value {
     serde_json::from_str(include_str!("reference/plant_reference.json")).unwrap()
 }
 
-fn params_of(v: &Value) -> Params {
-    let get = |k: &str| v[k].as_f64().unwrap();
-    Params {
-        a0: 10.0,
-        b0: 1.0,
-        b: get("b"),
-        k: get("K"),
-        beta1: get("beta1"),
-        beta2: get("beta2"),
-    }
-}
-
 fn verdict_of(s: &str) -> Verdict {
     match s {
         "stable" => Verdict::Stable,
@@ -48,7 +36,7 @@ fn user_plants_match_the_high_precision_reference() {
         plants.insert(text.to_string());
         let plant = Plant::parse(text).unwrap();
         let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
-        let params = params_of(&case["params"]);
+        let params = common::reference_gains(&case["params"]);
         let label = format!("{controller} on {text}, mu = {}, {params:?}", order.mu);
         let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();
         assert_eq!(cp.q as u64, case["q"].as_u64().unwrap(), "{label}");
@@ -65,17 +53,7 @@ fn user_plants_match_the_high_precision_reference() {
             near += 1;
             assert!(ref_margin.abs() < 1e-6, "{label}: not near the boundary");
         }
-        let refs: Vec<Complex64> = case["roots"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| {
-                Complex64::new(
-                    p[0].as_str().unwrap().parse().unwrap(),
-                    p[1].as_str().unwrap().parse().unwrap(),
-                )
-            })
-            .collect();
+        let refs = common::reference_roots(case);
         for method in [Method::Companion, Method::Sparse] {
             let rep = analyze_with(&cp, &params, method).unwrap();
             assert_eq!(rep.verdict, expected, "{label} {method:?}: {:?}", rep.notes);
@@ -125,7 +103,7 @@ fn critical_delays_match_the_reference_and_split_the_verdicts() {
         let controller: Controller = case["controller"].as_str().unwrap().parse().unwrap();
         let text = case["plant"].as_str().unwrap();
         let order = Order::parse(case["mu"].as_str().unwrap()).unwrap();
-        let params = params_of(&case["params"]);
+        let params = common::reference_gains(&case["params"]);
         let label = format!("{controller} on {text}");
         let plant = Plant::parse(text).unwrap().with_delay(1e-9).unwrap();
         let cp = CharPoly::with_plant(controller, order, &plant, 100).unwrap();

@@ -10,6 +10,8 @@ use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use serde_json::Value;
 
+mod common;
+
 fn sig(x: f64, digits: usize) -> String {
     // Rounded to `digits` significant digits; values below 1e-12 print as 0 (machine-independent).
     if x.abs() < 1e-12 {
@@ -91,17 +93,7 @@ fn matches_high_precision_reference() {
                 );
             }
             // Every reference root lies inside the disc the analysis claims for its root.
-            let refs: Vec<Complex64> = case["roots"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|p| {
-                    Complex64::new(
-                        p[0].as_str().unwrap().parse().unwrap(),
-                        p[1].as_str().unwrap().parse().unwrap(),
-                    )
-                })
-                .collect();
+            let refs = common::reference_roots(case);
             let nonzero: Vec<_> = rep.roots.iter().collect();
             assert_eq!(nonzero.len(), refs.len(), "{label}");
             for z in &refs {

@@ -24,6 +24,7 @@
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
+use crate::math::grid::{sign_change, Midpoint};
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params};
@@ -299,27 +300,13 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
             "|P_0| = |P_1| identically on the imaginary axis".into(),
         ));
     }
-    let (_, g, reduced) = poly.reduce();
-    let mut finder = RootFinder::new();
-    let set = finder.roots(&reduced, Method::Companion);
     // log|P_1| - log|P_0| on the ray: its sign changes are the crossings.
     let dir = C::from_polar(1.0, phi);
     let gap = |t: f64| -> f64 {
         let v = dir * t;
         p1.eval(v).norm().ln() - p0.eval(v).norm().ln()
     };
-    let mut ts: Vec<f64> = Vec::new();
-    for (x, &r) in set.roots.iter().zip(&set.radii) {
-        if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {
-            continue;
-        }
-        let t = x.re.powf(1.0 / g as f64);
-        if let Some(t) = refine_crossing(&gap, t) {
-            if ts.iter().all(|&u| (u - t).abs() > 1e-9 * t) {
-                ts.push(t);
-            }
-        }
-    }
+    let ts = real_positive_roots(&poly, gap);
     let mut out: Vec<DelayCrossing> = ts
         .into_iter()
         .map(|t| {
@@ -340,6 +327,31 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
     Ok(out)
 }
 
+/// The positive real roots of `poly` in `t` (certified companion roots whose discs meet the real
+/// axis, `t = 0` removed), each refined by [`refine_crossing`] on `value` (an accurate evaluation
+/// of the same function; tangencies, with no sign change, are dropped), without repeats.
+pub(crate) fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64) -> Vec<f64> {
+    let (_, g, reduced) = poly.reduce();
+    if reduced.degree() == 0 {
+        return vec![];
+    }
+    let mut finder = RootFinder::new();
+    let set = finder.roots(&reduced, Method::Companion);
+    let mut ts: Vec<f64> = Vec::new();
+    for (x, &r) in set.roots.iter().zip(&set.radii) {
+        if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {
+            continue;
+        }
+        let t = x.re.powf(1.0 / g as f64);
+        if let Some(t) = refine_crossing(&value, t) {
+            if ts.iter().all(|&u| (u - t).abs() > 1e-9 * t) {
+                ts.push(t);
+            }
+        }
+    }
+    ts
+}
+
 /// Bisection on the sign of `gap` in a bracket grown around `t`; `None` for a tangency (no sign
 /// change nearby: the root of `|P_0|^2 - |P_1|^2` is double and no root crosses there).
 pub(crate) fn refine_crossing(gap: &impl Fn(f64) -> f64, t: f64) -> Option<f64> {
@@ -353,27 +365,11 @@ pub(crate) fn refine_crossing(gap: &impl Fn(f64) -> f64, t: f64) -> Option<f64> 
         }
         width *= 10.0;
     }
-    let (mut g_lo, g_hi) = (gap(lo), gap(hi));
+    let (g_lo, g_hi) = (gap(lo), gap(hi));
     if !(g_lo.is_finite() && g_hi.is_finite()) || g_lo.signum() == g_hi.signum() {
         return None;
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let g = gap(mid);
-        if g == 0.0 {
-            return Some(mid);
-        }
-        if g.signum() == g_lo.signum() {
-            lo = mid;
-            g_lo = g;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
+    Some(sign_change(gap, lo, hi, Midpoint::Arithmetic))
 }
 
 /// The smallest delay at which a delay-free-stable loop has a root on the imaginary axis:

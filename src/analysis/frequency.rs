@@ -10,8 +10,8 @@ use crate::math::symbolic::{ParamValues, SymPoly};
 use crate::model::Params;
 use crate::model::TransferFunction;
 use crate::model::{
-    closed_loop_with, compensated_object_with, controller_alone, observer_alone, plant_equation,
-    BlockSystem, Controller, Equation, Plant, Signal,
+    closed_loop_with, compensated_object_with, controller_alone, observer_alone, BlockSystem,
+    Controller, Equation, Plant, Signal,
 };
 use num_complex::Complex64;
 use serde::Serialize;
@@ -120,13 +120,7 @@ impl Grid {
     /// A grid two decades beyond the loop's characteristic frequencies on each side:
     /// `|a0|^(1/mu)`, `K`, `beta1`, `sqrt(beta2)` (ignoring zeros), 50 points per decade.
     pub fn default_for(params: &Params, mu: f64) -> Grid {
-        let mut freqs = vec![
-            params.a0.abs().powf(1.0 / mu),
-            params.k.abs(),
-            params.beta1.abs(),
-            params.beta2.abs().sqrt(),
-        ];
-        freqs.retain(|f| f.is_finite() && *f > 0.0);
+        let freqs = characteristic_frequencies(params, mu);
         let (lo, hi) = freqs
             .iter()
             .fold((f64::INFINITY, 0.0f64), |(l, h), &f| (l.min(f), h.max(f)));
@@ -144,6 +138,19 @@ impl Grid {
             n: 50 * decades + 1,
         }
     }
+}
+
+/// The loop's characteristic frequencies (rad/s): `|a0|^(1/mu)`, `K`, `beta1`, `sqrt(beta2)`,
+/// those that are finite and nonzero.
+pub fn characteristic_frequencies(params: &Params, mu: f64) -> Vec<f64> {
+    let mut freqs = vec![
+        params.a0.abs().powf(1.0 / mu),
+        params.k.abs(),
+        params.beta1.abs(),
+        params.beta2.abs().sqrt(),
+    ];
+    freqs.retain(|f| f.is_finite() && *f > 0.0);
+    freqs
 }
 
 /// Which transfer function of a loop.
@@ -234,14 +241,7 @@ pub fn transfer_function_on(
     object: Object,
     plant: &Plant,
 ) -> Result<TransferFunction> {
-    let equation = if plant.is_paper() {
-        plant_equation()
-    } else {
-        match plant.symbolic().filter(|_| plant.delay == 0.0) {
-            Some(eq) => eq,
-            None => Plant::formal_equation(),
-        }
-    };
+    let equation = plant.equation();
     match object {
         Object::Plant => plant_system(equation).transfer(Signal::U, Signal::Y),
         Object::Compensated => {

@@ -32,13 +32,15 @@
 //! by golden section to `1e-10` relative in `omega`; the limits at `omega -> 0` and `omega -> inf`
 //! are included and said so (`omega_ms = null`). This part is a refined scan, not a proof.
 
-use super::delay::{delay_crossings, delay_verdict, refine_crossing};
-use super::frequency::{transfer_function, transfer_function_on, CompiledTf, Object};
+use super::delay::{delay_crossings, delay_verdict, real_positive_roots};
+use super::frequency::{
+    characteristic_frequencies, transfer_function, transfer_function_on, CompiledTf, Object,
+};
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
-use crate::math::grid::log_space;
-use crate::math::roots::{Method, RootFinder};
+use crate::math::grid::{log_space, sign_change, Midpoint};
+use crate::math::roots::Method;
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params, Plant};
 use num_complex::Complex64;
@@ -167,12 +169,8 @@ pub fn margins(
     let verdict = if tau > 0.0 {
         delay_verdict(&p0, &p1, q, tau)?.verdict
     } else {
-        analyze_with(
-            &CharPoly::with_plant(controller, order, plant, u32::MAX)?,
-            params,
-            Method::Companion,
-        )?
-        .verdict
+        // The split polynomial's delay-free form is P_0 + P_1: no second derivation.
+        analyze_with(&cp, params, Method::Companion)?.verdict
     };
     // Gain crossovers: |L| = 1 (the delay only rotates L).
     let mut gain_crossovers = Vec::new();
@@ -347,7 +345,7 @@ fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCross
         if g.is_empty() {
             vec![]
         } else {
-            real_positive_roots(&g, |t| ray.rotated_cross(t).im)?
+            real_positive_roots(&g, |t| ray.rotated_cross(t).im)
         }
     } else {
         let (roots, stopped) = delayed_phase_roots(ray)?;
@@ -371,27 +369,6 @@ fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCross
         .collect();
     out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
     out.dedup_by(|a, b| (a.omega - b.omega).abs() <= 1e-9 * b.omega);
-    Ok(out)
-}
-
-/// Positive real roots of `poly` (after removing `t = 0`), refined by bisection on `value`.
-fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64) -> Result<Vec<f64>> {
-    let (_, g, reduced) = poly.reduce();
-    if reduced.degree() == 0 {
-        return Ok(vec![]);
-    }
-    let mut finder = RootFinder::new();
-    let set = finder.roots(&reduced, Method::Companion);
-    let mut out = Vec::new();
-    for (x, &r) in set.roots.iter().zip(&set.radii) {
-        if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {
-            continue;
-        }
-        let t = x.re.powf(1.0 / g as f64);
-        if let Some(t) = refine_crossing(&value, t) {
-            out.push(t);
-        }
-    }
     Ok(out)
 }
 
@@ -460,7 +437,7 @@ fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
                 f64::INFINITY
             };
             if turn < PI || h < 1e-13 {
-                roots.push(bisect_between(&g, t, t2));
+                roots.push(sign_change(g, t, t2, Midpoint::Geometric));
                 t = t2;
                 gt = g2;
                 h = (h * 2.0).min(0.05);
@@ -498,12 +475,7 @@ fn band(
         .map(|c| c.omega)
         .chain(pc.iter().map(|c| c.omega))
         .collect();
-    freqs.extend([
-        params.a0.abs().powf(1.0 / mu),
-        params.k.abs(),
-        params.beta1.abs(),
-        params.beta2.abs().sqrt(),
-    ]);
+    freqs.extend(characteristic_frequencies(params, mu));
     if ray.tau > 0.0 {
         freqs.push(1.0 / ray.tau);
     }
@@ -568,22 +540,5 @@ fn bandwidth(gain: impl Fn(f64) -> f64, band: &[f64]) -> Option<f64> {
     let below = |w: f64| gain(w) - level;
     (1..band.len())
         .find(|&k| below(band[k]) < 0.0)
-        .map(|k| bisect_between(&below, band[k - 1], band[k]))
-}
-
-/// Bisection of a sign change of `f` on `[lo, hi]` (geometric midpoints) to rounding.
-fn bisect_between(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let f_lo = f(lo);
-    for _ in 0..200 {
-        let mid = (lo * hi).sqrt();
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if f(mid).signum() == f_lo.signum() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    (lo * hi).sqrt()
+        .map(|k| sign_change(below, band[k - 1], band[k], Midpoint::Geometric))
 }

@@ -84,9 +84,41 @@ pub fn bisect<T, E>(
     Ok(bracket)
 }
 
+/// A sign change of `f` on `[lo, hi]` (`f(lo)`, `f(hi)` of opposite signs) bisected with
+/// [`bisect`] until the midpoint no longer splits the bracket (rounding level); its centre.
+pub fn sign_change(f: impl Fn(f64) -> f64, lo: f64, hi: f64, midpoint: Midpoint) -> f64 {
+    let split = |lo: f64, hi: f64| {
+        let mid = match midpoint {
+            Midpoint::Arithmetic => 0.5 * (lo + hi),
+            Midpoint::Geometric => (lo * hi).sqrt(),
+        };
+        mid <= lo || mid >= hi
+    };
+    let start = Bracket {
+        lo,
+        hi,
+        at_lo: f(lo).is_sign_positive(),
+        at_hi: f(hi).is_sign_positive(),
+    };
+    let done = |lo, hi| Ok::<bool, ()>(split(lo, hi));
+    let eval = |x| Ok::<bool, ()>(f(x).is_sign_positive());
+    match bisect(start, midpoint, 200, done, eval, |a, b| a == b) {
+        Ok(b) => b.centre(),
+        Err(()) => unreachable!("the closures never fail"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sign_changes_are_found_to_rounding() {
+        let r = sign_change(|x| x * x - 2.0, 1.0, 2.0, Midpoint::Arithmetic);
+        assert!((r - 2f64.sqrt()).abs() <= 2.0 * f64::EPSILON);
+        let r = sign_change(|x| x.ln() - 1.0, 1.0, 10.0, Midpoint::Geometric);
+        assert!((r - std::f64::consts::E).abs() <= 4.0 * f64::EPSILON * r);
+    }
 
     #[test]
     fn ends_are_exact_and_spacing_is_even() {

@@ -203,19 +203,6 @@ impl SymPoly {
         groups.into_iter().filter(|(_, c)| !c.is_zero()).collect()
     }
 
-    /// Group by monomials in `(s, r)`: `(exp_s, exp_r) -> coefficient in the parameters`.
-    pub fn by_operator(&self) -> BTreeMap<(u8, u8), SymPoly> {
-        let mut groups: BTreeMap<(u8, u8), SymPoly> = BTreeMap::new();
-        for (m, &c) in &self.terms {
-            let key = (m[Var::S as usize], m[Var::R as usize]);
-            let mut rest = *m;
-            rest[Var::S as usize] = 0;
-            rest[Var::R as usize] = 0;
-            groups.entry(key).or_default().add_term(rest, c);
-        }
-        groups
-    }
-
     /// Group by monomials in `(s, r, D, N)` (the operators and the formal plant):
     /// `(exp_s, exp_r, exp_D, exp_N) -> coefficient in the parameters`.
     pub fn by_operator_and_plant(&self) -> BTreeMap<[u8; 4], SymPoly> {

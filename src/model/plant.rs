@@ -160,7 +160,10 @@ impl Default for Plant {
 impl Plant {
     /// The paper's plant `b0 / (s^mu + a0)`, no delay.
     pub fn paper() -> Plant {
-        Plant::parse(DEFAULT_PLANT).expect("the default plant parses")
+        static PAPER_PLANT: std::sync::OnceLock<Plant> = std::sync::OnceLock::new();
+        PAPER_PLANT
+            .get_or_init(|| Plant::parse(DEFAULT_PLANT).expect("the default plant parses"))
+            .clone()
     }
 
     /// Parse a plant expression (no delay; see [`Plant::with_delay`]).
@@ -248,11 +251,6 @@ impl Plant {
         self.terms().any(|t| t.power == Power::Mu)
     }
 
-    /// Does the plant use parameter `p` as a coefficient?
-    pub fn uses(&self, p: PlantParameter) -> bool {
-        self.terms().any(|t| t.parameter == Some(p))
-    }
-
     fn terms(&self) -> impl Iterator<Item = &PlantTerm> {
         self.numerator.iter().chain(&self.denominator)
     }
@@ -336,6 +334,18 @@ impl Plant {
             den * Signal::Y,
             num * Signal::U + Signal::D,
         ))
+    }
+
+    /// The plant row every loop of this plant is built with: the paper's eq. 2 for the paper's
+    /// plant, the exact [`Self::symbolic`] equation when there is one and no delay, otherwise the
+    /// formal [`Self::formal_equation`] (evaluate with the plant's `N`, `D`).
+    pub fn equation(&self) -> Equation {
+        if self.is_paper() {
+            return super::loops::plant_equation();
+        }
+        self.symbolic()
+            .filter(|_| self.delay == 0.0)
+            .unwrap_or_else(Plant::formal_equation)
     }
 
     /// The plant equation with formal symbols, `D y = N u + d`, for any plant.

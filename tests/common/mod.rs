@@ -101,3 +101,31 @@ impl Lcg {
         (lo.ln() + (hi.ln() - lo.ln()) * self.next()).exp()
     }
 }
+
+/// The reference roots of a case: `[[re, im], ...]` as decimal strings.
+pub fn reference_roots(case: &serde_json::Value) -> Vec<Complex64> {
+    case["roots"]
+        .as_array()
+        .expect("roots")
+        .iter()
+        .map(|p| {
+            Complex64::new(
+                p[0].as_str().unwrap().parse().unwrap(),
+                p[1].as_str().unwrap().parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// The gains of a user-plant reference case (`b K beta1 beta2`), with the paper's `a0`, `b0`.
+pub fn reference_gains(v: &serde_json::Value) -> foadrc::Params {
+    let get = |k: &str| v[k].as_f64().unwrap();
+    foadrc::Params {
+        a0: 10.0,
+        b0: 1.0,
+        b: get("b"),
+        k: get("K"),
+        beta1: get("beta1"),
+        beta2: get("beta2"),
+    }
+}

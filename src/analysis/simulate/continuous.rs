@@ -78,8 +78,9 @@ pub struct ContinuousResult {
     pub z2: Vec<f64>,
     /// IFESO's `q_hat` (IFADRC only).
     pub q_hat: Option<Vec<f64>>,
-    /// True total disturbance as in the sampled run: `y' - b u` (IADRC) or
-    /// `-a0 y + (b0 - b) u` (FADRC, IFADRC; no external disturbance here).
+    /// True total disturbance as in the sampled run: `y' - b u` (IADRC), `-a0 y + (b0 - b) u`
+    /// (FADRC, IFADRC on the paper's plant) or `D^mu y - b u` (FADRC, IFADRC on a user plant); no
+    /// external disturbance here.
     pub f_true: Vec<f64>,
     /// The loop's verdict (from the analysis whose poles the inversion removed).
     pub verdict: stability::Verdict,
@@ -118,15 +119,7 @@ pub fn continuous_response_on(
         let poles: Vec<C> = rep.poles_s.iter().map(|p| C::new(p.re, p.im)).collect();
         (poles, rep.verdict)
     };
-    let equation = if plant.is_paper() {
-        crate::model::plant_equation()
-    } else {
-        plant
-            .symbolic()
-            .filter(|_| plant.delay == 0.0)
-            .unwrap_or_else(Plant::formal_equation)
-    };
-    let sys = closed_loop_with(controller, equation);
+    let sys = closed_loop_with(controller, plant.equation());
     let signal = |to: Signal, power: f64| -> Result<Vec<f64>> {
         let tf =
             CompiledTf::with_plant(&sys.transfer(Signal::V, to)?, order.value(), params, plant);

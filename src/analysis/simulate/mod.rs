@@ -150,8 +150,9 @@ pub struct SimResult {
     pub z2: Vec<f64>,
     /// IFESO's `q_hat` (IFADRC only).
     pub q_hat: Option<Vec<f64>>,
-    /// True total disturbance: `-a0 y + (b0 - b) u + w` (FADRC, IFADRC) or `y' - b u` (IADRC,
-    /// with `y'` by backward difference).
+    /// True total disturbance: `-a0 y + (b0 - b) u + w` (FADRC, IFADRC on the paper's plant),
+    /// `D^mu y - b u` by Grünwald–Letnikov on the samples (FADRC, IFADRC on a user plant), or
+    /// `y' - b u` (IADRC, with `y'` by backward difference).
     pub f_true: Vec<f64>,
     /// Step-response metrics of the run as it is (see [`SimResult::metrics_withheld`]).
     pub metrics: Metrics,
