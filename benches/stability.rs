@@ -3,7 +3,7 @@
 //! (degree 331) and the paper's loop with an input delay (argument principle, no roots).
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use foadrc::analysis::delay::{analyze_delayed, delay_verdict};
-use foadrc::analysis::margins::margins;
+use foadrc::analysis::margins::{margins, MarginSolver};
 use foadrc::analysis::stability::{self, VerdictSolver};
 use foadrc::math::roots::Method;
 use foadrc::model::{CharPoly, Plant};
@@ -32,7 +32,11 @@ fn bench(c: &mut Criterion) {
             ("paper", Plant::paper()),
             ("paper_0.1ms", Plant::paper().with_delay(1e-4).unwrap()),
         ] {
+            let solver = MarginSolver::new(controller, order, &plant).unwrap();
             c.bench_function(&format!("margins/{controller}/{label}"), |b| {
+                b.iter(|| solver.margins(black_box(&params), Some(8000.0)).unwrap())
+            });
+            c.bench_function(&format!("margins_cold/{controller}/{label}"), |b| {
                 b.iter(|| {
                     margins(controller, order, black_box(&params), &plant, Some(8000.0)).unwrap()
                 })

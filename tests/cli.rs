@@ -404,6 +404,8 @@ fn sweep_boundary_tune_merge_from_the_command_line() {
     assert_eq!(v["verdict_below"], "stable");
     let v = json(&[
         "tune",
+        "--objective",
+        "margin",
         "--uncertain",
         "b0=0.5:1.5",
         "--uncertain",
@@ -1136,6 +1138,8 @@ fn tune_designs_on_a_user_plant_with_delay_and_the_design_holds() {
     let plant = "1/(s^0.9 + 10)";
     let v = json(&[
         "tune",
+        "--objective",
+        "margin",
         "--controller",
         "ifadrc",
         "--plant",

@@ -336,7 +336,7 @@ pub(crate) fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64)
         return vec![];
     }
     let mut finder = RootFinder::new();
-    let set = finder.roots(&reduced, Method::Companion);
+    let set = finder.roots(&reduced, Method::Sparse);
     let mut ts: Vec<f64> = Vec::new();
     for (x, &r) in set.roots.iter().zip(&set.radii) {
         if x.re <= 0.0 || x.im.abs() > r.max(1e-9 * x.norm()) {

@@ -42,7 +42,7 @@ use crate::math::branch::quarter_turn_polar;
 use crate::math::grid::{log_space, sign_change, Midpoint};
 use crate::math::roots::Method;
 use crate::math::wpoly::SparsePoly;
-use crate::model::{CharPoly, Controller, Params, Plant};
+use crate::model::{CharPoly, Controller, Params, Plant, TransferFunction};
 use num_complex::Complex64;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -142,115 +142,157 @@ pub fn margins(
     plant: &Plant,
     fs: Option<f64>,
 ) -> Result<Margins> {
-    params.validate()?;
-    if let Some(f) = fs {
-        if !(f.is_finite() && f > 0.0) {
-            return Err(Error::invalid("fs", f, "a sampling rate > 0 (Hz)"));
-        }
+    MarginSolver::new(controller, order, plant)?.margins(params, fs)
+}
+
+/// The symbolic part of [`margins`] done once: the split characteristic function and the
+/// closed-loop and feedback transfer functions of one controller, order and plant. Sweeps and
+/// `tune` keep one per thread and call [`MarginSolver::margins`] for every parameter point.
+///
+/// ```
+/// use foadrc::analysis::margins::MarginSolver;
+/// use foadrc::model::Plant;
+/// use foadrc::{Controller, Order, Params};
+/// let solver = MarginSolver::new(Controller::Iadrc, Order::parse("0.8").unwrap(), &Plant::paper()).unwrap();
+/// for k in [50.0, 150.0, 300.0] {
+///     let m = solver.margins(&Params::with_omega_o(10.0, 1.0, 1.0, k, 400.0), None).unwrap();
+///     assert!(m.ms > 1.0);
+/// }
+/// ```
+#[derive(Debug, Clone)]
+pub struct MarginSolver {
+    order: crate::math::order::Order,
+    plant: Plant,
+    charpoly: CharPoly,
+    closed_loop: TransferFunction,
+    feedback: TransferFunction,
+}
+
+impl MarginSolver {
+    /// Derive the loop of `controller` at `order` on `plant` (and its delay).
+    pub fn new(
+        controller: Controller,
+        order: crate::math::order::Order,
+        plant: &Plant,
+    ) -> Result<MarginSolver> {
+        Ok(MarginSolver {
+            order,
+            plant: plant.clone(),
+            charpoly: CharPoly::with_plant_split(controller, order, plant, u32::MAX)?,
+            closed_loop: transfer_function_on(controller, Object::ClosedLoop, plant)?,
+            feedback: transfer_function(controller, Object::Feedback)?,
+        })
     }
-    let cp = CharPoly::with_plant_split(controller, order, plant, u32::MAX)?;
-    let (p0, p1) = cp
-        .numeric_parts(params)
-        .ok_or_else(|| Error::System("a split characteristic function without parts".into()))?;
-    if p1.is_empty() {
-        return Err(Error::Numerical(
-            "the loop gain vanishes identically (no feedback through the plant)".into(),
-        ));
-    }
-    let q = cp.q;
-    let tau = plant.delay;
-    let mut notes = Vec::new();
-    let ray = Ray {
-        p0: &p0,
-        p1: &p1,
-        q,
-        tau,
-    };
-    let verdict = if tau > 0.0 {
-        delay_verdict(&p0, &p1, q, tau)?.verdict
-    } else {
-        // The split polynomial's delay-free form is P_0 + P_1: no second derivation.
-        analyze_with(&cp, params, Method::Companion)?.verdict
-    };
-    // Gain crossovers: |L| = 1 (the delay only rotates L).
-    let mut gain_crossovers = Vec::new();
-    for c in delay_crossings(&p0, &p1, q)? {
-        let l = ray.loop_gain(c.omega);
-        let pm = wrap_deg(180.0 + l.arg().to_degrees());
-        let mut pm_positive = (PI + l.arg()).rem_euclid(2.0 * PI);
-        if pm_positive == 0.0 {
-            pm_positive = 2.0 * PI;
+
+    /// Every figure at `params`, with `fs` for the Nyquist noise gain (see [`Margins`]).
+    pub fn margins(&self, params: &Params, fs: Option<f64>) -> Result<Margins> {
+        params.validate()?;
+        if let Some(f) = fs {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(Error::invalid("fs", f, "a sampling rate > 0 (Hz)"));
+            }
         }
-        gain_crossovers.push(GainCrossover {
-            omega: c.omega,
-            phase_margin_deg: pm,
-            delay_margin: pm_positive / c.omega,
+        let (order, plant, cp) = (self.order, &self.plant, &self.charpoly);
+        let (p0, p1) = cp
+            .numeric_parts(params)
+            .ok_or_else(|| Error::System("a split characteristic function without parts".into()))?;
+        if p1.is_empty() {
+            return Err(Error::Numerical(
+                "the loop gain vanishes identically (no feedback through the plant)".into(),
+            ));
+        }
+        let q = cp.q;
+        let tau = plant.delay;
+        let mut notes = Vec::new();
+        let ray = Ray::new(&p0, &p1, q, tau);
+        let verdict = if tau > 0.0 {
+            delay_verdict(&p0, &p1, q, tau)?.verdict
+        } else {
+            // The split polynomial's delay-free form is P_0 + P_1: no second derivation.
+            analyze_with(cp, params, Method::Sparse)?.verdict
+        };
+        // Gain crossovers: |L| = 1 (the delay only rotates L).
+        let mut gain_crossovers = Vec::new();
+        for c in delay_crossings(&p0, &p1, q)? {
+            let l = ray.loop_gain(c.omega);
+            let pm = wrap_deg(180.0 + l.arg().to_degrees());
+            let mut pm_positive = (PI + l.arg()).rem_euclid(2.0 * PI);
+            if pm_positive == 0.0 {
+                pm_positive = 2.0 * PI;
+            }
+            gain_crossovers.push(GainCrossover {
+                omega: c.omega,
+                phase_margin_deg: pm,
+                delay_margin: pm_positive / c.omega,
+            });
+        }
+        let phase_crossovers = phase_crossovers(&ray, &mut notes)?;
+        let nearest_pm = gain_crossovers.iter().min_by(|a, b| {
+            a.phase_margin_deg
+                .abs()
+                .total_cmp(&b.phase_margin_deg.abs())
         });
-    }
-    let phase_crossovers = phase_crossovers(&ray, &mut notes)?;
-    let nearest_pm = gain_crossovers.iter().min_by(|a, b| {
-        a.phase_margin_deg
-            .abs()
-            .total_cmp(&b.phase_margin_deg.abs())
-    });
-    let nearest_gm = phase_crossovers
-        .iter()
-        .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
-    let delay_margin = if verdict == Verdict::Stable {
-        gain_crossovers
+        let nearest_gm = phase_crossovers
             .iter()
-            .map(|c| c.delay_margin)
-            .min_by(f64::total_cmp)
-    } else {
-        notes.push(format!("the closed loop is {verdict}: no delay margin"));
-        None
-    };
-    if verdict == Verdict::Stable && gain_crossovers.is_empty() {
-        notes.push("|L(j omega)| < 1 at every frequency: any input delay is tolerated".into());
+            .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
+        let delay_margin = if verdict == Verdict::Stable {
+            gain_crossovers
+                .iter()
+                .map(|c| c.delay_margin)
+                .min_by(f64::total_cmp)
+        } else {
+            notes.push(format!("the closed loop is {verdict}: no delay margin"));
+            None
+        };
+        if verdict == Verdict::Stable && gain_crossovers.is_empty() {
+            notes.push("|L(j omega)| < 1 at every frequency: any input delay is tolerated".into());
+        }
+        let band = band(
+            &ray,
+            params,
+            &gain_crossovers,
+            &phase_crossovers,
+            order.value(),
+        );
+        let closed = CompiledTf::with_plant(&self.closed_loop, order.value(), params, plant);
+        let (s_inf, t_inf) = limits_at_infinity(&p0, &p1, tau)?;
+        // The band in t = omega^(1/q) is geometric too: one power, then products.
+        let ratio = (band[1] / band[0]).powf(1.0 / q as f64);
+        let mut t = band[0].powf(1.0 / q as f64);
+        let gains: Vec<C> = band
+            .iter()
+            .map(|&w| {
+                let l = ray.loop_gain_at(t, w);
+                t *= ratio;
+                l
+            })
+            .collect();
+        let (ms, omega_ms) = peak(&ray, &band, &gains, s_inf, sensitivity_squared);
+        let (mt, omega_mt) = peak(&ray, &band, &gains, t_inf, complementary_squared);
+        let feedback = CompiledTf::new(&self.feedback, order.value(), params);
+        let noise_gain_hf = feedback.high_frequency_gain();
+        let noise_gain_nyquist = fs.map(|f| feedback.at(PI * f).norm());
+        Ok(Margins {
+            verdict,
+            gm: nearest_gm.map(|c| 10f64.powf(c.gain_margin_db / 20.0)),
+            gain_margin_db: nearest_gm.map(|c| c.gain_margin_db),
+            wpc: nearest_gm.map(|c| c.omega),
+            phase_margin_deg: nearest_pm.map(|c| c.phase_margin_deg),
+            wgc: nearest_pm.map(|c| c.omega),
+            delay_margin,
+            ms,
+            omega_ms,
+            sm: 1.0 / ms,
+            mt,
+            omega_mt,
+            bandwidth: bandwidth(|w| closed.at(w).norm(), &band),
+            noise_gain_hf,
+            noise_gain_nyquist,
+            gain_crossovers,
+            phase_crossovers,
+            notes,
+        })
     }
-    let band = band(
-        &ray,
-        params,
-        &gain_crossovers,
-        &phase_crossovers,
-        order.value(),
-    );
-    let closed = CompiledTf::with_plant(
-        &transfer_function_on(controller, Object::ClosedLoop, plant)?,
-        order.value(),
-        params,
-        plant,
-    );
-    let (s_inf, t_inf) = limits_at_infinity(&p0, &p1, tau)?;
-    let (ms, omega_ms) = peak(&ray, &band, s_inf, |l| (C::new(1.0, 0.0) + l).inv().norm());
-    let (mt, omega_mt) = peak(&ray, &band, t_inf, |l| (l / (C::new(1.0, 0.0) + l)).norm());
-    let feedback = CompiledTf::new(
-        &transfer_function(controller, Object::Feedback)?,
-        order.value(),
-        params,
-    );
-    let noise_gain_hf = feedback.high_frequency_gain();
-    let noise_gain_nyquist = fs.map(|f| feedback.at(PI * f).norm());
-    Ok(Margins {
-        verdict,
-        gm: nearest_gm.map(|c| 10f64.powf(c.gain_margin_db / 20.0)),
-        gain_margin_db: nearest_gm.map(|c| c.gain_margin_db),
-        wpc: nearest_gm.map(|c| c.omega),
-        phase_margin_deg: nearest_pm.map(|c| c.phase_margin_deg),
-        wgc: nearest_pm.map(|c| c.omega),
-        delay_margin,
-        ms,
-        omega_ms,
-        sm: 1.0 / ms,
-        mt,
-        omega_mt,
-        bandwidth: bandwidth(|w| closed.at(w).norm(), &band),
-        noise_gain_hf,
-        noise_gain_nyquist,
-        gain_crossovers,
-        phase_crossovers,
-        notes,
-    })
 }
 
 /// `lim |S|` and `lim |T|` as omega -> infinity. A strictly proper loop has `L -> 0` (1 and 0);
@@ -277,37 +319,79 @@ fn limits_at_infinity(p0: &SparsePoly, p1: &SparsePoly, tau: f64) -> Result<(f64
     Ok((1.0 / (1.0 + l).abs(), (l / (1.0 + l)).abs()))
 }
 
-/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`.
+/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`: the parts rotated once,
+/// `P(t e^{j phi}) = sum (c_k e^{j k phi}) t^k`, so every evaluation is a real-argument Horner
+/// scheme on dense complex coefficients (and their magnitudes for the bounds).
 struct Ray<'a> {
     p0: &'a SparsePoly,
     p1: &'a SparsePoly,
     q: u32,
     tau: f64,
+    rotated0: Vec<C>,
+    rotated1: Vec<C>,
+    abs0: Vec<f64>,
+    abs1: Vec<f64>,
 }
 
-impl Ray<'_> {
-    fn w(&self, omega: f64) -> C {
-        C::from_polar(omega.powf(1.0 / self.q as f64), PI / (2.0 * self.q as f64))
+/// `c_k e^{j k pi/(2q)}` by power (dense, ascending), and `|c_k|`.
+fn rotate(p: &SparsePoly, q: u32) -> (Vec<C>, Vec<f64>) {
+    let mut c = vec![C::new(0.0, 0.0); p.degree() as usize + 1];
+    let mut m = vec![0.0; c.len()];
+    for (e, a) in p.terms() {
+        c[e as usize] = quarter_turn_polar(e as i64, q) * a;
+        m[e as usize] = a.abs();
+    }
+    (c, m)
+}
+
+fn horner(c: &[C], t: f64) -> C {
+    c.iter().rev().fold(C::new(0.0, 0.0), |v, &a| v * t + a)
+}
+
+fn horner_real(c: &[f64], t: f64) -> f64 {
+    c.iter().rev().fold(0.0, |v, &a| v * t + a)
+}
+
+impl<'a> Ray<'a> {
+    fn new(p0: &'a SparsePoly, p1: &'a SparsePoly, q: u32, tau: f64) -> Ray<'a> {
+        let (rotated0, abs0) = rotate(p0, q);
+        let (rotated1, abs1) = rotate(p1, q);
+        Ray {
+            p0,
+            p1,
+            q,
+            tau,
+            rotated0,
+            rotated1,
+            abs0,
+            abs1,
+        }
     }
 
     /// `e^{-j tau t^q} P_1(w) conj(P_0(w))` at `w = t e^{j pi/(2q)}`: the phase of `L`.
     fn rotated_cross(&self, t: f64) -> C {
-        let w = C::from_polar(t, PI / (2.0 * self.q as f64));
         C::from_polar(1.0, -self.tau * t.powi(self.q as i32))
-            * self.p1.eval(w)
-            * self.p0.eval(w).conj()
+            * horner(&self.rotated1, t)
+            * horner(&self.rotated0, t).conj()
     }
 
     /// `(sum |b_j| t^j)(sum |a_k| t^k)`: bounds `|P_1 conj P_0|` and, by differences, its change.
     fn abs_bound(&self, t: f64) -> f64 {
-        let sum =
-            |p: &SparsePoly| -> f64 { p.terms().map(|(e, c)| c.abs() * t.powi(e as i32)).sum() };
-        sum(self.p1) * sum(self.p0)
+        horner_real(&self.abs1, t) * horner_real(&self.abs0, t)
     }
 
     fn loop_gain(&self, omega: f64) -> C {
-        let w = self.w(omega);
-        C::from_polar(1.0, -omega * self.tau) * self.p1.eval(w) / self.p0.eval(w)
+        self.loop_gain_at(omega.powf(1.0 / self.q as f64), omega)
+    }
+
+    /// `L` at `omega = t^q`, both given.
+    fn loop_gain_at(&self, t: f64, omega: f64) -> C {
+        let l = horner(&self.rotated1, t) / horner(&self.rotated0, t);
+        if self.tau > 0.0 {
+            C::from_polar(1.0, -omega * self.tau) * l
+        } else {
+            l
+        }
     }
 }
 
@@ -389,17 +473,8 @@ fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
     let lead = ray.p0.coefficient(ray.p0.degree()).abs();
     let n0 = ray.p0.degree();
     let upper_l = |t: f64| -> f64 {
-        let num: f64 = ray
-            .p1
-            .terms()
-            .map(|(e, c)| c.abs() * t.powi(e as i32))
-            .sum();
-        let rest: f64 = ray
-            .p0
-            .terms()
-            .filter(|(e, _)| *e != n0)
-            .map(|(e, c)| c.abs() * t.powi(e as i32))
-            .sum();
+        let num = horner_real(&ray.abs1, t);
+        let rest = horner_real(&ray.abs0[..n0 as usize], t);
         let den = lead * t.powi(n0 as i32) - rest;
         if den > 0.0 {
             num / den
@@ -491,12 +566,18 @@ fn band(
     log_space(lo, hi, n.max(2))
 }
 
-/// `sup` of `f(L(j omega))` over the band, refined around each local maximum; the value at the
+/// `sup sqrt(f(L(j omega)))` (`f` a squared magnitude) over the band, refined around each local maximum; the value at the
 /// band's low end and `at_infinity` (the limit or supremum as omega -> infinity, see
 /// [`limits_at_infinity`]) included, with no frequency.
-fn peak(ray: &Ray, band: &[f64], at_infinity: f64, f: impl Fn(C) -> f64) -> (f64, Option<f64>) {
-    let values: Vec<f64> = band.iter().map(|&w| f(ray.loop_gain(w))).collect();
-    let mut best = (values[0].max(at_infinity), None);
+fn peak(
+    ray: &Ray,
+    band: &[f64],
+    gains: &[C],
+    at_infinity: f64,
+    f: impl Fn(C) -> f64,
+) -> (f64, Option<f64>) {
+    let values: Vec<f64> = gains.iter().map(|&l| f(l)).collect();
+    let mut best = (values[0].max(at_infinity * at_infinity), None);
     for i in 1..values.len() - 1 {
         if values[i] >= values[i - 1] && values[i] >= values[i + 1] {
             let (w, v) = golden_max(|w| f(ray.loop_gain(w)), band[i - 1], band[i + 1]);
@@ -505,7 +586,17 @@ fn peak(ray: &Ray, band: &[f64], at_infinity: f64, f: impl Fn(C) -> f64) -> (f64
             }
         }
     }
-    best
+    (best.0.sqrt(), best.1)
+}
+
+/// `|1/(1 + L)|^2` (squares: no `hypot` in the scans).
+fn sensitivity_squared(l: C) -> f64 {
+    1.0 / (C::new(1.0, 0.0) + l).norm_sqr()
+}
+
+/// `|L/(1 + L)|^2`.
+fn complementary_squared(l: C) -> f64 {
+    l.norm_sqr() / (C::new(1.0, 0.0) + l).norm_sqr()
 }
 
 /// Golden-section search for the maximum of a unimodal `f` on `[a, b]` (log scale), to `1e-10`.

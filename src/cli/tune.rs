@@ -1,8 +1,12 @@
-//! `foadrc tune`: the `(K, omega_o)` with the largest worst-case margin over an uncertainty box.
+//! `foadrc tune`: the `(K, omega_o)` that optimises a step-response or bandwidth objective under
+//! robustness limits over an uncertainty box ([`sweep::design`]), or, with `--objective margin`,
+//! the one with the largest worst-case sector margin ([`sweep::tune`]).
 
 use super::args::{parse_controller, range_arg, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use foadrc::output::contract;
-use foadrc::sweep::{self, Base, TuneResult, UncertaintyBox};
+use foadrc::sweep::{
+    self, Base, Design, DesignSpec, Limits, Objective, Sampling, TuneResult, UncertaintyBox,
+};
 use foadrc::{Controller, Result};
 use serde_json::json;
 
@@ -24,9 +28,40 @@ pub struct Args {
     /// Search range of omega_o, LO:HI.
     #[arg(long, default_value = "1:10000")]
     omega_o_range: String,
-    /// Grid points per design axis (log spaced) before the local refinement.
-    #[arg(long, default_value_t = 24)]
-    grid: usize,
+    /// What to optimise, worst case over the box: settling (2 % settling time of the sampled
+    /// step), bandwidth (closed-loop V -> Y), itae, or margin (the sector margin alone, no limits).
+    #[arg(long, default_value = "settling")]
+    objective: String,
+    /// Largest peak sensitivity Ms at every box point ("none": not constrained).
+    #[arg(long, default_value = "1.6", value_parser = limit_arg)]
+    max_ms: Limit,
+    /// Smallest phase margin (degrees) at every box point ("none": not constrained).
+    #[arg(long, default_value = "45", value_parser = limit_arg)]
+    min_phase_margin: Limit,
+    /// Smallest delay margin (s) at every box point, beyond the hold's T/2 that the figures
+    /// include (default 1/fs: one sample of computation latency; "none": not constrained).
+    #[arg(long, value_parser = limit_arg)]
+    min_delay_margin: Option<Limit>,
+    /// Largest feedback noise gain |U/Y| at the Nyquist frequency (as omega -> infinity with
+    /// --continuous) at every box point ("none", the default: reported only).
+    #[arg(long, default_value = "none", value_parser = limit_arg)]
+    max_noise_gain: Limit,
+    /// Sampling rate (Hz) of the sampled loop every box point must run on.
+    #[arg(long, default_value_t = 8000.0)]
+    fs: f64,
+    /// Horizon of the sampled step responses (s).
+    #[arg(long, default_value_t = 0.1)]
+    t_end: f64,
+    /// The sampled loop must still behave with omega_o multiplied by this factor.
+    #[arg(long, default_value_t = 2.0)]
+    sampled_margin: f64,
+    /// No sampled loop: continuous figures only (objective bandwidth), noise gain as omega -> inf.
+    #[arg(long)]
+    continuous: bool,
+    /// Grid points per design axis (log spaced) before the local refinement (default 24 with
+    /// --objective margin, 16 otherwise).
+    #[arg(long)]
+    grid: Option<usize>,
     /// omega_o at which to report the stable K range (default: the best omega_o).
     #[arg(long = "at-omega-o")]
     at_omega_o: Option<f64>,
@@ -37,18 +72,35 @@ pub struct Args {
     format: OutputFormat,
 }
 
+/// A limit flag: a number or `none`.
+#[derive(Debug, Clone, Copy)]
+struct Limit(Option<f64>);
+
+fn limit_arg(s: &str) -> std::result::Result<Limit, String> {
+    if s == "none" {
+        return Ok(Limit(None));
+    }
+    s.parse::<f64>()
+        .map(|v| Limit(Some(v)))
+        .map_err(|_| format!("'{s}': a number or none"))
+}
+
 /// Run `tune`.
 pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let base = a.point.apply(Base::default())?;
     let uncertainty = UncertaintyBox::parse(&a.uncertain, a.box_points)?;
+    if a.objective != "margin" {
+        return run_design(a, format, base, uncertainty);
+    }
+    let grid = a.grid.unwrap_or(24);
     let t = sweep::tune(
         a.controller,
         &base,
         &uncertainty,
         range_arg("k_range", &a.k_range)?,
         range_arg("omega_o_range", &a.omega_o_range)?,
-        a.grid,
+        grid,
         a.at_omega_o,
     )?;
     match format {
@@ -61,7 +113,7 @@ pub fn run(a: Args) -> Result<String> {
                     ("box_points", json!(a.box_points)),
                     ("k_range", json!(a.k_range)),
                     ("omega_o_range", json!(a.omega_o_range)),
-                    ("grid", json!(a.grid)),
+                    ("grid", json!(grid)),
                     ("at_omega_o", json!(a.at_omega_o)),
                 ],
             )?;
@@ -103,5 +155,145 @@ fn text(t: &TuneResult) -> String {
         s.push_str(&format!(" [{lo:.6}, {hi:.6}]"));
     }
     s.push_str(&format!("\n({} verdicts)\n", t.evaluations));
+    s
+}
+
+fn run_design(
+    a: Args,
+    format: OutputFormat,
+    base: Base,
+    uncertainty: UncertaintyBox,
+) -> Result<String> {
+    let objective: Objective = a.objective.parse()?;
+    if a.at_omega_o.is_some() {
+        return Err(foadrc::Error::invalid(
+            "at_omega_o",
+            a.at_omega_o.unwrap_or_default(),
+            "only with --objective margin (the stable K range)",
+        ));
+    }
+    let sampling = (!a.continuous).then_some(Sampling {
+        fs: a.fs,
+        t_end: a.t_end,
+        sampled_margin: a.sampled_margin,
+    });
+    let fs = sampling.map(|s| s.fs);
+    let defaults = Limits::engineering(fs.filter(|f| f.is_finite() && *f > 0.0));
+    let limits = Limits {
+        max_ms: a.max_ms.0,
+        min_phase_margin: a.min_phase_margin.0,
+        min_delay_margin: a
+            .min_delay_margin
+            .map_or(defaults.min_delay_margin, |l| l.0),
+        max_noise_gain: a.max_noise_gain.0,
+    };
+    let spec = DesignSpec {
+        objective,
+        limits,
+        sampling,
+        k_range: range_arg("k_range", &a.k_range)?,
+        omega_o_range: range_arg("omega_o_range", &a.omega_o_range)?,
+        grid: a.grid.unwrap_or(16),
+    };
+    let d = sweep::design(a.controller, &base, &uncertainty, &spec)?;
+    match format {
+        OutputFormat::Json => {
+            let echo = contract::base_params(
+                a.controller,
+                &base,
+                &[
+                    ("uncertain", json!(uncertainty.ranges)),
+                    ("box_points", json!(a.box_points)),
+                    ("k_range", json!(a.k_range)),
+                    ("omega_o_range", json!(a.omega_o_range)),
+                    ("grid", json!(spec.grid)),
+                    ("objective", json!(objective)),
+                    ("limits", json!(limits)),
+                    ("sampling", json!(sampling)),
+                ],
+            )?;
+            let payload = serde_json::to_value(&d)
+                .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+            to_json(&contract::document(
+                echo,
+                &[
+                    "omega_o",
+                    "fs",
+                    "t_end",
+                    "settling_time",
+                    "bandwidth",
+                    "delay_margin",
+                    "phase_margin_deg",
+                ],
+                payload,
+            ))
+        }
+        _ => Ok(design_text(&d)),
+    }
+}
+
+fn design_text(d: &Design) -> String {
+    let mut s = format!(
+        "{}: K = {:.6}, omega_o = {:.6} rad/s; worst-case {} {:.6} {} (at {})\n",
+        d.controller.name().to_uppercase(),
+        d.k,
+        d.omega_o,
+        d.objective.name(),
+        d.objective_value,
+        d.objective.unit(),
+        point(&d.objective_at),
+    );
+    s.push_str("constraint          limit        worst over the box   slack     where\n");
+    for c in &d.constraints {
+        let limit = c
+            .limit
+            .map_or("-".to_string(), |l| format!("{} {}", c.sense, num(l)));
+        let worst = c.worst.map_or("inf".to_string(), num);
+        let slack = c
+            .slack
+            .map_or("-".to_string(), |x| format!("{:+.1}%", 100.0 * x));
+        s.push_str(&format!(
+            "{:<19} {:<12} {:<20} {:<9} {}{}\n",
+            c.name,
+            limit,
+            worst,
+            slack,
+            point(&c.at),
+            if c.active { "  (active)" } else { "" }
+        ));
+    }
+    s.push_str(&format!(
+        "active: {}\n",
+        if d.active.is_empty() {
+            "none".to_string()
+        } else {
+            d.active.join(", ")
+        }
+    ));
+    for n in &d.notes {
+        s.push_str(&format!("note: {n}\n"));
+    }
+    s.push_str(&format!("({} designs evaluated)\n", d.evaluations));
+    s
+}
+
+fn num(x: f64) -> String {
+    format!("{x:.6}")
+        .trim_end_matches('0')
+        .trim_end_matches('.')
+        .to_string()
+}
+
+fn point(b: &Base) -> String {
+    let mut s = format!(
+        "mu = {}, a0 = {}, b0 = {}, b = {}",
+        b.mu,
+        b.a0,
+        b.b0,
+        b.b.unwrap_or(b.b0)
+    );
+    if b.delay > 0.0 {
+        s.push_str(&format!(", delay = {}", b.delay));
+    }
     s
 }

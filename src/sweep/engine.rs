@@ -5,6 +5,7 @@ use super::point::{Base, Param};
 use super::spec::{SweepSpec, MARGIN_OUTPUTS};
 use super::store::{assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_json_table};
 use super::table::SweepTable;
+use crate::analysis::margins::{MarginSolver, Margins};
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::format::push_number;
@@ -86,6 +87,8 @@ pub(super) struct SolverCache {
     /// The plant the solvers were built for (they are dropped when it changes).
     plant: Option<String>,
     solvers: HashMap<(Controller, u32, u32, bool), VerdictSolver>,
+    /// Margin solvers by controller, order and delay (bits).
+    margin_solvers: HashMap<(Controller, u32, u32, u64), MarginSolver>,
     orders: HashMap<(u64, u32), Order>,
     values: Vec<f64>,
 }
@@ -99,10 +102,7 @@ impl SolverCache {
         base: &Base,
         params: &Params,
     ) -> Result<QuickVerdict> {
-        if self.plant != base.plant {
-            self.solvers.clear();
-            self.plant = base.plant.clone();
-        }
+        self.check_plant(base);
         let delayed = base.delay > 0.0;
         let key = (c, order.p, order.q, delayed);
         let solver = match self.solvers.entry(key) {
@@ -117,6 +117,36 @@ impl SolverCache {
         } else {
             solver.verdict(params)
         }
+    }
+
+    /// Drop the solvers when the plant changes.
+    fn check_plant(&mut self, base: &Base) {
+        if self.plant != base.plant {
+            self.solvers.clear();
+            self.margin_solvers.clear();
+            self.plant = base.plant.clone();
+        }
+    }
+
+    /// The robustness figures of `c` at `order`, `params` on the plant and delay of `base`, from
+    /// a cached [`MarginSolver`].
+    pub(super) fn margins(
+        &mut self,
+        c: Controller,
+        order: Order,
+        base: &Base,
+        params: &Params,
+        fs: Option<f64>,
+    ) -> Result<Margins> {
+        self.check_plant(base);
+        let key = (c, order.p, order.q, base.delay.to_bits());
+        let solver = match self.margin_solvers.entry(key) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(MarginSolver::new(c, order, &base.plant()?)?)
+            }
+        };
+        solver.margins(params, fs)
     }
 
     /// [`Base::resolve`] with the continued-fraction approximation of `mu` cached.
@@ -157,9 +187,9 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
         .iter()
         .any(|o| MARGIN_OUTPUTS.contains(&o.as_str()))
         .then(|| {
-            resolved.clone().and_then(|(order, params)| {
-                crate::analysis::margins::margins(c, order, &params, &base.plant()?, None)
-            })
+            resolved
+                .clone()
+                .and_then(|(order, params)| cache.margins(c, order, &base, &params, None))
         });
     let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &base, &params));
     for out in &plan.spec.outputs {

@@ -9,9 +9,11 @@
 //!
 //! Rooms: [`point`] (parameters and base values), [`spec`] (axes, TOML specs), [`engine`]
 //! (parallel chunked runs), [`store`] (the output directory, merge), [`table`] (the table as
-//! data), [`boundary`](mod@boundary) (critical values), [`tune`](mod@tune) (gain selection).
+//! data), [`boundary`](mod@boundary) (critical values), [`tune`](mod@tune) (gain selection by sector margin),
+//! [`design`](mod@design) (gain selection for performance under robustness limits).
 
 pub mod boundary;
+pub mod design;
 pub mod engine;
 pub mod point;
 pub mod spec;
@@ -20,6 +22,7 @@ pub mod table;
 pub mod tune;
 
 pub use boundary::{boundaries, boundary, Boundary, Crossing, BOUNDARY_RTOL};
+pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};

@@ -64,7 +64,7 @@ impl UncertaintyBox {
     }
 
     /// Every point of the box grid (`points` per range, corners included), around `base`.
-    fn grid_points(&self, base: &Base) -> Vec<Base> {
+    pub(super) fn grid_points(&self, base: &Base) -> Vec<Base> {
         let mut out = vec![base.clone()];
         for &(p, lo, hi) in &self.ranges {
             let n = self.points;

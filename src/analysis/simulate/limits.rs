@@ -34,18 +34,22 @@ pub struct SampledLimit {
 /// finite-horizon test: a loop growing by less than 2x over 40 % of the horizon passes.
 pub fn sampled_behaves(cfg: &SimConfig) -> Result<bool> {
     let r = simulate(cfg)?;
-    let n = r.y.len();
-    let v = cfg.reference.abs();
-    if r.y.iter().any(|y| !y.is_finite()) || r.metrics.peak_abs >= 10.0 * v {
-        return Ok(false);
+    Ok(run_behaves(&r.y, cfg.reference, r.metrics.peak_abs))
+}
+
+/// The rule of [`sampled_behaves`] on a finished run's output `y` (reference `v`, `max |y|`).
+pub fn run_behaves(y: &[f64], v: f64, peak_abs: f64) -> bool {
+    let n = y.len();
+    if y.iter().any(|y| !y.is_finite()) || peak_abs >= 10.0 * v.abs() {
+        return false;
     }
     let envelope = |a: usize, b: usize| {
-        r.y[n * a / 10..n * b / 10]
+        y[n * a / 10..n * b / 10]
             .iter()
-            .fold(0.0f64, |m, y| m.max((y - cfg.reference).abs()))
+            .fold(0.0f64, |m, x| m.max((x - v).abs()))
     };
     let late = envelope(9, 10);
-    Ok(!(late > 1e-6 * v && late > 2.0 * envelope(5, 6)))
+    !(late > 1e-6 * v.abs() && late > 2.0 * envelope(5, 6))
 }
 
 /// Scan `omega_o` over `points` log-spaced values in `[lo, hi]` (other parameters from `base`,

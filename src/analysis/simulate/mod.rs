@@ -27,7 +27,7 @@ pub use continuous::{
     continuous_response, continuous_response_on, continuous_step, ContinuousResult,
 };
 pub use disturbance::Disturbance;
-pub use limits::{sampled_behaves, sampled_omega_o_limit, SampledLimit};
+pub use limits::{run_behaves, sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, Metrics};
 pub use plant::plant_step;
 

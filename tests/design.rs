@@ -1,0 +1,290 @@
+//! `tune` as an engineer uses it: an objective under robustness limits over an uncertainty box.
+//! Every figure of the returned design is re-computed independently of the search (by
+//! `margins` and `simulate`, from the command line or the library, at every box point).
+
+use foadrc::analysis::margins::margins;
+use foadrc::model::Plant;
+use foadrc::sweep::design::{design, settling_time, DesignSpec, Limits, Objective, Sampling};
+use foadrc::sweep::{Base, Param, UncertaintyBox};
+use foadrc::{Controller, Order, Params};
+use serde_json::Value;
+use std::process::Command;
+
+fn json(args: &[&str]) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(args)
+        .output()
+        .expect("run foadrc");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn constraint<'a>(v: &'a Value, name: &str) -> &'a Value {
+    v["constraints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no constraint {name}"))
+}
+
+/// The README's numbers: `foadrc tune` at its defaults (IFADRC on the paper's plant, settling
+/// time at 8 kHz, Ms <= 1.6, phase margin >= 45 deg, delay margin >= 1/fs beyond the hold).
+#[test]
+fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm_it() {
+    let d = json(&["tune", "--format", "json"]);
+    let k = d["K"].as_f64().unwrap();
+    let w = d["omega_o"].as_f64().unwrap();
+    // The design of the README (rounded as printed there).
+    assert_eq!(format!("{k:.0} {w:.1}"), "1000 403.9", "{d}");
+    let settling = d["objective_value"].as_f64().unwrap();
+    assert!((settling - 4.247e-3).abs() < 1e-6, "{settling}");
+    // Active: K's upper bound (the initial effort K v / b) and the sampled check.
+    let active: Vec<&str> = d["active"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_str().unwrap())
+        .collect();
+    assert!(active.contains(&"k_range.hi"), "{active:?}");
+    // `margins` on the returned design with the hold's T/2: the same figures, every limit met.
+    let (ks, ws) = (k.to_string(), w.to_string());
+    let m = json(&[
+        "margins",
+        "--k",
+        &ks,
+        "--omega-o",
+        &ws,
+        "--delay",
+        "6.25e-5",
+        "--fs",
+        "8000",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(m["verdict"], "stable");
+    let ms = m["ms"].as_f64().unwrap();
+    let pm = m["phase_margin_deg"].as_f64().unwrap();
+    let dm = m["delay_margin"].as_f64().unwrap();
+    let close = |a: f64, b: &Value| (a - b.as_f64().unwrap()).abs() <= 1e-12 * a.abs();
+    assert!(close(ms, &constraint(&d, "ms")["worst"]));
+    assert!(close(pm, &constraint(&d, "phase_margin_deg")["worst"]));
+    assert!(close(dm, &constraint(&d, "delay_margin")["worst"]));
+    assert!(ms <= 1.6 && pm >= 45.0 && dm >= 1.0 / 8000.0);
+    assert_eq!(
+        format!("{ms:.3} {pm:.1} {:.3}", dm * 1e3),
+        "1.240 106.4 0.647"
+    );
+    // Without the hold (the continuous loop as `margins` reports it by default).
+    let c = json(&["margins", "--k", &ks, "--omega-o", &ws, "--format", "json"]);
+    assert_eq!(
+        format!(
+            "{:.3} {:.1} {:.3}",
+            c["ms"].as_f64().unwrap(),
+            c["phase_margin_deg"].as_f64().unwrap(),
+            c["delay_margin"].as_f64().unwrap() * 1e3
+        ),
+        "1.000 116.7 0.709"
+    );
+    // `simulate` at 8 kHz: the step metrics, and the interpolated settling time within a sample.
+    let s = json(&["simulate", "--k", &ks, "--omega-o", &ws, "--format", "json"]);
+    let metrics = &s["metrics"];
+    let sampled = metrics["settling_time"].as_f64().unwrap();
+    assert!(sampled >= settling && sampled - settling <= 1.0 / 8000.0 + 1e-12);
+    assert_eq!(metrics["overshoot_percent"].as_f64().unwrap(), 0.0);
+    assert_eq!(
+        format!(
+            "{:.2} {:.2}",
+            metrics["rise_time"].as_f64().unwrap() * 1e3,
+            sampled * 1e3
+        ),
+        "2.00 4.25"
+    );
+    // The paper's own design is slower: its settling time at 8 kHz.
+    let paper = json(&["simulate", "--format", "json"]);
+    assert!(paper["metrics"]["settling_time"].as_f64().unwrap() > 5.0 * settling);
+}
+
+fn spec(objective: Objective, max_ms: f64) -> DesignSpec {
+    DesignSpec {
+        objective,
+        limits: Limits {
+            max_ms: Some(max_ms),
+            min_phase_margin: Some(45.0),
+            min_delay_margin: None,
+            max_noise_gain: None,
+        },
+        sampling: None,
+        k_range: (10.0, 1000.0),
+        omega_o_range: (10.0, 5000.0),
+        grid: 8,
+    }
+}
+
+/// Over a box, every reported worst case is the worst of the figures computed directly at every
+/// box point, and every limit holds there.
+#[test]
+fn the_worst_cases_are_the_worst_over_the_box_and_the_active_limit_binds() {
+    let ub = UncertaintyBox {
+        ranges: vec![(Param::B0, 0.5, 2.0), (Param::A0, -20.0, 20.0)],
+        points: 3,
+    };
+    let sp = spec(Objective::Bandwidth, 1.4);
+    let d = design(Controller::Iadrc, &Base::default(), &ub, &sp).unwrap();
+    let order = Order::parse("0.8").unwrap();
+    let at = |k: f64, w: f64| -> Vec<foadrc::analysis::margins::Margins> {
+        let mut out = Vec::new();
+        for b0 in [0.5, 1.25, 2.0] {
+            for a0 in [-20.0, 0.0, 20.0] {
+                let p = Params::with_omega_o(a0, b0, 1.0, k, w);
+                out.push(margins(Controller::Iadrc, order, &p, &Plant::paper(), None).unwrap());
+            }
+        }
+        out
+    };
+    let figures = at(d.k, d.omega_o);
+    let max_ms = figures.iter().map(|m| m.ms).fold(0.0, f64::max);
+    let min_pm = figures
+        .iter()
+        .map(|m| m.phase_margin_deg.unwrap_or(f64::INFINITY))
+        .fold(f64::INFINITY, f64::min);
+    let min_bw = figures
+        .iter()
+        .map(|m| m.bandwidth.unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let reported = |name: &str| {
+        d.constraints
+            .iter()
+            .find(|c| c.name == name)
+            .unwrap()
+            .clone()
+    };
+    assert_eq!(reported("ms").worst, Some(max_ms));
+    assert_eq!(reported("phase_margin_deg").worst, Some(min_pm));
+    assert_eq!(d.objective_value, min_bw);
+    assert!(max_ms <= 1.4 && min_pm >= 45.0);
+    assert!(figures
+        .iter()
+        .all(|m| m.verdict == foadrc::analysis::stability::Verdict::Stable));
+    // The worst-case point is where the worst value is.
+    let ms_at = &reported("ms").at;
+    let p = Params::with_omega_o(ms_at.a0, ms_at.b0, 1.0, d.k, d.omega_o);
+    let m = margins(Controller::Iadrc, order, &p, &Plant::paper(), None).unwrap();
+    assert_eq!(m.ms, max_ms);
+    // Every active limit is violated by a design 1 % away, checked directly.
+    assert!(!d.active.is_empty(), "{d:?}");
+    for a in &d.active {
+        if a.contains("range") {
+            continue;
+        }
+        let violated = [
+            (1.01, 1.0),
+            (1.0 / 1.01, 1.0),
+            (1.0, 1.01),
+            (1.0, 1.0 / 1.01),
+        ]
+        .iter()
+        .any(|&(fk, fw)| {
+            at(d.k * fk, d.omega_o * fw)
+                .iter()
+                .any(|m| match a.as_str() {
+                    "ms" => m.ms > 1.4,
+                    "phase_margin_deg" => m.phase_margin_deg.is_some_and(|pm| pm < 45.0),
+                    "stable" => m.verdict != foadrc::analysis::stability::Verdict::Stable,
+                    other => panic!("unexpected active limit {other}"),
+                })
+        });
+        assert!(violated, "{a} reported active but no neighbour violates it");
+    }
+    // A looser Ms limit cannot give a worse objective (the feasible set only grows).
+    let loose = design(
+        Controller::Iadrc,
+        &Base::default(),
+        &ub,
+        &spec(Objective::Bandwidth, 2.0),
+    )
+    .unwrap();
+    assert!(loose.objective_value >= d.objective_value * (1.0 - 1e-9));
+}
+
+#[test]
+fn sampled_objectives_and_bad_limits() {
+    let nominal = UncertaintyBox {
+        ranges: vec![],
+        points: 2,
+    };
+    let mut sp = spec(Objective::Settling, 1.6);
+    // Settling is measured on the sampled step response: no sampling rate is an error.
+    let e = design(Controller::Iadrc, &Base::default(), &nominal, &sp).unwrap_err();
+    assert!(e.to_string().contains("objective"), "{e}");
+    sp.sampling = Some(Sampling {
+        fs: 8000.0,
+        t_end: 0.1,
+        sampled_margin: 2.0,
+    });
+    sp.grid = 5;
+    let d = design(Controller::Iadrc, &Base::default(), &nominal, &sp).unwrap();
+    assert!(d.objective_value.is_finite() && d.objective_value < 0.1);
+    assert_eq!(d.hold_delay, Some(0.5 / 8000.0));
+    let sampled = d.constraints.iter().find(|c| c.name == "sampled").unwrap();
+    assert_eq!(sampled.worst, Some(1.0));
+    for (limits, needle) in [
+        (
+            Limits {
+                max_ms: Some(0.9),
+                ..sp.limits
+            },
+            "max_ms",
+        ),
+        (
+            Limits {
+                min_phase_margin: Some(f64::NAN),
+                ..sp.limits
+            },
+            "min_phase_margin",
+        ),
+        (
+            Limits {
+                min_delay_margin: Some(-1.0),
+                ..sp.limits
+            },
+            "min_delay_margin",
+        ),
+        (
+            Limits {
+                max_noise_gain: Some(0.0),
+                ..sp.limits
+            },
+            "max_noise_gain",
+        ),
+    ] {
+        let bad = DesignSpec {
+            limits,
+            ..sp.clone()
+        };
+        let e = design(Controller::Iadrc, &Base::default(), &nominal, &bad).unwrap_err();
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+    // Limits nothing can meet: the error says so and names the ranges.
+    let impossible = DesignSpec {
+        limits: Limits {
+            max_noise_gain: Some(1e-6),
+            ..sp.limits
+        },
+        ..sp.clone()
+    };
+    let e = design(Controller::Iadrc, &Base::default(), &nominal, &impossible).unwrap_err();
+    assert!(e.to_string().contains("meets every limit"), "{e}");
+}
+
+#[test]
+fn settling_time_is_the_interpolated_band_exit() {
+    let t: Vec<f64> = (0..=4).map(f64::from).collect();
+    // |y - 1| - 0.02 = 0.08 at t = 1, -0.02 at t = 2: the exit is at 1.8.
+    let y = [0.0, 0.9, 1.0, 1.0, 1.0];
+    assert!((settling_time(&t, &y, 1.0) - 1.8).abs() < 1e-12);
+}
