@@ -288,3 +288,74 @@ fn settling_time_is_the_interpolated_band_exit() {
     let y = [0.0, 0.9, 1.0, 1.0, 1.0];
     assert!((settling_time(&t, &y, 1.0) - 1.8).abs() < 1e-12);
 }
+
+/// `boundary --on ms=1.2`: the bisected K is where Ms equals the limit, checked by `margins` on
+/// both sides of the bracket and at the critical value itself.
+#[test]
+fn figure_boundaries_are_where_the_figure_equals_its_limit() {
+    use foadrc::sweep::{figure_boundary, Figure};
+    let order = Order::parse("0.8").unwrap();
+    for (controller, param, range, limit) in [
+        (
+            Controller::Iadrc,
+            Param::K,
+            (10.0, 5000.0),
+            (Figure::Ms, 1.2),
+        ),
+        (
+            Controller::Ifadrc,
+            Param::OmegaO,
+            (10.0, 5000.0),
+            (Figure::DelayMargin, 5e-4),
+        ),
+        (
+            Controller::Fadrc,
+            Param::K,
+            (10.0, 5000.0),
+            (Figure::PhaseMarginDeg, 80.0),
+        ),
+    ] {
+        let b = figure_boundary(controller, &Base::default(), param, range, 60, limit).unwrap();
+        assert!(!b.crossings.is_empty(), "{controller} {b:?}");
+        for c in &b.crossings {
+            assert_ne!(c.meets_below, c.meets_above);
+            let value = |x: f64| {
+                let mut base = Base::default();
+                base.set(param, x);
+                let p = base.params().unwrap();
+                limit
+                    .0
+                    .value(&margins(controller, order, &p, &Plant::paper(), None).unwrap())
+            };
+            let v = value(c.critical);
+            assert!(
+                (v - limit.1).abs() <= 1e-6 * limit.1,
+                "{controller}: {} = {v} at {}",
+                limit.0.name(),
+                c.critical
+            );
+            let side = |x: f64| {
+                let v = value(x);
+                if limit.0.is_upper_limit() {
+                    v <= limit.1
+                } else {
+                    v >= limit.1
+                }
+            };
+            assert_eq!(side(c.lower), c.meets_below);
+            assert_eq!(side(c.upper), c.meets_above);
+        }
+    }
+    assert!(Figure::parse_limit("ms").is_err());
+    assert!(Figure::parse_limit("ms=inf").is_err());
+    let e = figure_boundary(
+        Controller::Iadrc,
+        &Base::default(),
+        Param::Mu,
+        (0.5, 0.9),
+        10,
+        (Figure::Ms, 1.6),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("mu"), "{e}");
+}

@@ -1,10 +1,11 @@
-//! `foadrc boundary`: every change of verdict along one parameter.
+//! `foadrc boundary`: every change of verdict along one parameter, or, with `--on ms=1.6`, every
+//! place where a robustness figure crosses its limit.
 
 use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use foadrc::format::number;
 use foadrc::output::contract;
 use foadrc::output::plot::round_significant;
-use foadrc::sweep::{self, Base, Boundary, Param};
+use foadrc::sweep::{self, Base, Boundary, Figure, FigureBoundary, Param};
 use foadrc::{Controller, Result};
 use serde_json::json;
 
@@ -26,6 +27,10 @@ pub struct Args {
     /// Initial samples of the interval (crossings closer than a sample step can be missed).
     #[arg(long, default_value_t = 400)]
     samples: usize,
+    /// A figure's limit instead of the stability boundary: FIGURE=LIMIT with FIGURE one of ms mt
+    /// phase_margin_deg gain_margin_db delay_margin noise_gain bandwidth (e.g. ms=1.6).
+    #[arg(long)]
+    on: Option<String>,
     #[command(flatten)]
     point: PointArgs,
     /// Output format: text or json.
@@ -38,6 +43,32 @@ pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let param: Param = a.vary.parse()?;
     let base = a.point.apply(Base::default())?;
+    if let Some(on) = &a.on {
+        let limit = Figure::parse_limit(on)?;
+        let b =
+            sweep::figure_boundary(a.controller, &base, param, (a.from, a.to), a.samples, limit)?;
+        if format == OutputFormat::Json {
+            let echo = contract::base_params(
+                a.controller,
+                &base,
+                &[
+                    ("vary", json!(param.name())),
+                    ("from", json!(a.from)),
+                    ("to", json!(a.to)),
+                    ("samples", json!(a.samples)),
+                    ("on", json!(on)),
+                ],
+            )?;
+            let payload = serde_json::to_value(&b)
+                .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+            return to_json(&contract::document(
+                echo,
+                &["omega_o", "delay_margin", "phase_margin_deg", "bandwidth"],
+                payload,
+            ));
+        }
+        return Ok(figure_text(&b));
+    }
     let b = sweep::boundary(a.controller, &base, param, a.from, a.to, a.samples)?;
     if format == OutputFormat::Json {
         let first = b.crossings.first();
@@ -98,5 +129,49 @@ fn text(b: &Boundary) -> String {
         ));
     }
     out.push_str(&format!("ends: {ends}\n"));
+    out
+}
+
+fn figure_text(b: &FigureBoundary) -> String {
+    let meets = |m: bool| if m { "meets" } else { "fails" };
+    let value = |v: Option<f64>| v.map_or("inf".to_string(), |v| format!("{v:.6}"));
+    let rule = format!("{} {} {}", b.figure.name(), b.sense, b.limit);
+    let ends = format!(
+        "{} at {} = {}, {} at {} = {}",
+        meets(b.meets_at_from),
+        b.parameter,
+        b.from,
+        meets(b.meets_at_to),
+        b.parameter,
+        b.to
+    );
+    if b.crossings.is_empty() {
+        return format!(
+            "meeting {rule} (stable and within the limit) does not change for {} in [{}, {}] ({} samples): {ends}\n",
+            b.parameter, b.from, b.to, b.samples
+        );
+    }
+    let mut out = String::new();
+    for c in &b.crossings {
+        let d = (((c.critical.abs() / (c.upper - c.lower).abs().max(f64::MIN_POSITIVE))
+            .log10()
+            .floor() as i32)
+            + 1)
+        .clamp(3, 15);
+        let at = |x: f64, extra: i32| number(round_significant(x, d + extra));
+        out.push_str(&format!(
+            "{} = {} in [{}, {}]: {} {rule} below ({} = {}), {} above ({})\n",
+            b.parameter,
+            at(c.critical, 0),
+            at(c.lower, 1),
+            at(c.upper, 1),
+            meets(c.meets_below),
+            b.figure.name(),
+            value(c.value_below),
+            meets(c.meets_above),
+            value(c.value_above),
+        ));
+    }
+    out.push_str(&format!("ends ({rule} and stable): {ends}\n"));
     out
 }

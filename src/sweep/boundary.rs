@@ -194,3 +194,243 @@ fn crossing(param: Param, q_max: u32, b: Bracket<Verdict>) -> Result<Crossing> {
     }
     Ok(c)
 }
+
+/// A robustness figure of [`crate::analysis::margins`] with a limit: where along a parameter the
+/// loop stops meeting it (the contour `Ms = 1.6` of a map, along one line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Figure {
+    /// Peak sensitivity, an upper limit.
+    Ms,
+    /// Peak complementary sensitivity, an upper limit.
+    Mt,
+    /// Phase margin (degrees, the crossover nearest to instability), a lower limit.
+    PhaseMarginDeg,
+    /// Gain margin (dB, nearest to instability; none: infinite), a lower limit.
+    GainMarginDb,
+    /// Delay margin (s; none for a stable loop: infinite), a lower limit.
+    DelayMargin,
+    /// `|U/Y|` as omega -> infinity, an upper limit.
+    NoiseGain,
+    /// Closed-loop bandwidth of `V -> Y` (rad/s), a lower limit.
+    Bandwidth,
+}
+
+impl Figure {
+    /// Every figure, by name.
+    pub const ALL: [Figure; 7] = [
+        Figure::Ms,
+        Figure::Mt,
+        Figure::PhaseMarginDeg,
+        Figure::GainMarginDb,
+        Figure::DelayMargin,
+        Figure::NoiseGain,
+        Figure::Bandwidth,
+    ];
+
+    /// Its name (as in the `margins` JSON).
+    pub fn name(self) -> &'static str {
+        match self {
+            Figure::Ms => "ms",
+            Figure::Mt => "mt",
+            Figure::PhaseMarginDeg => "phase_margin_deg",
+            Figure::GainMarginDb => "gain_margin_db",
+            Figure::DelayMargin => "delay_margin",
+            Figure::NoiseGain => "noise_gain",
+            Figure::Bandwidth => "bandwidth",
+        }
+    }
+
+    /// `true`: the limit is an upper one (`<=`).
+    pub fn is_upper_limit(self) -> bool {
+        matches!(self, Figure::Ms | Figure::Mt | Figure::NoiseGain)
+    }
+
+    /// The figure's value in `m` (`inf` for a margin that does not exist on a stable loop).
+    pub fn value(self, m: &crate::analysis::margins::Margins) -> f64 {
+        let inf = f64::INFINITY;
+        match self {
+            Figure::Ms => m.ms,
+            Figure::Mt => m.mt,
+            Figure::PhaseMarginDeg => m.phase_margin_deg.unwrap_or(inf),
+            Figure::GainMarginDb => m.gain_margin_db.unwrap_or(inf),
+            Figure::DelayMargin => m.delay_margin.unwrap_or(inf),
+            Figure::NoiseGain => m.noise_gain_hf,
+            Figure::Bandwidth => m.bandwidth.unwrap_or(0.0),
+        }
+    }
+
+    /// Parse `NAME=LIMIT` (e.g. `ms=1.6`, `phase_margin_deg=45`).
+    ///
+    /// ```
+    /// use foadrc::sweep::Figure;
+    /// assert_eq!(Figure::parse_limit("ms=1.6").unwrap(), (Figure::Ms, 1.6));
+    /// assert!(Figure::parse_limit("zeta=1").is_err());
+    /// ```
+    pub fn parse_limit(text: &str) -> Result<(Figure, f64)> {
+        let names: Vec<&str> = Figure::ALL.iter().map(|f| f.name()).collect();
+        let bad = || {
+            Error::invalid(
+                "on",
+                text,
+                "FIGURE=LIMIT, FIGURE one of ms mt phase_margin_deg gain_margin_db delay_margin noise_gain bandwidth",
+            )
+        };
+        let (name, limit) = text.split_once('=').ok_or_else(bad)?;
+        let k = names
+            .iter()
+            .position(|n| *n == name.trim())
+            .ok_or_else(bad)?;
+        let limit: f64 = limit.trim().parse().map_err(|_| bad())?;
+        if !limit.is_finite() {
+            return Err(bad());
+        }
+        Ok((Figure::ALL[k], limit))
+    }
+}
+
+/// Where a figure crosses its limit along one parameter, refined by bisection.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FigureCrossing {
+    /// Midpoint of the final bracket.
+    pub critical: f64,
+    /// Lower end of the bracket.
+    pub lower: f64,
+    /// Upper end of the bracket.
+    pub upper: f64,
+    /// The loop is stable and meets the limit at `lower`.
+    pub meets_below: bool,
+    /// The same at `upper`.
+    pub meets_above: bool,
+    /// The figure at `lower` (`null`: infinite).
+    pub value_below: Option<f64>,
+    /// The figure at `upper`.
+    pub value_above: Option<f64>,
+}
+
+/// Every place along a parameter where the loop starts or stops meeting a figure's limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FigureBoundary {
+    /// The parameter varied.
+    pub parameter: String,
+    /// The figure.
+    pub figure: Figure,
+    /// Its limit.
+    pub limit: f64,
+    /// `<=` or `>=`.
+    pub sense: &'static str,
+    /// Range searched.
+    pub from: f64,
+    /// See `from`.
+    pub to: f64,
+    /// Initial samples.
+    pub samples: usize,
+    /// Stable and within the limit at `from`.
+    pub meets_at_from: bool,
+    /// Stable and within the limit at `to`.
+    pub meets_at_to: bool,
+    /// The changes, in increasing order.
+    pub crossings: Vec<FigureCrossing>,
+}
+
+/// Where along `param` in `[from, to]` the loop changes between meeting the limit (stable and
+/// the figure within it) and not: sampled as [`boundary`] samples, each change bisected to
+/// [`BOUNDARY_RTOL`]. For a figure continuous in the parameter (Ms, phase margin away from a
+/// change of crossover count) the critical value is where the figure equals the limit.
+pub fn figure_boundary(
+    controller: Controller,
+    base: &Base,
+    param: Param,
+    (from, to): (f64, f64),
+    samples: usize,
+    (figure, limit): (Figure, f64),
+) -> Result<FigureBoundary> {
+    if !(from.is_finite() && to.is_finite() && from < to) {
+        return Err(Error::invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "finite bounds with from < to",
+        ));
+    }
+    if samples < 2 {
+        return Err(Error::invalid("samples", samples, "at least 2"));
+    }
+    if param == Param::Mu {
+        return Err(Error::invalid(
+            "vary",
+            "mu",
+            "a parameter other than mu with --on (the figures are functions of p/q)",
+        ));
+    }
+    let mut cache = SolverCache::default();
+    let base = &base.with_b_fixed();
+    let mut at = |x: f64| -> Result<(bool, f64)> {
+        let mut b = base.clone();
+        b.set(param, x);
+        let (order, params) = cache.resolve(&b)?;
+        let m = cache.margins(controller, order, &b, &params, None)?;
+        let v = figure.value(&m);
+        let within = if figure.is_upper_limit() {
+            v <= limit
+        } else {
+            v >= limit
+        };
+        Ok((m.verdict == Verdict::Stable && within, v))
+    };
+    let xs = Axis {
+        param,
+        spacing: if from > 0.0 && to / from > 10.0 {
+            Spacing::Log(from, to, samples)
+        } else {
+            Spacing::Lin(from, to, samples)
+        },
+    }
+    .values()?;
+    let mut meets = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        meets.push(at(x)?.0);
+    }
+    let mut crossings = Vec::new();
+    for k in 1..xs.len() {
+        if meets[k - 1] == meets[k] {
+            continue;
+        }
+        let start = Bracket {
+            lo: xs[k - 1],
+            hi: xs[k],
+            at_lo: meets[k - 1],
+            at_hi: meets[k],
+        };
+        let done = |lo: f64, hi: f64| Ok(hi - lo <= BOUNDARY_RTOL * lo.abs().max(hi.abs()));
+        let b = bisect(
+            start,
+            Midpoint::Arithmetic,
+            200,
+            done,
+            |x| Ok(at(x)?.0),
+            |a, b| a == b,
+        )?;
+        let finite = |v: f64| v.is_finite().then_some(v);
+        crossings.push(FigureCrossing {
+            critical: b.centre(),
+            lower: b.lo,
+            upper: b.hi,
+            meets_below: b.at_lo,
+            meets_above: b.at_hi,
+            value_below: finite(at(b.lo)?.1),
+            value_above: finite(at(b.hi)?.1),
+        });
+    }
+    Ok(FigureBoundary {
+        parameter: param.name().into(),
+        figure,
+        limit,
+        sense: if figure.is_upper_limit() { "<=" } else { ">=" },
+        from,
+        to,
+        samples,
+        meets_at_from: meets[0],
+        meets_at_to: meets[meets.len() - 1],
+        crossings,
+    })
+}

@@ -21,7 +21,10 @@ pub mod store;
 pub mod table;
 pub mod tune;
 
-pub use boundary::{boundaries, boundary, Boundary, Crossing, BOUNDARY_RTOL};
+pub use boundary::{
+    boundaries, boundary, figure_boundary, Boundary, Crossing, Figure, FigureBoundary,
+    FigureCrossing, BOUNDARY_RTOL,
+};
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
