@@ -359,3 +359,59 @@ fn figure_boundaries_are_where_the_figure_equals_its_limit() {
     .unwrap_err();
     assert!(e.to_string().contains("mu"), "{e}");
 }
+
+/// A sweep that computes `ms` and `delay_margin` draws their maps with the limit's contour, and
+/// the table's Ms agrees with `margins` on a row.
+#[test]
+fn sweeps_of_ms_and_delay_margin_draw_their_maps() {
+    let dir = std::env::temp_dir().join(format!("foadrc-figure-maps-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "controllers = [\"iadrc\"]\noutputs = [\"verdict\", \"margin\", \"ms\", \"delay_margin\"]\n\
+         [base]\na0 = -10\n[[axis]]\nparam = \"K\"\nlog = [10, 3000, 6]\n\
+         [[axis]]\nparam = \"omega_o\"\nlog = [50, 5000, 7]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let status = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for (file, needle) in [
+        ("map_ms_iadrc.svg", "Ms = 1.6"),
+        ("map_delay_margin_iadrc.svg", "delay margin = 0.000125 s"),
+    ] {
+        let svg = std::fs::read_to_string(out.join(file)).unwrap();
+        assert!(svg.contains(needle), "{file}");
+        assert!(out.join(file.replace(".svg", ".png")).exists());
+    }
+    let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let row: Vec<&str> = table.lines().nth(9).unwrap().split(',').collect();
+    let (k, w): (f64, f64) = (
+        row[col("K")].parse().unwrap(),
+        row[col("omega_o")].parse().unwrap(),
+    );
+    let p = Params::with_omega_o(-10.0, 1.0, 1.0, k, w);
+    let m = margins(
+        Controller::Iadrc,
+        Order::parse("0.8").unwrap(),
+        &p,
+        &Plant::paper(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(row[col("ms")].parse::<f64>().unwrap(), m.ms);
+    let _ = std::fs::remove_dir_all(&dir);
+}

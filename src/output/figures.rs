@@ -253,6 +253,9 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             &caption,
             &map,
         )?);
+        out.extend(figure_maps(
+            dir, table, &frame, *c, &block, &cells, &stable,
+        )?);
         overlay.push((c.name().to_uppercase(), stable));
     }
     let title = format!("Stability boundaries over {yname} and {xname}");
@@ -263,6 +266,91 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
         ..frame
     };
     out.push(write_map(dir, "map_boundaries", &title, &map)?);
+    Ok(out)
+}
+
+/// The limit of the Ms maps: its contour is drawn, cells are coloured by `limit - Ms`.
+pub const MAP_MS_LIMIT: f64 = 1.6;
+/// The reference of the delay-margin maps: one sample at the paper's 8 kHz (s); cells are
+/// coloured by `log10(delay margin / reference)`, its contour drawn.
+pub const MAP_DELAY_MARGIN_LIMIT: f64 = 1.25e-4;
+
+/// Maps of the robustness figures the sweep computed (`ms`, `delay_margin` among its outputs):
+/// stable cells coloured by the figure against its map limit, unstable ones grey, with the
+/// stability boundary and the limit's contour.
+fn figure_maps(
+    dir: &Path,
+    table: &SweepTable,
+    frame: &HeatMap,
+    c: Controller,
+    block: &std::ops::Range<usize>,
+    cells: &[usize],
+    stable: &[bool],
+) -> Result<Vec<FigureFiles>> {
+    let mut out = Vec::new();
+    let name = c.name().to_uppercase();
+    let over = format!("over {} and {}", frame.y_label, frame.x_label);
+    // (column, title, colour of a stable cell's value (None: infinite), colour label, contour).
+    type Colour = fn(Option<f64>) -> f64;
+    let figures: [(&str, &str, Colour, String, String); 2] = [
+        (
+            "ms",
+            "peak sensitivity Ms",
+            |v| MAP_MS_LIMIT - v.unwrap_or(f64::INFINITY),
+            format!("{MAP_MS_LIMIT} - Ms"),
+            format!("Ms = {MAP_MS_LIMIT}"),
+        ),
+        (
+            "delay_margin",
+            "delay margin",
+            |v| v.map_or(f64::INFINITY, |d| (d / MAP_DELAY_MARGIN_LIMIT).log10()),
+            "log10(DM / 0.125 ms)".to_string(),
+            format!("delay margin = {MAP_DELAY_MARGIN_LIMIT} s"),
+        ),
+    ];
+    for (column, what, colour, z_label, contour) in figures {
+        let Ok(values) = table.floats(column) else {
+            continue;
+        };
+        let raw: Vec<Option<f64>> = cells
+            .iter()
+            .zip(stable)
+            .map(|(i, &s)| s.then(|| colour(values[block.start + i])))
+            .collect();
+        let scale = raw
+            .iter()
+            .flatten()
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        // An infinite delay margin (|L| < 1 everywhere) is drawn in full colour.
+        let z: Vec<Option<f64>> = raw
+            .iter()
+            .map(|v| v.map(|v| v.clamp(-scale, scale)))
+            .collect();
+        let meets: Vec<bool> = raw.iter().map(|v| v.is_some_and(|v| v >= 0.0)).collect();
+        let title = format!("{name}: {what} {over}");
+        let map = HeatMap {
+            title: title.clone(),
+            z,
+            scale,
+            z_label: z_label.clone(),
+            boundaries: vec![
+                ("stability boundary".into(), stable.to_vec()),
+                (contour.clone(), meets),
+            ],
+            width: 1000,
+            ..frame.clone()
+        };
+        let caption = format!(
+            "{title} (colour: {z_label}, blue meets the map limit, red does not, grey: not stable; lines: stability boundary, {contour})"
+        );
+        out.push(write_map(
+            dir,
+            &format!("map_{column}_{}", c.name()),
+            &caption,
+            &map,
+        )?);
+    }
     Ok(out)
 }
 
