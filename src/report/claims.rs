@@ -88,6 +88,7 @@ pub(super) fn claims(r: &Report) -> Vec<Claim> {
     all.extend(fig11(r, FracMethod::Gl));
     all.extend(fig11(r, PAPER_CFE));
     all.extend(loop_gain(r));
+    all.extend(robustness_figures(r));
     all.into_iter()
         .enumerate()
         .map(|(i, f)| Claim {
@@ -452,6 +453,70 @@ fn loop_gain(r: &Report) -> Vec<Finding> {
                 ClaimStatus::NotDecidable
             },
             format!("{evidence}; rule: smaller spread under both readings"),
+        ),
+    ]
+}
+
+/// The same two claims read a third way: by the worst Ms, phase margin and delay margin over the
+/// paper's parameters and both loop-gain readings (Section 5.1).
+fn robustness_figures(r: &Report) -> Vec<Finding> {
+    let [io, fo, ifo] = Controller::ALL.map(|c| super::robustness::worst(&r.robustness, c));
+    let show = |(ms, pm, dm): (f64, f64, f64)| {
+        format!(
+            "Ms {ms:.3}, phase margin {pm:.1} deg, delay margin {:.3} ms",
+            dm * 1e3
+        )
+    };
+    // Per figure: is `a` more robust than `b` (smaller Ms, larger margins)?
+    let better = |a: (f64, f64, f64), b: (f64, f64, f64)| [a.0 < b.0, a.1 > b.1, a.2 > b.2];
+    let evidence = format!(
+        "worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
+        set_text(&PLANT_GAINS),
+        set_text(&CONTROLLER_GAINS),
+        show(io),
+        show(fo),
+        show(ifo)
+    );
+    // The IADRC is the least robust on a figure when both others beat it there.
+    let iadrc_worst: Vec<bool> = (0..3)
+        .map(|k| better(fo, io)[k] && better(ifo, io)[k])
+        .collect();
+    let iadrc_best: Vec<bool> = (0..3)
+        .map(|k| better(io, fo)[k] && better(io, ifo)[k])
+        .collect();
+    let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
+    let ifo_over_io = better(ifo, io);
+    vec![
+        finding(
+            "Sec. V, Fig. 12-14; Sec. VI (by robustness figures)",
+            "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
+            if count(&iadrc_worst) == 3 {
+                ClaimStatus::Confirmed
+            } else if count(&iadrc_best) >= 2 {
+                ClaimStatus::Contradicted
+            } else {
+                ClaimStatus::NotDecidable
+            },
+            format!("{evidence}; rule: confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
+        ),
+        finding(
+            "Abstract, Sec. I, Sec. VI (by robustness figures)",
+            "the IFADRC is more robust than the IADRC",
+            match count(&ifo_over_io) {
+                3 => ClaimStatus::Confirmed,
+                0 => ClaimStatus::Contradicted,
+                _ => ClaimStatus::NotDecidable,
+            },
+            format!(
+                "{evidence}; the IFADRC is ahead on {} of the three ({}); rule: confirmed if ahead on all three, contradicted if on none",
+                count(&ifo_over_io),
+                ["Ms", "phase margin", "delay margin"]
+                    .iter()
+                    .zip(ifo_over_io)
+                    .map(|(n, b)| format!("{n}: {}", if b { "ahead" } else { "behind" }))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
         ),
     ]
 }

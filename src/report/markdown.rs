@@ -3,6 +3,7 @@
 use super::verification::{
     COUNT_A0S, COUNT_KS, COUNT_MUS, COUNT_OMEGA_OS, SAMPLED_HORIZON, SAMPLED_RANGE,
 };
+use super::ROBUSTNESS_FS;
 use super::{ClaimStatus, Report};
 use crate::analysis::simulate::SimConfig;
 use crate::format::number;
@@ -11,7 +12,7 @@ use crate::model::PAPER;
 use crate::output::figures::FigureFiles;
 use crate::output::plot::round_significant;
 use crate::paper::audit::{audit_frequencies, AGREE_TOL, AUDIT_SETS};
-use crate::paper::cases::FIGURE_BAND;
+use crate::paper::cases::{GainReading, FIGURE_BAND};
 use crate::paper::figures::NYQUIST_8KHZ;
 use crate::paper::verification::{
     BEHAVIOUR_FS, BEHAVIOUR_HORIZON, CONVERGENCE_COMPARE_RATE, CONVERGENCE_HORIZON,
@@ -306,6 +307,37 @@ fn time_domain(o: &mut String, r: &Report) {
         );
     }
     o.push('\n');
+    robustness(o, r);
+}
+
+/// Section 5.1: the robustness figures of the loops of Fig. 11-14.
+fn robustness(o: &mut String, r: &Report) {
+    let _ = write!(o, "### 5.1 Robustness figures of these loops\n\nThe continuous loop broken at the plant input, `L = G H` with `u = -H y + ...` (`foadrc margins`): phase margin `180 + arg L` and gain margin `-20 log10 |L|` at the crossing nearest to instability (python-control's convention; none: no such crossing, the margin is infinite), the delay margin (the smallest input delay that destabilises), peak sensitivities `Ms`, `Mt`, the closed-loop bandwidth of `V -> Y` and the feedback's noise gain `|U/Y|` as omega -> infinity and at the {} kHz Nyquist frequency. The loop-gain variations are those of Fig. 12-14 (`omega_o = {}`).\n\n| controller | case | verdict | Ms | Mt | phase margin (deg) | gain margin (dB) | delay margin (ms) | bandwidth (rad/s) | noise gain inf | noise gain at Nyquist |\n|---|---|---|---|---|---|---|---|---|---|---|\n", ROBUSTNESS_FS / 1000.0, crate::model::PAPER.omega_o);
+    for row in &r.robustness {
+        let case = match row.reading {
+            None => "paper".to_string(),
+            Some(GainReading::PlantGain) => format!("b0 = {} (b = 1)", row.b0),
+            Some(GainReading::ControllerGain) => format!("K = {}", row.k),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {case} | {} | {:.4} | {:.4} | {} | {} | {} | {} | {:.4} | {:.4} |",
+            row.controller.name().to_uppercase(),
+            row.verdict,
+            row.ms,
+            row.mt,
+            row.phase_margin_deg
+                .map_or("none".into(), |x| format!("{x:.2}")),
+            row.gain_margin_db
+                .map_or("none".into(), |x| format!("{x:.2}")),
+            row.delay_margin
+                .map_or("none".into(), |x| format!("{:.4}", x * 1e3)),
+            opt(row.bandwidth, |x| format!("{x:.2}")),
+            row.noise_gain_hf,
+            row.noise_gain_nyquist
+        );
+    }
+    o.push_str("\nThe paper's robustness claims read by these figures are in the summary (the last two claims): a loop is *more robust* on a figure when its worst value over the rows is better (smaller Ms, larger phase and delay margins).\n\n");
 }
 
 /// Section 6: the stability maps and the critical boundaries.

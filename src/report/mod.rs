@@ -32,12 +32,14 @@ mod derivation;
 mod frequency;
 mod maps;
 mod markdown;
+mod robustness;
 mod verification;
 
 pub use claims::{Claim, ClaimStatus, INTEGRATOR_DB, INTEGRATOR_DEG};
 pub use derivation::{PolyRow, RootSummary};
 pub use frequency::{BodeDeviation, FamilySpread, MsePoint, CONTROLLER_OMEGAS};
 pub use maps::{BoundaryLine, MapCounts, MapSummary};
+pub use robustness::{RobustnessRow, ROBUSTNESS_FS};
 pub use verification::{CountCheck, ObserverGrid, PlantCheck};
 
 /// What to run and where to write it.
@@ -129,6 +131,9 @@ pub struct Report {
     pub controller_gains: Vec<(Controller, Vec<f64>)>,
     /// Where the sampled loops (paper parameters) stop working as omega_o grows, at 8 and 16 kHz.
     pub sampled_limits: Vec<SampledLimit>,
+    /// Robustness figures of the three loops at the paper's parameters and the loop-gain
+    /// variations (Section 5.1).
+    pub robustness: Vec<RobustnessRow>,
     /// Sweep maps.
     pub maps: Vec<MapSummary>,
     /// Critical boundaries.
@@ -250,6 +255,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
 
     progress.next();
     let boundaries = maps::boundary_lines(opts.boundary_samples)?;
+    let robustness = robustness::rows()?;
 
     progress.next();
     let mut report = Report {
@@ -273,6 +279,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         count_check,
         controller_gains: frequency.controller_gains,
         sampled_limits,
+        robustness,
         maps,
         boundaries,
         figures,
