@@ -467,8 +467,6 @@ fn robustness_figures(r: &Report) -> Vec<Finding> {
             dm * 1e3
         )
     };
-    // Per figure: is `a` more robust than `b` (smaller Ms, larger margins)?
-    let better = |a: (f64, f64, f64), b: (f64, f64, f64)| [a.0 < b.0, a.1 > b.1, a.2 > b.2];
     let evidence = format!(
         "worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
         set_text(&PLANT_GAINS),
@@ -477,36 +475,19 @@ fn robustness_figures(r: &Report) -> Vec<Finding> {
         show(fo),
         show(ifo)
     );
-    // The IADRC is the least robust on a figure when both others beat it there.
-    let iadrc_worst: Vec<bool> = (0..3)
-        .map(|k| better(fo, io)[k] && better(ifo, io)[k])
-        .collect();
-    let iadrc_best: Vec<bool> = (0..3)
-        .map(|k| better(io, fo)[k] && better(io, ifo)[k])
-        .collect();
+    let (c21, c22, ifo_over_io) = robustness_rules(io, fo, ifo);
     let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
-    let ifo_over_io = better(ifo, io);
     vec![
         finding(
             "Sec. V, Fig. 12-14; Sec. VI (by robustness figures)",
             "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
-            if count(&iadrc_worst) == 3 {
-                ClaimStatus::Confirmed
-            } else if count(&iadrc_best) >= 2 {
-                ClaimStatus::Contradicted
-            } else {
-                ClaimStatus::NotDecidable
-            },
+            c21,
             format!("{evidence}; rule: confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
         ),
         finding(
             "Abstract, Sec. I, Sec. VI (by robustness figures)",
             "the IFADRC is more robust than the IADRC",
-            match count(&ifo_over_io) {
-                3 => ClaimStatus::Confirmed,
-                0 => ClaimStatus::Contradicted,
-                _ => ClaimStatus::NotDecidable,
-            },
+            c22,
             format!(
                 "{evidence}; the IFADRC is ahead on {} of the three ({}); rule: confirmed if ahead on all three, contradicted if on none",
                 count(&ifo_over_io),
@@ -519,6 +500,41 @@ fn robustness_figures(r: &Report) -> Vec<Finding> {
             ),
         ),
     ]
+}
+
+/// Worst `(Ms, phase margin, delay margin)` of one loop.
+type Worst = (f64, f64, f64);
+
+/// Per figure: is `a` more robust than `b` (smaller Ms, larger margins)?
+fn more_robust(a: Worst, b: Worst) -> [bool; 3] {
+    [a.0 < b.0, a.1 > b.1, a.2 > b.2]
+}
+
+/// The rules of C21 and C22 on the worst figures of the three loops; also the IFADRC's lead
+/// over the IADRC per figure.
+fn robustness_rules(io: Worst, fo: Worst, ifo: Worst) -> (ClaimStatus, ClaimStatus, [bool; 3]) {
+    let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
+    // The IADRC is the least robust on a figure when both others beat it there.
+    let iadrc_worst: Vec<bool> = (0..3)
+        .map(|k| more_robust(fo, io)[k] && more_robust(ifo, io)[k])
+        .collect();
+    let iadrc_best: Vec<bool> = (0..3)
+        .map(|k| more_robust(io, fo)[k] && more_robust(io, ifo)[k])
+        .collect();
+    let c21 = if count(&iadrc_worst) == 3 {
+        ClaimStatus::Confirmed
+    } else if count(&iadrc_best) >= 2 {
+        ClaimStatus::Contradicted
+    } else {
+        ClaimStatus::NotDecidable
+    };
+    let ifo_over_io = more_robust(ifo, io);
+    let c22 = match count(&ifo_over_io) {
+        3 => ClaimStatus::Confirmed,
+        0 => ClaimStatus::Contradicted,
+        _ => ClaimStatus::NotDecidable,
+    };
+    (c21, c22, ifo_over_io)
 }
 
 #[cfg(test)]
@@ -536,6 +552,25 @@ mod tests {
             corrected: None,
             note: String::new(),
         }
+    }
+
+    #[test]
+    fn robustness_rules_need_every_figure() {
+        use ClaimStatus::*;
+        let weak = (1.5, 50.0, 1e-4);
+        let strong = (1.1, 80.0, 1e-3);
+        // The IADRC worst on all three: C21 confirmed; the IFADRC ahead on all three: C22 too.
+        assert_eq!(robustness_rules(weak, strong, strong).0, Confirmed);
+        assert_eq!(robustness_rules(weak, strong, strong).1, Confirmed);
+        // The IADRC best on two of three: C21 contradicted; the IFADRC behind on all: C22 too.
+        let (c21, c22, lead) = robustness_rules(strong, weak, weak);
+        assert_eq!((c21, c22, lead), (Contradicted, Contradicted, [false; 3]));
+        // Split figures (the report's case): neither.
+        let ifo = (1.0, 115.0, 2.5e-4);
+        let io = (1.45, 50.0, 6.3e-4);
+        let (c21, c22, lead) = robustness_rules(io, (1.1, 77.0, 5.8e-4), ifo);
+        assert_eq!((c21, c22), (NotDecidable, NotDecidable));
+        assert_eq!(lead, [true, true, false]);
     }
 
     #[test]
