@@ -440,12 +440,36 @@ fn sweep_boundary_tune_merge_from_the_command_line() {
     run(&["--out", &d("whole")]);
     run(&["--out", &d("s0"), "--shard", "0/2"]);
     run(&["--out", &d("s1"), "--shard", "1/2"]);
-    let m = foadrc(&["merge", &d("s0"), &d("s1"), "--out", &d("merged")]);
+    let m = foadrc(&[
+        "merge",
+        &d("s0"),
+        &d("s1"),
+        "--out",
+        &d("merged"),
+        "--table",
+        "csv",
+    ]);
     assert!(m.status.success());
+    // The merged dataset is the unsharded one, part for part; the CSV asked for is its table.
+    let names: Vec<String> = std::fs::read_dir(base.join("whole/chunks"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 14, "{names:?}"); // 3 x 9 x 8 rows in chunks of 16
+    for n in &names {
+        assert_eq!(
+            std::fs::read(base.join("merged/chunks").join(n)).unwrap(),
+            std::fs::read(base.join("whole/chunks").join(n)).unwrap()
+        );
+    }
+    let table = foadrc::sweep::read_table(&base.join("whole")).unwrap();
     assert_eq!(
-        std::fs::read(base.join("merged/sweep.csv")).unwrap(),
-        std::fs::read(base.join("whole/sweep.csv")).unwrap()
+        std::fs::read_to_string(base.join("merged/sweep.csv")).unwrap(),
+        table.to_csv()
     );
+    // --table without --out is an error naming it.
+    let e = foadrc(&["sweep", "--axis", "K=1,2", "--table", "csv", "--quiet"]);
+    assert!(String::from_utf8_lossy(&e.stderr).contains("table"));
     for f in [
         "map_iadrc.png",
         "map_fadrc.svg",
@@ -775,8 +799,7 @@ fn a_sweep_directory_of_another_run_is_refused_unless_resumed_or_forced() {
         String::from_utf8_lossy(&other.stderr)
     );
     assert!(!dir.join("map_ifadrc.png").exists(), "a stale map stayed");
-    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 9);
+    assert_eq!(foadrc::sweep::read_table(&dir).unwrap().rows(), 9);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

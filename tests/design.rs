@@ -395,7 +395,7 @@ fn sweeps_of_ms_and_delay_margin_draw_their_maps() {
         assert!(svg.contains(needle), "{file}");
         assert!(out.join(file.replace(".svg", ".png")).exists());
     }
-    let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let table = foadrc::sweep::read_table(&out).unwrap().to_csv();
     let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let row: Vec<&str> = table.lines().nth(9).unwrap().split(',').collect();

@@ -293,8 +293,9 @@ fn numbers_in_the_report_are_the_librarys() {
         .unwrap()
         .csv
         .unwrap();
-    let written = std::fs::read_to_string(dir.join("sweeps/gain_map/sweep.csv")).unwrap();
-    assert_eq!(written, fresh);
+    // The report keeps the sweep as one compacted Parquet file: the same rows.
+    let written = sweep::read_table(&dir.join("sweeps/gain_map")).unwrap();
+    assert_eq!(written.to_csv(), fresh);
     let map = report.maps.iter().find(|m| m.name == "gain_map").unwrap();
     let mut counts: BTreeMap<String, u64> = BTreeMap::new();
     let header: Vec<&str> = fresh.lines().next().unwrap().split(',').collect();

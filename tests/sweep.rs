@@ -3,8 +3,8 @@
 
 use foadrc::analysis::stability::{analyze, Verdict};
 use foadrc::sweep::{
-    boundaries, merge, run, tune, Axis, Base, Param, RunOptions, Shard, SweepSpec, UncertaintyBox,
-    BOUNDARY_RTOL,
+    boundaries, merge, read_table, run, tune, Axis, Base, Param, RunOptions, Shard, SweepSpec,
+    TableFormats, UncertaintyBox, BOUNDARY_RTOL,
 };
 use foadrc::{Controller, Order, Params};
 use serde_json::Value;
@@ -117,18 +117,31 @@ fn sequential_and_parallel_tables_are_identical() {
     .csv
     .unwrap();
     assert_eq!(seq, par);
-    // And written through the chunk files: the same bytes again.
+    // And written through the Parquet parts: every row read back (parquet crate) equals the
+    // in-memory table, and the CSV asked for beside it has the same bytes again.
     let dir = tmp("seqpar");
     let disk = run(
         &spec,
         &RunOptions {
             out_dir: Some(dir.clone()),
+            tables: TableFormats {
+                csv: true,
+                json: true,
+            },
             ..RunOptions::default()
         },
     )
     .unwrap();
+    let memory = foadrc::sweep::SweepTable::parse(&seq).unwrap();
+    let back = read_table(&dir).unwrap();
+    assert_eq!(back, memory);
+    assert_eq!(back.to_csv(), seq);
     assert_eq!(std::fs::read_to_string(dir.join("sweep.csv")).unwrap(), seq);
     assert_eq!(disk.csv.unwrap(), seq);
+    // Typed columns in the files: f64, i64, boolean, dictionary strings.
+    let part = foadrc::sweep::dataset::read_part(&dir.join("chunks/part-000000.parquet")).unwrap();
+    assert!(matches!(part.columns[0], foadrc::sweep::Column::Int(_)));
+    assert_eq!(part.rows(), spec.chunk_size);
     let json: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(
@@ -168,19 +181,29 @@ fn sharded_and_merged_equals_unsharded_byte_for_byte() {
         assert!(!s.complete, "a single shard is not the whole table");
     }
     // Missing a shard: a clear error.
-    let e = merge(&dirs[..2], &tmp("partial")).unwrap_err();
+    let e = merge(&dirs[..2], &tmp("partial"), false, TableFormats::default()).unwrap_err();
     assert!(e.to_string().contains("chunk"), "{e}");
     let merged = tmp("merged");
-    merge(&dirs, &merged).unwrap();
+    merge(&dirs, &merged, false, TableFormats::default()).unwrap();
+    // The merged dataset is the unsharded one, part for part, byte for byte.
+    for c in 0..spec.chunk_count() {
+        let name = format!("chunks/part-{c:06}.parquet");
+        assert_eq!(
+            std::fs::read(merged.join(&name)).unwrap(),
+            std::fs::read(whole.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
     assert_eq!(
-        std::fs::read(merged.join("sweep.csv")).unwrap(),
-        std::fs::read(whole.join("sweep.csv")).unwrap()
+        std::fs::read(merged.join("spec.json")).unwrap(),
+        std::fs::read(whole.join("spec.json")).unwrap()
     );
-    assert_eq!(
-        std::fs::read(merged.join("sweep.json")).unwrap(),
-        std::fs::read(whole.join("sweep.json")).unwrap()
-    );
-    for d in dirs.iter().chain([&whole, &merged]) {
+    // Compacted: one file with the same rows.
+    let compacted = tmp("compacted");
+    merge(&dirs, &compacted, true, TableFormats::default()).unwrap();
+    assert!(compacted.join("sweep.parquet").exists());
+    assert_eq!(read_table(&compacted).unwrap(), read_table(&whole).unwrap());
+    for d in dirs.iter().chain([&whole, &merged, &compacted]) {
         std::fs::remove_dir_all(d).unwrap();
     }
 }
@@ -200,7 +223,7 @@ fn resume_after_interruption_equals_an_uninterrupted_run() {
     )
     .unwrap();
     assert_eq!(first.computed_chunks, 5);
-    assert!(!first.complete && !dir.join("sweep.csv").exists());
+    assert!(!first.complete && read_table(&dir).is_err());
     let chunks = spec.chunk_count();
     let second = run(
         &spec,
@@ -215,10 +238,7 @@ fn resume_after_interruption_equals_an_uninterrupted_run() {
         (second.reused_chunks, second.computed_chunks),
         (5, chunks - 5)
     );
-    assert_eq!(
-        std::fs::read_to_string(dir.join("sweep.csv")).unwrap(),
-        full
-    );
+    assert_eq!(read_table(&dir).unwrap().to_csv(), full);
     // A different spec in the same directory is refused on resume.
     let mut other = spec.clone();
     other.base.k = 10.0;

@@ -2,7 +2,7 @@
 
 use super::args::{parse_controller, OutputFormat, PointArgs, JSON_CSV};
 use foadrc::output::sweep_dir;
-use foadrc::sweep::{Axis, Base, RunOptions, Shard, SweepSpec};
+use foadrc::sweep::{Axis, Base, RunOptions, Shard, SweepSpec, TableFormats};
 use foadrc::{Controller, Error, Result};
 use std::path::PathBuf;
 
@@ -19,9 +19,13 @@ pub struct Args {
     axis: Vec<String>,
     #[command(flatten)]
     point: PointArgs,
-    /// Output directory (chunks, spec.json, sweep.csv, sweep.json, maps). Without it the table goes to stdout.
+    /// Output directory: spec.json, the Parquet dataset chunks/part-NNNNNN.parquet (one part per
+    /// chunk), the maps. Without it the table goes to stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Also write the table as sweep.csv and/or sweep.json beside the dataset (csv, json, csv,json).
+    #[arg(long, value_delimiter = ',')]
+    table: Vec<String>,
     /// Table format on stdout: csv, or json ({"params": the spec, "units", "rows": [row objects]}).
     #[arg(long, value_enum, default_value_t = OutputFormat::Csv)]
     format: OutputFormat,
@@ -54,6 +58,12 @@ pub struct MergeArgs {
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
+    /// One sweep.parquet instead of the parts.
+    #[arg(long)]
+    compact: bool,
+    /// Also write the table as sweep.csv and/or sweep.json (csv, json, csv,json).
+    #[arg(long, value_delimiter = ',')]
+    table: Vec<String>,
 }
 
 /// Run `sweep`.
@@ -85,7 +95,15 @@ pub fn run(a: Args) -> Result<String> {
         threads: a.threads,
         progress: !a.quiet,
         max_chunks: None,
+        tables: TableFormats::parse(&a.table)?,
     };
+    if a.out.is_none() && !a.table.is_empty() {
+        return Err(Error::invalid(
+            "table",
+            a.table.join(","),
+            "an --out DIR to write the table into (without it the table goes to stdout: --format)",
+        ));
+    }
     let (summary, _maps) = sweep_dir::run(&spec, &opts)?;
     for note in &summary.notes {
         eprintln!("note: {note}");
@@ -95,14 +113,14 @@ pub fn run(a: Args) -> Result<String> {
             (OutputFormat::Json, Some(table)) => Ok(table.to_json(&spec)),
             _ => Ok(csv),
         },
-        (Some(dir), csv) => Ok(format!(
+        (Some(dir), _) => Ok(format!(
             "{} rows in {} chunks: {} computed now, {} kept from before; {}\n",
             summary.total_rows,
             summary.chunks,
             summary.computed_chunks,
             summary.reused_chunks,
-            if csv.is_some() {
-                format!("table {}", dir.join("sweep.csv").display())
+            if summary.complete {
+                format!("dataset {}", dir.join("chunks").display())
             } else {
                 "incomplete (other shards pending: foadrc merge)".into()
             }
@@ -113,7 +131,7 @@ pub fn run(a: Args) -> Result<String> {
 
 /// Run `merge`.
 pub fn run_merge(a: MergeArgs) -> Result<String> {
-    let summary = sweep_dir::merge(&a.dirs, &a.out)?;
+    let summary = sweep_dir::merge(&a.dirs, &a.out, a.compact, TableFormats::parse(&a.table)?)?;
     for note in &summary.notes {
         eprintln!("note: {note}");
     }
@@ -121,6 +139,11 @@ pub fn run_merge(a: MergeArgs) -> Result<String> {
         "{} rows from {} chunks -> {}\n",
         summary.total_rows,
         summary.chunks,
-        a.out.join("sweep.csv").display()
+        if a.compact {
+            a.out.join("sweep.parquet")
+        } else {
+            a.out.join("chunks")
+        }
+        .display()
     ))
 }

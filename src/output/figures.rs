@@ -357,7 +357,7 @@ fn figure_maps(
 /// A map's pictures; its data is the sweep table.
 fn write_map(dir: &Path, id: &str, caption: &str, map: &HeatMap) -> Result<FigureFiles> {
     let files = FigureFiles {
-        csv: "sweep.csv".into(),
+        csv: "chunks".into(),
         ..FigureFiles::named(id, caption)
     };
     write_pictures(dir, &files, map)?;

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::output::figures::{sweep_maps, FigureFiles, MAX_MAP_CELLS};
-use crate::sweep::{self, RunOptions, RunSummary, SweepSpec};
+use crate::sweep::{self, RunOptions, RunSummary, SweepSpec, TableFormats};
 use std::path::{Path, PathBuf};
 
 /// [`sweep::run`], then the maps when the table in `opts.out_dir` is complete (returned with
@@ -29,15 +29,20 @@ fn map_limit_note(spec: &SweepSpec) -> Option<String> {
         .collect();
     n.iter().any(|&k| k > MAX_MAP_CELLS).then(|| {
         format!(
-            "the maps show at most {MAX_MAP_CELLS} cells per axis (every k-th of {} x {} points); sweep.csv has them all",
+            "the maps show at most {MAX_MAP_CELLS} cells per axis (every k-th of {} x {} points); the dataset has them all",
             n[0], n[1]
         )
     })
 }
 
 /// [`sweep::merge`], then the maps of the merged table.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
-    let mut summary = sweep::merge(dirs, out)?;
+pub fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    compact: bool,
+    tables: TableFormats,
+) -> Result<RunSummary> {
+    let mut summary = sweep::merge(dirs, out, compact, tables)?;
     let spec = sweep::read_spec(out)?;
     // Maps of an earlier table in `out` must not stay beside this one.
     if let Ok(entries) = std::fs::read_dir(out) {

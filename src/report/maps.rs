@@ -27,7 +27,7 @@ pub struct MapSummary {
     pub per_controller: Vec<MapCounts>,
     /// Figures (paths relative to the report directory).
     pub figures: Vec<FigureFiles>,
-    /// The table (relative path).
+    /// The table, a Parquet file (relative path).
     pub csv: String,
 }
 
@@ -172,16 +172,8 @@ pub(super) fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<V
         let table = summary
             .table
             .ok_or_else(|| Error::Numerical(format!("sweep {name} did not complete")))?;
-        // The chunks are the checkpoint of the run and the JSON repeats the CSV: the complete
-        // table replaces both.
-        let chunks = sweep_dir.join("chunks");
-        if chunks.exists() {
-            std::fs::remove_dir_all(&chunks).map_err(|e| Error::io(&chunks, e))?;
-        }
-        let json = sweep_dir.join("sweep.json");
-        if json.exists() {
-            std::fs::remove_file(&json).map_err(|e| Error::io(&json, e))?;
-        }
+        // The parts are the checkpoint of the run: one compacted file replaces them.
+        crate::sweep::compact(&sweep_dir)?;
         out.push(MapSummary {
             description: spec_description(&text),
             axes: spec
@@ -196,10 +188,11 @@ pub(super) fn run_maps(opts: &ReportOptions, specs: Vec<LoadedSpec>) -> Result<V
                 .into_iter()
                 .map(|f| FigureFiles {
                     id: format!("{name}/{}", f.id),
+                    csv: format!("sweeps/{name}/sweep.parquet"),
                     ..f
                 })
                 .collect(),
-            csv: format!("sweeps/{name}/sweep.csv"),
+            csv: format!("sweeps/{name}/sweep.parquet"),
             name,
         });
     }

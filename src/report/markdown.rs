@@ -349,7 +349,7 @@ fn maps(o: &mut String, r: &Report) {
     for m in &r.maps {
         let _ = writeln!(
             o,
-            "### {}\n\n{}\n\nAxes: {}; {} rows in [{}]({}).\n",
+            "### {}\n\n{}\n\nAxes: {}; {} rows in the Parquet file [{}]({}) (pandas, polars, DuckDB read it directly).\n",
             m.name, m.description, m.axes, m.rows, m.csv, m.csv
         );
         o.push_str("| controller | stable | unstable | marginal | margin range (rad) |\n|---|---|---|---|---|\n");

@@ -1,15 +1,17 @@
 //! The sweep engine: rows computed in parallel chunks (rayon), each row a certified verdict
-//! from a cached [`VerdictSolver`]; finished chunks go to the store at once.
+//! from a cached [`VerdictSolver`]; finished chunks go to the store at once, as parts of the
+//! Parquet dataset.
 
 use super::point::{Base, Param};
 use super::spec::{SweepSpec, MARGIN_OUTPUTS};
-use super::store::{assemble, chunk_ok, chunk_path, chunk_rows, prepare_dir, write_json_table};
+use super::store::{
+    assemble, chunk_ok, chunk_rows, prepare_dir, write_chunk, write_tables, TableFormats,
+};
 use super::table::SweepTable;
 use crate::analysis::margins::{MarginSolver, Margins};
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::format::push_number;
-use crate::io::write_atomic;
 use crate::math::order::Order;
 use crate::model::{CharPoly, Controller, Params};
 use rayon::prelude::*;
@@ -335,6 +337,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Stop after this many chunks have been computed (for tests of interruption).
     pub max_chunks: Option<u64>,
+    /// Tables written beside the dataset when the sweep is complete (`--table csv|json`).
+    pub tables: TableFormats,
 }
 
 impl RunOptions {
@@ -382,6 +386,7 @@ impl Default for RunOptions {
             threads: 0,
             progress: false,
             max_chunks: None,
+            tables: TableFormats::default(),
         }
     }
 }
@@ -399,7 +404,8 @@ pub struct RunSummary {
     pub reused_chunks: u64,
     /// Whether the final table is complete (all chunks present).
     pub complete: bool,
-    /// The final table as CSV (header + rows) when complete.
+    /// The final table as CSV (header + rows) when complete and asked for: always without an
+    /// output directory, with one when `sweep.csv` was written (`--table csv`).
     #[serde(skip)]
     pub csv: Option<String>,
     /// The same table, parsed once (maps, counts and JSON read it).
@@ -459,7 +465,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
                     .collect();
                 let mut text = blocks.concat();
                 if let Some(dir) = &opts.out_dir {
-                    write_atomic(&chunk_path(dir, chunk), &text)?;
+                    write_chunk(dir, spec, chunk, &text)?;
                     text.clear();
                 }
                 bar.inc(1);
@@ -481,12 +487,9 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
     };
     if let Some(dir) = &opts.out_dir {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
-            let csv = assemble(dir, spec)?;
-            write_atomic(&dir.join("sweep.csv"), &csv)?;
-            let table = SweepTable::parse(&csv)?;
-            write_json_table(dir, spec, &table, &mut summary.notes)?;
+            let table = assemble(dir, spec)?;
+            summary.csv = write_tables(dir, spec, &table, opts.tables, &mut summary.notes)?;
             summary.complete = true;
-            summary.csv = Some(csv);
             summary.table = Some(table);
         }
     } else if computed == chunks {

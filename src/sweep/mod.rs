@@ -3,9 +3,10 @@
 //! A sweep is the Cartesian product of its axes (first axis slowest) for each controller
 //! (controller slowest of all); row `i` of the table is always the same point, whatever the
 //! number of threads or shards. Rows are computed in chunks; with an output directory each
-//! finished chunk is written at once (`chunks/chunk-NNNNNN.csv`, atomically renamed), so an
-//! interrupted sweep keeps its rows and `resume` completes it without recomputing them. The final
-//! table is the concatenation of the chunks in order: sharded runs merged give the same bytes.
+//! finished chunk is written at once as a part of a Parquet dataset
+//! (`chunks/part-NNNNNN.parquet`, atomically renamed; [`dataset`]), so an interrupted sweep keeps
+//! its rows and `resume` completes it without recomputing them. The table is the concatenation of
+//! the parts in order: sharded runs merged give the same bytes.
 //!
 //! Rooms: [`point`] (parameters and base values), [`spec`] (axes, TOML specs), [`engine`]
 //! (parallel chunked runs), [`store`] (the output directory, merge), [`table`] (the table as
@@ -13,6 +14,7 @@
 //! [`design`](mod@design) (gain selection for performance under robustness limits).
 
 pub mod boundary;
+pub mod dataset;
 pub mod design;
 pub mod engine;
 pub mod point;
@@ -29,6 +31,6 @@ pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
 pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};
-pub use store::{merge, read_spec, MAX_JSON_ROWS};
+pub use store::{compact, merge, read_spec, read_table, TableFormats, MAX_JSON_ROWS};
 pub use table::{csv_to_json, Column, SweepTable};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

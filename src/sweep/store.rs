@@ -1,15 +1,42 @@
-//! A sweep's directory: `spec.json`, `chunks/chunk-NNNNNN.csv` (written atomically), the
-//! assembled `sweep.csv` / `sweep.json`, and the merge of shard directories.
+//! A sweep's directory: `spec.json`, the dataset `chunks/part-NNNNNN.parquet` (one part per
+//! chunk, written atomically; see [`super::dataset`]), the tables asked for (`sweep.csv`,
+//! `sweep.json`), the maps, and the merge of shard directories.
 
+use super::dataset::{part_extent, read_part, write_part};
 use super::engine::RunSummary;
 use super::spec::SweepSpec;
 use super::table::SweepTable;
 use crate::error::{Error, Result};
 use crate::io::write_atomic;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// Tables written beside the dataset (`--table csv|json`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TableFormats {
+    /// `sweep.csv`.
+    pub csv: bool,
+    /// `sweep.json` (up to [`MAX_JSON_ROWS`] rows).
+    pub json: bool,
+}
+
+impl TableFormats {
+    /// Parse `csv`, `json` or `csv,json`.
+    pub fn parse(names: &[String]) -> Result<TableFormats> {
+        let mut t = TableFormats::default();
+        for n in names.iter().flat_map(|n| n.split(',')) {
+            match n.trim() {
+                "csv" => t.csv = true,
+                "json" => t.json = true,
+                other => return Err(Error::invalid("table", other, "csv or json")),
+            }
+        }
+        Ok(t)
+    }
+}
+
 pub(super) fn chunk_path(dir: &Path, chunk: u64) -> PathBuf {
-    dir.join("chunks").join(format!("chunk-{chunk:06}.csv"))
+    dir.join("chunks").join(format!("part-{chunk:06}.parquet"))
 }
 
 pub(super) fn chunk_rows(spec: &SweepSpec, chunk: u64) -> std::ops::Range<u64> {
@@ -17,14 +44,19 @@ pub(super) fn chunk_rows(spec: &SweepSpec, chunk: u64) -> std::ops::Range<u64> {
     start..(start + spec.chunk_size as u64).min(spec.total_rows())
 }
 
-fn spec_json(spec: &SweepSpec) -> String {
-    serde_json::to_string_pretty(spec).unwrap_or_default() + "\n"
+/// `spec.json`: the spec and the foadrc version that ran it.
+pub(super) fn spec_json(spec: &SweepSpec) -> String {
+    let mut v = serde_json::to_value(spec).unwrap_or_default();
+    if let serde_json::Value::Object(m) = &mut v {
+        m.insert("foadrc_version".into(), env!("CARGO_PKG_VERSION").into());
+    }
+    serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
-/// The files of a sweep run in `dir`: `spec.json`, the chunks, the tables, the maps.
+/// The files of a sweep run in `dir`: `spec.json`, the parts, the tables, the maps.
 fn run_files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
-    for name in ["spec.json", "sweep.csv", "sweep.json"] {
+    for name in ["spec.json", "sweep.csv", "sweep.json", "sweep.parquet"] {
         let p = dir.join(name);
         if p.exists() {
             out.push(p);
@@ -34,7 +66,8 @@ fn run_files(dir: &Path) -> Vec<PathBuf> {
         if let Ok(entries) = std::fs::read_dir(&sub) {
             for e in entries.flatten() {
                 let name = e.file_name().to_string_lossy().into_owned();
-                let ours = (sub != dir && name.starts_with("chunk-"))
+                let ours = (sub != dir
+                    && (name.starts_with("part-") || name.starts_with("chunk-")))
                     || (name.starts_with("map_")
                         && (name.ends_with(".png") || name.ends_with(".svg")));
                 if ours {
@@ -62,7 +95,7 @@ pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: boo
             if existing != wanted {
                 return Err(Error::io(
                     &spec_path,
-                    "--resume: this directory holds a different sweep (spec.json differs)",
+                    "--resume: this directory holds a different sweep (spec.json differs: another spec or another foadrc version)",
                 ));
             }
         }
@@ -83,27 +116,54 @@ pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: boo
     write_atomic(&spec_path, &wanted)
 }
 
-/// Is chunk `c` on disk with the right number of rows, starting at the right index?
-pub(super) fn chunk_ok(dir: &Path, spec: &SweepSpec, c: u64) -> bool {
-    let Ok(text) = std::fs::read_to_string(chunk_path(dir, c)) else {
-        return false;
-    };
-    let rows = chunk_rows(spec, c);
-    text.lines().count() as u64 == rows.end - rows.start
-        && text.split(',').next().and_then(|i| i.parse::<u64>().ok()) == Some(rows.start)
+/// Write chunk `c` (its rows as CSV lines without header) as a part of the dataset.
+pub(super) fn write_chunk(dir: &Path, spec: &SweepSpec, c: u64, lines: &str) -> Result<()> {
+    let table = SweepTable::parse(&format!("{}\n{lines}", spec.header()))?;
+    write_part(
+        &chunk_path(dir, c),
+        &table,
+        chunk_rows(spec, c).start,
+        &spec_json(spec),
+    )
 }
 
-pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<String> {
-    let mut csv = spec.header() + "\n";
+/// Is chunk `c` on disk with the right number of rows, starting at the right index?
+pub(super) fn chunk_ok(dir: &Path, spec: &SweepSpec, c: u64) -> bool {
+    let rows = chunk_rows(spec, c);
+    part_extent(&chunk_path(dir, c)) == Some((rows.start, rows.end - rows.start))
+}
+
+/// The whole table from the parts in `dir`, in order.
+pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<SweepTable> {
+    let mut table = SweepTable::parse(&(spec.header() + "\n"))?;
     for c in 0..spec.chunk_count() {
-        let p = chunk_path(dir, c);
-        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
+        table.append(read_part(&chunk_path(dir, c))?)?;
+    }
+    Ok(table)
+}
+
+/// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, not written).
+pub const MAX_JSON_ROWS: u64 = 200_000;
+
+/// Write the tables asked for beside the dataset; returns the CSV when written.
+pub(super) fn write_tables(
+    dir: &Path,
+    spec: &SweepSpec,
+    table: &SweepTable,
+    formats: TableFormats,
+    notes: &mut Vec<String>,
+) -> Result<Option<String>> {
+    let mut csv = None;
+    if formats.csv {
+        let text = table.to_csv();
+        write_atomic(&dir.join("sweep.csv"), &text)?;
+        csv = Some(text);
+    }
+    if formats.json {
+        write_json_table(dir, spec, table, notes)?;
     }
     Ok(csv)
 }
-
-/// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, CSV only).
-pub const MAX_JSON_ROWS: u64 = 200_000;
 
 pub(super) fn write_json_table(
     dir: &Path,
@@ -120,7 +180,7 @@ pub(super) fn write_json_table(
             std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
         }
         notes.push(format!(
-            "sweep.json not written: {} rows is more than {MAX_JSON_ROWS} (JSON is ~3x the CSV); sweep.csv holds the table",
+            "sweep.json not written: {} rows is more than {MAX_JSON_ROWS} (JSON is ~3x the CSV); the dataset (chunks/*.parquet) holds the table",
             table.rows()
         ));
         Ok(())
@@ -134,8 +194,47 @@ pub fn read_spec(dir: &Path) -> Result<SweepSpec> {
     serde_json::from_str(&text).map_err(|e| Error::io(&path, e))
 }
 
-/// Join shard directories into the table an unsharded run gives (byte for byte).
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
+/// The complete table of the sweep in `dir` (its dataset, or a compacted `sweep.parquet`).
+pub fn read_table(dir: &Path) -> Result<SweepTable> {
+    let compact = dir.join("sweep.parquet");
+    if compact.exists() {
+        return read_part(&compact);
+    }
+    let spec = read_spec(dir)?;
+    for c in 0..spec.chunk_count() {
+        if !chunk_ok(dir, &spec, c) {
+            return Err(Error::io(
+                &chunk_path(dir, c),
+                "missing or incomplete part (the sweep did not finish: --resume it, or merge its shards)",
+            ));
+        }
+    }
+    assemble(dir, &spec)
+}
+
+/// Replace the complete dataset in `dir` by one `sweep.parquet` (the same rows, one file:
+/// easier to browse and to link); returns its path.
+pub fn compact(dir: &Path) -> Result<PathBuf> {
+    let spec = read_spec(dir)?;
+    let table = read_table(dir)?;
+    let path = dir.join("sweep.parquet");
+    write_part(&path, &table, 0, &spec_json(&spec))?;
+    let chunks = dir.join("chunks");
+    if chunks.exists() {
+        std::fs::remove_dir_all(&chunks).map_err(|e| Error::io(&chunks, e))?;
+    }
+    Ok(path)
+}
+
+/// Join shard directories into the dataset an unsharded run gives: every part checked (row
+/// count and first index from its footer) and copied, byte for byte, into `out/chunks/`; with
+/// `compact`, one `out/sweep.parquet` instead. `formats` adds the CSV / JSON tables.
+pub fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    compact: bool,
+    formats: TableFormats,
+) -> Result<RunSummary> {
     let first = dirs.first().ok_or_else(|| {
         Error::invalid("merge", "no directories", "one or more shard directories")
     })?;
@@ -153,31 +252,53 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunSummary> {
             ));
         }
     }
-    let mut csv = spec.header() + "\n";
-    for c in 0..spec.chunk_count() {
-        let holder = dirs.iter().find(|d| chunk_ok(d, &spec, c)).ok_or_else(|| {
-            Error::invalid(
-                "merge",
-                format!("chunk {c}"),
-                "every chunk present in some shard directory (run the missing shards, or --resume)",
-            )
-        })?;
-        let p = chunk_path(holder, c);
-        csv.push_str(&std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?);
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let holders: Vec<&PathBuf> = (0..spec.chunk_count())
+        .map(|c| {
+            dirs.iter().find(|d| chunk_ok(d, &spec, c)).ok_or_else(|| {
+                Error::invalid(
+                    "merge",
+                    format!("chunk {c}"),
+                    "every chunk present in some shard directory (run the missing shards, or --resume)",
+                )
+            })
+        })
+        .collect::<Result<_>>()?;
+    std::fs::create_dir_all(out.join("chunks")).map_err(|e| Error::io(out, e))?;
     write_atomic(&out.join("spec.json"), &spec_text)?;
-    write_atomic(&out.join("sweep.csv"), &csv)?;
-    let table = SweepTable::parse(&csv)?;
+    let mut table = SweepTable::parse(&(spec.header() + "\n"))?;
+    for (c, holder) in holders.iter().enumerate() {
+        let from = chunk_path(holder, c as u64);
+        let part = read_part(&from)?;
+        if !compact {
+            let to = chunk_path(out, c as u64);
+            let same = std::fs::canonicalize(&from).ok() == std::fs::canonicalize(&to).ok();
+            if !same {
+                let bytes = std::fs::read(&from).map_err(|e| Error::io(&from, e))?;
+                crate::io::write_atomic_bytes(&to, &bytes)?;
+            }
+        }
+        table.append(part)?;
+    }
+    if compact {
+        write_part(&out.join("sweep.parquet"), &table, 0, &spec_text)?;
+        // The parts of an earlier merge into `out` must not stand beside the compacted file.
+        if let Ok(entries) = std::fs::read_dir(out.join("chunks")) {
+            for e in entries.flatten() {
+                if e.file_name().to_string_lossy().starts_with("part-") {
+                    std::fs::remove_file(e.path()).map_err(|err| Error::io(&e.path(), err))?;
+                }
+            }
+        }
+    }
     let mut notes = Vec::new();
-    write_json_table(out, &spec, &table, &mut notes)?;
+    let csv = write_tables(out, &spec, &table, formats, &mut notes)?;
     Ok(RunSummary {
         total_rows: spec.total_rows(),
         chunks: spec.chunk_count(),
         computed_chunks: 0,
         reused_chunks: spec.chunk_count(),
         complete: true,
-        csv: Some(csv),
+        csv,
         table: Some(table),
         notes,
     })
@@ -202,8 +323,8 @@ mod tests {
         let summary = run(&spec, &opts).unwrap();
         assert_eq!(chunk_rows(&spec, 3), 12..15);
         assert!((0..spec.chunk_count()).all(|c| chunk_ok(&dir, &spec, c)));
-        // A truncated chunk is not accepted as finished.
-        std::fs::write(chunk_path(&dir, 1), "4,iadrc\n").unwrap();
+        // A truncated part is not accepted as finished.
+        std::fs::write(chunk_path(&dir, 1), "PAR1").unwrap();
         assert!(!chunk_ok(&dir, &spec, 1));
         assert_eq!(read_spec(&dir).unwrap(), spec);
         assert_eq!(summary.table.unwrap().rows(), 15);

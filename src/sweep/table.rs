@@ -117,6 +117,64 @@ impl SweepTable {
         Ok(SweepTable { header, columns })
     }
 
+    /// Append the rows of `other` (same header).
+    pub fn append(&mut self, other: SweepTable) -> Result<()> {
+        if other.header != self.header {
+            return Err(Error::Numerical(format!(
+                "sweep table parts with different columns: {:?} and {:?}",
+                self.header, other.header
+            )));
+        }
+        for (a, b) in self.columns.iter_mut().zip(other.columns) {
+            match (a, b) {
+                (Column::Int(x), Column::Int(y)) => x.extend(y),
+                (Column::Float(x), Column::Float(y)) => x.extend(y),
+                (Column::Bool(x), Column::Bool(y)) => x.extend(y),
+                (Column::Text(x), Column::Text(y)) => x.extend(y),
+                _ => {
+                    return Err(Error::Numerical(
+                        "sweep table parts with different column types".into(),
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The table as the CSV a run writes (header line, then rows; numbers in shortest
+    /// round-trip form, empty cells for missing values): `parse(t.to_csv()) == t`.
+    pub fn to_csv(&self) -> String {
+        let mut out = self.header.join(",");
+        out.push('\n');
+        for i in 0..self.rows() {
+            for (k, c) in self.columns.iter().enumerate() {
+                if k > 0 {
+                    out.push(',');
+                }
+                match c {
+                    Column::Int(v) => {
+                        if let Some(x) = v[i] {
+                            out.push_str(&x.to_string());
+                        }
+                    }
+                    Column::Float(v) => {
+                        if let Some(x) = v[i] {
+                            crate::format::push_number(&mut out, x);
+                        }
+                    }
+                    Column::Bool(v) => {
+                        if let Some(x) = v[i] {
+                            out.push_str(if x { "true" } else { "false" });
+                        }
+                    }
+                    Column::Text(v) => out.push_str(&v[i]),
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Column::len)
