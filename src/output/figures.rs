@@ -232,6 +232,11 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             .iter()
             .map(|i| verdicts[block.start + i] == "stable")
             .collect();
+        let field = stability_field(
+            &z,
+            &stable,
+            cells.iter().map(|i| &verdicts[block.start + i]),
+        );
         let scale = z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         let title = format!(
             "{}: {what} over {yname} and {xname}",
@@ -242,7 +247,7 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             z,
             scale,
             z_label: format!("{column} (rad)"),
-            boundaries: vec![("stability boundary".into(), stable.clone())],
+            boundaries: vec![("stability boundary".into(), field.clone())],
             width: 1000,
             ..frame.clone()
         };
@@ -253,10 +258,14 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             &caption,
             &map,
         )?);
-        out.extend(figure_maps(
-            dir, table, &frame, *c, &block, &cells, &stable,
-        )?);
-        overlay.push((c.name().to_uppercase(), stable));
+        let grid = MapCells {
+            block: block.clone(),
+            cells: &cells,
+            stable: &stable,
+            stability: &field,
+        };
+        out.extend(figure_maps(dir, table, &frame, *c, &grid)?);
+        overlay.push((c.name().to_uppercase(), field));
     }
     let title = format!("Stability boundaries over {yname} and {xname}");
     let map = HeatMap {
@@ -275,6 +284,38 @@ pub const MAP_MS_LIMIT: f64 = 1.6;
 /// coloured by `log10(delay margin / reference)`, its contour drawn.
 pub const MAP_DELAY_MARGIN_LIMIT: f64 = 1.25e-4;
 
+/// The field whose zero contour is the stability boundary: the margin, positive exactly on
+/// stable cells (a marginal or unstable cell's margin is made negative), `+-1` where a row has
+/// no margin (a delayed loop), `NaN` where the point was rejected.
+fn stability_field<'a>(
+    margins: &[Option<f64>],
+    stable: &[bool],
+    verdicts: impl Iterator<Item = &'a String>,
+) -> Vec<f64> {
+    margins
+        .iter()
+        .zip(stable)
+        .zip(verdicts)
+        .map(|((m, &s), v)| match (s, m) {
+            (true, Some(m)) => m.max(f64::MIN_POSITIVE),
+            (true, None) => 1.0,
+            (false, Some(m)) => m.min(0.0) - f64::MIN_POSITIVE,
+            (false, None) if v == "error" => f64::NAN,
+            (false, None) => -1.0,
+        })
+        .collect()
+}
+
+/// The cells of one controller's map: its rows in the table, the rows drawn, which are stable,
+/// and the field of the stability boundary.
+#[derive(Clone)]
+struct MapCells<'a> {
+    block: std::ops::Range<usize>,
+    cells: &'a [usize],
+    stable: &'a [bool],
+    stability: &'a [f64],
+}
+
 /// Maps of the robustness figures the sweep computed (`ms`, `delay_margin` among its outputs):
 /// stable cells coloured by the figure against its map limit, unstable ones grey, with the
 /// stability boundary and the limit's contour.
@@ -283,10 +324,14 @@ fn figure_maps(
     table: &SweepTable,
     frame: &HeatMap,
     c: Controller,
-    block: &std::ops::Range<usize>,
-    cells: &[usize],
-    stable: &[bool],
+    grid: &MapCells,
 ) -> Result<Vec<FigureFiles>> {
+    let MapCells {
+        block,
+        cells,
+        stable,
+        stability,
+    } = grid.clone();
     let mut out = Vec::new();
     let name = c.name().to_uppercase();
     let over = format!("over {} and {}", frame.y_label, frame.x_label);
@@ -327,7 +372,11 @@ fn figure_maps(
             .iter()
             .map(|v| v.map(|v| v.clamp(-scale, scale)))
             .collect();
-        let meets: Vec<bool> = raw.iter().map(|v| v.is_some_and(|v| v >= 0.0)).collect();
+        // The limit's contour: the colour value's zero (NaN off the stable cells).
+        let meets: Vec<f64> = raw
+            .iter()
+            .map(|v| v.map_or(f64::NAN, |v| v.clamp(-1e300, 1e300)))
+            .collect();
         let title = format!("{name}: {what} {over}");
         let map = HeatMap {
             title: title.clone(),
@@ -335,7 +384,7 @@ fn figure_maps(
             scale,
             z_label: z_label.clone(),
             boundaries: vec![
-                ("stability boundary".into(), stable.to_vec()),
+                ("stability boundary".into(), stability.to_vec()),
                 (contour.clone(), meets),
             ],
             width: 1000,
@@ -389,7 +438,7 @@ pub fn draw_time(dir: &Path, f: &TimeFigureData) -> Result<FigureFiles> {
             columns.push(&c.y);
             if let Some(yc) = &c.continuous {
                 header.push(format!("{}: {} (continuous)", p.title, c.label).replace(',', ";"));
-                panel.series.push(Series::dashed(
+                panel.series.push(Series::partner(
                     format!("{} (continuous)", c.label),
                     c.t.clone(),
                     yc.clone(),

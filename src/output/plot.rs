@@ -5,6 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::format::push_number;
+use plotters::coord::ranged1d::Ranged;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -31,6 +32,9 @@ pub enum Style {
     Solid,
     /// A dashed line (for references such as the ideal `1/s`).
     Dashed,
+    /// A dashed line in the colour of the series before it (the continuous reference of a
+    /// sampled curve).
+    DashedPartner,
     /// Unconnected markers (for point sets such as roots).
     Markers,
 }
@@ -53,6 +57,16 @@ impl Series {
             x,
             y,
             style: Style::Dashed,
+        }
+    }
+
+    /// A dashed line in the colour of the series before it.
+    pub fn partner(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Series {
+        Series {
+            name: name.into(),
+            x,
+            y,
+            style: Style::DashedPartner,
         }
     }
 
@@ -181,24 +195,164 @@ fn transform(v: f64, log: bool) -> f64 {
     }
 }
 
-fn tick_label(v: f64, log: bool) -> String {
+/// A tick label: on a log axis (`v` = log10 of the value) plain numbers, or `10^k` at every
+/// decade of an axis that reaches beyond 0.001..1000 (`powers`), never a mantissa such as
+/// `3.16e3`; on a linear axis the value rounded.
+fn tick_label(v: f64, log: bool, powers: bool) -> String {
     if log {
-        if (v - v.round()).abs() < 1e-9 {
-            format!("1e{}", v.round() as i64)
-        } else if (-2.0..4.0).contains(&v) {
-            // Within a few decades of 1: plain numbers read better than mantissa-exponent.
-            format!(
-                "{}",
-                crate::output::plot::round_significant(10f64.powf(v), 3)
-            )
+        let k = v.round();
+        if (v - k).abs() < 1e-9 && powers {
+            format!("10^{}", k as i64)
         } else {
-            format!("{:.2e}", 10f64.powf(v))
+            format!("{}", round_significant(10f64.powf(v), 3))
         }
     } else if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-2) {
         format!("{v:.1e}")
     } else {
         format!("{}", (v * 1000.0).round() / 1000.0)
     }
+}
+
+/// The tick labeller of an axis over `[lo, hi]`: powers of ten when a decade beyond
+/// 0.001..1000 is labelled.
+fn labeller(lo: f64, hi: f64, log: bool) -> impl Fn(&f64) -> String {
+    let powers = log
+        && ticks(lo, hi, log)
+            .0
+            .iter()
+            .any(|k| (k - k.round()).abs() < 1e-9 && k.abs() > 3.0);
+    move |v: &f64| tick_label(*v, log, powers)
+}
+
+/// Tick positions of an axis over `[lo, hi]` (transformed coordinates): `(major, minor)`. A log
+/// axis has its majors at the decades (with 2 and 5 added when fewer than two decades show) and
+/// minors at 2..9 times each decade; a linear one a 1-2-5 step with about six majors.
+fn ticks(lo: f64, hi: f64, log: bool) -> (Vec<f64>, Vec<f64>) {
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return (vec![], vec![]);
+    }
+    let inside = |v: &f64| *v >= lo - 1e-12 && *v <= hi + 1e-12;
+    if log {
+        let (k0, k1) = (lo.floor() as i64, hi.ceil() as i64);
+        let mut major: Vec<f64> = (k0..=k1).map(|k| k as f64).filter(inside).collect();
+        let mut minor: Vec<f64> = (k0..=k1)
+            .flat_map(|k| (2..10).map(move |m| k as f64 + (m as f64).log10()))
+            .filter(inside)
+            .collect();
+        if major.len() < 2 {
+            let extra: Vec<f64> = (k0..=k1)
+                .flat_map(|k| [2.0f64, 5.0].map(|m| k as f64 + m.log10()))
+                .filter(inside)
+                .collect();
+            minor.retain(|m| extra.iter().all(|e| (e - m).abs() > 1e-12));
+            major.extend(extra);
+            major.sort_by(f64::total_cmp);
+        }
+        // Too many decades: every other (or every k-th) decade labelled, the rest minor.
+        let stride = major.len().div_ceil(10).max(1);
+        if stride > 1 {
+            let all = std::mem::take(&mut major);
+            for (i, k) in all.into_iter().enumerate() {
+                if i % stride == 0 {
+                    major.push(k);
+                } else {
+                    minor.push(k);
+                }
+            }
+        }
+        (major, minor)
+    } else {
+        let raw = (hi - lo) / 6.0;
+        let mag = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
+        let first = (lo / step).ceil() as i64;
+        let last = (hi / step).floor() as i64;
+        let major: Vec<f64> = (first..=last).map(|i| i as f64 * step).collect();
+        let minor: Vec<f64> = (first - 1..=last)
+            .map(|i| (i as f64 + 0.5) * step)
+            .filter(inside)
+            .collect();
+        (major, minor)
+    }
+}
+
+/// A linear coordinate over `[lo, hi]` (transformed units) with the ticks of [`ticks`]: majors
+/// labelled and drawn bold, minors light.
+#[derive(Debug, Clone)]
+struct TickedAxis {
+    lo: f64,
+    hi: f64,
+    major: Vec<f64>,
+    minor: Vec<f64>,
+}
+
+fn axis(lo: f64, hi: f64, log: bool) -> TickedAxis {
+    let (major, minor) = ticks(lo, hi, log);
+    TickedAxis {
+        lo,
+        hi,
+        major,
+        minor,
+    }
+}
+
+impl Ranged for TickedAxis {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let t = (value - self.lo) / (self.hi - self.lo);
+        limit.0 + (t * (limit.1 - limit.0) as f64).round() as i32
+    }
+
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        match hint.weight() {
+            plotters::coord::ranged1d::KeyPointWeight::Bold => self.major.clone(),
+            plotters::coord::ranged1d::KeyPointWeight::Any => {
+                let mut all = self.major.clone();
+                all.extend(&self.minor);
+                all
+            }
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// The corner of the plotting area with the fewest data points near it (the legend goes there):
+/// counts of points in each quarter-size corner box, ties to the upper right.
+fn emptiest_corner(
+    points: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    let (wx, wy) = (0.45 * (x1 - x0), 0.45 * (y1 - y0));
+    let count = |right: bool, upper: bool| {
+        points
+            .iter()
+            .filter(|(x, y)| {
+                let inx = if right { *x >= x1 - wx } else { *x <= x0 + wx };
+                let iny = if upper { *y >= y1 - wy } else { *y <= y0 + wy };
+                inx && iny
+            })
+            .count()
+    };
+    [
+        (SeriesLabelPosition::UpperRight, count(true, true)),
+        (SeriesLabelPosition::UpperLeft, count(false, true)),
+        (SeriesLabelPosition::LowerRight, count(true, false)),
+        (SeriesLabelPosition::LowerLeft, count(false, false)),
+    ]
+    .into_iter()
+    .min_by_key(|c| c.1)
+    .map(|c| c.0)
+    .unwrap_or(SeriesLabelPosition::UpperRight)
 }
 
 /// `x` rounded to `digits` significant digits.
@@ -248,10 +402,9 @@ fn draw_panel<DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    let (log_x, log_y) = (p.log_x, p.log_y);
-    let xf = move |v: &f64| tick_label(*v, log_x);
-    let yf = move |v: &f64| tick_label(*v, log_y);
+        .build_cartesian_2d(axis(x0, x1, p.log_x), axis(y0, y1, p.log_y))?;
+    let xf = labeller(x0, x1, p.log_x);
+    let yf = labeller(y0, y1, p.log_y);
     chart
         .configure_mesh()
         .x_desc(p.x_label.as_str())
@@ -262,19 +415,28 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    let all_points: Vec<(f64, f64)> = curves.iter().flatten().copied().collect();
+    let mut colour = 0usize;
     for (i, (s, pts)) in p.series.iter().zip(curves).enumerate() {
-        let color = PALETTE[i % PALETTE.len()].to_rgba();
+        if i > 0 && s.style != Style::DashedPartner {
+            colour += 1;
+        }
+        let color = PALETTE[colour % PALETTE.len()].to_rgba();
         let style = ShapeStyle {
             color,
             filled: false,
             stroke_width: 2,
         };
         match s.style {
-            Style::Dashed => {
+            Style::Dashed | Style::DashedPartner => {
                 chart
                     .draw_series(DashedLineSeries::new(pts, 8, 5, style))?
                     .label(s.name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (8, 0)], style)
+                            + PathElement::new(vec![(13, 0), (20, 0)], style)
+                    });
             }
             Style::Solid => {
                 chart
@@ -306,7 +468,7 @@ fn draw_panel<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(emptiest_corner(&all_points, (x0, x1), (y0, y1)))
             .draw()?;
     }
     Ok(())
@@ -362,8 +524,9 @@ pub struct HeatMap {
     pub scale: f64,
     /// Label of the colour bar.
     pub z_label: String,
-    /// Boundary lines: name and a class per cell (row-major); drawn where neighbours differ.
-    pub boundaries: Vec<(String, Vec<bool>)>,
+    /// Contour lines: name and a scalar field per cell (row-major, `NaN`: undefined there); the
+    /// line is its zero contour by marching squares with linear interpolation between centres.
+    pub boundaries: Vec<(String, Vec<f64>)>,
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
@@ -379,6 +542,59 @@ fn diverging(t: f64) -> RGBColor {
     };
     let mix = |e: f64| (255.0 + (e - 255.0) * a).round() as u8;
     RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+/// The zero contour of `field` (row-major over centres `xs` x `ys`) by marching squares: in each
+/// square of four neighbouring centres, the points where `field` changes sign on an edge
+/// (linear interpolation) joined pairwise; a saddle (two opposite corners of each sign) is split
+/// by the sign of the mean. Squares with an undefined (`NaN`) corner draw nothing.
+pub fn contour_segments(xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<[(f64, f64); 2]> {
+    let (nx, ny) = (xs.len(), ys.len());
+    let mut out = Vec::new();
+    if nx < 2 || ny < 2 || field.len() != nx * ny {
+        return out;
+    }
+    let at = |ix: usize, iy: usize| field[iy * nx + ix];
+    for iy in 0..ny - 1 {
+        for ix in 0..nx - 1 {
+            // Corners counter-clockwise: (x0,y0), (x1,y0), (x1,y1), (x0,y1).
+            let c = [
+                (xs[ix], ys[iy], at(ix, iy)),
+                (xs[ix + 1], ys[iy], at(ix + 1, iy)),
+                (xs[ix + 1], ys[iy + 1], at(ix + 1, iy + 1)),
+                (xs[ix], ys[iy + 1], at(ix, iy + 1)),
+            ];
+            if c.iter().any(|p| p.2.is_nan()) {
+                continue;
+            }
+            let pos = |p: &(f64, f64, f64)| p.2 >= 0.0;
+            let mut points = Vec::with_capacity(4);
+            for e in 0..4 {
+                let (a, b) = (c[e], c[(e + 1) % 4]);
+                if pos(&a) != pos(&b) {
+                    let t = a.2 / (a.2 - b.2);
+                    points.push((e, (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))));
+                }
+            }
+            match points.len() {
+                2 => out.push([points[0].1, points[1].1]),
+                4 => {
+                    // Saddle: the mean decides which corners connect.
+                    let mean = c.iter().map(|p| p.2).sum::<f64>() / 4.0;
+                    let corner0_pos = pos(&c[0]);
+                    if (mean >= 0.0) == corner0_pos {
+                        out.push([points[0].1, points[1].1]);
+                        out.push([points[2].1, points[3].1]);
+                    } else {
+                        out.push([points[3].1, points[0].1]);
+                        out.push([points[1].1, points[2].1]);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    out
 }
 
 /// Cell edges in transformed coordinates: midpoints, extended by half a step at the ends.
@@ -421,10 +637,12 @@ impl Drawable for HeatMap {
             .margin(12)
             .x_label_area_size(42)
             .y_label_area_size(70)
-            .build_cartesian_2d(ex[0]..ex[nx], ey[0]..ey[ny])?;
-        let (log_x, log_y) = (self.log_x, self.log_y);
-        let xf = move |v: &f64| tick_label(*v, log_x);
-        let yf = move |v: &f64| tick_label(*v, log_y);
+            .build_cartesian_2d(
+                axis(ex[0], ex[nx], self.log_x),
+                axis(ey[0], ey[ny], self.log_y),
+            )?;
+        let xf = labeller(ex[0], ex[nx], self.log_x);
+        let yf = labeller(ey[0], ey[ny], self.log_y);
         chart
             .configure_mesh()
             .disable_mesh()
@@ -436,19 +654,41 @@ impl Drawable for HeatMap {
             .axis_desc_style(("sans-serif", 15))
             .draw()?;
         if with_cells {
+            // One bitmap for all cells (an SVG carries it as one embedded PNG image).
             let scale = if self.scale > 0.0 { self.scale } else { 1.0 };
-            chart.draw_series((0..ny).flat_map(|iy| (0..nx).map(move |ix| (ix, iy))).map(
-                |(ix, iy)| {
-                    let color = match self.z.get(iy * nx + ix).copied().flatten() {
+            let (px, py) = chart.plotting_area().get_pixel_range();
+            let (w, h) = (
+                (px.end - px.start).max(1) as usize,
+                (py.end - py.start).max(1) as usize,
+            );
+            let mut buf = vec![0u8; 3 * w * h];
+            let cell = |edges: &[f64], v: f64| -> usize {
+                edges[1..edges.len() - 1].partition_point(|e| *e <= v)
+            };
+            let ix_of: Vec<usize> = (0..w)
+                .map(|i| cell(&ex, ex[0] + (i as f64 + 0.5) / w as f64 * (ex[nx] - ex[0])))
+                .collect();
+            for j in 0..h {
+                let y = ey[ny] - (j as f64 + 0.5) / h as f64 * (ey[ny] - ey[0]);
+                let iy = cell(&ey, y);
+                for (i, &ix) in ix_of.iter().enumerate() {
+                    let RGBColor(r, g, b) = match self.z.get(iy * nx + ix).copied().flatten() {
                         Some(v) => diverging(v / scale),
                         None => RGBColor(190, 190, 190),
                     };
-                    Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], color.filled())
-                },
-            ))?;
+                    buf[3 * (j * w + i)..3 * (j * w + i) + 3].copy_from_slice(&[r, g, b]);
+                }
+            }
+            if let Some(image) = BitMapElement::<_>::with_owned_buffer(
+                (px.start, py.start),
+                (w as u32, h as u32),
+                buf,
+            ) {
+                main.draw(&image)?;
+            }
         }
-        for (k, (name, class)) in self.boundaries.iter().enumerate() {
-            let color = if with_cells && self.boundaries.len() == 1 {
+        for (k, (name, field)) in self.boundaries.iter().enumerate() {
+            let color = if with_cells && k == 0 {
                 BLACK.to_rgba()
             } else {
                 PALETTE[k % PALETTE.len()].to_rgba()
@@ -458,23 +698,12 @@ impl Drawable for HeatMap {
                 filled: false,
                 stroke_width: 2,
             };
-            let mut segments = Vec::new();
-            for iy in 0..ny {
-                for ix in 0..nx {
-                    let c = class[iy * nx + ix];
-                    if ix + 1 < nx && class[iy * nx + ix + 1] != c {
-                        segments.push(vec![(ex[ix + 1], ey[iy]), (ex[ix + 1], ey[iy + 1])]);
-                    }
-                    if iy + 1 < ny && class[(iy + 1) * nx + ix] != c {
-                        segments.push(vec![(ex[ix], ey[iy + 1]), (ex[ix + 1], ey[iy + 1])]);
-                    }
-                }
-            }
+            let segments = contour_segments(&xs, &ys, field);
             chart
                 .draw_series(
                     segments
                         .into_iter()
-                        .map(move |s| PathElement::new(s, style)),
+                        .map(move |s| PathElement::new(s.to_vec(), style)),
                 )?
                 .label(name.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
@@ -530,7 +759,44 @@ mod tests {
         assert!(csv_string(&["x", "y"], &[&[1.0], &[2.0, 3.0]]).is_none());
         assert_eq!(round_significant(3162.277, 3), 3160.0);
         assert_eq!(round_significant(0.0, 3), 0.0);
-        assert_eq!(tick_label(3.0, true), "1e3");
+        assert_eq!(tick_label(3.0, true, false), "1000");
+        assert_eq!(tick_label(-2.0, true, false), "0.01");
+        assert_eq!(tick_label(3.0, true, true), "10^3");
+        assert_eq!(tick_label(3.5, true, false), "3160");
+        // One style per axis: powers of ten as soon as a decade beyond 1000 is labelled.
+        assert_eq!(labeller(0.0, 5.0, true)(&2.0), "10^2");
+        assert_eq!(labeller(-2.0, 3.0, true)(&2.0), "100");
+    }
+
+    #[test]
+    fn log_ticks_sit_on_decades_with_minor_ticks_between() {
+        let (major, minor) = ticks(-2.2, 6.1, true);
+        assert_eq!(major, (-2..=6).map(f64::from).collect::<Vec<_>>());
+        assert_eq!(minor.len(), 3 + 8 * 8); // 0.007, 0.008, 0.009, then 2..9 x each full decade
+                                            // Fewer than two decades: 2 and 5 join the majors.
+        let (major, _) = ticks(0.1, 0.9, true);
+        assert!(major.contains(&2f64.log10()) && major.contains(&5f64.log10()));
+        // A linear axis: a 1-2-5 step.
+        let (major, _) = ticks(0.0, 0.1, false);
+        assert_eq!(major.len(), 6);
+        assert!((major[1] - 0.02).abs() < 1e-15);
+    }
+
+    #[test]
+    fn marching_squares_follow_the_zero_contour() {
+        // f = x - 0.3 on a 3 x 3 grid of centres at 0, 0.5, 1: the contour is the line x = 0.3.
+        let xs = [0.0, 0.5, 1.0];
+        let f: Vec<f64> = (0..9).map(|i| xs[i % 3] - 0.3).collect();
+        let segs = contour_segments(&xs, &xs, &f);
+        assert_eq!(segs.len(), 2);
+        for s in &segs {
+            assert!(
+                (s[0].0 - 0.3).abs() < 1e-12 && (s[1].0 - 0.3).abs() < 1e-12,
+                "{s:?}"
+            );
+        }
+        // No sign change: no segment.
+        assert!(contour_segments(&xs, &xs, &[1.0; 9]).is_empty());
     }
 
     #[test]
