@@ -7,7 +7,7 @@ use super::spec::{SweepSpec, MARGIN_OUTPUTS};
 use super::store::{
     assemble, chunk_ok, chunk_rows, prepare_dir, write_chunk, write_tables, TableFormats,
 };
-use super::table::SweepTable;
+use super::table::{Column, SweepTable};
 use crate::analysis::margins::{MarginSolver, Margins};
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
@@ -166,22 +166,140 @@ impl SolverCache {
     }
 }
 
+/// Where a row's cells go: CSV text, or typed columns (the Parquet parts), in header order.
+trait RowSink {
+    fn int(&mut self, v: Option<i64>);
+    fn float(&mut self, v: Option<f64>);
+    fn boolean(&mut self, v: Option<bool>);
+    fn text(&mut self, v: &str);
+    fn end(&mut self);
+}
+
+/// CSV: cells joined by commas, numbers in shortest round-trip form, one line per row.
+struct CsvSink<'a> {
+    line: &'a mut String,
+    first: bool,
+}
+
+impl CsvSink<'_> {
+    fn sep(&mut self) {
+        if !self.first {
+            self.line.push(',');
+        }
+        self.first = false;
+    }
+}
+
+impl RowSink for CsvSink<'_> {
+    fn int(&mut self, v: Option<i64>) {
+        self.sep();
+        if let Some(x) = v {
+            let _ = write!(self.line, "{x}");
+        }
+    }
+    fn float(&mut self, v: Option<f64>) {
+        self.sep();
+        if let Some(x) = v {
+            push_number(self.line, x);
+        }
+    }
+    fn boolean(&mut self, v: Option<bool>) {
+        self.sep();
+        if let Some(x) = v {
+            self.line.push_str(if x { "true" } else { "false" });
+        }
+    }
+    fn text(&mut self, v: &str) {
+        self.sep();
+        self.line.push_str(v);
+    }
+    fn end(&mut self) {
+        self.line.push('\n');
+        self.first = true;
+    }
+}
+
+/// Typed columns: each cell appended to the next column (the types of [`Column::kind`]).
+struct ColumnSink<'a> {
+    table: &'a mut SweepTable,
+    k: usize,
+}
+
+impl ColumnSink<'_> {
+    fn next(&mut self) -> &mut Column {
+        let c = &mut self.table.columns[self.k];
+        self.k += 1;
+        c
+    }
+}
+
+impl RowSink for ColumnSink<'_> {
+    fn int(&mut self, v: Option<i64>) {
+        match self.next() {
+            Column::Int(c) => c.push(v),
+            Column::Float(c) => c.push(v.map(|x| x as f64)),
+            Column::Bool(c) => c.push(None),
+            Column::Text(c) => c.push(v.map(|x| x.to_string()).unwrap_or_default()),
+        }
+    }
+    fn float(&mut self, v: Option<f64>) {
+        match self.next() {
+            Column::Float(c) => c.push(v),
+            Column::Int(c) => c.push(None),
+            Column::Bool(c) => c.push(None),
+            Column::Text(c) => c.push(v.map(crate::format::number).unwrap_or_default()),
+        }
+    }
+    fn boolean(&mut self, v: Option<bool>) {
+        match self.next() {
+            Column::Bool(c) => c.push(v),
+            Column::Int(c) => c.push(None),
+            Column::Float(c) => c.push(None),
+            Column::Text(c) => c.push(v.map(|x| x.to_string()).unwrap_or_default()),
+        }
+    }
+    fn text(&mut self, v: &str) {
+        match self.next() {
+            Column::Text(c) => c.push(v.to_string()),
+            Column::Int(c) => c.push(v.parse().ok()),
+            Column::Float(c) => c.push(v.parse().ok()),
+            Column::Bool(c) => c.push(v.parse().ok()),
+        }
+    }
+    fn end(&mut self) {
+        self.k = 0;
+    }
+}
+
 /// Evaluate row `index` and append it to `line` as CSV (with newline).
 fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String) {
+    emit_row(plan, cache, index, &mut CsvSink { line, first: true });
+}
+
+/// Evaluate row `index` and append it to the columns of `table`.
+fn push_row(plan: &Plan, cache: &mut SolverCache, index: u64, table: &mut SweepTable) {
+    emit_row(plan, cache, index, &mut ColumnSink { table, k: 0 });
+}
+
+fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl RowSink) {
     let mut vals = std::mem::take(&mut cache.values);
     let (c, base) = plan.point(index, &mut vals);
-    let _ = write!(line, "{index},{}", c.name());
+    sink.int(Some(index as i64));
+    sink.text(c.name());
     for &v in &vals {
-        line.push(',');
-        push_number(line, v);
+        sink.float(Some(v));
     }
     cache.values = vals;
     let resolved = cache.resolve(&base);
     match &resolved {
         Ok((o, _)) => {
-            let _ = write!(line, ",{},{}", o.p, o.q);
+            sink.int(Some(o.p as i64));
+            sink.int(Some(o.q as i64));
         }
-        Err(_) => line.push_str(",,"),
+        Err(_) => {
+            sink.int(None);
+            sink.int(None);
+        }
     }
     let figures = plan
         .spec
@@ -199,49 +317,38 @@ fn write_row(plan: &Plan, cache: &mut SolverCache, index: u64, line: &mut String
             .as_ref()
             .filter(|_| MARGIN_OUTPUTS.contains(&out.as_str()))
         {
-            line.push(',');
-            if let Ok(m) = m {
-                let _ = match out.as_str() {
-                    "gain_margin_db" => write_opt(line, m.gain_margin_db),
-                    "phase_margin_deg" => write_opt(line, m.phase_margin_deg),
-                    "delay_margin" => write_opt(line, m.delay_margin),
-                    "ms" => write_opt(line, Some(m.ms)),
-                    _ => write_opt(line, Some(m.noise_gain_hf).filter(|g| g.is_finite())),
-                };
-            }
+            let m = m.as_ref().ok();
+            sink.float(m.and_then(|m| match out.as_str() {
+                "gain_margin_db" => m.gain_margin_db,
+                "phase_margin_deg" => m.phase_margin_deg,
+                "delay_margin" => m.delay_margin,
+                "ms" => Some(m.ms),
+                _ => Some(m.noise_gain_hf).filter(|g| g.is_finite()),
+            }));
             continue;
         }
-        line.push(',');
         match &result {
-            Err(_) => {
-                if out == "verdict" {
-                    line.push_str("error");
-                }
-            }
-            Ok(v) => {
-                let _ = match out.as_str() {
-                    "verdict" => write!(line, "{}", v.verdict),
-                    "margin" => write_opt(line, v.margin),
-                    "margin_s" => write_opt(line, v.margin_s),
-                    "unstable_count_eig" => write!(line, "{}", v.unstable_count),
-                    "zero_roots" => write!(line, "{}", v.zero_roots),
-                    "certified" => write!(line, "{}", v.certified),
-                    "pole_re" => write_opt(line, v.dominant_pole.map(|p| p.re)),
-                    "pole_im" => write_opt(line, v.dominant_pole.map(|p| p.im)),
-                    "damping" => write_opt(line, v.damping),
-                    _ => Ok(()),
-                };
-            }
+            Err(_) => match out.as_str() {
+                "verdict" => sink.text("error"),
+                "unstable_count_eig" | "zero_roots" => sink.int(None),
+                "certified" => sink.boolean(None),
+                _ => sink.float(None),
+            },
+            Ok(v) => match out.as_str() {
+                "verdict" => sink.text(&v.verdict.to_string()),
+                "margin" => sink.float(v.margin),
+                "margin_s" => sink.float(v.margin_s),
+                "unstable_count_eig" => sink.int(Some(v.unstable_count as i64)),
+                "zero_roots" => sink.int(Some(v.zero_roots as i64)),
+                "certified" => sink.boolean(Some(v.certified)),
+                "pole_re" => sink.float(v.dominant_pole.map(|p| p.re)),
+                "pole_im" => sink.float(v.dominant_pole.map(|p| p.im)),
+                "damping" => sink.float(v.damping),
+                _ => sink.float(None),
+            },
         }
     }
-    line.push('\n');
-}
-
-fn write_opt(line: &mut String, v: Option<f64>) -> std::fmt::Result {
-    if let Some(x) = v {
-        push_number(line, x);
-    }
-    Ok(())
+    sink.end();
 }
 
 /// What a sweep with an input delay should say: its verdicts come from the argument principle,
@@ -443,33 +550,53 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         .collect();
     let reused = done.len() as u64;
     let bar = progress_bar(opts.progress, todo.len() as u64);
+    let header: Vec<String> = spec.header().split(',').map(str::to_string).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads)
         .build()
         .map_err(|e| Error::Numerical(format!("thread pool: {e}")))?;
-    let in_memory: Vec<(u64, String)> = pool.install(|| {
+    let in_memory: Vec<(u64, String, Option<SweepTable>)> = pool.install(|| {
         todo.par_iter()
-            .map(|&chunk| -> Result<(u64, String)> {
+            .map(|&chunk| -> Result<(u64, String, Option<SweepTable>)> {
                 // Rows of a chunk in blocks, also in parallel, joined in order.
                 let rows = chunk_rows(spec, chunk);
                 let starts: Vec<u64> = (rows.start..rows.end).step_by(ROW_BLOCK as usize).collect();
-                let blocks: Vec<String> = starts
-                    .into_par_iter()
-                    .map_init(SolverCache::default, |cache, start| {
-                        let mut text = String::with_capacity(160 * ROW_BLOCK as usize);
-                        for i in start..(start + ROW_BLOCK).min(rows.end) {
-                            write_row(&plan, cache, i, &mut text);
-                        }
-                        text
-                    })
-                    .collect();
-                let mut text = blocks.concat();
-                if let Some(dir) = &opts.out_dir {
-                    write_chunk(dir, spec, chunk, &text)?;
-                    text.clear();
-                }
+                let block_rows = |start: u64| start..(start + ROW_BLOCK).min(rows.end);
+                let mut kept = None;
+                let text = if let Some(dir) = &opts.out_dir {
+                    // Typed columns straight into the Parquet part: no text in between.
+                    let blocks: Vec<SweepTable> = starts
+                        .into_par_iter()
+                        .map_init(SolverCache::default, |cache, start| {
+                            let mut t = SweepTable::empty(&header);
+                            for i in block_rows(start) {
+                                push_row(&plan, cache, i, &mut t);
+                            }
+                            t
+                        })
+                        .collect();
+                    let mut table = SweepTable::empty(&header);
+                    for b in blocks {
+                        table.append(b)?;
+                    }
+                    write_chunk(dir, spec, chunk, &table)?;
+                    kept = Some(table);
+                    String::new()
+                } else {
+                    let blocks: Vec<String> = starts
+                        .into_par_iter()
+                        .map_init(SolverCache::default, |cache, start| {
+                            let mut text = String::with_capacity(160 * ROW_BLOCK as usize);
+                            for i in block_rows(start) {
+                                write_row(&plan, cache, i, &mut text);
+                            }
+                            text
+                        })
+                        .collect();
+                    blocks.concat()
+                };
                 bar.inc(1);
-                Ok((chunk, text))
+                Ok((chunk, text, kept))
             })
             .collect::<Result<Vec<_>>>()
     })?;
@@ -487,7 +614,18 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
     };
     if let Some(dir) = &opts.out_dir {
         if (0..chunks).all(|c| chunk_ok(dir, spec, c)) {
-            let table = assemble(dir, spec)?;
+            // Computed now in full: the tables in memory are the parts' rows; else read the parts.
+            let table = if computed == chunks {
+                let mut parts = in_memory;
+                parts.sort_by_key(|r| r.0);
+                let mut table = SweepTable::empty(&header);
+                for (_, _, t) in parts {
+                    table.append(t.ok_or_else(|| Error::System("a part without rows".into()))?)?;
+                }
+                table
+            } else {
+                assemble(dir, spec)?
+            };
             summary.csv = write_tables(dir, spec, &table, opts.tables, &mut summary.notes)?;
             summary.complete = true;
             summary.table = Some(table);
@@ -496,7 +634,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
         let mut rows = in_memory;
         rows.sort_by_key(|r| r.0);
         let mut csv = spec.header() + "\n";
-        for (_, t) in rows {
+        for (_, t, _) in rows {
             csv.push_str(&t);
         }
         summary.complete = true;

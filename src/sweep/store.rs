@@ -116,12 +116,11 @@ pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: boo
     write_atomic(&spec_path, &wanted)
 }
 
-/// Write chunk `c` (its rows as CSV lines without header) as a part of the dataset.
-pub(super) fn write_chunk(dir: &Path, spec: &SweepSpec, c: u64, lines: &str) -> Result<()> {
-    let table = SweepTable::parse(&format!("{}\n{lines}", spec.header()))?;
+/// Write chunk `c` (its rows) as a part of the dataset.
+pub(super) fn write_chunk(dir: &Path, spec: &SweepSpec, c: u64, table: &SweepTable) -> Result<()> {
     write_part(
         &chunk_path(dir, c),
-        &table,
+        table,
         chunk_rows(spec, c).start,
         &spec_json(spec),
     )

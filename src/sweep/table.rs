@@ -19,7 +19,8 @@ pub enum Column {
 }
 
 impl Column {
-    fn kind(name: &str) -> fn() -> Column {
+    /// The empty column of a header name's type.
+    pub(crate) fn kind(name: &str) -> fn() -> Column {
         match name {
             "index" | "p" | "q" | "unstable_count_eig" | "zero_roots" => || Column::Int(Vec::new()),
             "controller" | "verdict" => || Column::Text(Vec::new()),
@@ -28,17 +29,30 @@ impl Column {
         }
     }
 
+    /// Parse and append one CSV cell; `false` when a non-empty cell is not a value of the column.
     fn push(&mut self, cell: &str) -> bool {
         let empty = cell.is_empty();
         match self {
-            Column::Int(v) => v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten()),
-            Column::Float(v) => {
-                v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten())
+            Column::Int(v) => {
+                let x = cell.parse().ok();
+                v.push(x);
+                empty || x.is_some()
             }
-            Column::Bool(v) => v.push(if empty { None } else { Some(cell.parse().ok()) }.flatten()),
-            Column::Text(v) => v.push(cell.to_string()),
+            Column::Float(v) => {
+                let x = cell.parse().ok();
+                v.push(x);
+                empty || x.is_some()
+            }
+            Column::Bool(v) => {
+                let x = cell.parse().ok();
+                v.push(x);
+                empty || x.is_some()
+            }
+            Column::Text(v) => {
+                v.push(cell.to_string());
+                true
+            }
         }
-        empty || !matches!(self.last_json(), serde_json::Value::Null)
     }
 
     fn len(&self) -> usize {
@@ -48,10 +62,6 @@ impl Column {
             Column::Bool(v) => v.len(),
             Column::Text(v) => v.len(),
         }
-    }
-
-    fn last_json(&self) -> serde_json::Value {
-        self.json(self.len() - 1)
     }
 
     /// Cell `i` as JSON: numbers as numbers (integral floats as integers, as in the CSV),
@@ -80,6 +90,14 @@ pub struct SweepTable {
 }
 
 impl SweepTable {
+    /// A table with these columns and no rows.
+    pub fn empty(header: &[String]) -> SweepTable {
+        SweepTable {
+            header: header.to_vec(),
+            columns: header.iter().map(|h| Column::kind(h)()).collect(),
+        }
+    }
+
     /// Parse the CSV of a sweep (header line, then rows).
     ///
     /// ```
