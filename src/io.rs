@@ -9,9 +9,15 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
     write_atomic_bytes(path, text.as_bytes())
 }
 
-/// [`write_atomic`] for bytes.
+/// [`write_atomic`] for bytes. The temporary file is hidden (`.NAME.tmpPID` beside `path`), so
+/// a process killed mid-write leaves nothing that dataset readers (pyarrow, polars, DuckDB skip
+/// dotfiles) or a resumed run would take for a finished file.
 pub fn write_atomic_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
     std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }

@@ -99,6 +99,13 @@ pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: boo
                 ));
             }
         }
+        // A killed run's half-written temporary files go; its finished parts stay.
+        for p in earlier.iter().filter(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with(".part-"))
+        }) {
+            std::fs::remove_file(p).map_err(|e| Error::io(p, e))?;
+        }
     } else if !earlier.is_empty() {
         let chunks = earlier
             .iter()

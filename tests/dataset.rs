@@ -1,0 +1,177 @@
+//! The sweep dataset as users meet it: killed at random points and resumed, and read by a real
+//! dataframe library (pyarrow, polars or DuckDB; `.ci/run` installs pyarrow in a venv and sets
+//! `FOADRC_PYTHON`).
+
+mod common;
+
+use common::Lcg;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("foadrc-dataset-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A sweep slow enough to be killed mid-way on one thread: degree-273 polynomials (mu = 0.73),
+/// 36 chunks of 100 rows.
+fn sweep_args(out: &Path) -> Vec<String> {
+    [
+        "sweep",
+        "--controller",
+        "ifadrc",
+        "--mu",
+        "0.73",
+        "--axis",
+        "K=log:1:1000:60",
+        "--axis",
+        "omega_o=log:10:5000:60",
+        "--chunk-size",
+        "100",
+        "--threads",
+        "1",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
+    let reference = tmp("reference");
+    let status = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(sweep_args(&reference))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let dir = tmp("killed");
+    let mut rng = Lcg(14);
+    let mut kills = 0;
+    for _ in 0..6 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+            .args(sweep_args(&dir))
+            .arg("--resume")
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(20 + (rng.next() * 150.0) as u64));
+        // SIGKILL: no handler runs, a part being written stays a hidden temporary file.
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap();
+            kills += 1;
+        }
+        child.wait().unwrap();
+    }
+    assert!(
+        kills >= 3,
+        "the sweep finished too fast to be killed ({kills} kills)"
+    );
+    let done = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(sweep_args(&dir))
+        .arg("--resume")
+        .output()
+        .unwrap();
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    // Every part byte for byte, the spec, and nothing else in the dataset directory.
+    let parts = files(&reference.join("chunks"));
+    assert_eq!(parts.len(), 36);
+    assert_eq!(
+        files(&dir.join("chunks")),
+        parts,
+        "stray files after resume"
+    );
+    for p in &parts {
+        assert_eq!(
+            std::fs::read(dir.join("chunks").join(p)).unwrap(),
+            std::fs::read(reference.join("chunks").join(p)).unwrap(),
+            "{p}"
+        );
+    }
+    assert_eq!(
+        std::fs::read(dir.join("spec.json")).unwrap(),
+        std::fs::read(reference.join("spec.json")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&reference);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The dataset read by pyarrow (or polars, DuckDB) equals the CSV table cell for cell, typed.
+#[test]
+fn a_dataframe_library_reads_the_dataset_as_written() {
+    let dir = tmp("python");
+    let out = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args([
+            "sweep",
+            "--axis",
+            "K=log:1:1000:30",
+            "--axis",
+            "omega_o=log:10:5000:20",
+            "--a0",
+            "-10",
+            "--chunk-size",
+            "300",
+            "--table",
+            "csv",
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let python = std::env::var("FOADRC_PYTHON").unwrap_or_else(|_| "python3".into());
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/read_dataset.py");
+    let run = Command::new(&python)
+        .arg(&script)
+        .arg(&dir)
+        .arg(dir.join("sweep.csv"))
+        .output();
+    let run = match run {
+        Ok(r) => r,
+        Err(e) => {
+            assert!(
+                std::env::var("CI").is_err(),
+                "CI must provide a Python with pyarrow (FOADRC_PYTHON): {e}"
+            );
+            eprintln!("\n*** SKIPPED: no Python ({python}: {e}); the dataset was not read by a dataframe library ***\n");
+            return;
+        }
+    };
+    if run.status.code() == Some(3) {
+        assert!(
+            std::env::var("CI").is_err(),
+            "CI must install pyarrow for {python}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        eprintln!(
+            "\n*** SKIPPED: {python} has none of pyarrow, polars, duckdb (pip install pyarrow); the dataset was not read by a dataframe library ***\n"
+        );
+        return;
+    }
+    assert!(
+        run.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&run.stdout),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let said = String::from_utf8_lossy(&run.stdout);
+    assert!(said.contains("1800 rows"), "{said}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
