@@ -55,9 +55,9 @@ fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
     let reference = tmp("reference");
     let status = Command::new(env!("CARGO_BIN_EXE_foadrc"))
         .args(sweep_args(&reference))
-        .status()
+        .output()
         .unwrap();
-    assert!(status.success());
+    assert!(status.status.success());
     let dir = tmp("killed");
     let mut rng = Lcg(14);
     let mut kills = 0;
@@ -174,4 +174,64 @@ fn a_dataframe_library_reads_the_dataset_as_written() {
     let said = String::from_utf8_lossy(&run.stdout);
     assert!(said.contains("1800 rows"), "{said}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--refine-boundary`: every point of the maps' stability boundary lies where the verdict
+/// changes (checked on both sides, 1e-6 relative along its grid edge); without it the points
+/// are the linear interpolation of the margin, inside the same grid cell.
+#[test]
+fn the_refined_boundary_sits_where_the_verdict_changes() {
+    use foadrc::output::figures::{boundary_contour, stability_field};
+    use foadrc::sweep::{run, Axis, Base, RunOptions, SweepSpec};
+    use foadrc::Controller;
+    let mut spec = SweepSpec::new(Base {
+        a0: -10.0,
+        ..Base::default()
+    });
+    spec.controllers = vec![Controller::Ifadrc];
+    spec.set_axis(Axis::parse("b=log:0.5:20:9").unwrap());
+    spec.set_axis(Axis::parse("omega_o=log:5:500:8").unwrap());
+    let table = run(&spec, &RunOptions::default()).unwrap().table.unwrap();
+    let (ys, xs) = (
+        spec.axes[0].values().unwrap(),
+        spec.axes[1].values().unwrap(),
+    );
+    let margins = table.floats("margin").unwrap();
+    let verdicts = table.texts("verdict").unwrap();
+    let stable: Vec<bool> = verdicts.iter().map(|v| v == "stable").collect();
+    let field = stability_field(margins, &stable, verdicts.iter());
+    let verdict_at = |b: f64, w: f64| {
+        let mut base = spec.base.with_b_fixed();
+        base.b = Some(b);
+        base.omega_o = w;
+        let (order, params) = base.resolve().unwrap();
+        foadrc::analysis::stability::analyze(Controller::Ifadrc, order, &params)
+            .unwrap()
+            .verdict
+    };
+    let refined = boundary_contour(&spec, Controller::Ifadrc, (&xs, &ys), &field, true);
+    let linear = boundary_contour(&spec, Controller::Ifadrc, (&xs, &ys), &field, false);
+    assert!(!refined.is_empty() && refined.len() == linear.len());
+    let on_grid = |v: f64, grid: &[f64]| grid.iter().any(|g| (g.log10() - v).abs() < 1e-12);
+    let mut checked = 0;
+    for seg in &refined {
+        for &(tx, ty) in seg {
+            let (w, b) = (10f64.powf(tx), 10f64.powf(ty));
+            let (lo, hi) = if on_grid(tx, &xs) {
+                (
+                    verdict_at(b * (1.0 - 1e-6), w),
+                    verdict_at(b * (1.0 + 1e-6), w),
+                )
+            } else {
+                assert!(on_grid(ty, &ys), "a boundary point off every grid line");
+                (
+                    verdict_at(b, w * (1.0 - 1e-6)),
+                    verdict_at(b, w * (1.0 + 1e-6)),
+                )
+            };
+            assert_ne!(lo, hi, "no change of verdict at b = {b}, omega_o = {w}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 8, "{checked}");
 }

@@ -47,6 +47,10 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Bisect the maps' stability boundary on the verdict at every grid edge it crosses (default:
+    /// linear interpolation of the margin between cell centres).
+    #[arg(long)]
+    refine_boundary: bool,
 }
 
 /// Flags of `merge`.
@@ -96,6 +100,7 @@ pub fn run(a: Args) -> Result<String> {
         progress: !a.quiet,
         max_chunks: None,
         tables: TableFormats::parse(&a.table)?,
+        refine_boundary: a.refine_boundary,
     };
     if a.out.is_none() && !a.table.is_empty() {
         return Err(Error::invalid(

@@ -5,7 +5,10 @@ use crate::analysis::stability::StabilityReport;
 use crate::error::{Error, Result};
 use crate::math::order::Order;
 use crate::model::Controller;
-use crate::output::plot::{write_csv, Drawable, Figure, HeatMap, Panel, Series, Style};
+use crate::output::plot::{
+    contour_segments, contour_segments_refined, transform, write_csv, Drawable, Figure, HeatMap,
+    Panel, Segment, Series, Style,
+};
 use crate::paper::figures::{
     self as data, BodeFigure, FrequencyFigure, Locus, MseFigure, TimeFigureData,
 };
@@ -162,7 +165,12 @@ pub const MAX_MAP_CELLS: usize = 300;
 
 /// Stability maps of a two-axis sweep: the margin as a colour map with the stability boundary,
 /// one map per controller, and an overlay of all boundaries. `csv` is the sweep table.
-pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Vec<FigureFiles>> {
+pub fn sweep_maps(
+    spec: &SweepSpec,
+    table: &SweepTable,
+    dir: &Path,
+    refine_boundary: bool,
+) -> Result<Vec<FigureFiles>> {
     if spec.axes.len() != 2 {
         return Err(Error::invalid(
             "axis",
@@ -237,6 +245,7 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             &stable,
             cells.iter().map(|i| &verdicts[block.start + i]),
         );
+        let boundary = boundary_contour(spec, *c, (&frame.x, &frame.y), &field, refine_boundary);
         let scale = z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         let title = format!(
             "{}: {what} over {yname} and {xname}",
@@ -247,7 +256,7 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             z,
             scale,
             z_label: format!("{column} (rad)"),
-            boundaries: vec![("stability boundary".into(), field.clone())],
+            boundaries: vec![("stability boundary".into(), boundary.clone())],
             width: 1000,
             ..frame.clone()
         };
@@ -262,10 +271,10 @@ pub fn sweep_maps(spec: &SweepSpec, table: &SweepTable, dir: &Path) -> Result<Ve
             block: block.clone(),
             cells: &cells,
             stable: &stable,
-            stability: &field,
+            stability: &boundary,
         };
         out.extend(figure_maps(dir, table, &frame, *c, &grid)?);
-        overlay.push((c.name().to_uppercase(), field));
+        overlay.push((c.name().to_uppercase(), boundary));
     }
     let title = format!("Stability boundaries over {yname} and {xname}");
     let map = HeatMap {
@@ -284,10 +293,49 @@ pub const MAP_MS_LIMIT: f64 = 1.6;
 /// coloured by `log10(delay margin / reference)`, its contour drawn.
 pub const MAP_DELAY_MARGIN_LIMIT: f64 = 1.25e-4;
 
+/// The stability boundary of controller `c` on a two-axis map with cell centres `x` (second
+/// axis), `y` (first axis): the zero contour of `field` ([`stability_field`]) by marching
+/// squares, in plot coordinates (log10 on a log axis). With `refine`, every crossing is bisected
+/// on the verdict along its grid edge ([`crate::sweep::boundary`], to 1e-9 relative) instead of
+/// interpolating the margin linearly.
+pub fn boundary_contour(
+    spec: &SweepSpec,
+    c: Controller,
+    (x, y): (&[f64], &[f64]),
+    field: &[f64],
+    refine: bool,
+) -> Vec<Segment> {
+    let (log_x, log_y) = (spec.axes[1].is_log(), spec.axes[0].is_log());
+    let tx: Vec<f64> = x.iter().map(|&v| transform(v, log_x)).collect();
+    let ty: Vec<f64> = y.iter().map(|&v| transform(v, log_y)).collect();
+    let nx = x.len();
+    contour_segments_refined(&tx, &ty, field, |a, b, t| {
+        if !refine {
+            return t;
+        }
+        let (ia, ib) = ((a % nx, a / nx), (b % nx, b / nx));
+        let (param, va, vb, log) = if ia.0 != ib.0 {
+            (spec.axes[1].param, x[ia.0], x[ib.0], log_x)
+        } else {
+            (spec.axes[0].param, y[ia.1], y[ib.1], log_y)
+        };
+        let mut base = spec.base.with_b_fixed();
+        base.set(spec.axes[0].param, y[ia.1]);
+        base.set(spec.axes[1].param, x[ia.0]);
+        match crate::sweep::boundary(c, &base, param, va.min(vb), va.max(vb), 2) {
+            Ok(found) if !found.crossings.is_empty() => {
+                let (ta, tb) = (transform(va, log), transform(vb, log));
+                ((transform(found.crossings[0].critical, log) - ta) / (tb - ta)).clamp(0.0, 1.0)
+            }
+            _ => t,
+        }
+    })
+}
+
 /// The field whose zero contour is the stability boundary: the margin, positive exactly on
 /// stable cells (a marginal or unstable cell's margin is made negative), `+-1` where a row has
 /// no margin (a delayed loop), `NaN` where the point was rejected.
-fn stability_field<'a>(
+pub fn stability_field<'a>(
     margins: &[Option<f64>],
     stable: &[bool],
     verdicts: impl Iterator<Item = &'a String>,
@@ -313,7 +361,8 @@ struct MapCells<'a> {
     block: std::ops::Range<usize>,
     cells: &'a [usize],
     stable: &'a [bool],
-    stability: &'a [f64],
+    /// The stability boundary's segments.
+    stability: &'a [Segment],
 }
 
 /// Maps of the robustness figures the sweep computed (`ms`, `delay_margin` among its outputs):
@@ -335,6 +384,8 @@ fn figure_maps(
     let mut out = Vec::new();
     let name = c.name().to_uppercase();
     let over = format!("over {} and {}", frame.y_label, frame.x_label);
+    let tx: Vec<f64> = frame.x.iter().map(|&v| transform(v, frame.log_x)).collect();
+    let ty: Vec<f64> = frame.y.iter().map(|&v| transform(v, frame.log_y)).collect();
     // (column, title, colour of a stable cell's value (None: infinite), colour label, contour).
     type Colour = fn(Option<f64>) -> f64;
     let figures: [(&str, &str, Colour, String, String); 2] = [
@@ -385,7 +436,7 @@ fn figure_maps(
             z_label: z_label.clone(),
             boundaries: vec![
                 ("stability boundary".into(), stability.to_vec()),
-                (contour.clone(), meets),
+                (contour.clone(), contour_segments(&tx, &ty, &meets)),
             ],
             width: 1000,
             ..frame.clone()

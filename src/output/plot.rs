@@ -183,7 +183,8 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-fn transform(v: f64, log: bool) -> f64 {
+/// A value in plot coordinates: `log10 v` on a log axis (`NaN` for `v <= 0`), else `v`.
+pub fn transform(v: f64, log: bool) -> f64 {
     if log {
         if v > 0.0 {
             v.log10()
@@ -524,9 +525,9 @@ pub struct HeatMap {
     pub scale: f64,
     /// Label of the colour bar.
     pub z_label: String,
-    /// Contour lines: name and a scalar field per cell (row-major, `NaN`: undefined there); the
-    /// line is its zero contour by marching squares with linear interpolation between centres.
-    pub boundaries: Vec<(String, Vec<f64>)>,
+    /// Contour lines: name and segments in transformed coordinates (log10 on a log axis), e.g.
+    /// from [`contour_segments`].
+    pub boundaries: Vec<(String, Vec<Segment>)>,
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
@@ -548,7 +549,22 @@ fn diverging(t: f64) -> RGBColor {
 /// square of four neighbouring centres, the points where `field` changes sign on an edge
 /// (linear interpolation) joined pairwise; a saddle (two opposite corners of each sign) is split
 /// by the sign of the mean. Squares with an undefined (`NaN`) corner draw nothing.
-pub fn contour_segments(xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<[(f64, f64); 2]> {
+pub fn contour_segments(xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<Segment> {
+    contour_segments_refined(xs, ys, field, |_, _, t| t)
+}
+
+/// A contour segment between two points.
+pub type Segment = [(f64, f64); 2];
+
+/// [`contour_segments`] with each crossing's position on its edge from `refine(a, b, t)`: `a`,
+/// `b` the row-major indices of the edge's two centres, `t` the linear interpolation's fraction
+/// from `a` to `b`; the result is the fraction used.
+pub fn contour_segments_refined(
+    xs: &[f64],
+    ys: &[f64],
+    field: &[f64],
+    mut refine: impl FnMut(usize, usize, f64) -> f64,
+) -> Vec<Segment> {
     let (nx, ny) = (xs.len(), ys.len());
     let mut out = Vec::new();
     if nx < 2 || ny < 2 || field.len() != nx * ny {
@@ -564,6 +580,12 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<[(f64, f64
                 (xs[ix + 1], ys[iy + 1], at(ix + 1, iy + 1)),
                 (xs[ix], ys[iy + 1], at(ix, iy + 1)),
             ];
+            let flat = [
+                iy * nx + ix,
+                iy * nx + ix + 1,
+                (iy + 1) * nx + ix + 1,
+                (iy + 1) * nx + ix,
+            ];
             if c.iter().any(|p| p.2.is_nan()) {
                 continue;
             }
@@ -572,7 +594,7 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<[(f64, f64
             for e in 0..4 {
                 let (a, b) = (c[e], c[(e + 1) % 4]);
                 if pos(&a) != pos(&b) {
-                    let t = a.2 / (a.2 - b.2);
+                    let t = refine(flat[e], flat[(e + 1) % 4], a.2 / (a.2 - b.2));
                     points.push((e, (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))));
                 }
             }
@@ -698,7 +720,7 @@ impl Drawable for HeatMap {
                 filled: false,
                 stroke_width: 2,
             };
-            let segments = contour_segments(&xs, &ys, field);
+            let segments = field.clone();
             chart
                 .draw_series(
                     segments
@@ -788,6 +810,9 @@ mod tests {
         let xs = [0.0, 0.5, 1.0];
         let f: Vec<f64> = (0..9).map(|i| xs[i % 3] - 0.3).collect();
         let segs = contour_segments(&xs, &xs, &f);
+        // A refinement moves the crossing along its edge: here onto x = 0.4.
+        let moved = contour_segments_refined(&xs, &xs, &f, |a, b, _| if a < b { 0.8 } else { 0.2 });
+        assert!(moved.iter().all(|s| (s[0].0 - 0.4).abs() < 1e-12));
         assert_eq!(segs.len(), 2);
         for s in &segs {
             assert!(

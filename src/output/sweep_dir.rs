@@ -13,7 +13,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<(RunSummary, Vec<Figur
     let mut maps = Vec::new();
     if let (Some(dir), Some(table)) = (&opts.out_dir, &summary.table) {
         if spec.has_maps() {
-            maps = sweep_maps(spec, table, dir)?;
+            maps = sweep_maps(spec, table, dir, opts.refine_boundary)?;
             summary.notes.extend(map_limit_note(spec));
         }
     }
@@ -55,7 +55,7 @@ pub fn merge(
     }
     if let Some(table) = &summary.table {
         if spec.has_maps() {
-            sweep_maps(&spec, table, out)?;
+            sweep_maps(&spec, table, out, false)?;
             summary.notes.extend(map_limit_note(&spec));
         }
     }

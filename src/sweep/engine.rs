@@ -446,6 +446,9 @@ pub struct RunOptions {
     pub max_chunks: Option<u64>,
     /// Tables written beside the dataset when the sweep is complete (`--table csv|json`).
     pub tables: TableFormats,
+    /// Bisect every crossing of the maps' stability boundary on the verdict along its grid edge
+    /// (instead of interpolating the margin linearly).
+    pub refine_boundary: bool,
 }
 
 impl RunOptions {
@@ -494,6 +497,7 @@ impl Default for RunOptions {
             progress: false,
             max_chunks: None,
             tables: TableFormats::default(),
+            refine_boundary: false,
         }
     }
 }
