@@ -241,10 +241,18 @@ fn ticks(lo: f64, hi: f64, log: bool) -> (Vec<f64>, Vec<f64>) {
             .filter(inside)
             .collect();
         if major.len() < 2 {
-            let extra: Vec<f64> = (k0..=k1)
-                .flat_map(|k| [2.0f64, 5.0].map(|m| k as f64 + m.log10()))
-                .filter(inside)
-                .collect();
+            // Under two decades: 2 and 5 join the majors, or every multiple when that is
+            // still fewer than three ticks.
+            let multiples = |ms: &[f64]| -> Vec<f64> {
+                (k0..=k1)
+                    .flat_map(|k| ms.iter().map(move |m| k as f64 + m.log10()))
+                    .filter(inside)
+                    .collect()
+            };
+            let mut extra = multiples(&[2.0, 5.0]);
+            if major.len() + extra.len() < 3 {
+                extra = multiples(&[2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+            }
             minor.retain(|m| extra.iter().all(|e| (e - m).abs() > 1e-12));
             major.extend(extra);
             major.sort_by(f64::total_cmp);
@@ -326,36 +334,6 @@ impl Ranged for TickedAxis {
     }
 }
 
-/// The corner of the plotting area with the fewest data points near it (the legend goes there):
-/// counts of points in each quarter-size corner box, ties to the upper right.
-fn emptiest_corner(
-    points: &[(f64, f64)],
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-) -> SeriesLabelPosition {
-    let (wx, wy) = (0.45 * (x1 - x0), 0.45 * (y1 - y0));
-    let count = |right: bool, upper: bool| {
-        points
-            .iter()
-            .filter(|(x, y)| {
-                let inx = if right { *x >= x1 - wx } else { *x <= x0 + wx };
-                let iny = if upper { *y >= y1 - wy } else { *y <= y0 + wy };
-                inx && iny
-            })
-            .count()
-    };
-    [
-        (SeriesLabelPosition::UpperRight, count(true, true)),
-        (SeriesLabelPosition::UpperLeft, count(false, true)),
-        (SeriesLabelPosition::LowerRight, count(true, false)),
-        (SeriesLabelPosition::LowerLeft, count(false, false)),
-    ]
-    .into_iter()
-    .min_by_key(|c| c.1)
-    .map(|c| c.0)
-    .unwrap_or(SeriesLabelPosition::UpperRight)
-}
-
 /// `x` rounded to `digits` significant digits.
 pub fn round_significant(x: f64, digits: i32) -> f64 {
     if x == 0.0 || !x.is_finite() {
@@ -398,8 +376,21 @@ fn draw_panel<DB: DrawingBackend>(
         .collect();
     let (x0, x1) = range(curves.iter().flatten().map(|t| t.0));
     let (y0, y1) = range(curves.iter().flatten().map(|t| t.1));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 20))
+    let named: Vec<&Series> = p.series.iter().filter(|s| !s.name.is_empty()).collect();
+    // The title over the whole panel (also when the legend takes a strip beside the plot).
+    let area = &area
+        .margin(10, 0, 0, 0)
+        .titled(&p.title, ("sans-serif", 20))?;
+    let legend = legend_place(area.dim_in_pixel(), &named, &curves, (x0, x1), (y0, y1));
+    let (plot_area, side) = match legend {
+        Legend::Outside(width) => {
+            let (w, _) = area.dim_in_pixel();
+            let (a, b) = area.split_horizontally(w.saturating_sub(width));
+            (a, Some(b))
+        }
+        _ => (area.clone(), None),
+    };
+    let mut chart = ChartBuilder::on(&plot_area)
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(70)
@@ -416,7 +407,6 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    let all_points: Vec<(f64, f64)> = curves.iter().flatten().copied().collect();
     let mut colour = 0usize;
     for (i, (s, pts)) in p.series.iter().zip(curves).enumerate() {
         if i > 0 && s.style != Style::DashedPartner {
@@ -463,16 +453,115 @@ fn draw_panel<DB: DrawingBackend>(
             }
         }
     }
-    if p.series.iter().any(|s| !s.name.is_empty()) {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .position(emptiest_corner(&all_points, (x0, x1), (y0, y1)))
-            .draw()?;
+    match (&legend, side) {
+        (Legend::Corner(corner), _) if !named.is_empty() => {
+            let corner = corner.clone();
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .position(corner)
+                .draw()?;
+        }
+        (Legend::Outside(_), Some(side)) => {
+            // Beside the plot: a swatch and the name per series, in the series' colours.
+            let mut colour = 0usize;
+            let mut row = 0i32;
+            for (i, s) in p.series.iter().enumerate() {
+                if i > 0 && s.style != Style::DashedPartner {
+                    colour += 1;
+                }
+                if s.name.is_empty() {
+                    continue;
+                }
+                let style = ShapeStyle {
+                    color: PALETTE[colour % PALETTE.len()].to_rgba(),
+                    filled: false,
+                    stroke_width: 2,
+                };
+                let y = 20 + 19 * row;
+                match s.style {
+                    Style::Solid => side.draw(&PathElement::new(vec![(4, y), (24, y)], style))?,
+                    Style::Dashed | Style::DashedPartner => {
+                        side.draw(&PathElement::new(vec![(4, y), (12, y)], style))?;
+                        side.draw(&PathElement::new(vec![(17, y), (24, y)], style))?;
+                    }
+                    Style::Markers => side.draw(&Circle::new((14, y), 4, style))?,
+                }
+                side.draw(&Text::new(
+                    s.name.clone(),
+                    (30, y - 8),
+                    ("sans-serif", 14).into_font(),
+                ))?;
+                row += 1;
+            }
+        }
+        _ => {}
     }
     Ok(())
+}
+
+/// Where a panel's legend goes.
+#[derive(Debug, Clone)]
+enum Legend {
+    /// Inside, in a corner no data point falls under.
+    Corner(SeriesLabelPosition),
+    /// Beside the plot, in a strip this many pixels wide (every corner would cover data).
+    Outside(u32),
+}
+
+/// The first corner (upper right, upper left, lower right, lower left) whose legend box (its
+/// size estimated from the labels) covers no data point, on the plot area the chart will have
+/// (the panel below its title, less margins and label areas); else a strip beside the plot.
+fn legend_place(
+    (w, h): (u32, u32),
+    named: &[&Series],
+    curves: &[Vec<(f64, f64)>],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Legend {
+    let chars = named
+        .iter()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0) as f64;
+    let (lw, lh) = (40.0 + 7.8 * chars, 14.0 + 19.0 * named.len() as f64);
+    let (left, right) = (12.0 + 70.0, w as f64 - 12.0);
+    let (top, bottom) = (12.0, h as f64 - 12.0 - 42.0);
+    if named.is_empty() || lw > 0.6 * (right - left) || lh > 0.8 * (bottom - top) {
+        return Legend::Outside((lw + 16.0) as u32);
+    }
+    let px = |x: f64| left + (x - x0) / (x1 - x0) * (right - left);
+    let py = |y: f64| bottom - (y - y0) / (y1 - y0) * (bottom - top);
+    let pad = 10.0;
+    let corners = [
+        (SeriesLabelPosition::UpperRight, right - lw - pad, top + pad),
+        (SeriesLabelPosition::UpperLeft, left + pad, top + pad),
+        (
+            SeriesLabelPosition::LowerRight,
+            right - lw - pad,
+            bottom - lh - pad,
+        ),
+        (
+            SeriesLabelPosition::LowerLeft,
+            left + pad,
+            bottom - lh - pad,
+        ),
+    ];
+    for (corner, bx, by) in corners {
+        let covers = curves.iter().any(|c| {
+            let step = (c.len() / 4000).max(1);
+            c.iter().step_by(step).any(|&(x, y)| {
+                let (u, v) = (px(x), py(y));
+                u >= bx - 4.0 && u <= bx + lw + 4.0 && v >= by - 4.0 && v <= by + lh + 4.0
+            })
+        });
+        if !covers {
+            return Legend::Corner(corner);
+        }
+    }
+    Legend::Outside((lw + 16.0) as u32)
 }
 
 /// `header` and columns as CSV text (columns of equal length; numbers in shortest round-trip form).
