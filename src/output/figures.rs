@@ -296,7 +296,7 @@ pub const MAP_DELAY_MARGIN_LIMIT: f64 = 1.25e-4;
 /// The stability boundary of controller `c` on a two-axis map with cell centres `x` (second
 /// axis), `y` (first axis): the zero contour of `field` ([`stability_field`]) by marching
 /// squares, in plot coordinates (log10 on a log axis). With `refine`, every crossing is bisected
-/// on the verdict along its grid edge ([`crate::sweep::boundary`], to 1e-9 relative) instead of
+/// on the verdict along its grid edge ([`crate::sweep::boundary()`], to 1e-9 relative) instead of
 /// interpolating the margin linearly.
 pub fn boundary_contour(
     spec: &SweepSpec,
