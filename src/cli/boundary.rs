@@ -48,17 +48,7 @@ pub fn run(a: Args) -> Result<String> {
         let b =
             sweep::figure_boundary(a.controller, &base, param, (a.from, a.to), a.samples, limit)?;
         if format == OutputFormat::Json {
-            let echo = contract::base_params(
-                a.controller,
-                &base,
-                &[
-                    ("vary", json!(param.name())),
-                    ("from", json!(a.from)),
-                    ("to", json!(a.to)),
-                    ("samples", json!(a.samples)),
-                    ("on", json!(on)),
-                ],
-            )?;
+            let echo = echo(&a, &base, param, Some(on))?;
             let payload = serde_json::to_value(&b)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
             return to_json(&contract::document(
@@ -72,16 +62,7 @@ pub fn run(a: Args) -> Result<String> {
     let b = sweep::boundary(a.controller, &base, param, a.from, a.to, a.samples)?;
     if format == OutputFormat::Json {
         let first = b.crossings.first();
-        let echo = contract::base_params(
-            a.controller,
-            &base,
-            &[
-                ("vary", json!(param.name())),
-                ("from", json!(a.from)),
-                ("to", json!(a.to)),
-                ("samples", json!(a.samples)),
-            ],
-        )?;
+        let echo = echo(&a, &base, param, None)?;
         let payload = json!({
             "parameter": param.name(),
             "verdict_at_from": b.verdict_at_from,
@@ -130,6 +111,20 @@ fn text(b: &Boundary) -> String {
     }
     out.push_str(&format!("ends: {ends}\n"));
     out
+}
+
+/// The `params` echo: the loop, the search and, with `--on`, the limit.
+fn echo(a: &Args, base: &Base, param: Param, on: Option<&String>) -> Result<serde_json::Value> {
+    let mut extra = vec![
+        ("vary", json!(param.name())),
+        ("from", json!(a.from)),
+        ("to", json!(a.to)),
+        ("samples", json!(a.samples)),
+    ];
+    if let Some(on) = on {
+        extra.push(("on", json!(on)));
+    }
+    contract::base_params(a.controller, base, &extra)
 }
 
 fn figure_text(b: &FigureBoundary) -> String {

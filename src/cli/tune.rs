@@ -33,27 +33,27 @@ pub struct Args {
     #[arg(long, default_value = "settling")]
     objective: String,
     /// Largest peak sensitivity Ms at every box point ("none": not constrained).
-    #[arg(long, default_value = "1.6", value_parser = limit_arg)]
+    #[arg(long, default_value = "1.6", value_parser = limit_arg, allow_negative_numbers = true)]
     max_ms: Limit,
     /// Smallest phase margin (degrees) at every box point ("none": not constrained).
-    #[arg(long, default_value = "45", value_parser = limit_arg)]
+    #[arg(long, default_value = "45", value_parser = limit_arg, allow_negative_numbers = true)]
     min_phase_margin: Limit,
     /// Smallest delay margin (s) at every box point, beyond the hold's T/2 that the figures
     /// include (default 1/fs: one sample of computation latency; "none": not constrained).
-    #[arg(long, value_parser = limit_arg)]
+    #[arg(long, value_parser = limit_arg, allow_negative_numbers = true)]
     min_delay_margin: Option<Limit>,
     /// Largest feedback noise gain |U/Y| at the Nyquist frequency (as omega -> infinity with
     /// --continuous) at every box point ("none", the default: reported only).
-    #[arg(long, default_value = "none", value_parser = limit_arg)]
+    #[arg(long, default_value = "none", value_parser = limit_arg, allow_negative_numbers = true)]
     max_noise_gain: Limit,
     /// Sampling rate (Hz) of the sampled loop every box point must run on.
-    #[arg(long, default_value_t = 8000.0)]
+    #[arg(long, default_value_t = 8000.0, allow_negative_numbers = true)]
     fs: f64,
     /// Horizon of the sampled step responses (s).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     t_end: f64,
     /// The sampled loop must still behave with omega_o multiplied by this factor.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     sampled_margin: f64,
     /// No sampled loop: continuous figures only (objective bandwidth), noise gain as omega -> inf.
     #[arg(long)]
@@ -108,14 +108,12 @@ pub fn run(a: Args) -> Result<String> {
             let echo = contract::base_params(
                 a.controller,
                 &base,
-                &[
-                    ("uncertain", json!(uncertainty.ranges)),
-                    ("box_points", json!(a.box_points)),
-                    ("k_range", json!(a.k_range)),
-                    ("omega_o_range", json!(a.omega_o_range)),
-                    ("grid", json!(grid)),
-                    ("at_omega_o", json!(a.at_omega_o)),
-                ],
+                &search_echo(
+                    &a,
+                    &uncertainty,
+                    grid,
+                    [("at_omega_o", json!(a.at_omega_o))],
+                ),
             )?;
             let payload = serde_json::to_value(&t)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
@@ -201,16 +199,16 @@ fn run_design(
             let echo = contract::base_params(
                 a.controller,
                 &base,
-                &[
-                    ("uncertain", json!(uncertainty.ranges)),
-                    ("box_points", json!(a.box_points)),
-                    ("k_range", json!(a.k_range)),
-                    ("omega_o_range", json!(a.omega_o_range)),
-                    ("grid", json!(spec.grid)),
-                    ("objective", json!(objective)),
-                    ("limits", json!(limits)),
-                    ("sampling", json!(sampling)),
-                ],
+                &search_echo(
+                    &a,
+                    &uncertainty,
+                    spec.grid,
+                    [
+                        ("objective", json!(objective)),
+                        ("limits", json!(limits)),
+                        ("sampling", json!(sampling)),
+                    ],
+                ),
             )?;
             let payload = serde_json::to_value(&d)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
@@ -230,6 +228,24 @@ fn run_design(
         }
         _ => Ok(design_text(&d)),
     }
+}
+
+/// The search's part of the `params` echo (box and ranges), then the mode's own entries.
+fn search_echo<'a, const N: usize>(
+    a: &Args,
+    uncertainty: &UncertaintyBox,
+    grid: usize,
+    own: [(&'a str, serde_json::Value); N],
+) -> Vec<(&'a str, serde_json::Value)> {
+    let mut v = vec![
+        ("uncertain", json!(uncertainty.ranges)),
+        ("box_points", json!(a.box_points)),
+        ("k_range", json!(a.k_range)),
+        ("omega_o_range", json!(a.omega_o_range)),
+        ("grid", json!(grid)),
+    ];
+    v.extend(own);
+    v
 }
 
 fn design_text(d: &Design) -> String {

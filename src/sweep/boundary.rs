@@ -70,6 +70,30 @@ pub struct Boundary {
 /// Relative tolerance of the bisection.
 pub const BOUNDARY_RTOL: f64 = 1e-9;
 
+/// The initial samples of a search along `param` over `[from, to]`: `samples` points,
+/// logarithmic when both ends are positive and span more than a decade.
+fn sample_points(param: Param, from: f64, to: f64, samples: usize) -> Result<Vec<f64>> {
+    if !(from.is_finite() && to.is_finite() && from < to) {
+        return Err(Error::invalid(
+            "from/to",
+            format!("{from}..{to}"),
+            "finite bounds with from < to",
+        ));
+    }
+    if samples < 2 {
+        return Err(Error::invalid("samples", samples, "at least 2"));
+    }
+    Axis {
+        param,
+        spacing: if from > 0.0 && to / from > 10.0 {
+            Spacing::Log(from, to, samples)
+        } else {
+            Spacing::Lin(from, to, samples)
+        },
+    }
+    .values()
+}
+
 /// All changes between stable and not stable along `param` in `[from, to]`.
 ///
 /// The interval is sampled (`samples` points, logarithmic when both ends are positive and span
@@ -95,16 +119,7 @@ pub fn boundary(
     to: f64,
     samples: usize,
 ) -> Result<Boundary> {
-    if !(from.is_finite() && to.is_finite() && from < to) {
-        return Err(Error::invalid(
-            "from/to",
-            format!("{from}..{to}"),
-            "finite bounds with from < to",
-        ));
-    }
-    if samples < 2 {
-        return Err(Error::invalid("samples", samples, "at least 2"));
-    }
+    let xs = sample_points(param, from, to, samples)?;
     let mut cache = SolverCache::default();
     let base = &base.with_b_fixed();
     let mut verdict_at = |x: f64| -> Result<Verdict> {
@@ -113,15 +128,6 @@ pub fn boundary(
         let (order, params) = cache.resolve(&b)?;
         Ok(cache.verdict(controller, order, &b, &params)?.verdict)
     };
-    let xs = Axis {
-        param,
-        spacing: if from > 0.0 && to / from > 10.0 {
-            Spacing::Log(from, to, samples)
-        } else {
-            Spacing::Lin(from, to, samples)
-        },
-    }
-    .values()?;
     let mut verdicts = Vec::with_capacity(xs.len());
     for &x in &xs {
         verdicts.push(verdict_at(x)?);
@@ -345,16 +351,7 @@ pub fn figure_boundary(
     samples: usize,
     (figure, limit): (Figure, f64),
 ) -> Result<FigureBoundary> {
-    if !(from.is_finite() && to.is_finite() && from < to) {
-        return Err(Error::invalid(
-            "from/to",
-            format!("{from}..{to}"),
-            "finite bounds with from < to",
-        ));
-    }
-    if samples < 2 {
-        return Err(Error::invalid("samples", samples, "at least 2"));
-    }
+    let xs = sample_points(param, from, to, samples)?;
     if param == Param::Mu {
         return Err(Error::invalid(
             "vary",
@@ -377,15 +374,6 @@ pub fn figure_boundary(
         };
         Ok((m.verdict == Verdict::Stable && within, v))
     };
-    let xs = Axis {
-        param,
-        spacing: if from > 0.0 && to / from > 10.0 {
-            Spacing::Log(from, to, samples)
-        } else {
-            Spacing::Lin(from, to, samples)
-        },
-    }
-    .values()?;
     let mut meets = Vec::with_capacity(xs.len());
     for &x in &xs {
         meets.push(at(x)?.0);
