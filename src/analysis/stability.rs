@@ -187,7 +187,7 @@ pub(crate) fn classify(
         let phi = z.arg().abs();
         margin = margin.min(phi / g as f64 - theta);
         unstable_count += branches_inside(z.arg(), g, theta);
-        let delta = angular_radius(radius, z.norm());
+        let delta = angular_radius(radius, crate::math::roots::modulus(*z));
         if phi + delta < threshold_x {
             any_certified_inside = true;
         }

@@ -3,7 +3,9 @@
 //! Two root finders share one certificate:
 //! - [`Method::Companion`]: eigenvalues of the balanced companion matrix with faer (the reference);
 //! - [`Method::Sparse`]: Newton-polygon starting points refined by Halley's method on the sparse
-//!   polynomial, then Aberth–Ehrlich iterations if needed (the fast path for sweeps).
+//!   polynomial; roots lost on the way (two starts on one root, real starts where a complex pair
+//!   is) searched again one by one with the found ones deflated; Aberth–Ehrlich on all roots
+//!   if that does not certify either (the fast path for sweeps).
 //!
 //! Both work on the *scaled* polynomial `P(c y)` with `c` a power of two (exact scaling) near
 //! the geometric mean of the root moduli, and both polish on the original sparse coefficients.
@@ -56,6 +58,10 @@ pub struct RootFinder {
     set: RootSet,
     starts: Vec<C>,
     order: Vec<usize>,
+    /// The Halley iterates, kept for Aberth while a recovery is tried.
+    kept: Vec<C>,
+    /// Did the Halley iteration from each start converge?
+    converged: Vec<bool>,
 }
 
 impl Default for RootFinder {
@@ -71,6 +77,8 @@ impl Default for RootFinder {
             },
             starts: vec![],
             order: vec![],
+            kept: vec![],
+            converged: vec![],
         }
     }
 }
@@ -240,10 +248,12 @@ impl RootFinder {
         // Real starts first (imaginary part exactly 0), then the upper half plane.
         let roots = &mut self.set.roots;
         roots.clear();
+        self.converged.clear();
         let mut complex = 0usize;
         for &z0 in &self.starts {
             if z0.im == 0.0 {
                 let mut x = z0.re;
+                let mut converged = false;
                 for _ in 0..60 {
                     let step = self.scaled.halley_correction_real(x);
                     if !step.is_finite() {
@@ -253,15 +263,18 @@ impl RootFinder {
                     // Cubic convergence: after a step of 1e-6 relative the error is at rounding
                     // level (and the inclusion radius, computed honestly, says so either way).
                     if step.abs() <= CONVERGED * x.abs() {
+                        converged = true;
                         break;
                     }
                 }
                 roots.push(C::new(x, 0.0));
+                self.converged.push(converged);
             }
         }
         for &z0 in &self.starts {
             if z0.im != 0.0 {
                 let mut z = z0;
+                let mut converged = false;
                 for _ in 0..60 {
                     let step = self.scaled.halley_correction(z);
                     if !(step.re.is_finite() && step.im.is_finite()) {
@@ -269,22 +282,45 @@ impl RootFinder {
                     }
                     z -= step;
                     if step.norm_sqr() <= CONVERGED * CONVERGED * z.norm_sqr() {
+                        converged = true;
                         break;
                     }
                 }
                 roots.push(z);
+                self.converged.push(converged);
                 complex += 1;
             }
         }
         if roots.len() + complex != n {
             return false;
         }
+        // The fast path accepts only a fully separated root set; clusters go to the reference.
+        if self.certify_pairs(c, complex) {
+            return true;
+        }
+        // Lost roots (two starts on one root, a pair where real starts sat): search them again
+        // with the others deflated; the Halley iterates stay as they were for Aberth otherwise.
+        self.kept.clone_from(&self.set.roots);
+        self.set.roots.truncate(n - complex);
+        let (p, starts, converged) = (&self.scaled, &self.starts, &self.converged);
+        if let Some(k) = recover_lost_roots(p, starts, converged, &mut self.set.roots, complex) {
+            if self.certify_pairs(c, k) {
+                return true;
+            }
+        }
+        self.set.roots.clone_from(&self.kept);
+        self.aberth_fallback(c)
+    }
+
+    /// Append the conjugates of the last `complex` roots, certify, and unscale by `c` if the
+    /// discs are separated (`true`); left scaled otherwise.
+    fn certify_pairs(&mut self, c: f64, complex: usize) -> bool {
+        let roots = &mut self.set.roots;
         let first_complex = roots.len() - complex;
         for k in first_complex..first_complex + complex {
             let conj = roots[k].conj();
             roots.push(conj);
         }
-        // The fast path accepts only a fully separated root set; clusters go to the reference.
         self.certify(1.0, Some(complex), false);
         if self.set.certified {
             for z in self.set.roots.iter_mut() {
@@ -293,11 +329,13 @@ impl RootFinder {
             for r in self.set.radii.iter_mut() {
                 *r *= c;
             }
-            return true;
         }
-        // Newton may have sent two starts to one root, or real starts may sit where the roots
-        // are a complex pair (real iterations cannot leave the axis): Aberth keeps approximations
-        // apart, started slightly off the axis so that it can find complex pairs.
+        self.set.certified
+    }
+
+    /// When the Halley set does not certify and cannot be recovered: Aberth on all roots, which keeps
+    /// approximations apart, started slightly off the axis so that it can find complex pairs.
+    fn aberth_fallback(&mut self, c: f64) -> bool {
         separate_duplicates(&mut self.set.roots);
         let n_roots = self.set.roots.len().max(1) as f64;
         for (k, z) in self.set.roots.iter_mut().enumerate() {
@@ -307,6 +345,153 @@ impl RootFinder {
         self.certify(c, None, false);
         self.set.certified
     }
+}
+
+/// Two approximations closer than this (relative) are taken for one root.
+const SAME_ROOT: f64 = 1e-8;
+
+/// Halley from the Newton polygon's starts can send two starts to one root, and real starts
+/// cannot reach a complex pair that sits where the polygon predicted two real roots. `roots`
+/// holds the real iterates (from the real starts, in order) then the complex ones; when two
+/// agree (or one did not converge, flagged in `converged`) the later one is lost, and each lost root
+/// is searched again with every root found so far deflated (the Ehrlich correction
+/// `N / (1 - N sum 1/(z - r))`, `N = P/P'`, one root at a time), then polished by plain Halley:
+/// two lost real starts seed a complex pair between them, a lost complex start restarts where it
+/// began. Returns the number of complex (upper half-plane) roots, with `roots` rebuilt as
+/// `[real..., complex...]`, or `None` (and `roots` untouched) when nothing was lost or the count
+/// cannot be completed.
+fn recover_lost_roots(
+    p: &SparsePoly,
+    starts: &[C],
+    converged: &[bool],
+    roots: &mut Vec<C>,
+    complex: usize,
+) -> Option<usize> {
+    let n_real = roots.len() - complex;
+    let real_starts = starts.iter().filter(|z| z.im == 0.0).map(|z| z.re);
+    let complex_starts = starts.iter().filter(|z| z.im != 0.0);
+    let mut reals: Vec<f64> = Vec::new();
+    let mut lost_real: Vec<f64> = Vec::new();
+    let real_iterates = roots[..n_real]
+        .iter()
+        .map(|z| z.re)
+        .zip(&converged[..n_real]);
+    for ((x, &ok), x0) in real_iterates.zip(real_starts) {
+        let seen = reals.iter().any(|&r| (x - r).abs() <= SAME_ROOT * x.abs());
+        if ok && x.is_finite() && !seen {
+            reals.push(x);
+        } else {
+            lost_real.push(x0);
+        }
+    }
+    let mut pairs: Vec<C> = Vec::new();
+    let mut seeds: Vec<C> = Vec::new();
+    let complex_iterates = roots[n_real..].iter().zip(&converged[n_real..]);
+    for ((z, &ok), z0) in complex_iterates.zip(complex_starts) {
+        if ok && is_new_pair(*z, &reals, &pairs) {
+            pairs.push(if z.im < 0.0 { z.conj() } else { *z });
+        } else {
+            seeds.push(C::new(z0.re, z0.im.abs()));
+        }
+    }
+    if lost_real.is_empty() && seeds.is_empty() {
+        return None; // nothing lost: recovery cannot help
+    }
+    lost_real.sort_by(f64::total_cmp);
+    for two in lost_real.chunks_exact(2) {
+        let mid = 0.5 * (two[0] + two[1]);
+        let half = (0.5 * (two[1] - two[0])).max(0.1 * mid.abs());
+        seeds.push(C::new(mid, half));
+    }
+    let n = p.degree() as usize;
+    let mut missing = n.checked_sub(reals.len() + 2 * pairs.len())?;
+    for &seed in &seeds {
+        if missing < 2 {
+            break;
+        }
+        let z = deflated_root(p, seed, &reals, &pairs)?;
+        if is_new_pair(z, &reals, &pairs) {
+            pairs.push(if z.im < 0.0 { z.conj() } else { z });
+            missing -= 2;
+        }
+    }
+    if missing == 1 {
+        let x0 = lost_real
+            .last()
+            .copied()
+            .or_else(|| seeds.first().map(|z| z.re))?;
+        let x = deflated_root(p, C::new(x0, 0.0), &reals, &pairs)?.re;
+        if reals.iter().any(|&r| (x - r).abs() <= SAME_ROOT * x.abs()) {
+            return None;
+        }
+        reals.push(x);
+        missing = 0;
+    }
+    if missing != 0 {
+        return None;
+    }
+    roots.clear();
+    roots.extend(reals.iter().map(|&x| C::new(x, 0.0)));
+    roots.extend(pairs.iter().copied());
+    Some(pairs.len())
+}
+
+/// A finite, clearly complex approximation that is neither a known pair nor a real root.
+fn is_new_pair(z: C, reals: &[f64], pairs: &[C]) -> bool {
+    let z = if z.im < 0.0 { z.conj() } else { z };
+    let tol = SAME_ROOT * modulus(z);
+    z.re.is_finite()
+        && z.im.is_finite()
+        && z.im > tol
+        && !pairs.iter().any(|&w| within(z - w, tol))
+        && !reals.iter().any(|&r| within(z - r, tol))
+}
+
+/// One root from `z0` (real iterations if `z0` is real) with `reals` and the pairs `pairs` (and
+/// their conjugates) deflated, polished by plain Halley; `None` if it does not converge.
+fn deflated_root(p: &SparsePoly, z0: C, reals: &[f64], pairs: &[C]) -> Option<C> {
+    const CONVERGED: f64 = 1e-6;
+    let real = z0.im == 0.0;
+    let mut z = z0;
+    let mut converged = false;
+    for _ in 0..100 {
+        let ev = p.evaluate(z);
+        let newton = ev.value / ev.derivative;
+        let mut sum: C = reals.iter().map(|&r| (z - r).inv()).sum();
+        for &w in pairs {
+            sum += (z - w).inv() + (z - w.conj()).inv();
+        }
+        let mut step = newton / (1.0 - newton * sum);
+        if real {
+            step.im = 0.0;
+        }
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        z -= step;
+        if within(step, CONVERGED * modulus(z)) {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    for _ in 0..60 {
+        let step = if real {
+            C::new(p.halley_correction_real(z.re), 0.0)
+        } else {
+            p.halley_correction(z)
+        };
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            return None;
+        }
+        z -= step;
+        if within(step, CONVERGED * modulus(z)) {
+            return Some(z);
+        }
+    }
+    None
 }
 
 /// Largest cluster circle accepted, relative to the distance of its centre from 0.
@@ -471,6 +656,30 @@ pub(crate) fn count_in_circle(p: &SparsePoly, centre: C, radius: f64) -> Option<
     ((count - rounded).abs() < 1e-6 && rounded >= 0.0).then_some(rounded as u32)
 }
 
+/// `|z|` without `hypot` where the square neither overflows nor underflows (then it is within
+/// an ulp of `z.norm()`); for tests and flags only, never for a reported number.
+#[inline]
+pub(crate) fn modulus(z: C) -> f64 {
+    let m = z.norm_sqr();
+    if m.is_normal() && m < f64::MAX {
+        m.sqrt()
+    } else {
+        z.norm()
+    }
+}
+
+/// `|z| <= r`, compared on squares where they are representable (a tie within rounding can go
+/// either way, as it can with `hypot`).
+#[inline]
+pub(crate) fn within(z: C, r: f64) -> bool {
+    let (m, rr) = (z.norm_sqr(), r * r);
+    if m.is_normal() && rr.is_normal() && m < f64::MAX && rr < f64::MAX {
+        m <= rr
+    } else {
+        z.norm() <= r
+    }
+}
+
 /// Are the discs pairwise disjoint? Sweep over real parts: `O(n log n)` for small radii.
 fn disjoint(roots: &[C], radii: &[f64], order: &mut Vec<usize>) -> bool {
     if radii.iter().any(|r| !r.is_finite()) {
@@ -485,7 +694,7 @@ fn disjoint(roots: &[C], radii: &[f64], order: &mut Vec<usize>) -> bool {
             if roots[j].re - roots[i].re > radii[i] + rmax {
                 break;
             }
-            if (roots[i] - roots[j]).norm() <= radii[i] + radii[j] {
+            if within(roots[i] - roots[j], radii[i] + radii[j]) {
                 return false;
             }
         }
@@ -517,7 +726,7 @@ fn polish(p: &SparsePoly, z: C, steps: usize) -> C {
 fn separate_duplicates(roots: &mut [C]) {
     for i in 0..roots.len() {
         for j in 0..i {
-            if (roots[i] - roots[j]).norm() <= 1e-10 * roots[i].norm().max(1e-300) {
+            if within(roots[i] - roots[j], 1e-10 * modulus(roots[i]).max(1e-300)) {
                 roots[i] *= C::from_polar(1.0 + 1e-3, 1e-2);
             }
         }
@@ -532,7 +741,7 @@ pub(crate) fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
         let mut moved = false;
         for i in 0..n {
             let ev = p.evaluate(roots[i]);
-            if ev.value.norm() <= kappa * ev.abs_sum {
+            if within(ev.value, kappa * ev.abs_sum) {
                 continue;
             }
             let newton = ev.value / ev.derivative;
@@ -546,7 +755,7 @@ pub(crate) fn aberth(p: &SparsePoly, roots: &mut [C], max_iter: usize) {
             let step = newton / (C::new(1.0, 0.0) - newton * sum);
             if step.re.is_finite() && step.im.is_finite() {
                 roots[i] = zi - step;
-                if step.norm() > 4.0 * f64::EPSILON * zi.norm() {
+                if !within(step, 4.0 * f64::EPSILON * modulus(zi)) {
                     moved = true;
                 }
             }
@@ -724,6 +933,75 @@ mod tests {
             coefs = next;
         }
         SparsePoly::from_dense(&coefs.iter().map(|c| c.re).collect::<Vec<_>>())
+    }
+
+    /// An IFADRC polynomial of the 400 x 400 sweep (mu = 4/5, a0 = -10, scaled) where Halley from
+    /// the Newton polygon sends the real starts -1.33 and -1.65 to the real roots 0.55 and 1.73
+    /// (found already from other starts), while the truth has a complex pair at -1.487 +- 0.159i.
+    fn two_starts_on_one_root() -> SparsePoly {
+        SparsePoly::new([
+            (0, 0.049585109292134937),
+            (5, -0.9714692157831315),
+            (9, 0.03125),
+            (10, -0.23377174165830372),
+            (14, 0.03125),
+        ])
+    }
+
+    #[test]
+    fn lost_roots_are_recovered_by_deflation() {
+        let p = two_starts_on_one_root();
+        let mut starts = Vec::new();
+        upper_newton_polygon_starts(&p, &mut starts);
+        // The Halley iterates (as `sparse` leaves them): reals in start order, then the complex.
+        let mut roots = vec![
+            C::new(0.5505546469391938, 0.0),
+            C::new(0.5505546469391938, 0.0),
+            C::new(1.7278821785390817, 0.0),
+            C::new(1.7278821785390817, 0.0),
+            C::new(0.1703606403212687, 0.5232893812666713),
+            C::new(-0.4448061484289962, 0.3234106351931461),
+            C::new(1.0201087674276446, 0.7726412897802493),
+            C::new(-0.4810229465985714, 1.2286255828183845),
+            C::new(0.0828591839190562, 1.6882399398661787),
+        ];
+        assert_eq!(starts.iter().filter(|z| z.im == 0.0).count(), 4);
+        let converged = vec![true; roots.len()];
+        let complex = recover_lost_roots(&p, &starts, &converged, &mut roots, 5).unwrap();
+        assert_eq!((complex, roots.len()), (6, 8), "2 real roots and 6 pairs");
+        // The lost pair, against numpy.roots on the same coefficients.
+        let pair = C::new(-1.4867179093795415, 0.15919780782514417);
+        assert!(roots.iter().any(|z| (z - pair).norm() < 1e-13), "{roots:?}");
+        // Nothing lost: no recovery, the iterates untouched.
+        let mut found = roots.clone();
+        assert_eq!(
+            recover_lost_roots(&p, &starts, &converged, &mut found, 6),
+            None
+        );
+        assert_eq!(found, roots);
+        // A start that did not converge is lost too.
+        let mut flagged = roots.clone();
+        let mut not_converged = vec![true; flagged.len()];
+        not_converged[2] = false;
+        assert!(recover_lost_roots(&p, &starts, &not_converged, &mut flagged, 6).is_none());
+    }
+
+    #[test]
+    fn recovered_sets_certify_and_match_the_companion_roots() {
+        let p = two_starts_on_one_root();
+        let mut finder = RootFinder::new();
+        let sparse = finder.roots(&p, Method::Sparse).clone();
+        assert!(sparse.certified && sparse.method == Method::Sparse);
+        let companion = RootFinder::new().roots(&p, Method::Companion).clone();
+        assert!(companion.certified);
+        for z in &companion.roots {
+            let d = sparse
+                .roots
+                .iter()
+                .map(|w| (w - z).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-13, "{z} missing from the sparse set (nearest {d:e})");
+        }
     }
 
     #[test]
