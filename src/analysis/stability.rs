@@ -184,9 +184,10 @@ pub(crate) fn classify(
     let mut any_certified_inside = false;
     let mut all_certified_outside = set.certified;
     for (z, &radius) in set.roots.iter().zip(&set.radii) {
-        let phi = z.arg().abs();
+        let arg = z.arg();
+        let phi = arg.abs();
         margin = margin.min(phi / g as f64 - theta);
-        unstable_count += branches_inside(z.arg(), g, theta);
+        unstable_count += branches_inside(arg, g, theta);
         let delta = angular_radius(radius, crate::math::roots::modulus(*z));
         if phi + delta < threshold_x {
             any_certified_inside = true;

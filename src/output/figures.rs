@@ -338,7 +338,7 @@ pub fn boundary_contour(
 pub fn stability_field<'a>(
     margins: &[Option<f64>],
     stable: &[bool],
-    verdicts: impl Iterator<Item = &'a String>,
+    verdicts: impl Iterator<Item = &'a crate::sweep::Text>,
 ) -> Vec<f64> {
     margins
         .iter()

@@ -22,11 +22,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<(RunSummary, Vec<Figur
 
 /// Say so when the pictures show fewer cells than the table has rows.
 fn map_limit_note(spec: &SweepSpec) -> Option<String> {
-    let n: Vec<usize> = spec
-        .axes
-        .iter()
-        .map(|a| a.values().map(|v| v.len()).unwrap_or(0))
-        .collect();
+    let n: Vec<usize> = spec.axes.iter().map(|a| a.len()).collect();
     n.iter().any(|&k| k > MAX_MAP_CELLS).then(|| {
         format!(
             "the maps show at most {MAX_MAP_CELLS} cells per axis (every k-th of {} x {} points); the dataset has them all",

@@ -219,7 +219,7 @@ fn map_counts(spec: &SweepSpec, table: &SweepTable) -> Result<Vec<MapCounts>> {
         let Some(c) = counts.iter_mut().find(|c| c.controller == *controller) else {
             continue;
         };
-        match verdicts[i].as_str() {
+        match verdicts[i].as_ref() {
             "stable" => c.stable += 1,
             "unstable" => c.unstable += 1,
             _ => c.marginal += 1,

@@ -4,7 +4,7 @@
 //! the part's first row index in the file metadata. pandas, polars, DuckDB and Spark read the
 //! `chunks/` directory as one table.
 
-use super::table::{Column, SweepTable};
+use super::table::{intern, Column, SweepTable, Text};
 use crate::error::{Error, Result};
 use crate::io::write_atomic_bytes;
 use arrow_array::types::Int32Type;
@@ -55,12 +55,12 @@ fn schema(table: &SweepTable) -> Schema {
 
 fn array(c: &Column) -> ArrayRef {
     match c {
-        Column::Int(v) => Arc::new(Int64Array::from(v.clone())),
-        Column::Float(v) => Arc::new(Float64Array::from(v.clone())),
-        Column::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
+        Column::Int(v) => Arc::new(v.iter().copied().collect::<Int64Array>()),
+        Column::Float(v) => Arc::new(v.iter().copied().collect::<Float64Array>()),
+        Column::Bool(v) => Arc::new(v.iter().copied().collect::<BooleanArray>()),
         Column::Text(v) => Arc::new(
             v.iter()
-                .map(|s| s.as_str())
+                .map(|s| s.as_ref())
                 .collect::<DictionaryArray<Int32Type>>(),
         ),
     }
@@ -152,15 +152,11 @@ fn from_batch(batch: &RecordBatch) -> std::result::Result<SweepTable, String> {
             Column::Text(
                 a.keys()
                     .iter()
-                    .map(|k| k.map_or(String::new(), |k| values.value(k as usize).to_string()))
+                    .map(|k| k.map_or(Text::default(), |k| intern(values.value(k as usize))))
                     .collect(),
             )
         } else if let Some(a) = any.downcast_ref::<StringArray>() {
-            Column::Text(
-                a.iter()
-                    .map(|s| s.unwrap_or_default().to_string())
-                    .collect(),
-            )
+            Column::Text(a.iter().map(|s| intern(s.unwrap_or_default())).collect())
         } else {
             return Err(format!(
                 "column {}: unexpected type {}",

@@ -239,7 +239,7 @@ impl RowSink for ColumnSink<'_> {
             Column::Int(c) => c.push(v),
             Column::Float(c) => c.push(v.map(|x| x as f64)),
             Column::Bool(c) => c.push(None),
-            Column::Text(c) => c.push(v.map(|x| x.to_string()).unwrap_or_default()),
+            Column::Text(c) => c.push(v.map(|x| x.to_string().into()).unwrap_or_default()),
         }
     }
     fn float(&mut self, v: Option<f64>) {
@@ -247,7 +247,10 @@ impl RowSink for ColumnSink<'_> {
             Column::Float(c) => c.push(v),
             Column::Int(c) => c.push(None),
             Column::Bool(c) => c.push(None),
-            Column::Text(c) => c.push(v.map(crate::format::number).unwrap_or_default()),
+            Column::Text(c) => c.push(
+                v.map(|x| crate::format::number(x).into())
+                    .unwrap_or_default(),
+            ),
         }
     }
     fn boolean(&mut self, v: Option<bool>) {
@@ -255,12 +258,12 @@ impl RowSink for ColumnSink<'_> {
             Column::Bool(c) => c.push(v),
             Column::Int(c) => c.push(None),
             Column::Float(c) => c.push(None),
-            Column::Text(c) => c.push(v.map(|x| x.to_string()).unwrap_or_default()),
+            Column::Text(c) => c.push(v.map(|x| x.to_string().into()).unwrap_or_default()),
         }
     }
     fn text(&mut self, v: &str) {
         match self.next() {
-            Column::Text(c) => c.push(v.to_string()),
+            Column::Text(c) => c.push(super::table::intern(v)),
             Column::Int(c) => c.push(v.parse().ok()),
             Column::Float(c) => c.push(v.parse().ok()),
             Column::Bool(c) => c.push(v.parse().ok()),
@@ -579,10 +582,7 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
                             t
                         })
                         .collect();
-                    let mut table = SweepTable::empty(&header);
-                    for b in blocks {
-                        table.append(b)?;
-                    }
+                    let table = SweepTable::concat(&header, blocks)?;
                     write_chunk(dir, spec, chunk, &table)?;
                     kept = Some(table);
                     String::new()
@@ -622,11 +622,11 @@ pub fn run(spec: &SweepSpec, opts: &RunOptions) -> Result<RunSummary> {
             let table = if computed == chunks {
                 let mut parts = in_memory;
                 parts.sort_by_key(|r| r.0);
-                let mut table = SweepTable::empty(&header);
-                for (_, _, t) in parts {
-                    table.append(t.ok_or_else(|| Error::System("a part without rows".into()))?)?;
-                }
-                table
+                let parts = parts
+                    .into_iter()
+                    .map(|(_, _, t)| t.ok_or_else(|| Error::System("a part without rows".into())))
+                    .collect::<Result<Vec<_>>>()?;
+                SweepTable::concat(&header, parts)?
             } else {
                 assemble(dir, spec)?
             };

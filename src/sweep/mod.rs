@@ -32,5 +32,5 @@ pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};
 pub use store::{compact, merge, read_spec, read_table, TableFormats, MAX_JSON_ROWS};
-pub use table::{csv_to_json, Column, SweepTable};
+pub use table::{csv_to_json, intern, Column, SweepTable, Text};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

@@ -140,6 +140,23 @@ impl Axis {
         })
     }
 
+    /// Number of values (0 for an invalid axis, as [`Axis::values`] would fail), without
+    /// computing them.
+    pub fn len(&self) -> usize {
+        if self.check_shape().is_err() {
+            return 0;
+        }
+        match &self.spacing {
+            Spacing::Lin(_, _, n) | Spacing::Log(_, _, n) => *n,
+            Spacing::Values(v) => v.len(),
+        }
+    }
+
+    /// No values (an invalid axis)?
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// Is this a logarithmic axis (for maps)?
     pub fn is_log(&self) -> bool {
         matches!(self.spacing, Spacing::Log(..))
@@ -420,11 +437,7 @@ impl SweepSpec {
 
     /// Number of rows.
     pub fn total_rows(&self) -> u64 {
-        let per: u64 = self
-            .axes
-            .iter()
-            .map(|a| a.values().map(|v| v.len() as u64).unwrap_or(0))
-            .product();
+        let per: u64 = self.axes.iter().map(|a| a.len() as u64).product();
         per * self.controllers.len() as u64
     }
 
@@ -473,6 +486,15 @@ mod tests {
     fn axes_parse_and_name_their_errors() {
         let a = Axis::parse("K=log:1:1000:4").unwrap();
         assert_eq!(a.values().unwrap(), vec![1.0, 10.0, 100.0, 1000.0]);
+        for text in ["K=log:1:1000:4", "K=lin:0:1:7", "b=1,2,5"] {
+            let axis = Axis::parse(text).unwrap();
+            assert_eq!(axis.len(), axis.values().unwrap().len(), "{text}");
+        }
+        let invalid = Axis {
+            param: a.param,
+            spacing: Spacing::Log(0.0, 10.0, 3),
+        };
+        assert!(invalid.values().is_err() && invalid.is_empty());
         assert_eq!(
             Axis::parse("a0=-1,0,1").unwrap().values().unwrap(),
             [-1.0, 0.0, 1.0]

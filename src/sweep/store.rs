@@ -141,11 +141,11 @@ pub(super) fn chunk_ok(dir: &Path, spec: &SweepSpec, c: u64) -> bool {
 
 /// The whole table from the parts in `dir`, in order.
 pub(super) fn assemble(dir: &Path, spec: &SweepSpec) -> Result<SweepTable> {
-    let mut table = SweepTable::parse(&(spec.header() + "\n"))?;
-    for c in 0..spec.chunk_count() {
-        table.append(read_part(&chunk_path(dir, c))?)?;
-    }
-    Ok(table)
+    let header: Vec<String> = spec.header().split(',').map(str::to_string).collect();
+    let parts = (0..spec.chunk_count())
+        .map(|c| read_part(&chunk_path(dir, c)))
+        .collect::<Result<Vec<_>>>()?;
+    SweepTable::concat(&header, parts)
 }
 
 /// Largest table also written as `sweep.json` (JSON is ~3x the CSV; beyond this, not written).

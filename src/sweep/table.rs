@@ -4,6 +4,22 @@
 use super::spec::SweepSpec;
 use crate::error::{Error, Result};
 use crate::model::Controller;
+use std::borrow::Cow;
+
+/// A text cell: the values a sweep writes (controller names, verdicts) borrowed from static
+/// strings, so a row allocates nothing; anything else owned.
+pub type Text = Cow<'static, str>;
+
+/// `s` as a [`Text`] cell, borrowed when it is one of the values a sweep writes.
+pub fn intern(s: &str) -> Text {
+    const KNOWN: [&str; 7] = [
+        "stable", "unstable", "marginal", "error", "iadrc", "fadrc", "ifadrc",
+    ];
+    match KNOWN.iter().find(|&&k| k == s) {
+        Some(&k) => Cow::Borrowed(k),
+        None => Cow::Owned(s.to_string()),
+    }
+}
 
 /// One typed column.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,7 +31,7 @@ pub enum Column {
     /// `certified`.
     Bool(Vec<Option<bool>>),
     /// `controller`, `verdict` (`"error"` where a point was rejected).
-    Text(Vec<String>),
+    Text(Vec<Text>),
 }
 
 impl Column {
@@ -49,7 +65,7 @@ impl Column {
                 empty || x.is_some()
             }
             Column::Text(v) => {
-                v.push(cell.to_string());
+                v.push(intern(cell));
                 true
             }
         }
@@ -75,7 +91,7 @@ impl Column {
                 Err(_) => serde_json::json!(x),
             }),
             Column::Bool(v) => v[i].map_or(Value::Null, Value::from),
-            Column::Text(v) => Value::from(v[i].as_str()),
+            Column::Text(v) => Value::from(v[i].as_ref()),
         }
     }
 }
@@ -133,6 +149,28 @@ impl SweepTable {
             }
         }
         Ok(SweepTable { header, columns })
+    }
+
+    /// The rows of `parts` in order (all with `header`), with each column allocated once.
+    pub fn concat(
+        header: &[String],
+        parts: impl IntoIterator<Item = SweepTable>,
+    ) -> Result<SweepTable> {
+        let parts: Vec<SweepTable> = parts.into_iter().collect();
+        let rows = parts.iter().map(SweepTable::rows).sum();
+        let mut table = SweepTable::empty(header);
+        for c in table.columns.iter_mut() {
+            match c {
+                Column::Int(v) => v.reserve_exact(rows),
+                Column::Float(v) => v.reserve_exact(rows),
+                Column::Bool(v) => v.reserve_exact(rows),
+                Column::Text(v) => v.reserve_exact(rows),
+            }
+        }
+        for part in parts {
+            table.append(part)?;
+        }
+        Ok(table)
     }
 
     /// Append the rows of `other` (same header).
@@ -215,7 +253,7 @@ impl SweepTable {
     }
 
     /// A text column (`controller`, `verdict`).
-    pub fn texts(&self, name: &str) -> Result<&[String]> {
+    pub fn texts(&self, name: &str) -> Result<&[Text]> {
         match self.column(name)? {
             Column::Text(v) => Ok(v),
             _ => Err(Error::invalid("outputs", name, "a text column")),
