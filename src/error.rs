@@ -39,6 +39,9 @@ pub enum Error {
     /// A numerical procedure could not deliver a trustworthy answer.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// Command-line words that do not form a command (clap's message, as the CLI prints it).
+    #[error("{0}")]
+    Usage(String),
 }
 
 /// Result alias used throughout the crate.

@@ -125,6 +125,11 @@ pub mod output;
 
 pub mod report;
 
+pub mod cli;
+
+// The command-line modules name the library by its crate name, as the binary did.
+extern crate self as foadrc;
+
 pub use error::{Error, Result};
 pub use math::order::Order;
 pub use math::wpoly::SparsePoly;

@@ -1,4 +1,4 @@
-//! The command line: one module per command (its `Args` and `run`), shared flag groups in
+//! The command line (the `foadrc` binary is [`run`]): one module per command (its `Args` and `run`), shared flag groups in
 //! [`args`]. Commands only parse, call the library and format; every check and every
 //! orchestration step is in the library, so a design script gets the same behaviour.
 
@@ -125,6 +125,29 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> i32 {
         }
     }
     code
+}
+
+/// One command's stdout as a string, for callers that are not a shell (the Python package): `args`
+/// are the words after `foadrc` (`["stability", "--mu", "0.8", "--format", "json"]`). Nothing is
+/// printed and no `--png` / `--svg` picture is drawn; a flag clap rejects is an
+/// [`foadrc::Error::Usage`] with clap's message, any other error is the one the CLI prints
+/// after `error: `.
+///
+/// ```
+/// let json = foadrc::cli::document(["stability", "--format", "json"]).unwrap();
+/// assert!(json.contains("\"verdict\": \"stable\""));
+/// let err = foadrc::cli::document(["stability", "--mu", "2.5"]).unwrap_err();
+/// assert!(err.to_string().contains("mu"));
+/// ```
+pub fn document<I, T>(args: I) -> foadrc::Result<String>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let words = std::iter::once(OsString::from("foadrc")).chain(args.into_iter().map(Into::into));
+    let cli = Cli::try_parse_from(words)
+        .map_err(|e| foadrc::Error::Usage(e.render().to_string().trim().to_string()))?;
+    execute(cli.command).map(|o| o.text)
 }
 
 fn execute(command: Command) -> foadrc::Result<Outcome> {

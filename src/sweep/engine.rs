@@ -287,12 +287,26 @@ fn push_row(plan: &Plan, cache: &mut SolverCache, index: u64, table: &mut SweepT
 fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl RowSink) {
     let mut vals = std::mem::take(&mut cache.values);
     let (c, base) = plan.point(index, &mut vals);
+    emit_point(&plan.spec.outputs, cache, index, c, &base, &vals, sink);
+    cache.values = vals;
+}
+
+/// One row: `index`, the controller, the point's parameter values `vals`, `p`, `q`, `outputs`.
+fn emit_point(
+    outputs: &[String],
+    cache: &mut SolverCache,
+    index: u64,
+    c: Controller,
+    base: &Base,
+    vals: &[f64],
+    sink: &mut impl RowSink,
+) {
     sink.int(Some(index as i64));
     sink.text(c.name());
-    for &v in &vals {
+    for &v in vals {
         sink.float(Some(v));
     }
-    cache.values = vals;
+    let base = base.clone();
     let resolved = cache.resolve(&base);
     match &resolved {
         Ok((o, _)) => {
@@ -304,9 +318,7 @@ fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl Ro
             sink.int(None);
         }
     }
-    let figures = plan
-        .spec
-        .outputs
+    let figures = outputs
         .iter()
         .any(|o| MARGIN_OUTPUTS.contains(&o.as_str()))
         .then(|| {
@@ -315,7 +327,7 @@ fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl Ro
                 .and_then(|(order, params)| cache.margins(c, order, &base, &params, None))
         });
     let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &base, &params));
-    for out in &plan.spec.outputs {
+    for out in outputs {
         if let Some(m) = figures
             .as_ref()
             .filter(|_| MARGIN_OUTPUTS.contains(&out.as_str()))
@@ -352,6 +364,120 @@ fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl Ro
         }
     }
     sink.end();
+}
+
+/// The rows of a sweep at given points, element-wise (no outer product): row `i` is `base` with
+/// each parameter `params[k].0` set to `params[k].1[i]`, for `controllers[i]` (or the only
+/// controller), with the columns of a sweep over these parameters
+/// ([`SweepSpec::header`]: `index, controller, <params>, p, q, <outputs>`), computed in parallel
+/// on `threads` threads (`None`: all cores). Every value is checked before any work starts: the
+/// first bad one is the error, with the message a sweep gives.
+///
+/// ```
+/// use foadrc::sweep::{evaluate_points, Base, Param};
+/// use foadrc::Controller;
+/// let k = [50.0, 150.0, 450.0];
+/// let outputs = ["verdict".to_string(), "margin".to_string()];
+/// let table = evaluate_points(&Base::default(), &[Controller::Ifadrc], &[(Param::K, &k)], &outputs, Some(1)).unwrap();
+/// assert_eq!(table.rows(), 3);
+/// assert_eq!(table.texts("verdict").unwrap(), ["stable", "stable", "stable"]);
+/// ```
+pub fn evaluate_points(
+    base: &Base,
+    controllers: &[Controller],
+    params: &[(Param, &[f64])],
+    outputs: &[String],
+    threads: Option<usize>,
+) -> Result<SweepTable> {
+    let n = params
+        .first()
+        .map(|p| p.1.len())
+        .unwrap_or(controllers.len().max(1));
+    if controllers.is_empty() || (controllers.len() != 1 && controllers.len() != n) {
+        return Err(Error::invalid(
+            "controller",
+            format!("{} controllers for {n} points", controllers.len()),
+            "one controller, or one per point",
+        ));
+    }
+    for (i, (p, v)) in params.iter().enumerate() {
+        if v.len() != n {
+            return Err(Error::invalid(
+                "parameters",
+                format!(
+                    "{} has {} values, {} has {n}",
+                    p.name(),
+                    v.len(),
+                    params[0].0.name()
+                ),
+                "the same number of values for every parameter (element-wise)",
+            ));
+        }
+        if params[..i].iter().any(|q| q.0 == *p) {
+            return Err(Error::invalid(
+                "parameters",
+                p.name(),
+                "each parameter once",
+            ));
+        }
+    }
+    for (i, o) in outputs.iter().enumerate() {
+        if !super::spec::OUTPUTS.contains(&o.as_str()) || outputs[..i].contains(o) {
+            return Err(Error::invalid(
+                "outputs",
+                o,
+                "distinct names among verdict, margin, margin_s, unstable_count_eig, zero_roots, certified, pole_re, pole_im, damping, gain_margin_db, phase_margin_deg, delay_margin, ms, noise_gain",
+            ));
+        }
+    }
+    base.validate()?;
+    let spec = SweepSpec {
+        base: base.clone(),
+        axes: vec![],
+        controllers: controllers.to_vec(),
+        outputs: outputs.to_vec(),
+        chunk_size: 1,
+    };
+    spec.validate()?;
+    let fixed = base.with_b_fixed();
+    for (p, v) in params {
+        for &x in v.iter() {
+            fixed.check(*p, x)?;
+        }
+    }
+    let mut header = vec!["index".to_string(), "controller".to_string()];
+    header.extend(params.iter().map(|p| p.0.name().to_string()));
+    header.extend(["p", "q"].map(String::from));
+    header.extend(outputs.iter().cloned());
+    let block = 256usize;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Numerical(format!("thread pool: {e}")))?;
+    let blocks: Vec<SweepTable> = pool.install(|| {
+        (0..n.div_ceil(block))
+            .into_par_iter()
+            .map_init(SolverCache::default, |cache, b| {
+                let mut table = SweepTable::empty(&header);
+                let mut vals = vec![0.0; params.len()];
+                for i in b * block..((b + 1) * block).min(n) {
+                    let mut point = fixed.clone();
+                    for (k, (p, v)) in params.iter().enumerate() {
+                        point.set(*p, v[i]);
+                        vals[k] = v[i];
+                    }
+                    let c = controllers[if controllers.len() == 1 { 0 } else { i }];
+                    let sink = &mut ColumnSink {
+                        table: &mut table,
+                        k: 0,
+                    };
+                    emit_point(outputs, cache, i as u64, c, &point, &vals, sink);
+                }
+                table
+            })
+            .collect()
+    });
+    SweepTable::concat(&header, blocks)
 }
 
 /// What a sweep with an input delay should say: its verdicts come from the argument principle,

@@ -28,7 +28,7 @@ pub use boundary::{
     FigureCrossing, BOUNDARY_RTOL,
 };
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
-pub use engine::{run, RunOptions, RunSummary, Shard};
+pub use engine::{evaluate_points, run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
 pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};
 pub use store::{compact, merge, read_spec, read_table, TableFormats, MAX_JSON_ROWS};

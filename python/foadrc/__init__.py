@@ -1,0 +1,451 @@
+"""foadrc: stability and frequency analysis of fractional-order ADRC, from Python.
+
+The Rust library underneath is the one the ``foadrc`` command line runs. Every function takes the
+command's flags as keyword arguments (``mu, a0, b0, b, k, omega_o, beta1, beta2, q_max, plant,
+delay``), each optional with the paper's defaults (Li & Zhu, Section V: ``mu = 0.8, a0 = 10,
+b0 = b = 1, K = 150, omega_o = 400``), and returns the numbers the CLI's ``--format json``
+prints, with arrays as numpy arrays. ``sweep`` and ``grid`` evaluate many points in parallel
+with the GIL released.
+
+Errors: a value out of its range is a ``ValueError`` with the CLI's message (naming the parameter
+and the accepted range); a value of the wrong type is a ``TypeError`` naming the parameter.
+
+>>> import foadrc
+>>> foadrc.stability("ifadrc").verdict
+'stable'
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _foadrc
+
+__all__ = [
+    "CONTROLLERS",
+    "OUTPUTS",
+    "Stability",
+    "boundary",
+    "bode",
+    "derive",
+    "grid",
+    "margins",
+    "mse",
+    "report",
+    "simulate",
+    "stability",
+    "sweep",
+    "tune",
+]
+
+__version__: str = _foadrc.library_version()
+
+#: The three controllers of the paper.
+CONTROLLERS = ("iadrc", "fadrc", "ifadrc")
+
+#: Columns ``sweep`` and ``grid`` can compute (the CLI's ``--outputs``); the robustness figures
+#: (from ``gain_margin_db`` on) cost ~0.1-1 ms per point and are computed only when asked for.
+OUTPUTS = (
+    "verdict",
+    "margin",
+    "margin_s",
+    "unstable_count_eig",
+    "zero_roots",
+    "certified",
+    "pole_re",
+    "pole_im",
+    "damping",
+    "gain_margin_db",
+    "phase_margin_deg",
+    "delay_margin",
+    "ms",
+    "noise_gain",
+)
+
+#: The default sweep columns (those of ``foadrc sweep`` without ``--outputs``).
+DEFAULT_OUTPUTS = OUTPUTS[:9]
+
+Number = Union[int, float, np.floating, np.integer]
+ArrayLike = Union[Number, Sequence[float], np.ndarray]
+
+# The point's flags, in the CLI's order.
+_POINT = ("mu", "a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "plant", "delay")
+# The paper's values (the CLI's defaults), for the sweep's fixed values.
+_BASE = {"mu": 0.8, "a0": 10.0, "b0": 1.0, "b": None, "k": 150.0, "omega_o": 400.0,
+         "q_max": 100, "plant": None, "delay": 0.0}
+# Parameters a sweep can vary (the sweep engine's names).
+_SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o": "omega_o",
+              "delay": "delay"}
+
+
+# Flags without a value, and flags given once per item of a list.
+_SWITCHES = {"continuous"}
+_REPEATED = {"uncertain"}
+# Flags that take a number (a string there is a type error; "none" lifts a tune limit).
+_NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
+            "order", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
+            "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
+            "max_noise_gain"}
+
+
+def _text(name: str, value: Any) -> str:
+    """One flag value as the CLI reads it (floats in shortest round-trip form)."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"invalid {name}: expected a number, got a bool")
+    if isinstance(value, str):
+        if name not in _NUMERIC or value == "none":
+            return value
+        raise TypeError(f"invalid {name}: expected a number, got the string {value!r}")
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    raise TypeError(f"invalid {name}: expected a number, got {type(value).__name__}")
+
+
+def _flag(name: str) -> str:
+    return "--" + name.rstrip("_").replace("_", "-")
+
+
+def _words(command: str, options: Dict[str, Any]) -> List[str]:
+    words = [command]
+    for name, value in options.items():
+        if value is None or (value is False and name in _SWITCHES):
+            continue
+        if value is True and name in _SWITCHES:
+            words.append(_flag(name))
+        elif isinstance(value, (list, tuple)) and name in _REPEATED:
+            for v in value:
+                words.append(f"{_flag(name)}={_text(name, v)}")
+        else:
+            words.append(f"{_flag(name)}={_text(name, value)}")
+    return words
+
+
+def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Any:
+    words = _words(command, options)
+    if fmt:
+        words.append(f"--format={fmt}")
+    out = _foadrc.document(words)
+    return json.loads(out) if fmt == "json" else out
+
+
+def _point(kwargs: Dict[str, Any]) -> Dict[str, Any]:
+    unknown = set(kwargs) - set(_POINT)
+    if unknown:
+        raise TypeError(f"unknown parameter(s) {sorted(unknown)}; expected some of {list(_POINT)}")
+    return {name: kwargs[name] for name in _POINT if name in kwargs}
+
+
+def _controller(controller: Any) -> str:
+    if not isinstance(controller, str):
+        raise TypeError(f"invalid controller: expected one of {CONTROLLERS}, got {type(controller).__name__}")
+    return controller
+
+
+def _complex(items: Iterable[Dict[str, float]]) -> np.ndarray:
+    def part(x: Optional[float]) -> float:
+        return math.nan if x is None else x  # JSON null: a value that overflowed
+
+    return np.array([complex(part(r["re"]), part(r["im"])) for r in items], dtype=np.complex128)
+
+
+def derive(controller: str, *, mu: Union[float, str, None] = None, q_max: Optional[int] = None,
+           plant: Optional[str] = None, delay: Optional[float] = None) -> List[Tuple[int, str]]:
+    """The closed-loop characteristic polynomial in ``w = s^(1/q)`` (eq. 15 for IFADRC):
+    ``[(power, coefficient), ...]``, highest power first, coefficients as symbolic text
+    (``"a0*b + b0*beta1"``), exactly as ``foadrc derive --format json`` prints them.
+    """
+    doc = _document("derive", {"controller": _controller(controller), "mu": mu, "q_max": q_max,
+                               "plant": plant, "delay": delay})
+    return [(int(t["power"]), str(t["coefficient"])) for t in doc["terms"]]
+
+
+class Stability:
+    """The certified verdict of one loop (``foadrc stability``).
+
+    Attributes: ``verdict`` (``"stable"``, ``"unstable"`` or ``"marginal"``), ``margin`` (rad,
+    the sector margin ``min |arg w| - pi/(2q)``; ``None`` with a delay), ``margin_s``,
+    ``roots`` (complex128, the roots in ``w``), ``error_bounds`` (float64, each root's
+    certified inclusion radius), ``unstable_count``, ``certified``, ``zero_roots``,
+    ``poles_s`` (complex128, principal-sheet poles in ``s``), ``method``, ``notes``; with a delay
+    no roots (empty arrays) but the argument-principle count, ``critical_delay`` and
+    ``method = "argument-principle"``. ``to_dict()`` is the CLI's JSON document.
+    """
+
+    def __init__(self, doc: Dict[str, Any]):
+        self._doc = doc
+        delayed = "roots" not in doc
+        self.verdict: str = doc["verdict"]
+        self.certified: bool = bool(doc.get("certified", doc.get("unstable_count_winding") is not None))
+        if delayed:
+            free = doc.get("delay_free", {})
+            self.margin: Optional[float] = None
+            self.margin_s: Optional[float] = None
+            self.roots = np.zeros(0, dtype=np.complex128)
+            self.error_bounds = np.zeros(0, dtype=np.float64)
+            self.poles_s = np.zeros(0, dtype=np.complex128)
+            self.unstable_count: int = int(doc.get("unstable_count_winding") or 0)
+            self.zero_roots: int = 0
+            self.method: str = "argument-principle"
+            self.critical_delay: Optional[float] = doc.get("critical_delay")
+            self.delay_free_margin: Optional[float] = free.get("margin")
+        else:
+            self.margin = doc.get("margin")
+            self.margin_s = doc.get("margin_s")
+            self.roots = _complex(doc["roots"])
+            self.error_bounds = np.array([r["error_bound"] for r in doc["roots"]], dtype=np.float64)
+            self.poles_s = _complex(doc["poles_s"])
+            self.unstable_count = int(doc["unstable_count_eig"])
+            self.zero_roots = int(doc["zero_roots"])
+            self.method = doc["method"]
+            self.critical_delay = None
+            self.delay_free_margin = self.margin
+        self.notes: List[str] = list(doc.get("notes", []))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The document ``foadrc stability --format json`` prints for the same inputs."""
+        return json.loads(json.dumps(self._doc))
+
+    def __repr__(self) -> str:
+        margin = "n/a" if self.margin is None else f"{self.margin:.6g} rad"
+        return (f"Stability(verdict={self.verdict!r}, margin={margin}, "
+                f"unstable_count={self.unstable_count}, certified={self.certified}, "
+                f"roots={len(self.roots)})")
+
+
+def stability(controller: str = "ifadrc", *, method: str = "companion", **params: Any) -> Stability:
+    """Certified roots of the characteristic polynomial, Matignon's verdict ``|arg w| > pi/(2q)``
+    and its margin in radians, poles in ``s``; with ``delay > 0`` the argument-principle verdict
+    and the critical delay. ``method``: ``"companion"`` (faer eigenvalues, the reference) or
+    ``"sparse"`` (the sweeps' fast path). Keywords: ``mu, a0, b0, b, k, omega_o, beta1, beta2,
+    q_max, plant, delay``.
+
+    >>> s = stability("ifadrc", k=150, omega_o=400)
+    >>> s.verdict, round(s.margin, 6), s.roots.dtype
+    ('stable', 0.302845, dtype('complex128'))
+    """
+    opts = {"controller": _controller(controller), **_point(params), "method": method}
+    return Stability(_document("stability", opts))
+
+
+def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, **params: Any) -> Dict[str, Any]:
+    """Gain, phase and delay margins at every crossing, Ms, Mt, bandwidth and noise gain of the
+    loop (``foadrc margins``), as its JSON document; ``fs`` adds the zero-order hold's ``T/2``.
+    """
+    return _document("margins", {"controller": _controller(controller), **_point(params), "fs": fs})
+
+
+def _arrays(doc: Dict[str, Any], names: Iterable[str]) -> Dict[str, Any]:
+    for name in names:
+        if name in doc and isinstance(doc[name], list):
+            doc[name] = np.array(doc[name], dtype=np.float64)
+    return doc
+
+
+def _omega(omega: Any) -> Optional[str]:
+    if omega is None or isinstance(omega, str):
+        return omega
+    values = np.asarray(omega, dtype=np.float64)
+    if values.ndim != 1 or values.size == 0:
+        raise ValueError("invalid omega: expected a non-empty 1-D array of frequencies in rad/s")
+    return ",".join(repr(float(x)) for x in values)
+
+
+def bode(controller: str = "ifadrc", object: str = "compensated", *, omega: Any = None,
+         **params: Any) -> Dict[str, Any]:
+    """Frequency response of a derived transfer function (``foadrc bode``): ``omega`` (rad/s),
+    ``magnitude_db``, ``phase_deg`` (unwrapped) as numpy arrays. ``omega``: an array, a
+    ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default.
+    """
+    doc = _document("bode", {"controller": _controller(controller), "object": object,
+                             **_point(params), "omega": _omega(omega)})
+    return _arrays(doc, ("omega", "magnitude_db", "phase_deg"))
+
+
+def mse(controller: str = "ifadrc", *, omega: Any = None, target: Optional[str] = None,
+        **params: Any) -> Dict[str, Any]:
+    """The mismatch ``Delta = 1 - j w G_o(j w)`` of the compensated object and its MSE
+    ``|Delta|^2`` (``foadrc mse``), arrays as numpy arrays."""
+    doc = _document("mse", {"controller": _controller(controller), "target": target,
+                            **_point(params), "omega": _omega(omega)})
+    return _arrays(doc, ("omega", "delta_re", "delta_im", "mse", "magnitude_db", "phase_deg"))
+
+
+def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: Optional[float] = None,
+             method: Optional[str] = None, order: Optional[int] = None, band: Optional[float] = None,
+             disturbance: Optional[str] = None, reference: Optional[str] = None,
+             continuous: bool = False, **params: Any) -> Dict[str, Any]:
+    """Step response of the sampled loop (exact plant, discrete controller) or of the continuous
+    one (``foadrc simulate``): ``t``, ``y``, ``u`` as numpy arrays and the metrics."""
+    doc = _document("simulate", {"controller": _controller(controller), **_point(params),
+                                 "t_end": t_end, "fs": fs, "method": method, "order": order,
+                                 "band": band, "disturbance": disturbance, "reference": reference,
+                                 "continuous": continuous})
+    return _arrays(doc, ("t", "y", "u", "z1", "z2", "q_hat", "f_true", "y_continuous"))
+
+
+def boundary(controller: str = "ifadrc", *, vary: str, from_: float, to: float,
+             samples: Optional[int] = None, on: Optional[str] = None, **params: Any) -> Dict[str, Any]:
+    """Critical values of one parameter (``foadrc boundary``): every change of verdict (or, with
+    ``on="ms=1.6"``, of a limit on a figure) in ``[from_, to]``, bisected to 1e-9 relative."""
+    return _document("boundary", {"controller": _controller(controller), "vary": vary,
+                                  "from": from_, "to": to, "samples": samples, "on": on,
+                                  **_point(params)})
+
+
+def tune(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str], None] = None,
+         objective: Optional[str] = None, k_range: Optional[str] = None,
+         omega_o_range: Optional[str] = None, max_ms: Union[float, str, None] = None,
+         min_phase_margin: Union[float, str, None] = None,
+         min_delay_margin: Union[float, str, None] = None,
+         max_noise_gain: Union[float, str, None] = None, fs: Optional[float] = None,
+         t_end: Optional[float] = None, sampled_margin: Optional[float] = None,
+         continuous: bool = False, grid: Optional[int] = None, box_points: Optional[int] = None,
+         **params: Any) -> Dict[str, Any]:
+    """A design one would ship (``foadrc tune``): ``K`` and ``omega_o`` optimising the objective
+    (settling, bandwidth, itae, or the sector margin) over the uncertainty box under the limits
+    (Ms, phase margin, delay margin, noise gain; ``"none"`` lifts one), with every limit's worst
+    value, its slack and the active ones."""
+    return _document("tune", {"controller": _controller(controller), "uncertain": uncertain,
+                              "box_points": box_points, "k_range": k_range,
+                              "omega_o_range": omega_o_range, "objective": objective,
+                              "max_ms": max_ms, "min_phase_margin": min_phase_margin,
+                              "min_delay_margin": min_delay_margin, "max_noise_gain": max_noise_gain,
+                              "fs": fs, "t_end": t_end, "sampled_margin": sampled_margin,
+                              "continuous": continuous, "grid": grid, **_point(params)})
+
+
+def report(out: str = "reports", *, analysis: Optional[str] = None, map_points: Optional[int] = None,
+           boundary_samples: Optional[int] = None) -> str:
+    """The main job (``foadrc report``): the paper reproduced and audited as a Markdown report
+    with figures and datasets in ``out``; returns the command's summary text."""
+    return _document("report", {"out": out, "analysis": analysis, "map_points": map_points,
+                                "boundary_samples": boundary_samples}, fmt="")
+
+
+def _values(name: str, value: Any) -> np.ndarray:
+    if isinstance(value, (bool, np.bool_, str, bytes)):
+        raise TypeError(f"invalid {name}: expected a number or a 1-D array of numbers, got {type(value).__name__}")
+    array = np.asarray(value)
+    if array.dtype == object or array.dtype.kind not in "iuf":
+        raise TypeError(f"invalid {name}: expected real numbers, got an array of dtype {array.dtype}")
+    if array.ndim > 1:
+        raise ValueError(f"invalid {name}: expected a scalar or a 1-D array, got shape {array.shape}")
+    if array.ndim == 1 and array.size == 0:
+        raise ValueError(f"invalid {name}: empty array (expected at least one value)")
+    return array.astype(np.float64, order="C", copy=False)
+
+
+def _table(columns: Dict[str, Any]) -> Dict[str, np.ndarray]:
+    out: Dict[str, np.ndarray] = {}
+    for name, column in columns.items():
+        if isinstance(column, tuple):
+            codes, categories = column
+            labels = np.array(categories if categories else [""], dtype=object)
+            out[name] = labels[codes]
+        else:
+            out[name] = column
+    return out
+
+
+def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequence[str]],
+              params: Dict[str, Any], outer: bool) -> Dict[str, np.ndarray]:
+    for name in ("beta1", "beta2"):
+        if name in params:
+            raise ValueError(f"invalid {name}: sweeps use the bandwidth form beta1 = 2 omega_o, "
+                             "beta2 = omega_o^2; give omega_o")
+    unknown = set(params) - set(_SWEEPABLE) - {"q_max", "plant"}
+    if unknown:
+        raise TypeError(f"unknown parameter(s) {sorted(unknown)}; expected some of "
+                        f"{sorted(_SWEEPABLE) + ['plant', 'q_max']}")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, numbers.Integral)
+                                or threads < 1):
+        raise ValueError(f"invalid threads = {threads!r}: expected a positive integer or None (all cores)")
+    base = dict(_BASE)
+    for name in ("q_max", "plant"):
+        if name in params:
+            base[name] = params.pop(name)
+    if base["plant"] is not None and not isinstance(base["plant"], str):
+        raise TypeError("invalid plant: expected an expression such as '1/(s^0.9 + 10)'")
+    if isinstance(base["q_max"], bool) or not isinstance(base["q_max"], numbers.Integral):
+        raise TypeError("invalid q_max: expected an integer")
+    if not 1 <= int(base["q_max"]) <= 2**32 - 1:
+        raise ValueError(f"invalid q_max = {base['q_max']}: expected 1 <= q_max <= 4294967295")
+    if isinstance(controller, str):
+        controllers = [controller]
+    else:
+        controllers = [_controller(c) for c in np.asarray(controller, dtype=object).ravel()]
+    arrays: List[Tuple[str, np.ndarray]] = []
+    for name, value in params.items():
+        values = _values(name, value)
+        if values.ndim == 0 and not outer:
+            base[name] = float(values)
+        else:
+            arrays.append((name, np.atleast_1d(values)))
+    if outer and arrays:
+        mesh = np.meshgrid(*[a for _, a in arrays], indexing="ij")
+        arrays = [(name, np.ascontiguousarray(m.ravel())) for (name, _), m in zip(arrays, mesh)]
+        if len(controllers) > 1:
+            # Controllers slowest of all, as in `foadrc sweep --controllers`.
+            n = arrays[0][1].shape[0]
+            arrays = [(name, np.tile(a, len(controllers))) for name, a in arrays]
+            controllers = [c for c in controllers for _ in range(n)]
+    elif arrays:
+        lengths = {name: a.shape[0] for name, a in arrays}
+        n = max(lengths.values())
+        if len(controllers) > 1:
+            n = max(n, len(controllers))
+        if any(length not in (1, n) for length in lengths.values()):
+            raise ValueError(f"invalid parameters: arrays of lengths {lengths} do not broadcast "
+                             "(element-wise: every array of one length, or length 1)")
+        arrays = [(name, np.ascontiguousarray(np.broadcast_to(a, (n,)))) for name, a in arrays]
+    if len(controllers) > 1 and arrays and len(controllers) != arrays[0][1].shape[0]:
+        raise ValueError(f"invalid controller: {len(controllers)} controllers for "
+                         f"{arrays[0][1].shape[0]} points (one, or one per point)")
+    chosen = list(outputs) if outputs is not None else list(DEFAULT_OUTPUTS)
+    b = base["b"]
+    columns = _foadrc.evaluate(
+        controllers, [(_SWEEPABLE[name], a) for name, a in arrays], chosen, threads,
+        float(base["mu"]), float(base["a0"]), float(base["b0"]), None if b is None else float(b),
+        float(base["k"]), float(base["omega_o"]), int(base["q_max"]), base["plant"],
+        float(base["delay"]))
+    return _table(columns)
+
+
+def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[int] = None,
+          outputs: Optional[Sequence[str]] = None, **params: ArrayLike) -> Dict[str, np.ndarray]:
+    """Verdicts at many points, element-wise: each of ``mu, a0, b0, b, k, omega_o, delay`` a
+    scalar or a 1-D array, arrays broadcast together (not an outer product; see ``grid``);
+    ``plant`` and ``q_max`` fixed. Computed in parallel on ``threads`` threads (``None``: all
+    cores) with the GIL released, by the certified sparse root finder of ``foadrc sweep``.
+
+    Returns ``{column: numpy array}`` with the columns of ``foadrc sweep``: ``index``,
+    ``controller``, the array parameters (``K`` for ``k``), ``p``, ``q`` and ``outputs``
+    (default ``DEFAULT_OUTPUTS``; ``OUTPUTS`` lists all): floats with NaN where a row has no
+    value, counts as int64, ``certified`` as bool, ``verdict`` as strings (``"error"`` where a
+    point was rejected). ``pandas.DataFrame(result)`` makes a table of it.
+
+    >>> r = sweep("ifadrc", k=[50.0, 150.0, 450.0], omega_o=400.0)
+    >>> list(r["verdict"]), r["margin"].dtype
+    (['stable', 'stable', 'stable'], dtype('float64'))
+    """
+    return _evaluate(controller, threads, outputs, dict(params), outer=False)
+
+
+def grid(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[int] = None,
+         outputs: Optional[Sequence[str]] = None, **params: ArrayLike) -> Dict[str, np.ndarray]:
+    """Like ``sweep`` but over the outer product of the array parameters, in the order given
+    (the first slowest), row for row the table of ``foadrc sweep`` with one ``--axis`` per
+    array parameter in that order.
+
+    >>> g = grid("ifadrc", k=[50.0, 150.0], omega_o=[100.0, 400.0, 1600.0])
+    >>> len(g["verdict"]), list(g["K"][:3])
+    (6, [50.0, 50.0, 50.0])
+    """
+    return _evaluate(controller, threads, outputs, dict(params), outer=True)

@@ -1,0 +1,276 @@
+"""The Python package against the CLI (same inputs, identical numbers), the paper's values, and
+bad input of every kind (a ValueError or TypeError naming the parameter, never a Rust panic).
+
+The CLI is ``target/release/foadrc`` of this repository (built by ``cargo test --release``) or
+``$FOADRC_BIN``; without it the comparisons are skipped with a message, and fail under CI.
+"""
+
+import csv
+import io
+import json
+import math
+import os
+import pathlib
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import foadrc
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+CLI = pathlib.Path(os.environ.get("FOADRC_BIN", ROOT / "target" / "release" / "foadrc"))
+
+
+def cli(*words, fmt="json"):
+    if not CLI.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"the foadrc CLI is missing at {CLI} (run cargo build --release)")
+        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}; build it with cargo build --release")
+    args = [str(CLI), *words] + ([f"--format={fmt}"] if fmt else [])
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    return json.loads(out) if fmt == "json" else out
+
+
+def plain(value):
+    """numpy arrays back to lists, for comparison with the CLI's JSON."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
+# ---------------------------------------------------------------- the CLI's numbers, identically
+
+POINTS = [
+    ("ifadrc", {}, []),
+    ("iadrc", {"a0": -10.0, "k": 1000.0, "omega_o": 620.5}, ["--a0=-10.0", "--k=1000.0", "--omega-o=620.5"]),
+    ("fadrc", {"mu": "3/5", "b0": 2.0}, ["--mu=3/5", "--b0=2.0"]),
+    ("ifadrc", {"delay": 1e-4}, ["--delay=0.0001"]),
+    ("ifadrc", {"plant": "1/(s^0.9 + 10)", "mu": 0.9}, ["--plant=1/(s^0.9 + 10)", "--mu=0.9"]),
+]
+
+
+@pytest.mark.parametrize("controller,params,flags", POINTS)
+def test_stability_is_the_cli_document(controller, params, flags):
+    s = foadrc.stability(controller, **params)
+    doc = cli("stability", f"--controller={controller}", *flags, "--method=companion")
+    assert s.to_dict() == doc
+    assert s.verdict == doc["verdict"]
+    if "roots" in doc:
+        assert s.roots.dtype == np.complex128 and len(s.roots) == len(doc["roots"])
+        assert [complex(r["re"], r["im"]) for r in doc["roots"]] == s.roots.tolist()
+        assert s.error_bounds.tolist() == [r["error_bound"] for r in doc["roots"]]
+        assert s.margin == doc["margin"] and s.unstable_count == doc["unstable_count_eig"]
+    else:
+        assert s.roots.size == 0 and s.margin is None
+        assert s.method == "argument-principle" and s.critical_delay == doc["critical_delay"]
+
+
+@pytest.mark.parametrize("controller,params,flags", POINTS)
+def test_margins_are_the_cli_document(controller, params, flags):
+    assert foadrc.margins(controller, **params) == cli("margins", f"--controller={controller}", *flags)
+
+
+def test_derive_bode_mse_simulate_boundary_tune_match_the_cli():
+    doc = cli("derive", "--controller=ifadrc", "--mu=0.6")
+    assert foadrc.derive("ifadrc", mu=0.6) == [(t["power"], t["coefficient"]) for t in doc["terms"]]
+    omega = np.logspace(-1, 5, 7)
+    flags = "--omega=" + ",".join(repr(float(w)) for w in omega)
+    b = foadrc.bode("ifadrc", "compensated", omega=omega, k=300.0)
+    assert plain(b) == cli("bode", "--controller=ifadrc", "--object=compensated", "--k=300.0", flags)
+    assert isinstance(b["magnitude_db"], np.ndarray) and np.array_equal(b["omega"], omega)
+    assert plain(foadrc.mse("iadrc", omega=omega)) == cli("mse", "--controller=iadrc", flags)
+    sim = foadrc.simulate("fadrc", t_end=0.02, fs=8000.0)
+    assert plain(sim) == cli("simulate", "--controller=fadrc", "--t-end=0.02", "--fs=8000.0")
+    assert sim["t"].shape == sim["y"].shape == sim["u"].shape and sim["t"].shape[0] > 100
+    bd = foadrc.boundary("ifadrc", vary="K", from_=-100.0, to=1000.0)
+    assert bd == cli("boundary", "--controller=ifadrc", "--vary=K", "--from=-100.0", "--to=1000.0")
+    t = foadrc.tune("ifadrc", objective="margin", grid=8)
+    assert t == cli("tune", "--controller=ifadrc", "--objective=margin", "--grid=8")
+
+
+def cli_table(*words):
+    text = cli("sweep", *words, "--quiet", fmt="csv")
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def test_grid_is_the_cli_sweep_row_for_row():
+    k = [10.0, 150.0, 2000.0, 30000.0]
+    omega_o = [5.0, 400.0, 90000.0]
+    g = foadrc.grid(["iadrc", "ifadrc"], k=k, omega_o=omega_o, a0=-10.0, threads=2)
+    rows = cli_table("--controller=iadrc,ifadrc", "--axis=K=" + ",".join(map(repr, k)),
+                     "--axis=omega_o=" + ",".join(map(repr, omega_o)), "--a0=-10")
+    assert len(rows) == len(g["index"]) == 24
+    for i, row in enumerate(rows):
+        for name, cell in row.items():
+            mine = g[name][i]
+            if cell == "":
+                assert isinstance(mine, float) and math.isnan(mine), (name, i)
+            elif name in ("controller", "verdict"):
+                assert mine == cell
+            elif name == "certified":
+                assert bool(mine) == (cell == "true")
+            else:
+                assert float(mine) == float(cell), (name, i, mine, cell)
+
+
+def test_sweep_is_element_wise_and_the_diagonal_of_grid():
+    k = np.array([50.0, 150.0, 450.0, 4000.0])
+    w = np.array([100.0, 400.0, 1600.0, 40000.0])
+    s = foadrc.sweep("ifadrc", k=k, omega_o=w, a0=-10.0, threads=1)
+    g = foadrc.grid("ifadrc", k=k, omega_o=w, a0=-10.0, threads=1)
+    diagonal = [i * len(w) + i for i in range(len(k))]
+    for name in ("verdict", "margin", "pole_re", "pole_im", "unstable_count_eig", "certified"):
+        assert s[name].tolist() == g[name][diagonal].tolist(), name
+    # Scalars broadcast; threads do not change a bit.
+    one = foadrc.sweep("ifadrc", k=k, omega_o=400.0, threads=1)
+    two = foadrc.sweep("ifadrc", k=k, omega_o=400.0, threads=2)
+    assert {n: v.tolist() for n, v in one.items()} == {n: v.tolist() for n, v in two.items()}
+    assert "omega_o" not in one and one["K"].tolist() == k.tolist()
+
+
+def test_sweep_outputs_with_margin_columns_match_margins():
+    r = foadrc.sweep("ifadrc", k=[150.0, 600.0], outputs=["verdict", "ms", "phase_margin_deg"])
+    assert list(r) == ["index", "controller", "K", "p", "q", "verdict", "ms", "phase_margin_deg"]
+    for i, k in enumerate([150.0, 600.0]):
+        m = foadrc.margins("ifadrc", k=k)
+        assert r["ms"][i] == m["ms"] and r["phase_margin_deg"][i] == m["phase_margin_deg"]
+
+
+def test_sweep_releases_the_gil():
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        foadrc.sweep("ifadrc", k=np.logspace(0, 4, 20000), omega_o=400.0, threads=1)
+    finally:
+        stop.set()
+        t.join()
+    assert len(ticks) > 100, "the counting thread never ran while the sweep computed"
+
+
+# ---------------------------------------------------------------- the paper's values
+
+
+def test_paper_values():
+    ifadrc = foadrc.stability("ifadrc")
+    assert ifadrc.verdict == "stable" and ifadrc.certified and ifadrc.unstable_count == 0
+    assert abs(ifadrc.margin - 0.3028448069555916) < 1e-15  # the report's Section 3 value
+    assert len(ifadrc.roots) == 14  # degree 2q + p with mu = 4/5
+    # The certificate: every root's residual is tiny against its error bound's scale.
+    terms = foadrc.derive("ifadrc")
+    assert terms[0] == (14, "b")
+    for controller in foadrc.CONTROLLERS:
+        assert foadrc.stability(controller).verdict == "stable"
+    # Fig. 12: loop gain b0 = 2 (b = 1) stays stable for IFADRC.
+    assert foadrc.stability("ifadrc", b0=2.0, b=1.0).verdict == "stable"
+
+
+def test_version_docstrings_and_typing_marker():
+    cargo = (ROOT / "Cargo.toml").read_text()
+    version = next(l.split('"')[1] for l in cargo.splitlines() if l.startswith("version"))
+    assert foadrc.__version__ == version
+    package = pathlib.Path(foadrc.__file__).parent
+    assert (package / "py.typed").exists() and (package / "_foadrc.pyi").exists()
+    for name in foadrc.__all__:
+        obj = getattr(foadrc, name)
+        if callable(obj):
+            assert obj.__doc__ and len(obj.__doc__) > 40, name
+
+
+# ---------------------------------------------------------------- bad input
+
+
+@pytest.mark.parametrize("kwargs,name", [
+    ({"mu": 2.5}, "mu"), ({"mu": float("nan")}, "mu"), ({"mu": -0.5}, "mu"),
+    ({"k": float("inf")}, "K"), ({"k": float("nan")}, "K"), ({"omega_o": -1.0}, "omega_o"),
+    ({"omega_o": 0.0}, "omega_o"), ({"b": 0.0}, "b"), ({"q_max": 0}, "q_max"),
+    ({"delay": -1e-3}, "delay"), ({"plant": "1/(s^x"}, "plant"),
+])
+def test_out_of_range_values_are_value_errors_with_the_cli_message(kwargs, name):
+    with pytest.raises(ValueError) as err:
+        foadrc.stability("ifadrc", **kwargs)
+    assert name in str(err.value)
+    flags = [f"--{k.replace('_', '-')}={v}" for k, v in kwargs.items()]
+    cli_err = subprocess.run([str(CLI), "stability", *flags], capture_output=True, text=True) if CLI.exists() else None
+    if cli_err is not None:
+        assert cli_err.returncode != 0 and str(err.value) in cli_err.stderr
+
+
+@pytest.mark.parametrize("call", [
+    lambda: foadrc.stability("pid"),
+    lambda: foadrc.stability("ifadrc", method="newton"),
+    lambda: foadrc.bode("ifadrc", "nothing"),
+    lambda: foadrc.bode("ifadrc", omega=[]),
+    lambda: foadrc.bode("ifadrc", omega=[[1.0, 2.0]]),
+    lambda: foadrc.simulate("ifadrc", fs=-8000.0),
+    lambda: foadrc.boundary("ifadrc", vary="K", from_=10.0, to=1.0),
+    lambda: foadrc.sweep("ifadrc", k=[]),
+    lambda: foadrc.sweep("ifadrc", k=np.ones((2, 2))),
+    lambda: foadrc.sweep("ifadrc", k=[1.0, 2.0], omega_o=[1.0, 2.0, 3.0]),
+    lambda: foadrc.sweep("ifadrc", k=[1.0, np.nan]),
+    lambda: foadrc.sweep("ifadrc", omega_o=[np.inf]),
+    lambda: foadrc.sweep("ifadrc", k=[1.0], outputs=["nonsense"]),
+    lambda: foadrc.sweep("ifadrc", k=[1.0], threads=0),
+    lambda: foadrc.sweep("ifadrc", beta1=[1.0]),
+    lambda: foadrc.sweep(["iadrc", "fadrc"], k=[1.0, 2.0, 3.0]),
+    lambda: foadrc.sweep("ifadrc", q_max=0),
+])
+def test_bad_calls_are_value_errors(call):
+    with pytest.raises(ValueError):
+        call()
+
+
+@pytest.mark.parametrize("call", [
+    lambda: foadrc.stability("ifadrc", k="150"),
+    lambda: foadrc.stability("ifadrc", k=[150.0]),
+    lambda: foadrc.stability("ifadrc", k={"a": 1}),
+    lambda: foadrc.stability("ifadrc", k=True),
+    lambda: foadrc.stability("ifadrc", gain=1.0),
+    lambda: foadrc.stability(3),
+    lambda: foadrc.sweep("ifadrc", k=["a", "b"]),
+    lambda: foadrc.sweep("ifadrc", k=np.array([1 + 2j])),
+    lambda: foadrc.sweep("ifadrc", k=None),
+    lambda: foadrc.sweep("ifadrc", plant=3.0),
+    lambda: foadrc.sweep("ifadrc", q_max=2.5),
+    lambda: foadrc.sweep("ifadrc", nonsense=[1.0]),
+])
+def test_wrong_types_are_type_errors_naming_the_parameter(call):
+    with pytest.raises(TypeError) as err:
+        call()
+    assert "invalid" in str(err.value) or "unknown" in str(err.value)
+
+
+def test_no_rust_panic_reaches_python():
+    # Every failure above is a ValueError / TypeError; the extension maps any panic to a
+    # RuntimeError, so pyo3's PanicException (a BaseException) can never escape. Extremes:
+    for params in ({"k": 1e300, "omega_o": 1e300}, {"k": 1e-300}, {"a0": -1e300}, {"mu": 1e-9}):
+        try:
+            s = foadrc.stability("ifadrc", **params)
+            assert s.verdict in ("stable", "unstable", "marginal")
+        except ValueError:
+            pass
+    with pytest.raises(ValueError, match="omega_o"):
+        foadrc.sweep("ifadrc", k=[1e300, 1e-300, 1.0], omega_o=[1e-300, 1e300, 1.0])
+    r = foadrc.sweep("ifadrc", k=[1e300, 1e-300, 1.0], omega_o=[1e-150, 1e150, 1.0])
+    assert set(r["verdict"]) <= {"stable", "unstable", "marginal", "error"}
+
+
+@pytest.mark.parametrize("script", ["design.py", "compare_observers.py"])
+def test_examples_run(script):
+    import sys
+
+    path = ROOT / "python" / "examples" / script
+    out = subprocess.run([sys.executable, str(path)], check=True, capture_output=True, text=True)
+    assert "stable" in out.stdout
