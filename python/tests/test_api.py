@@ -179,7 +179,11 @@ def test_paper_values():
 
 def test_version_docstrings_and_typing_marker():
     cargo = (ROOT / "Cargo.toml").read_text()
-    version = next(l.split('"')[1] for l in cargo.splitlines() if l.startswith("version"))
+    section = cargo.split("[workspace.package]", 1)[1]
+    version = next(l.split('"')[1] for l in section.splitlines() if l.startswith("version"))
+    from importlib.metadata import version as installed
+
+    assert installed("foadrc") == version  # the wheel's version, from Cargo.toml
     assert foadrc.__version__ == version
     package = pathlib.Path(foadrc.__file__).parent
     assert (package / "py.typed").exists() and (package / "_foadrc.pyi").exists()

@@ -4,4 +4,5 @@
 pub mod contract;
 pub mod figures;
 pub mod plot;
+mod supersample;
 pub mod sweep_dir;

@@ -134,12 +134,22 @@ pub trait Drawable {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
 
-    /// Write a PNG.
+    /// Write a PNG, anti-aliased by 2 x 2 supersampling (plotters draws lines without).
     fn write_png(&self, path: &Path) -> Result<()> {
+        use super::supersample::{buffer, downsample, Supersampled};
         register_fonts();
-        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
-        self.draw(&root).map_err(|e| Error::io(path, e))?;
-        root.present().map_err(|e| Error::io(path, e))
+        let size = self.size();
+        let mut big = buffer(size);
+        {
+            let root = Supersampled::new(&mut big, size).into_drawing_area();
+            self.draw(&root).map_err(|e| Error::io(path, e))?;
+            root.present().map_err(|e| Error::io(path, e))?;
+        }
+        let small = downsample(&big, size);
+        let mut out = BitMapBackend::new(path, size);
+        out.blit_bitmap((0, 0), size, &small)
+            .map_err(|e| Error::io(path, e))?;
+        out.present().map_err(|e| Error::io(path, e))
     }
 
     /// Write an SVG.
