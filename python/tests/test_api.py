@@ -278,3 +278,14 @@ def test_examples_run(script):
     path = ROOT / "python" / "examples" / script
     out = subprocess.run([sys.executable, str(path)], check=True, capture_output=True, text=True)
     assert "stable" in out.stdout
+
+
+def test_report_writes_the_report_the_cli_writes(tmp_path):
+    mine, theirs = tmp_path / "py", tmp_path / "cli"
+    text = foadrc.report(out=str(mine), map_points=8, boundary_samples=30)
+    cli("report", f"--out={theirs}", "--map-points=8", "--boundary-samples=30", fmt="")
+    assert "C22" in text
+    a = json.loads((mine / "report.json").read_text())
+    b = json.loads((theirs / "report.json").read_text())
+    assert a == b
+    assert (mine / "README.md").read_text().replace(str(mine), "") == (theirs / "README.md").read_text().replace(str(theirs), "")

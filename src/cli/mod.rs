@@ -1,11 +1,13 @@
-//! The command line (the `foadrc` binary is [`run`]): one module per command (its `Args` and `run`), shared flag groups in
-//! [`args`]. Commands only parse, call the library and format; every check and every
-//! orchestration step is in the library, so a design script gets the same behaviour.
+//! The command line (the `foadrc` binary is [`run`], the Python package calls [`document`]): one
+//! module per command (its `Args` and `run`), shared flag groups in `args`. Commands only parse,
+//! call the library and format; every check and every orchestration step is in the library, so
+//! a design script gets the same behaviour.
 
 mod args;
 mod audit;
 mod boundary;
 mod derive;
+mod export;
 mod figures;
 mod frequency;
 mod margins;
@@ -55,6 +57,8 @@ enum Command {
     Figures(figures::Args),
     /// Step response of the sampled loop (exact plant, discrete controller), or of the continuous loop.
     Simulate(simulate::Args),
+    /// Write the discrete controller (observer + law, as `simulate` runs it) as C99 and coefficients.
+    Export(export::Args),
 }
 
 /// What a command produced: the text for stdout, and pictures to draw after it is written
@@ -165,6 +169,7 @@ fn execute(command: Command) -> foadrc::Result<Outcome> {
         Command::Tune(a) => tune::run(a),
         Command::Report(a) => report::run(a),
         Command::Figures(a) => figures::run(a),
+        Command::Export(a) => export::run(a),
     };
     text.map(Outcome::from)
 }

@@ -23,6 +23,20 @@ pub enum MethodArg {
     Cfe,
 }
 
+impl MethodArg {
+    /// The method with its order and (Oustaloup) band.
+    pub fn resolve(self, order: usize, band: &str) -> Result<FracMethod> {
+        Ok(match self {
+            MethodArg::Gl => FracMethod::Gl,
+            MethodArg::Oustaloup => {
+                let (lo, hi) = range_arg("band", band)?;
+                FracMethod::Oustaloup { order, lo, hi }
+            }
+            MethodArg::Cfe => FracMethod::Cfe { order },
+        })
+    }
+}
+
 /// Flags of `simulate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -75,18 +89,7 @@ pub fn run(a: Args) -> Result<super::Outcome> {
     let format = a.format.unwrap_or(default).require(ANY)?;
     a.pictures.check()?;
     let (order, params) = a.point.resolve()?;
-    let method = match a.method {
-        MethodArg::Gl => FracMethod::Gl,
-        MethodArg::Oustaloup => {
-            let (lo, hi) = range_arg("band", &a.band)?;
-            FracMethod::Oustaloup {
-                order: a.order,
-                lo,
-                hi,
-            }
-        }
-        MethodArg::Cfe => FracMethod::Cfe { order: a.order },
-    };
+    let method = a.method.resolve(a.order, &a.band)?;
     let cfg = SimConfig {
         controller: a.controller,
         mu: order.mu,

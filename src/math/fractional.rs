@@ -235,6 +235,13 @@ impl FracFilter {
     pub fn sections(&self) -> usize {
         self.sections.len()
     }
+
+    /// The input gain and each section's `(b0, b1, a1)`, as [`Self::step`] applies them
+    /// (for exported code).
+    pub fn coefficients(&self) -> (f64, Vec<[C; 3]>) {
+        let sections = self.sections.iter().map(|s| [s.b0, s.b1, s.a1]).collect();
+        (self.gain, sections)
+    }
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! the paper's figures and the sweep maps from computed data ([`figures`]).
 
 pub mod contract;
+pub mod export;
 pub mod figures;
 pub mod plot;
 mod supersample;

@@ -1,0 +1,112 @@
+//! `foadrc export`: the discrete controller as C99 and coefficients for a target.
+
+use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use super::simulate::MethodArg;
+use clap::ValueEnum;
+use foadrc::analysis::simulate::{Disturbance, SimConfig};
+use foadrc::output::contract;
+use foadrc::output::export::{method_name, Coefficients, Precision};
+use foadrc::{Controller, Result};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arithmetic on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// double.
+    F64,
+    /// float (coefficients rounded to single precision).
+    F32,
+}
+
+/// Flags of `export`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Controller: iadrc, fadrc or ifadrc.
+    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
+    controller: Controller,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Sampling rate (Hz).
+    #[arg(long, default_value_t = 8000.0, allow_negative_numbers = true)]
+    fs: f64,
+    /// Approximation of s^mu in the controller.
+    #[arg(long, value_enum, default_value_t = MethodArg::Gl)]
+    method: MethodArg,
+    /// Order: Oustaloup N (2N+1 sections) or CFE n.
+    #[arg(long, default_value_t = 5)]
+    order: usize,
+    /// Oustaloup band lo:hi in rad/s.
+    #[arg(long, default_value = "1e-2:1e5")]
+    band: String,
+    /// Grünwald–Letnikov memory length in samples (short-memory principle).
+    #[arg(long)]
+    memory: Option<usize>,
+    /// Arithmetic of the exported code.
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
+    precision: PrecisionArg,
+    /// Directory for controller.h, controller.c and coefficients.json.
+    #[arg(long)]
+    out: PathBuf,
+    /// Output format: text or json.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+    format: OutputFormat,
+}
+
+/// Run `export`.
+pub fn run(a: Args) -> Result<String> {
+    let format = a.format.require(TEXT_JSON)?;
+    let (order, params) = a.point.resolve()?;
+    let cfg = SimConfig {
+        controller: a.controller,
+        mu: order.mu,
+        params,
+        fs: a.fs,
+        t_end: 1.0 / a.fs,
+        method: a.method.resolve(a.order, &a.band)?,
+        reference: 1.0,
+        disturbance: Disturbance::None,
+        plant: a.point.plant()?,
+    };
+    let precision = match a.precision {
+        PrecisionArg::F64 => Precision::F64,
+        PrecisionArg::F32 => Precision::F32,
+    };
+    let coefs = Coefficients::new(&cfg, a.memory, precision)?;
+    let files = coefs.write(&a.out)?;
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    if format == OutputFormat::Json {
+        let extra = vec![
+            ("fs", json!(a.fs)),
+            ("method", json!(cfg.method)),
+            ("precision", json!(precision)),
+            ("memory", json!(coefs.memory)),
+        ];
+        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let payload = json!({
+            "files": names,
+            "state_scalars": coefs.state_scalars,
+            "truncation_bound": coefs.truncation_bound,
+        });
+        return to_json(&contract::document(echo, &[], payload));
+    }
+    let mut text = format!(
+        "{} at {} Hz, {}, {:?}: state of {} scalars",
+        a.controller.name().to_uppercase(),
+        a.fs,
+        method_name(cfg.method),
+        precision,
+        coefs.state_scalars
+    );
+    if let (Some(l), Some(t)) = (coefs.memory, coefs.truncation_bound) {
+        text += &format!(
+            "; GL memory {l} samples ({:.4} s), neglected weights sum_(i>L) |g_i| = {t:.3e}",
+            l as f64 / a.fs
+        );
+    }
+    text.push('\n');
+    for n in names {
+        text += &format!("wrote {n}\n");
+    }
+    Ok(text)
+}

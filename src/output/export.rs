@@ -1,0 +1,415 @@
+//! The discrete controller as code for a target: the observer and control law that
+//! [`crate::analysis::simulate`] runs, with its coefficients, as C99 (`controller.h`,
+//! `controller.c`) and `coefficients.json`.
+//!
+//! The generated `step` performs the simulator's floating-point operations in the simulator's
+//! order (complex first-order sections written out in real arithmetic as num-complex does), so
+//! in double precision it returns the simulator's `u` up to the summation order of the
+//! Grünwald–Letnikov memory (the simulator sums by FFT, the target directly). Grünwald–Letnikov
+//! keeps a finite memory of `L` samples (short-memory principle); the weights `g_i` of
+//! `s^mu` have one sign for `i >= 2` and sum to 0, so the neglected tail is
+//! `sum_(i > L) |g_i| = |sum_(i <= L) g_i|`, and the memory sum is off by at most that times
+//! `max |z1|` (reported as `truncation_bound`).
+
+use crate::analysis::simulate::SimConfig;
+use crate::error::{Error, Result};
+use crate::math::fractional::{gl_weights, FracFilter, FracMethod};
+use crate::model::Controller;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Arithmetic of the exported code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// `double` / `f64`.
+    F64,
+    /// `float` / `f32` (coefficients rounded to single precision).
+    F32,
+}
+
+impl Precision {
+    fn c_type(self) -> &'static str {
+        match self {
+            Precision::F64 => "double",
+            Precision::F32 => "float",
+        }
+    }
+    /// A C literal of `x` in this precision (shortest round-trip form, so exact).
+    fn literal(self, x: f64) -> String {
+        match self {
+            Precision::F64 => format!("{x:?}"),
+            Precision::F32 => format!("{:?}f", x as f32),
+        }
+    }
+}
+
+/// The section coefficients `b0, b1, a1` (complex, as re/im).
+#[derive(Debug, Clone, Serialize)]
+pub struct Section {
+    /// `b0` (re, im).
+    pub b0: [f64; 2],
+    /// `b1` (re, im).
+    pub b1: [f64; 2],
+    /// `a1` (re, im): `y_n = b0 v_n + b1 v_(n-1) - a1 y_(n-1)`.
+    pub a1: [f64; 2],
+}
+
+/// An IIR approximation of `s^alpha`: `gain`, then the sections in cascade.
+#[derive(Debug, Clone, Serialize)]
+pub struct Filter {
+    /// `alpha` (`mu` for IFADRC's derivative, `-mu` for FADRC's integrals).
+    pub alpha: f64,
+    /// Input gain.
+    pub gain: f64,
+    /// First-order sections (complex coefficients come in conjugate pairs; only the real part
+    /// of the output is used).
+    pub sections: Vec<Section>,
+}
+
+/// Every coefficient of an exported controller.
+#[derive(Debug, Clone, Serialize)]
+pub struct Coefficients {
+    /// The controller.
+    pub controller: Controller,
+    /// Order the observer assumes.
+    pub mu: f64,
+    /// Sampling rate (Hz) and step `dt = 1/fs`.
+    pub fs: f64,
+    /// See `fs`.
+    pub dt: f64,
+    /// The approximation of `s^mu`.
+    pub method: FracMethod,
+    /// Arithmetic.
+    pub precision: Precision,
+    /// Control law `u0 = K (v - z1)`, `u = (u0 - compensation) / b`.
+    #[serde(rename = "K")]
+    pub k: f64,
+    /// See `K`.
+    pub b: f64,
+    /// Observer gains.
+    pub beta1: f64,
+    /// See `beta1`.
+    pub beta2: f64,
+    /// `dt^mu` (Grünwald–Letnikov).
+    pub tmu: f64,
+    /// Grünwald–Letnikov memory length `L` (samples), if GL.
+    pub memory: Option<usize>,
+    /// `g_0 .. g_L` (GL).
+    pub gl_weights: Vec<f64>,
+    /// `sum_(i > L) |g_i|`: the memory sum's error is at most this times `max |x|` (GL).
+    pub truncation_bound: Option<f64>,
+    /// The filters (Oustaloup, CFE): one for IFADRC's `s^mu`, two for FADRC's `s^-mu`.
+    pub filters: Vec<Filter>,
+    /// Size of the state in scalars of `precision` (besides one step counter).
+    pub state_scalars: usize,
+}
+
+/// Default Grünwald–Letnikov memory (samples) when none is given: 0.1 s at 8 kHz.
+pub const DEFAULT_MEMORY: usize = 800;
+
+impl Coefficients {
+    /// The controller of `cfg` (its controller, order, gains, `fs` and method) at `precision`,
+    /// with a GL memory of `memory` samples (default [`DEFAULT_MEMORY`]).
+    pub fn new(cfg: &SimConfig, memory: Option<usize>, precision: Precision) -> Result<Self> {
+        cfg.validate()?;
+        let dt = 1.0 / cfg.fs;
+        let mu = cfg.mu;
+        let p = cfg.params;
+        let gl = cfg.method == FracMethod::Gl && cfg.controller != Controller::Iadrc;
+        let memory = gl.then(|| memory.unwrap_or(DEFAULT_MEMORY));
+        if let Some(l) = memory {
+            if !(1..=1_000_000).contains(&l) {
+                return Err(Error::invalid(
+                    "memory",
+                    l,
+                    "1 <= memory <= 1000000 samples",
+                ));
+            }
+        }
+        let weights = memory.map(|l| gl_weights(mu, l + 1)).unwrap_or_default();
+        let truncation_bound = memory.map(|_| weights.iter().sum::<f64>().abs());
+        let alpha = match cfg.controller {
+            Controller::Fadrc => -mu,
+            _ => mu,
+        };
+        let count = match cfg.controller {
+            Controller::Iadrc => 0,
+            Controller::Fadrc => 2,
+            Controller::Ifadrc => 1,
+        };
+        let mut filters = Vec::new();
+        if !gl {
+            if let Some(f) = FracFilter::for_method(cfg.method, alpha, dt)? {
+                let (gain, sections) = f.coefficients();
+                let sections = sections
+                    .iter()
+                    .map(|[b0, b1, a1]| Section {
+                        b0: [b0.re, b0.im],
+                        b1: [b1.re, b1.im],
+                        a1: [a1.re, a1.im],
+                    })
+                    .collect::<Vec<_>>();
+                for _ in 0..count {
+                    filters.push(Filter {
+                        alpha,
+                        gain,
+                        sections: sections.clone(),
+                    });
+                }
+            }
+        }
+        let history = memory.map_or(0, |l| l * count);
+        let state_scalars =
+            4 + history + filters.iter().map(|f| 4 * f.sections.len()).sum::<usize>();
+        Ok(Coefficients {
+            controller: cfg.controller,
+            mu,
+            fs: cfg.fs,
+            dt,
+            method: cfg.method,
+            precision,
+            k: p.k,
+            b: p.b,
+            beta1: p.beta1,
+            beta2: p.beta2,
+            tmu: dt.powf(mu),
+            memory,
+            gl_weights: weights,
+            truncation_bound,
+            filters,
+            state_scalars,
+        })
+    }
+
+    fn history_inputs(&self) -> usize {
+        if self.memory.is_none() {
+            return 0;
+        }
+        match self.controller {
+            Controller::Fadrc => 2,
+            _ => 1,
+        }
+    }
+
+    /// `controller.h`: the state type and the two functions.
+    pub fn c_header(&self) -> String {
+        let real = self.precision.c_type();
+        let mut h = String::new();
+        let _ = writeln!(
+            h,
+            "/* {} at {} Hz, {} ({}): generated by foadrc {}; see coefficients.json. */",
+            self.controller.name().to_uppercase(),
+            self.fs,
+            method_name(self.method),
+            real,
+            env!("CARGO_PKG_VERSION")
+        );
+        h.push_str("#ifndef FOADRC_CONTROLLER_H\n#define FOADRC_CONTROLLER_H\n\n");
+        let _ = writeln!(h, "typedef {real} foadrc_real;");
+        if let Some(l) = self.memory {
+            let _ = writeln!(h, "#define FOADRC_MEMORY {l}");
+        }
+        let sections = self.filters.first().map_or(0, |f| f.sections.len());
+        if sections > 0 {
+            let _ = writeln!(h, "#define FOADRC_SECTIONS {sections}");
+        }
+        h.push_str("\n/* The whole state: static size, no allocation. */\n");
+        h.push_str("typedef struct foadrc_state {\n");
+        h.push_str("    foadrc_real z1, z2, rhs1, rhs2;\n    unsigned long k;\n");
+        if self.memory.is_some() {
+            let _ = writeln!(
+                h,
+                "    foadrc_real history[{}][FOADRC_MEMORY];\n    unsigned long pos;",
+                self.history_inputs()
+            );
+        }
+        if sections > 0 {
+            let _ = writeln!(
+                h,
+                "    foadrc_real filter[{}][FOADRC_SECTIONS][4];",
+                self.filters.len()
+            );
+        }
+        h.push_str("} foadrc_state;\n\n");
+        h.push_str("/* Zero state (the loop at rest). */\nvoid foadrc_init(foadrc_state *s);\n");
+        h.push_str("/* The samples v(t_n), y(t_n) in; the u applied on [t_n, t_(n+1)) out. */\n");
+        h.push_str("foadrc_real foadrc_step(foadrc_state *s, foadrc_real v, foadrc_real y);\n\n");
+        h.push_str("#endif\n");
+        h
+    }
+
+    /// `controller.c`: C99, no allocation, no library function.
+    pub fn c_source(&self) -> String {
+        let prec = self.precision;
+        let lit = |x: f64| prec.literal(x);
+        let mut c = String::new();
+        c.push_str("/* Generated by foadrc: the update of `foadrc simulate`, operation for operation. */\n");
+        c.push_str("#include \"controller.h\"\n\n");
+        c.push_str("typedef foadrc_real real;\n\n");
+        let uses_dt = self.controller != Controller::Fadrc;
+        let uses_tmu = self.memory.is_some();
+        for (name, v, used) in [
+            ("K", self.k, true),
+            ("B", self.b, true),
+            ("BETA1", self.beta1, true),
+            ("BETA2", self.beta2, true),
+            ("DT", self.dt, uses_dt),
+            ("TMU", self.tmu, uses_tmu),
+        ] {
+            if used {
+                let _ = writeln!(c, "static const real {name} = {};", lit(v));
+            }
+        }
+        if self.memory.is_some() {
+            let _ = writeln!(c, "\n/* Grünwald-Letnikov weights g_0 .. g_L of s^mu. */");
+            let _ = writeln!(c, "static const real G[FOADRC_MEMORY + 1] = {{");
+            for g in &self.gl_weights {
+                let _ = writeln!(c, "    {},", lit(*g));
+            }
+            c.push_str("};\n\n");
+            c.push_str(GL_C);
+        }
+        if let Some(f) = self.filters.first() {
+            let _ = writeln!(
+                c,
+                "\n/* s^{} as gain and first-order sections {{b0, b1, a1}} (re, im). */",
+                f.alpha
+            );
+            let _ = writeln!(c, "static const real GAIN = {};", lit(f.gain));
+            c.push_str("static const real SECTION[FOADRC_SECTIONS][6] = {\n");
+            for s in &f.sections {
+                let v = [s.b0[0], s.b0[1], s.b1[0], s.b1[1], s.a1[0], s.a1[1]];
+                let items: Vec<String> = v.iter().map(|x| lit(*x)).collect();
+                let _ = writeln!(c, "    {{{}}},", items.join(", "));
+            }
+            c.push_str("};\n\n");
+            c.push_str(FILTER_C);
+        }
+        c.push_str(
+            "\nvoid foadrc_init(foadrc_state *s)\n{\n    unsigned char *p = (unsigned char *)s;\n    unsigned long i;\n    for (i = 0; i < sizeof *s; i++)\n        p[i] = 0;\n}\n\n",
+        );
+        let gl = self.memory.is_some();
+        c.push_str("real foadrc_step(foadrc_state *s, real v, real y)\n{\n");
+        match self.controller {
+            Controller::Iadrc => c.push_str(IADRC_C),
+            Controller::Fadrc => {
+                c.push_str("    real z1, z2, u0, u;\n    if (s->k > 0) {\n");
+                if gl {
+                    c.push_str(
+                        "        s->z1 = TMU * s->rhs1 - gl_past(s->history[0], s->pos, s->k);\n",
+                    );
+                    c.push_str(
+                        "        s->z2 = TMU * s->rhs2 - gl_past(s->history[1], s->pos, s->k);\n",
+                    );
+                } else {
+                    c.push_str("        s->z1 = filter_step(s->filter[0], s->rhs1);\n");
+                    c.push_str("        s->z2 = filter_step(s->filter[1], s->rhs2);\n");
+                }
+                c.push_str("    }\n    z1 = s->z1;\n    z2 = s->z2;\n    u0 = K * (v - z1);\n    u = (u0 - z2) / B;\n");
+                c.push_str("    s->rhs1 = z2 + B * u + BETA1 * (y - z1);\n    s->rhs2 = BETA2 * (y - z1);\n");
+                if gl {
+                    c.push_str(
+                        "    s->history[0][s->pos] = z1;\n    s->history[1][s->pos] = z2;\n",
+                    );
+                    c.push_str("    s->pos = (s->pos + 1) % FOADRC_MEMORY;\n");
+                }
+                c.push_str("    s->k++;\n    return u;\n}\n");
+            }
+            Controller::Ifadrc => {
+                c.push_str("    real z1 = s->z1, z2 = s->z2, dmu, u0, z1dot, q_hat, u, d2;\n");
+                if gl {
+                    c.push_str("    dmu = (z1 + gl_past(s->history[0], s->pos, s->k)) / TMU;\n");
+                } else {
+                    c.push_str("    dmu = filter_step(s->filter[0], z1);\n");
+                }
+                c.push_str("    u0 = K * (v - z1);\n    z1dot = u0 + BETA1 * (y - z1);\n    q_hat = z1dot - dmu;\n");
+                c.push_str("    u = (u0 - z2 - q_hat) / B;\n");
+                if gl {
+                    c.push_str("    s->history[0][s->pos] = z1;\n    s->pos = (s->pos + 1) % FOADRC_MEMORY;\n");
+                }
+                c.push_str(
+                    "    d2 = BETA2 * (y - z1);\n    s->z1 += DT * z1dot;\n    s->z2 += DT * d2;\n",
+                );
+                c.push_str("    s->k++;\n    return u;\n}\n");
+            }
+        }
+        c
+    }
+
+    /// Write `controller.h`, `controller.c` and `coefficients.json` into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let json = serde_json::to_string_pretty(self)
+            .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?;
+        let files = [
+            ("controller.h", self.c_header()),
+            ("controller.c", self.c_source()),
+            ("coefficients.json", json + "\n"),
+        ];
+        let mut paths = Vec::new();
+        for (name, text) in files {
+            let path = dir.join(name);
+            crate::io::write_atomic(&path, &text)?;
+            paths.push(path);
+        }
+        Ok(paths)
+    }
+}
+
+/// The method in words (for headers and summaries).
+pub fn method_name(m: FracMethod) -> String {
+    match m {
+        FracMethod::Gl => "Grünwald-Letnikov".into(),
+        FracMethod::Oustaloup { order, lo, hi } => {
+            format!("Oustaloup N = {order} on [{lo}, {hi}] rad/s")
+        }
+        FracMethod::Cfe { order } => format!("CFE of the Tustin operator, order {order}"),
+    }
+}
+
+const IADRC_C: &str = "    real z1 = s->z1, z2 = s->z2;
+    real u0 = K * (v - z1);
+    real u = (u0 - z2) / B;
+    real d1 = z2 + B * u + BETA1 * (y - z1);
+    real d2 = BETA2 * (y - z1);
+    s->z1 += DT * d1;
+    s->z2 += DT * d2;
+    s->k++;
+    return u;
+}
+";
+
+const GL_C: &str = "/* sum_(i = 1 .. min(k, L)) g_i x_(k-i); history[pos] is the next slot. */
+static real gl_past(const real *history, unsigned long pos, unsigned long k)
+{
+    real acc = 0;
+    unsigned long i, n = k < FOADRC_MEMORY ? k : FOADRC_MEMORY;
+    for (i = 1; i <= n; i++)
+        acc += G[i] * history[(pos + FOADRC_MEMORY - i) % FOADRC_MEMORY];
+    return acc;
+}
+";
+
+const FILTER_C: &str = "/* One sample through the cascade; state per section {v_re, v_im, y_re, y_im} of the last step. */
+static real filter_step(real st[FOADRC_SECTIONS][4], real x)
+{
+    real vr = x * GAIN, vi = 0;
+    int k;
+    for (k = 0; k < FOADRC_SECTIONS; k++) {
+        const real *c = SECTION[k];
+        real t0r = c[0] * vr - c[1] * vi, t0i = c[0] * vi + c[1] * vr;
+        real t1r = c[2] * st[k][0] - c[3] * st[k][1], t1i = c[2] * st[k][1] + c[3] * st[k][0];
+        real t2r = c[4] * st[k][2] - c[5] * st[k][3], t2i = c[4] * st[k][3] + c[5] * st[k][2];
+        real yr = t0r + t1r - t2r, yi = t0i + t1i - t2i;
+        st[k][0] = vr;
+        st[k][1] = vi;
+        st[k][2] = yr;
+        st[k][3] = yi;
+        vr = yr;
+        vi = yi;
+    }
+    return vr;
+}
+";

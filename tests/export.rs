@@ -1,0 +1,204 @@
+//! The exported C controller, compiled with the machine's C compiler (`cc -std=c99 -Wall -Wextra
+//! -Werror -O2`), driven with the `y` sequence of `simulate` on the same design, gives back
+//! `simulate`'s `u`: to 1e-12 of max |u| in double precision (the simulator sums the
+//! Grünwald–Letnikov memory by FFT, the target directly; the filters are the same operations in
+//! the same order), and within a few 1e-4 in single precision.
+//!
+//! Without a C compiler the test fails under CI and is skipped with a message outside it.
+
+use foadrc::analysis::simulate::{simulate, SimConfig};
+use foadrc::math::fractional::FracMethod;
+use foadrc::output::export::{Coefficients, Precision};
+use foadrc::Controller;
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+const DRIVER: &str = r#"#include <stdio.h>
+#include "controller.h"
+int main(void)
+{
+    static foadrc_state s;
+    double y;
+    foadrc_init(&s);
+    while (scanf("%lf", &y) == 1)
+        printf("%.17g\n", (double)foadrc_step(&s, (foadrc_real)1.0, (foadrc_real)y));
+    return 0;
+}
+"#;
+
+fn have_cc() -> bool {
+    let ok = Command::new("cc").arg("--version").output().is_ok();
+    if !ok {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs a C compiler (cc) for the export test"
+        );
+        eprintln!(
+            "SKIPPED LOUDLY: no C compiler `cc` on this machine; the exported C is not compiled"
+        );
+    }
+    ok
+}
+
+/// Compile the export in `dir` with the driver and run it on `y`.
+fn run_c(dir: &Path, y: &[f64]) -> Vec<f64> {
+    std::fs::write(dir.join("main.c"), DRIVER).unwrap();
+    let exe = dir.join("drive");
+    let out = Command::new("cc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-o"])
+        .arg(&exe)
+        .arg(dir.join("main.c"))
+        .arg(dir.join("controller.c"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "cc failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut child = Command::new(&exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input: String = y.iter().map(|v| format!("{v:?}\n")).collect();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect()
+}
+
+fn methods() -> [FracMethod; 3] {
+    [
+        FracMethod::Gl,
+        FracMethod::Oustaloup {
+            order: 5,
+            lo: 1e-2,
+            hi: 1e5,
+        },
+        FracMethod::Cfe { order: 3 },
+    ]
+}
+
+#[test]
+fn exported_c_reproduces_simulate_for_every_controller_and_method() {
+    if !have_cc() {
+        return;
+    }
+    let root = std::env::temp_dir().join(format!("foadrc-export-{}", std::process::id()));
+    for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+        for method in methods() {
+            let mut cfg = SimConfig::paper(controller);
+            cfg.t_end = 0.05;
+            cfg.method = method;
+            let sim = simulate(&cfg).unwrap();
+            let n = sim.y.len();
+            let scale = sim.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+            for (precision, tol) in [(Precision::F64, 1e-12), (Precision::F32, 5e-4)] {
+                let dir = root.join(format!("{}-{:?}-{precision:?}", controller.name(), method));
+                // Memory covering the horizon: the same sums as the simulator's full memory.
+                let coefs = Coefficients::new(&cfg, Some(n), precision).unwrap();
+                coefs.write(&dir).unwrap();
+                let u = run_c(&dir, &sim.y);
+                assert_eq!(u.len(), n);
+                let worst = u
+                    .iter()
+                    .zip(&sim.u)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0f64, f64::max);
+                assert!(
+                    worst <= tol * scale,
+                    "{controller:?} {method:?} {precision:?}: max |u_c - u_sim| = {worst:e} (max |u| {scale:e})"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn coefficients_state_the_memory_bound_and_the_state_size() {
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.method = FracMethod::Gl;
+    let c = Coefficients::new(&cfg, Some(100), Precision::F64).unwrap();
+    // g_i of s^0.8: g_0 = 1, the rest negative, summing to 0; the tail beyond L is what is left.
+    let tail: f64 = foadrc::math::fractional::gl_weights(0.8, 200_001)[101..]
+        .iter()
+        .map(|g| g.abs())
+        .sum();
+    // Beyond N = 2e5 terms, |g_i| ~ i^(-1-mu) / |Gamma(-mu)| leaves N^-mu / (mu |Gamma(-mu)|).
+    let gamma_minus_mu = 4.590843711998803 / -0.8; // Gamma(-0.8) = Gamma(0.2) / (-0.8)
+    let rest = 2e5f64.powf(-0.8) / (0.8 * f64::abs(gamma_minus_mu));
+    let bound = c.truncation_bound.unwrap();
+    assert!(bound >= tail, "{bound} vs {tail}");
+    assert!(
+        (bound - tail - rest).abs() < 1e-3 * (bound - tail),
+        "{bound} vs {tail} + {rest}"
+    );
+    assert_eq!((c.gl_weights.len(), c.state_scalars), (101, 4 + 100));
+    assert!(Coefficients::new(&cfg, Some(0), Precision::F64).is_err());
+    let mut cfe = SimConfig::paper(Controller::Fadrc);
+    cfe.method = FracMethod::Cfe { order: 3 };
+    let c = Coefficients::new(&cfe, None, Precision::F32).unwrap();
+    assert_eq!((c.filters.len(), c.filters[0].sections.len()), (2, 3));
+    assert!(c.c_source().contains("float") || c.c_header().contains("float"));
+}
+
+#[test]
+fn the_export_command_writes_the_files_and_rejects_bad_flags() {
+    let dir = std::env::temp_dir().join(format!("foadrc-export-cli-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args([
+            "export",
+            "--controller",
+            "fadrc",
+            "--method",
+            "oustaloup",
+            "--order",
+            "3",
+        ])
+        .args(["--format", "json", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["files"].as_array().unwrap().len(), 3);
+    let coefs: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("coefficients.json")).unwrap())
+            .unwrap();
+    assert_eq!(coefs["filters"].as_array().unwrap().len(), 2);
+    assert_eq!(coefs["filters"][0]["sections"].as_array().unwrap().len(), 7); // 2N + 1
+    for bad in [
+        &["--fs", "-8000"][..],
+        &["--method", "cfe", "--order", "40"],
+        &["--memory", "0"],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+            .arg("export")
+            .args(bad)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains("expected"),
+            "{bad:?}: {err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
