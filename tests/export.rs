@@ -2,7 +2,8 @@
 //! -Werror -O2`), driven with the `y` sequence of `simulate` on the same design, gives back
 //! `simulate`'s `u`: to 1e-12 of max |u| in double precision (the simulator sums the
 //! Grünwald–Letnikov memory by FFT, the target directly; the filters are the same operations in
-//! the same order), and within a few 1e-4 in single precision.
+//! the same order), and within a few 1e-4 in single precision. The `no_std` Rust module, built by
+//! `rustc`, gives the same `u` bit for bit where no memory sum is involved.
 //!
 //! Without a C compiler the test fails under CI and is skipped with a message outside it.
 
@@ -125,6 +126,111 @@ fn exported_c_reproduces_simulate_for_every_controller_and_method() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
+const RUST_DRIVER: &str = r#"mod controller;
+use std::io::BufRead;
+fn main() {
+    let mut s = controller::State::new();
+    for line in std::io::stdin().lock().lines() {
+        let y: f64 = line.unwrap().trim().parse().unwrap();
+        let u = controller::step(&mut s, 1.0, y as controller::Real);
+        println!("{:?}", u as f64);
+    }
+}
+"#;
+
+fn rustc() -> String {
+    std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())
+}
+
+/// Compile `controller.rs` as a `no_std` library (it must not need std), then with a driver,
+/// and run it on `y`.
+fn run_rust(dir: &Path, y: &[f64]) -> Vec<f64> {
+    std::fs::write(dir.join("lib.rs"), "#![no_std]\npub mod controller;\n").unwrap();
+    let lib = Command::new(rustc())
+        .args([
+            "--edition",
+            "2021",
+            "--crate-type",
+            "rlib",
+            "-D",
+            "warnings",
+            "--out-dir",
+        ])
+        .arg(dir)
+        .arg(dir.join("lib.rs"))
+        .output()
+        .unwrap();
+    assert!(
+        lib.status.success(),
+        "no_std build: {}",
+        String::from_utf8_lossy(&lib.stderr)
+    );
+    std::fs::write(dir.join("main.rs"), RUST_DRIVER).unwrap();
+    let exe = dir.join("drive-rs");
+    let out = Command::new(rustc())
+        .args(["--edition", "2021", "-D", "warnings", "-o"])
+        .arg(&exe)
+        .arg(dir.join("main.rs"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "rustc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut child = Command::new(&exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input: String = y.iter().map(|v| format!("{v:?}\n")).collect();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn exported_rust_module_is_no_std_and_reproduces_simulate() {
+    let root = std::env::temp_dir().join(format!("foadrc-export-rs-{}", std::process::id()));
+    for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+        for method in methods() {
+            let mut cfg = SimConfig::paper(controller);
+            cfg.t_end = 0.02;
+            cfg.method = method;
+            let sim = simulate(&cfg).unwrap();
+            let dir = root.join(format!("{}-{:?}", controller.name(), method));
+            let coefs = Coefficients::new(&cfg, Some(sim.y.len()), Precision::F64).unwrap();
+            coefs.write(&dir).unwrap();
+            let u = run_rust(&dir, &sim.y);
+            let worst = u
+                .iter()
+                .zip(&sim.u)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0f64, f64::max);
+            let scale = sim.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+            if coefs.memory.is_none() {
+                // The same operations in the same order: the same bits.
+                assert_eq!(worst, 0.0, "{controller:?} {method:?}");
+            } else {
+                assert!(
+                    worst <= 1e-12 * scale,
+                    "{controller:?} {method:?}: {worst:e}"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
 #[test]
 fn coefficients_state_the_memory_bound_and_the_state_size() {
     let mut cfg = SimConfig::paper(Controller::Ifadrc);
@@ -176,7 +282,7 @@ fn the_export_command_writes_the_files_and_rejects_bad_flags() {
         String::from_utf8_lossy(&out.stderr)
     );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(doc["files"].as_array().unwrap().len(), 3);
+    assert_eq!(doc["files"].as_array().unwrap().len(), 4);
     let coefs: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("coefficients.json")).unwrap())
             .unwrap();
