@@ -9,7 +9,7 @@
 
 use foadrc::analysis::simulate::{simulate, SimConfig};
 use foadrc::math::fractional::FracMethod;
-use foadrc::output::export::{Coefficients, Precision};
+use foadrc::output::export::{quantisation, Coefficients, Precision, Target};
 use foadrc::Controller;
 use std::io::Write;
 use std::path::Path;
@@ -111,6 +111,15 @@ fn exported_c_reproduces_simulate_for_every_controller_and_method() {
                 coefs.write(&dir).unwrap();
                 let u = run_c(&dir, &sim.y);
                 assert_eq!(u.len(), n);
+                // The library's model of the target (`Target`) is the compiled C, bit for bit.
+                let mut target = Target::new(&coefs);
+                for (k, (&y, &uc)) in sim.y.iter().zip(&u).enumerate() {
+                    let ut = target.step(1.0, y);
+                    assert!(
+                        ut.to_bits() == uc.to_bits(),
+                        "{controller:?} {method:?} {precision:?} step {k}: Target {ut:e} vs C {uc:e}"
+                    );
+                }
                 let worst = u
                     .iter()
                     .zip(&sim.u)
@@ -307,4 +316,34 @@ fn the_export_command_writes_the_files_and_rejects_bad_flags() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_target_in_the_loop_gives_the_simulated_step_in_f64_and_states_the_f32_deviation() {
+    for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+        for method in methods() {
+            let mut cfg = SimConfig::paper(controller);
+            cfg.t_end = 0.05;
+            cfg.method = method;
+            let n = (cfg.t_end * cfg.fs) as usize + 1;
+            let double = Coefficients::new(&cfg, Some(n), Precision::F64).unwrap();
+            let q64 = quantisation(&cfg, &double).unwrap();
+            if double.memory.is_none() {
+                assert_eq!(q64.max_abs_dy, 0.0, "{controller:?} {method:?}");
+            } else {
+                assert!(
+                    q64.max_abs_dy <= 1e-12 * q64.max_abs_y,
+                    "{controller:?} {method:?}: {q64:?}"
+                );
+            }
+            let single = Coefficients::new(&cfg, Some(n), Precision::F32).unwrap();
+            let q32 = quantisation(&cfg, &single).unwrap();
+            // Single precision moves the step, measurably but far below the step's scale.
+            assert!(q32.max_abs_dy > 0.0, "{controller:?} {method:?}: {q32:?}");
+            assert!(
+                q32.max_abs_dy < 1e-3 * q32.max_abs_y,
+                "{controller:?} {method:?}: {q32:?}"
+            );
+        }
+    }
 }

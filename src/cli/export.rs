@@ -5,7 +5,7 @@ use super::simulate::MethodArg;
 use clap::ValueEnum;
 use foadrc::analysis::simulate::{Disturbance, SimConfig};
 use foadrc::output::contract;
-use foadrc::output::export::{method_name, Coefficients, Precision};
+use foadrc::output::export::{method_name, quantisation, Coefficients, Precision};
 use foadrc::{Controller, Result};
 use serde_json::json;
 use std::path::PathBuf;
@@ -45,7 +45,10 @@ pub struct Args {
     /// Arithmetic of the exported code.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
     precision: PrecisionArg,
-    /// Directory for controller.h, controller.c and coefficients.json.
+    /// Horizon (s) of the step response re-run with the exported controller in the loop.
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    t_end: f64,
+    /// Directory for controller.h, controller.c, controller.rs and coefficients.json.
     #[arg(long)]
     out: PathBuf,
     /// Output format: text or json.
@@ -62,7 +65,7 @@ pub fn run(a: Args) -> Result<String> {
         mu: order.mu,
         params,
         fs: a.fs,
-        t_end: 1.0 / a.fs,
+        t_end: a.t_end,
         method: a.method.resolve(a.order, &a.band)?,
         reference: 1.0,
         disturbance: Disturbance::None,
@@ -74,6 +77,7 @@ pub fn run(a: Args) -> Result<String> {
     };
     let coefs = Coefficients::new(&cfg, a.memory, precision)?;
     let files = coefs.write(&a.out)?;
+    let q = quantisation(&cfg, &coefs)?;
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     if format == OutputFormat::Json {
         let extra = vec![
@@ -81,12 +85,14 @@ pub fn run(a: Args) -> Result<String> {
             ("method", json!(cfg.method)),
             ("precision", json!(precision)),
             ("memory", json!(coefs.memory)),
+            ("t_end", json!(a.t_end)),
         ];
         let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
         let payload = json!({
             "files": names,
             "state_scalars": coefs.state_scalars,
             "truncation_bound": coefs.truncation_bound,
+            "step_vs_simulate": q,
         });
         return to_json(&contract::document(echo, &[], payload));
     }
@@ -104,7 +110,14 @@ pub fn run(a: Args) -> Result<String> {
             l as f64 / a.fs
         );
     }
-    text.push('\n');
+    text += &format!(
+        "\nstep response with this controller in the loop (0..{} s) against simulate (f64, full memory): max |dy| = {:.3e} (max |y| {:.4e}), max |du| = {:.3e}{}\n",
+        q.t_end,
+        q.max_abs_dy,
+        q.max_abs_y,
+        q.max_abs_du,
+        q.diverged_at.map_or(String::new(), |t| format!("; diverged at t = {t:.6} s"))
+    );
     for n in names {
         text += &format!("wrote {n}\n");
     }

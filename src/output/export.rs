@@ -617,3 +617,205 @@ fn filter_step(st: &mut [[Real; 4]; SECTIONS], x: Real) -> Real {
     vr
 }
 ";
+
+/// The exported controller run in Rust, operation for operation as the generated code, in its
+/// precision: single precision is emulated exactly (each `+ - * /` done in `f64` and rounded to
+/// `f32`, which is the correctly rounded `f32` result since 53 >= 2 x 24 + 2). For closed-loop
+/// runs of the target's arithmetic ([`crate::analysis::simulate::simulate_with_controller`]).
+#[derive(Debug, Clone)]
+pub struct Target {
+    controller: Controller,
+    single: bool,
+    k: f64,
+    b: f64,
+    beta1: f64,
+    beta2: f64,
+    dt: f64,
+    tmu: f64,
+    g: Vec<f64>,
+    gain: f64,
+    sections: Vec<[f64; 6]>,
+    z1: f64,
+    z2: f64,
+    rhs1: f64,
+    rhs2: f64,
+    steps: u64,
+    history: Vec<Vec<f64>>,
+    pos: usize,
+    filter: Vec<Vec<[f64; 4]>>,
+}
+
+impl Target {
+    /// The controller of `c`, at rest.
+    pub fn new(c: &Coefficients) -> Target {
+        let single = c.precision == Precision::F32;
+        let q = |x: f64| if single { x as f32 as f64 } else { x };
+        let memory = c.memory.unwrap_or(0);
+        let (gain, sections) = c.filters.first().map_or((0.0, vec![]), |f| {
+            let s = f
+                .sections
+                .iter()
+                .map(|s| [s.b0[0], s.b0[1], s.b1[0], s.b1[1], s.a1[0], s.a1[1]].map(q))
+                .collect();
+            (q(f.gain), s)
+        });
+        Target {
+            controller: c.controller,
+            single,
+            k: q(c.k),
+            b: q(c.b),
+            beta1: q(c.beta1),
+            beta2: q(c.beta2),
+            dt: q(c.dt),
+            tmu: q(c.tmu),
+            g: c.gl_weights.iter().map(|&g| q(g)).collect(),
+            gain,
+            z1: 0.0,
+            z2: 0.0,
+            rhs1: 0.0,
+            rhs2: 0.0,
+            steps: 0,
+            history: vec![vec![0.0; memory]; c.history_inputs()],
+            pos: 0,
+            filter: vec![vec![[0.0; 4]; sections.len()]; c.filters.len()],
+            sections,
+        }
+    }
+
+    /// One sample: `v(t_n)`, `y(t_n)` in (rounded to the precision), `u` out.
+    pub fn step(&mut self, v: f64, y: f64) -> f64 {
+        let single = self.single;
+        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let (v, y) = (r(v), r(y));
+        let (k, b, beta1, beta2, dt) = (self.k, self.b, self.beta1, self.beta2, self.dt);
+        let gl = !self.history.is_empty();
+        let u = match self.controller {
+            Controller::Iadrc => {
+                let (z1, z2) = (self.z1, self.z2);
+                let u0 = r(k * r(v - z1));
+                let u = r(r(u0 - z2) / b);
+                let d1 = r(r(z2 + r(b * u)) + r(beta1 * r(y - z1)));
+                let d2 = r(beta2 * r(y - z1));
+                self.z1 = r(z1 + r(dt * d1));
+                self.z2 = r(z2 + r(dt * d2));
+                u
+            }
+            Controller::Fadrc => {
+                if self.steps > 0 {
+                    if gl {
+                        self.z1 = r(r(self.tmu * self.rhs1) - self.past(0));
+                        self.z2 = r(r(self.tmu * self.rhs2) - self.past(1));
+                    } else {
+                        self.z1 = self.filter_step(0, self.rhs1);
+                        self.z2 = self.filter_step(1, self.rhs2);
+                    }
+                }
+                let (z1, z2) = (self.z1, self.z2);
+                let u0 = r(k * r(v - z1));
+                let u = r(r(u0 - z2) / b);
+                self.rhs1 = r(r(z2 + r(b * u)) + r(beta1 * r(y - z1)));
+                self.rhs2 = r(beta2 * r(y - z1));
+                if gl {
+                    self.history[0][self.pos] = z1;
+                    self.history[1][self.pos] = z2;
+                    self.pos = (self.pos + 1) % self.history[0].len();
+                }
+                u
+            }
+            Controller::Ifadrc => {
+                let (z1, z2) = (self.z1, self.z2);
+                let dmu = if gl {
+                    r(r(z1 + self.past(0)) / self.tmu)
+                } else {
+                    self.filter_step(0, z1)
+                };
+                let u0 = r(k * r(v - z1));
+                let z1dot = r(u0 + r(beta1 * r(y - z1)));
+                let q_hat = r(z1dot - dmu);
+                let u = r(r(r(u0 - z2) - q_hat) / b);
+                if gl {
+                    self.history[0][self.pos] = z1;
+                    self.pos = (self.pos + 1) % self.history[0].len();
+                }
+                let d2 = r(beta2 * r(y - z1));
+                self.z1 = r(z1 + r(dt * z1dot));
+                self.z2 = r(z2 + r(dt * d2));
+                u
+            }
+        };
+        self.steps += 1;
+        u
+    }
+
+    /// `sum_(i = 1 .. min(k, L)) g_i x_(k-i)` of input `j`, in the generated code's order.
+    fn past(&self, j: usize) -> f64 {
+        let single = self.single;
+        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let h = &self.history[j];
+        let memory = h.len();
+        let n = (self.steps as usize).min(memory);
+        let mut acc = 0.0;
+        for i in 1..=n {
+            acc = r(acc + r(self.g[i] * h[(self.pos + memory - i) % memory]));
+        }
+        acc
+    }
+
+    fn filter_step(&mut self, f: usize, x: f64) -> f64 {
+        let single = self.single;
+        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let (mut vr, mut vi) = (r(x * self.gain), 0.0);
+        for (c, st) in self.sections.iter().zip(self.filter[f].iter_mut()) {
+            let t0r = r(r(c[0] * vr) - r(c[1] * vi));
+            let t0i = r(r(c[0] * vi) + r(c[1] * vr));
+            let t1r = r(r(c[2] * st[0]) - r(c[3] * st[1]));
+            let t1i = r(r(c[2] * st[1]) + r(c[3] * st[0]));
+            let t2r = r(r(c[4] * st[2]) - r(c[5] * st[3]));
+            let t2i = r(r(c[4] * st[3]) + r(c[5] * st[2]));
+            let (yr, yi) = (r(r(t0r + t1r) - t2r), r(r(t0i + t1i) - t2i));
+            *st = [vr, vi, yr, yi];
+            vr = yr;
+            vi = yi;
+        }
+        vr
+    }
+}
+
+/// The step response with the exported controller in the loop at `precision` against
+/// `simulate`'s (double precision, full memory) on the horizon of `cfg`.
+#[derive(Debug, Clone, Serialize)]
+pub struct QuantisationReport {
+    /// Horizon (s).
+    pub t_end: f64,
+    /// Largest `|y_target - y_simulate|` over the horizon.
+    pub max_abs_dy: f64,
+    /// Largest `|u_target - u_simulate|` over the horizon.
+    pub max_abs_du: f64,
+    /// Largest `|y_simulate|` (for scale).
+    pub max_abs_y: f64,
+    /// Whether the loop with the target's controller diverged, and when (s).
+    pub diverged_at: Option<f64>,
+}
+
+/// Re-run the step response of `cfg` with the controller of `c` (its precision and memory) in
+/// the loop, and compare it with [`crate::analysis::simulate::simulate`].
+pub fn quantisation(cfg: &SimConfig, c: &Coefficients) -> Result<QuantisationReport> {
+    use crate::analysis::simulate::{simulate, simulate_with_controller};
+    let reference = simulate(cfg)?;
+    let mut target = Target::new(c);
+    let v = cfg.reference;
+    let run = simulate_with_controller(cfg, |_, y| target.step(v, y))?;
+    let max_diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0f64, f64::max)
+    };
+    Ok(QuantisationReport {
+        t_end: cfg.t_end,
+        max_abs_dy: max_diff(&run.y, &reference.y),
+        max_abs_du: max_diff(&run.u, &reference.u),
+        max_abs_y: reference.y.iter().fold(0.0f64, |m, y| m.max(y.abs())),
+        diverged_at: run.diverged_at,
+    })
+}

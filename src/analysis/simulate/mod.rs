@@ -176,13 +176,33 @@ pub struct SimResult {
 /// assert!(r.metrics.steady_state_error < 0.02);
 /// ```
 pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
+    run(cfg, None)
+}
+
+/// [`simulate`] with the controller replaced by `step`: `u_k = step(k, y_k)` (e.g. an exported
+/// controller in single precision), the plant, disturbance and metrics as in [`simulate`]. The
+/// observer traces `z1`, `z2` of the result are NaN (the controller's state is its own).
+pub fn simulate_with_controller(
+    cfg: &SimConfig,
+    mut step: impl FnMut(usize, f64) -> f64,
+) -> Result<SimResult> {
+    run(cfg, Some(&mut step))
+}
+
+type External<'a> = &'a mut dyn FnMut(usize, f64) -> f64;
+
+fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult> {
     let n = cfg.validate()?;
     let dt = 1.0 / cfg.fs;
     let (p, v, controller) = (cfg.params, cfg.reference, cfg.controller);
     let mut notes = Vec::new();
     let mut plant = SampledPlant::new(cfg, n, &mut notes)?;
     let mut kernels = vec![plant.kernel().to_vec()];
-    let gl_inputs = DiscreteLaw::gl_inputs(cfg);
+    let gl_inputs = if external.is_some() {
+        0
+    } else {
+        DiscreteLaw::gl_inputs(cfg)
+    };
     if gl_inputs > 0 {
         let gl = gl_weights(cfg.mu, n);
         kernels.extend(std::iter::repeat_n(gl, gl_inputs));
@@ -201,7 +221,15 @@ pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
         let t = k as f64 * dt;
         let y = plant.output(k, past[0], mode);
         let w = cfg.disturbance.at(k, t);
-        let LawOutput { u, z1, z2, q_hat } = law.step(k, y, past, x);
+        let LawOutput { u, z1, z2, q_hat } = match external.as_mut() {
+            Some(step) => LawOutput {
+                u: step(k, y),
+                z1: f64::NAN,
+                z2: f64::NAN,
+                q_hat: f64::NAN,
+            },
+            None => law.step(k, y, past, x),
+        };
         if !(u.is_finite() && y.is_finite()) && bad.is_none() {
             bad = Some(k);
         }
