@@ -820,13 +820,20 @@ impl Drawable for HeatMap {
                 stroke_width: 2,
             };
             let segments = field.clone();
+            // A boundary that does not cross this map says so, rather than a legend entry
+            // for a line the reader cannot find.
+            let label = if segments.is_empty() {
+                format!("{name} (none in this range)")
+            } else {
+                name.clone()
+            };
             chart
                 .draw_series(
                     segments
                         .into_iter()
                         .map(move |s| PathElement::new(s.to_vec(), style)),
                 )?
-                .label(name.as_str())
+                .label(label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
         if !self.boundaries.is_empty() {
