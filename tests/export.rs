@@ -58,24 +58,7 @@ fn run_c(dir: &Path, y: &[f64]) -> Vec<f64> {
         "cc failed:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let mut child = Command::new(&exe)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let input: String = y.iter().map(|v| format!("{v:?}\n")).collect();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| l.parse().unwrap())
-        .collect()
+    drive(&exe, y)
 }
 
 fn methods() -> [FracMethod; 3] {
@@ -187,24 +170,7 @@ fn run_rust(dir: &Path, y: &[f64]) -> Vec<f64> {
         "rustc: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let mut child = Command::new(&exe)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let input: String = y.iter().map(|v| format!("{v:?}\n")).collect();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| l.parse().unwrap())
-        .collect()
+    drive(&exe, y)
 }
 
 #[test]
@@ -346,4 +312,26 @@ fn the_target_in_the_loop_gives_the_simulated_step_in_f64_and_states_the_f32_dev
             );
         }
     }
+}
+
+/// Run a compiled driver: `y` one per line in, `u` one per line out.
+fn drive(exe: &Path, y: &[f64]) -> Vec<f64> {
+    let mut child = Command::new(exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input: String = y.iter().map(|v| format!("{v:?}\n")).collect();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect()
 }

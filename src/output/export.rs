@@ -684,8 +684,7 @@ impl Target {
 
     /// One sample: `v(t_n)`, `y(t_n)` in (rounded to the precision), `u` out.
     pub fn step(&mut self, v: f64, y: f64) -> f64 {
-        let single = self.single;
-        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let r = self.rounding();
         let (v, y) = (r(v), r(y));
         let (k, b, beta1, beta2, dt) = (self.k, self.b, self.beta1, self.beta2, self.dt);
         let gl = !self.history.is_empty();
@@ -747,10 +746,15 @@ impl Target {
         u
     }
 
+    /// Rounding of one operation's result to the target's precision.
+    fn rounding(&self) -> impl Fn(f64) -> f64 {
+        let single = self.single;
+        move |x| if single { x as f32 as f64 } else { x }
+    }
+
     /// `sum_(i = 1 .. min(k, L)) g_i x_(k-i)` of input `j`, in the generated code's order.
     fn past(&self, j: usize) -> f64 {
-        let single = self.single;
-        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let r = self.rounding();
         let h = &self.history[j];
         let memory = h.len();
         let n = (self.steps as usize).min(memory);
@@ -762,8 +766,7 @@ impl Target {
     }
 
     fn filter_step(&mut self, f: usize, x: f64) -> f64 {
-        let single = self.single;
-        let r = |x: f64| if single { x as f32 as f64 } else { x };
+        let r = self.rounding();
         let (mut vr, mut vi) = (r(x * self.gain), 0.0);
         for (c, st) in self.sections.iter().zip(self.filter[f].iter_mut()) {
             let t0r = r(r(c[0] * vr) - r(c[1] * vi));
