@@ -5,10 +5,12 @@
 //! - [`delay`]: loops with an input delay: argument-principle verdict and critical delay.
 //! - [`margins`]: gain, phase and delay margins, Ms, Mt, bandwidth, noise gain.
 //! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
+//! - [`sampled`]: the sampled loop's certified verdict (discrete Nyquist) and margins.
 //! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
 
 pub mod delay;
 pub mod frequency;
 pub mod margins;
+pub mod sampled;
 pub mod simulate;
 pub mod stability;

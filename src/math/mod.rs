@@ -2,7 +2,7 @@
 //!
 //! Exact orders ([`order`]), exact multivariate polynomials ([`symbolic`]), sparse polynomials in
 //! `w` ([`wpoly`]), certified roots ([`roots`]), the principal branch ([`branch`]), grids and
-//! bisection ([`grid`]), and the numerics the time domain needs: online convolution
+//! bisection ([`grid`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
 //! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
 //! ([`laplace`]).
 //!
@@ -18,3 +18,4 @@ pub mod order;
 pub mod roots;
 pub mod symbolic;
 pub mod wpoly;
+pub mod zeta;

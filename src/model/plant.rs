@@ -281,25 +281,35 @@ impl Plant {
     /// `D(w)` as a numeric polynomial in `w = s^(1/q)` at `a0`, `b0`, with `q` the least common
     /// denominator of the plant's exponents (and of `mu ~ mu_p/mu_q` when the plant uses `mu`).
     pub fn denominator_in_w(&self, mu_p: u32, mu_q: u32, a0: f64, b0: f64) -> (u32, SparsePoly) {
+        let (q, _, den) = self.in_w(mu_p, mu_q, a0, b0);
+        (q, den)
+    }
+
+    /// `(q, N(w), D(w))`: both sides as numeric polynomials in `w = s^(1/q)` at `a0`, `b0` (the
+    /// delay is not part of them), `q` as in [`Self::denominator_in_w`].
+    pub fn in_w(&self, mu_p: u32, mu_q: u32, a0: f64, b0: f64) -> (u32, SparsePoly, SparsePoly) {
         let mut q = self.common_denominator();
         if self.uses_mu() {
             q = lcm(q, mu_q as u64);
         }
         let q = q as u32;
         let mu_power = mu_p * (q / mu_q.max(1));
-        let mut terms: Vec<(u32, f64)> = Vec::new();
-        for t in &self.denominator {
-            let e = t
-                .power
-                .in_w(q, mu_power)
-                .expect("q is a multiple of every denominator");
-            match terms.iter_mut().find(|(f, _)| *f == e) {
-                Some((_, c)) => *c += t.value(a0, b0),
-                None => terms.push((e, t.value(a0, b0))),
+        let side = |side: &[PlantTerm]| {
+            let mut terms: Vec<(u32, f64)> = Vec::new();
+            for t in side {
+                let e = t
+                    .power
+                    .in_w(q, mu_power)
+                    .expect("q is a multiple of every denominator");
+                match terms.iter_mut().find(|(f, _)| *f == e) {
+                    Some((_, c)) => *c += t.value(a0, b0),
+                    None => terms.push((e, t.value(a0, b0))),
+                }
             }
-        }
-        terms.retain(|(_, c)| *c != 0.0);
-        (q, SparsePoly::new(terms))
+            terms.retain(|(_, c)| *c != 0.0);
+            SparsePoly::new(terms)
+        };
+        (q, side(&self.numerator), side(&self.denominator))
     }
 
     /// The plant equation `D y = N u + d` exactly in the symbolic engine, when every coefficient
