@@ -69,6 +69,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::excessive_precision)] // the reference digits as mpmath printed them
     fn matches_mpmath_to_its_bound() {
         // mpmath.zeta(s, a) at 30 digits.
         let reference = [
@@ -90,7 +91,13 @@ mod tests {
 
     #[test]
     fn out_of_range_is_refused() {
-        for (s, a) in [(1.0, 1.0), (0.5, 1.0), (2.0, 0.0), (2.0, -1.0), (f64::NAN, 1.0)] {
+        for (s, a) in [
+            (1.0, 1.0),
+            (0.5, 1.0),
+            (2.0, 0.0),
+            (2.0, -1.0),
+            (f64::NAN, 1.0),
+        ] {
             assert!(hurwitz_zeta(s, a).is_none(), "{s} {a}");
         }
     }

@@ -81,7 +81,11 @@ impl DiscreteController {
             (Controller::Iadrc, _) => Operator::None,
             (_, FracMethod::Gl) => Operator::GlFull { mu: cfg.mu },
             (c, m) => {
-                let alpha = if c == Controller::Fadrc { -cfg.mu } else { cfg.mu };
+                let alpha = if c == Controller::Fadrc {
+                    -cfg.mu
+                } else {
+                    cfg.mu
+                };
                 let f = FracFilter::for_method(m, alpha, dt)?.expect("a filter method");
                 let (gain, sections) = f.coefficients();
                 Operator::Filter {
@@ -120,9 +124,7 @@ impl DiscreteController {
                 sections: f
                     .sections
                     .iter()
-                    .map(|s| {
-                        [s.b0, s.b1, s.a1].map(|[re, im]| C::new(q(re), q(im)))
-                    })
+                    .map(|s| [s.b0, s.b1, s.a1].map(|[re, im]| C::new(q(re), q(im))))
                     .collect(),
                 copies: c.filters.len(),
             },
@@ -147,7 +149,10 @@ impl DiscreteController {
             Operator::Filter {
                 sections, copies, ..
             } => {
-                let outside = sections.iter().filter(|s| s[2].norm() > 1.0 + 1e-12).count();
+                let outside = sections
+                    .iter()
+                    .filter(|s| s[2].norm() > 1.0 + 1e-12)
+                    .count();
                 let on = sections
                     .iter()
                     .filter(|s| (s[2].norm() - 1.0).abs() <= 1e-12)
@@ -167,9 +172,11 @@ impl DiscreteController {
                 .iter()
                 .rev()
                 .fold(C::new(0.0, 0.0), |acc, g| acc * x + g),
-            Operator::Filter { gain, sections, .. } => sections
-                .iter()
-                .fold(C::new(*gain, 0.0), |acc, s| acc * (s[0] + s[1] * x) / (1.0 + s[2] * x)),
+            Operator::Filter { gain, sections, .. } => {
+                sections.iter().fold(C::new(*gain, 0.0), |acc, s| {
+                    acc * (s[0] + s[1] * x) / (1.0 + s[2] * x)
+                })
+            }
         }
     }
 

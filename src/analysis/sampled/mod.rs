@@ -178,7 +178,11 @@ impl SampledLoop {
 
     /// [`Self::new`] with the held plant built already (it depends on the plant, `mu`, `a0`,
     /// `b0` and `fs` only, so a sweep over controller parameters builds it once).
-    pub fn with_plant(plant: ZohPlant, cfg: &SimConfig, imp: Implementation) -> Result<SampledLoop> {
+    pub fn with_plant(
+        plant: ZohPlant,
+        cfg: &SimConfig,
+        imp: Implementation,
+    ) -> Result<SampledLoop> {
         if !(cfg.fs.is_finite() && cfg.fs > 0.0) {
             return Err(Error::invalid("fs", cfg.fs, "a sampling rate > 0 (Hz)"));
         }
@@ -276,7 +280,8 @@ impl SampledLoop {
         let undamped = self.plant.undamped_poles().len();
         let integral = (winding_real - winding as f64).abs() < 0.05;
         let count = filter_out as i64 - winding;
-        let certified = complete && separated && integral && count >= 0 && filter_on == 0 && undamped == 0;
+        let certified =
+            complete && separated && integral && count >= 0 && filter_on == 0 && undamped == 0;
         if !separated {
             notes.push(format!(
                 "|f| reaches its error bound on the circle (ratio {ratio:.3}): a closed-loop pole within the bound of |z| = 1"
@@ -402,7 +407,10 @@ impl SampledLoop {
         }
         // The loop reaches the negative real axis at theta = pi exactly when L(-1) < 0.
         if let Some(last) = usable.last() {
-            if last.theta == PI && last.loop_gain.re < 0.0 && last.loop_gain.im.abs() <= 1e-12 * last.loop_gain.norm() {
+            if last.theta == PI
+                && last.loop_gain.re < 0.0
+                && last.loop_gain.im.abs() <= 1e-12 * last.loop_gain.norm()
+            {
                 scan.phase.push(SampledPhaseCrossover {
                     omega: PI * fs,
                     gain_margin_db: -20.0 * last.loop_gain.norm().log10(),
@@ -540,11 +548,7 @@ pub fn certified_limit(
     rel_tol: f64,
 ) -> Result<CertifiedLimit> {
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
-        return Err(Error::invalid(
-            "range",
-            format!("{lo}:{hi}"),
-            "0 < lo < hi",
-        ));
+        return Err(Error::invalid("range", format!("{lo}:{hi}"), "0 < lo < hi"));
     }
     if points < 2 {
         return Err(Error::invalid("points", points, "at least 2"));

@@ -182,8 +182,9 @@ impl ZohPlant {
                 .fold(0.0, |acc: f64, v| acc * s_max + v.abs());
             let gamma = 1.0 + (r as f64 + m as f64) / qf;
             let cb = e_bound / (d0 - tail_of(s_max));
-            remainder_tail =
-                2.0 * cb * (w_min.powf(-gamma) + dt / TAU * w_min.powf(1.0 - gamma) / (gamma - 1.0));
+            remainder_tail = 2.0
+                * cb
+                * (w_min.powf(-gamma) + dt / TAU * w_min.powf(1.0 - gamma) / (gamma - 1.0));
             if m > 0 && remainder_tail <= 1e-14 * lead(&c) {
                 break;
             }
@@ -191,9 +192,7 @@ impl ZohPlant {
                 break;
             }
             let next = (n_rev.get(m).copied().unwrap_or(0.0)
-                - (1..=m.min(dd))
-                    .map(|i| d_rev[i] * c[m - i])
-                    .sum::<f64>())
+                - (1..=m.min(dd)).map(|i| d_rev[i] * c[m - i]).sum::<f64>())
                 / d_rev[0];
             c.push(next);
         }
@@ -290,9 +289,7 @@ impl ZohPlant {
                 let (zp, ep) = hurwitz_zeta(beta, a_pos).expect("beta > 1, a > 0");
                 let (zn, en) = hurwitz_zeta(beta, a_neg).expect("beta > 1, a > 0");
                 let turn = FRAC_PI_2 * beta;
-                sum += delay(0)
-                    * base
-                    * (C::from_polar(zp, -turn) + C::from_polar(zn, turn));
+                sum += delay(0) * base * (C::from_polar(zp, -turn) + C::from_polar(zn, turn));
                 bound += base.abs() * (ep + en);
             } else {
                 let abel = (PI * f).sin().abs();
@@ -429,8 +426,8 @@ mod tests {
                 // Held input through e^{-s (d + f) T}/(s + 2): h_i = S(iT - tau) - S((i-1)T - tau).
                 // Z = z^-d [ (1 - e^{-2(1-f)T}) z^-1 + (e^{-2(1-f)T} - e^{-2T}) z^-2 ] / (2 (1 - e z^-1)).
                 let e1 = (-2.0 * (1.0 - f) * dt).exp();
-                let exact = zz.powf(-d) * ((1.0 - e1) / zz + (e1 - e) / (zz * zz))
-                    / (2.0 * (1.0 - e / zz));
+                let exact =
+                    zz.powf(-d) * ((1.0 - e1) / zz + (e1 - e) / (zz * zz)) / (2.0 * (1.0 - e / zz));
                 let r = z.response(theta);
                 assert!(
                     (r.value - exact).norm() <= r.bound + 1e-14,
