@@ -37,7 +37,7 @@ pub fn push_number(out: &mut String, x: f64) {
 }
 
 /// Units of the quantities the outputs hold (the names are the contract's).
-pub const UNITS: [(&str, &str); 28] = [
+pub const UNITS: [(&str, &str); 29] = [
     ("omega", "rad/s"),
     ("omega_o", "rad/s"),
     ("magnitude_db", "dB"),
@@ -61,6 +61,7 @@ pub const UNITS: [(&str, &str); 28] = [
     ("phase_margin_deg", "deg"),
     ("gain_margin_db", "dB"),
     ("delay_margin", "s"),
+    ("delay_margin_samples", "samples"),
     ("wpc", "rad/s"),
     ("wgc", "rad/s"),
     ("omega_ms", "rad/s"),

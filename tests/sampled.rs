@@ -301,3 +301,95 @@ fn single_precision_moves_the_limit_by_rounding_only() {
         );
     }
 }
+
+fn cli(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn stability_with_fs_is_the_library_verdict_and_refuses_mixed_flags() {
+    let (ok, stdout, stderr) = cli(&[
+        "stability",
+        "--fs",
+        "8000",
+        "--method",
+        "cfe",
+        "--precision",
+        "f32",
+        "--format",
+        "json",
+    ]);
+    assert!(ok, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.method = FracMethod::Cfe { order: 5 };
+    let imp = Implementation::Exported {
+        memory: None,
+        precision: Precision::F32,
+    };
+    let lib = SampledLoop::new(&cfg, imp).unwrap().verdict();
+    // The CFE-5 finding: the sampled IFADRC at the paper's design is unstable, one pole out.
+    assert_eq!(lib.verdict, Verdict::Unstable);
+    assert_eq!(v["verdict"], "unstable");
+    assert_eq!(v["unstable_count"], 1);
+    // (serde_json parses floats to within an ulp)
+    assert!((v["ms"].as_f64().unwrap() / lib.ms - 1.0).abs() < 1e-15);
+    assert_eq!(v["units"]["delay_margin"], "s");
+    assert_eq!(v["params"]["implementation"]["precision"], "f32");
+    let (ok, text, _) = cli(&["stability", "--fs", "8000", "--as-simulated"]);
+    assert!(ok && text.contains("sampled verdict: STABLE") && text.contains("as simulated"));
+    for (args, message) in [
+        (&["stability", "--method", "gl"][..], "give --fs"),
+        (
+            &["stability", "--memory", "10"][..],
+            "--memory describes the sampled controller",
+        ),
+        (
+            &["stability", "--fs", "8000", "--method", "sparse"][..],
+            "is a root finder",
+        ),
+        (&["stability", "--fs", "0"][..], "invalid fs"),
+        (
+            &["stability", "--fs", "8000", "--memory", "0"][..],
+            "memory",
+        ),
+        (
+            &[
+                "stability",
+                "--fs",
+                "8000",
+                "--method",
+                "cfe",
+                "--order",
+                "0",
+            ][..],
+            "order",
+        ),
+        (
+            &[
+                "stability",
+                "--fs",
+                "8000",
+                "--as-simulated",
+                "--memory",
+                "5",
+            ][..],
+            "drop --memory",
+        ),
+        (
+            &["stability", "--fs", "8000", "--plant", "(s+1)/(s+2)"][..],
+            "strictly proper",
+        ),
+    ] {
+        let (ok, _, stderr) = cli(args);
+        assert!(!ok && stderr.contains(message), "{args:?}: {stderr}");
+    }
+}

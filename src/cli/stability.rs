@@ -1,24 +1,35 @@
 //! `foadrc stability`: certified roots, Matignon verdict and margin, poles in `s`.
 
 use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use super::simulate::MethodArg;
 use clap::ValueEnum;
 use foadrc::analysis::delay::analyze_delayed;
+use foadrc::analysis::sampled::{Implementation, SampledLoop};
+use foadrc::analysis::simulate::{Disturbance, SimConfig};
 use foadrc::analysis::stability::{self, StabilityReport};
 use foadrc::format::number;
 use foadrc::math::roots::Method;
 use foadrc::model::Plant;
 use foadrc::output::contract;
+use foadrc::output::export::{method_name, Precision, DEFAULT_MEMORY};
 use foadrc::{CharPoly, Controller, Params, Result};
 use serde_json::json;
 use std::fmt::Write;
 
-/// Root finder choice on the command line.
+/// `--method`: the root finder of the continuous verdict, or (with `--fs`) the controller's
+/// approximation of `s^mu`, as in `export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RootMethod {
-    /// Companion-matrix eigenvalues with faer.
+    /// Companion-matrix eigenvalues with faer (continuous verdict).
     Companion,
-    /// Newton-polygon + Newton/Aberth on the sparse polynomial.
+    /// Newton-polygon + Newton/Aberth on the sparse polynomial (continuous verdict).
     Sparse,
+    /// Grünwald–Letnikov (with --fs).
+    Gl,
+    /// Oustaloup, order N, band (with --fs).
+    Oustaloup,
+    /// CFE of the Tustin operator, order n (with --fs).
+    Cfe,
 }
 
 /// Flags of `stability`.
@@ -29,21 +40,79 @@ pub struct Args {
     controller: Controller,
     #[command(flatten)]
     point: PointArgs,
-    /// Root finder: companion (faer eigenvalues, the reference) or sparse (fast path).
-    #[arg(long, value_enum, default_value_t = RootMethod::Companion)]
-    method: RootMethod,
+    /// Continuous verdict: the root finder, companion (faer eigenvalues, the reference, default)
+    /// or sparse (fast path). With --fs: the controller's approximation of s^mu, gl (default),
+    /// oustaloup or cfe, as in `export`.
+    #[arg(long, value_enum)]
+    method: Option<RootMethod>,
+    /// The sampled loop at this rate (Hz): the exported controller against the held plant, by
+    /// the discrete Nyquist criterion, with its margins.
+    #[arg(long, allow_negative_numbers = true)]
+    fs: Option<f64>,
+    #[command(flatten)]
+    sampled: SampledArgs,
     /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+}
+
+/// The flags of the exported controller (with `--fs`), as in `export`.
+#[derive(Debug, clap::Args)]
+pub struct SampledArgs {
+    /// With --fs: order, Oustaloup N (2N+1 sections) or CFE n.
+    #[arg(long)]
+    order: Option<usize>,
+    /// With --fs: Oustaloup band lo:hi in rad/s.
+    #[arg(long)]
+    band: Option<String>,
+    /// With --fs: Grünwald–Letnikov memory length in samples (default 800, as `export`).
+    #[arg(long)]
+    memory: Option<usize>,
+    /// With --fs: precision of the controller's coefficients, f64 or f32.
+    #[arg(long, value_enum)]
+    precision: Option<super::export::PrecisionArg>,
+    /// With --fs: analyse the controller `simulate` runs (double precision, full GL memory)
+    /// instead of the exported one.
+    #[arg(long)]
+    as_simulated: bool,
+}
+
+impl SampledArgs {
+    /// The first flag given that only means something with `--fs`.
+    fn given(&self) -> Option<&'static str> {
+        [
+            (self.order.is_some(), "--order"),
+            (self.band.is_some(), "--band"),
+            (self.memory.is_some(), "--memory"),
+            (self.precision.is_some(), "--precision"),
+            (self.as_simulated, "--as-simulated"),
+        ]
+        .into_iter()
+        .find_map(|(on, name)| on.then_some(name))
+    }
 }
 
 /// Run `stability`.
 pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let (order, params) = a.point.resolve()?;
-    let method = match a.method {
+    if let Some(fs) = a.fs {
+        return sampled(&a, fs, format);
+    }
+    if let Some(flag) = a.sampled.given() {
+        return Err(foadrc::Error::Usage(format!(
+            "{flag} describes the sampled controller: give --fs HZ with it"
+        )));
+    }
+    let method = match a.method.unwrap_or(RootMethod::Companion) {
         RootMethod::Companion => Method::Companion,
         RootMethod::Sparse => Method::Sparse,
+        m => {
+            return Err(foadrc::Error::Usage(format!(
+                "--method {} is a discretisation of s^mu: give --fs HZ with it (the continuous verdict takes companion or sparse)",
+                format!("{m:?}").to_lowercase()
+            )))
+        }
     };
     let cp = a.point.charpoly(a.controller, order)?;
     if cp.has_delay() {
@@ -66,6 +135,161 @@ pub fn run(a: Args) -> Result<String> {
         }
         _ => Ok(text(&report, &cp.plant)),
     }
+}
+
+/// `--fs`: the sampled loop's certified verdict and margins.
+fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
+    let (order, params) = a.point.resolve()?;
+    let method = match a.method.unwrap_or(RootMethod::Gl) {
+        RootMethod::Gl => MethodArg::Gl,
+        RootMethod::Oustaloup => MethodArg::Oustaloup,
+        RootMethod::Cfe => MethodArg::Cfe,
+        m => {
+            return Err(foadrc::Error::Usage(format!(
+                "--method {} is a root finder: with --fs the method is the controller's approximation of s^mu (gl, oustaloup or cfe)",
+                format!("{m:?}").to_lowercase()
+            )))
+        }
+    };
+    let s = &a.sampled;
+    let cfg = SimConfig {
+        controller: a.controller,
+        mu: order.mu,
+        params,
+        fs,
+        t_end: 1.0,
+        method: method.resolve(
+            s.order.unwrap_or(5),
+            s.band.as_deref().unwrap_or("1e-2:1e5"),
+        )?,
+        reference: 1.0,
+        disturbance: Disturbance::None,
+        plant: a.point.plant()?,
+    };
+    let precision = match s.precision {
+        Some(super::export::PrecisionArg::F32) => Precision::F32,
+        _ => Precision::F64,
+    };
+    let imp = if s.as_simulated {
+        if s.memory.is_some() || s.precision.is_some() {
+            return Err(foadrc::Error::Usage(
+                "--as-simulated analyses simulate's controller (full memory, f64): drop --memory and --precision".into(),
+            ));
+        }
+        Implementation::Simulated
+    } else {
+        Implementation::Exported {
+            memory: s.memory,
+            precision,
+        }
+    };
+    let v = SampledLoop::new(&cfg, imp)?.verdict();
+    if format == OutputFormat::Json {
+        let mut extra = vec![
+            ("fs", json!(fs)),
+            ("method", json!(cfg.method)),
+            ("implementation", json!(imp)),
+        ];
+        extra.extend(contract::plant_fields(&cfg.plant));
+        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let mut payload = serde_json::to_value(&v)
+            .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+        if let serde_json::Value::Object(m) = &mut payload {
+            for echoed in ["fs", "implementation"] {
+                m.shift_remove(echoed);
+            }
+        }
+        let units = [
+            "fs",
+            "omega",
+            "phase_margin_deg",
+            "gain_margin_db",
+            "delay_margin",
+            "delay_margin_samples",
+            "omega_ms",
+        ];
+        return to_json(&contract::document(echo, &units, payload));
+    }
+    let mut out = String::new();
+    let what = match imp {
+        Implementation::Simulated => "as simulated (f64, full GL memory)".to_string(),
+        Implementation::Exported { memory, precision } => {
+            let memory = if cfg.method == foadrc::math::fractional::FracMethod::Gl
+                && a.controller != Controller::Iadrc
+            {
+                format!(", GL memory {} samples", memory.unwrap_or(DEFAULT_MEMORY))
+            } else {
+                String::new()
+            };
+            format!("as exported ({precision:?}{memory})")
+        }
+    };
+    let _ = writeln!(
+        out,
+        "{} at {} Hz, {}, {what}; plant {} (a0 = {}, b0 = {}), K = {}, beta1 = {}, beta2 = {}",
+        a.controller.name().to_uppercase(),
+        fs,
+        method_name(cfg.method),
+        cfg.plant,
+        params.a0,
+        params.b0,
+        params.k,
+        params.beta1,
+        params.beta2
+    );
+    let count = v
+        .unstable_count
+        .map(|c| c.to_string())
+        .unwrap_or_else(|| "undecided".into());
+    let _ = writeln!(
+        out,
+        "sampled verdict: {} ({count} closed-loop poles in |z| >= 1; winding {}, plant poles outside {}, controller filter poles outside {}; {})",
+        v.verdict.to_string().to_uppercase(),
+        v.winding,
+        v.plant_unstable_poles,
+        v.controller_unstable_poles,
+        if v.certified { "certified" } else { "NOT certified" }
+    );
+    let _ = writeln!(
+        out,
+        "certificate: min |f| / bound = {:.3e} over {} samples; held plant's response within {:.1e} relative",
+        v.certificate_ratio, v.evaluations, v.plant_relative_bound
+    );
+    let fixed = |x: Option<f64>, digits: usize, unit: &str| {
+        x.map(|x| format!("{x:.digits$} {unit}"))
+            .unwrap_or_else(|| "none".into())
+    };
+    let _ = writeln!(
+        out,
+        "margins: PM {}, GM {}, delay margin {} ({}), Ms {:.4} at {:.1} rad/s",
+        fixed(v.phase_margin_deg, 2, "deg"),
+        fixed(v.gain_margin_db, 2, "dB"),
+        fixed(v.delay_margin.map(|d| d * 1e3), 4, "ms"),
+        fixed(v.delay_margin_samples, 3, "samples"),
+        v.ms,
+        v.omega_ms
+    );
+    for g in &v.gain_crossovers {
+        let _ = writeln!(
+            out,
+            "  |L| = 1 at {:.2} rad/s: PM {:.2} deg, delay margin {:.4} ms ({:.3} samples)",
+            g.omega,
+            g.phase_margin_deg,
+            g.delay_margin * 1e3,
+            g.delay_margin_samples
+        );
+    }
+    for p in &v.phase_crossovers {
+        let _ = writeln!(
+            out,
+            "  L < 0 at {:.2} rad/s: GM {:.2} dB",
+            p.omega, p.gain_margin_db
+        );
+    }
+    for n in &v.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    Ok(out)
 }
 
 /// A loop with input delay: the argument-principle verdict and the critical delay.

@@ -394,7 +394,11 @@ impl SampledLoop {
                 });
             }
             let (ia, ib) = (a.loop_gain.im, b.loop_gain.im);
-            if (ia > 0.0) != (ib > 0.0) && (a.loop_gain.re < 0.0 || b.loop_gain.re < 0.0) {
+            // At theta = pi, L is real: that crossing is taken exactly below, not bisected.
+            if b.theta < PI
+                && (ia > 0.0) != (ib > 0.0)
+                && (a.loop_gain.re < 0.0 || b.loop_gain.re < 0.0)
+            {
                 let t = bisect(a.theta, b.theta, &|l: C| l.im, &mut evals);
                 let l = lg(t);
                 if l.re < 0.0 {
