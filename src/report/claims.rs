@@ -371,8 +371,13 @@ fn fig11(r: &Report, method: FracMethod) -> Option<Finding> {
                 ClaimStatus::NotDecidable
             },
             format!(
-                "the paper does not define 'discrete order 5'; read as the order-5 CFE of the Tustin operator at 8 kHz: IFADRC settling {} (peak |y| {:.2e}), IADRC {}, FADRC {} (steady-state error {:.1e}). If that is the paper's discretisation its Fig. 11 cannot be reproduced; under Grünwald–Letnikov (claim above) it can",
-                ms(settle(ifo)), ifo.metrics.peak_abs, ms(settle(io)), ms(settle(fo)), fo.metrics.steady_state_error
+                "the paper does not define 'discrete order 5'; read as the order-5 CFE of the Tustin operator at 8 kHz: IFADRC settling {} (peak |y| {:.2e}), IADRC {}, FADRC {} (steady-state error {:.1e}){}. If that is the paper's discretisation its Fig. 11 cannot be reproduced; under Grünwald–Letnikov (claim above) it can",
+                ms(settle(ifo)), ifo.metrics.peak_abs, ms(settle(io)), ms(settle(fo)), fo.metrics.steady_state_error,
+                r.target
+                    .iter()
+                    .find(|t| t.controller == Controller::Ifadrc && t.method == method)
+                    .map(|t| format!("; the certified sampled verdict of that IFADRC (Section 7.7): {}, {} pole(s) outside |z| = 1", t.verdict, t.unstable_count.map(|c| c.to_string()).unwrap_or_else(|| "?".into())))
+                    .unwrap_or_default()
             ),
         )
     })

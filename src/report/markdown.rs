@@ -83,6 +83,7 @@ pub fn render(r: &Report) -> String {
         time_domain,
         maps,
         verification,
+        on_the_target,
         reproduce,
     ] {
         section(&mut o, r);
@@ -517,6 +518,96 @@ fn verification(o: &mut String, r: &Report) {
     if let Some(f) = find(r, "controller_gain") {
         figure(o, f);
     }
+}
+
+/// Section 7.7: the exported controllers at 8 kHz, by the certified sampled verdict.
+fn on_the_target(o: &mut String, r: &Report) {
+    use super::{TARGET_FS, TARGET_HORIZON, TARGET_LIMIT_SEARCH};
+    let (lo, hi, points, tol) = TARGET_LIMIT_SEARCH;
+    let _ = write!(o, "### 7.7 On the target at {} kHz\n\nThe controller as `foadrc export` writes it (C99 / `no_std` Rust, static state; Grünwald–Letnikov with a memory of {} samples) against the plant held exactly by a zero-order hold, judged by the discrete Nyquist criterion (`foadrc stability --fs`): the winding of the characteristic function on the unit circle, the held plant's response from the aliasing sum with a proven tail bound (Hurwitz zeta tails of its high-frequency expansion), the controller's own filter poles counted. *Limit*: the last stable `omega_o` (`K = 150`, `beta1 = 2 omega_o`, `beta2 = omega_o^2`) after a scan of {points} log-spaced values in {lo}..{hi} and bisection to {tol:.0e} relative, f64 and f32 coefficients. Margins at the paper's design (`omega_o = 400`): PM, GM nearest to instability, delay margin in samples, `Ms`. *f32 step*: the exported single-precision controller in the loop (every operation rounded to f32) against `simulate` over {} s, unit step. State: scalars of the exported state (GL history included).\n\n| controller | method | verdict at omega_o = 400 (poles outside) | f32 | PM (deg) | GM (dB) | DM (samples) | Ms | limit omega_o (f64) | omega_o T | limit (f32) | f32 step: max \\|dy\\| | max \\|du\\| | state |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", TARGET_FS / 1000.0, crate::output::export::DEFAULT_MEMORY, TARGET_HORIZON);
+    let fixed = |x: Option<f64>, d: usize| {
+        x.map(|x| format!("{x:.d$}"))
+            .unwrap_or_else(|| "none".into())
+    };
+    let limit =
+        |l: &crate::analysis::sampled::CertifiedLimit| match (l.last_stable, l.first_unstable) {
+            (Some(a), Some(_)) => format!("{a:.2}"),
+            (Some(_), None) => format!("none up to {hi}"),
+            (None, _) => format!("below {lo}"),
+        };
+    for t in &r.target {
+        let method = if t.controller == Controller::Iadrc {
+            "none (integer order)".to_string()
+        } else {
+            t.method_name.clone()
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} ({}) | {} | {} | {} | {} | {:.4} | {} | {} | {} | {} | {} | {} |",
+            t.controller.name().to_uppercase(),
+            method,
+            t.verdict,
+            t.unstable_count
+                .map(|c| c.to_string())
+                .unwrap_or_else(|| "?".into()),
+            t.verdict_f32,
+            fixed(t.phase_margin_deg, 2),
+            fixed(t.gain_margin_db, 2),
+            fixed(t.delay_margin_samples, 3),
+            t.ms,
+            limit(&t.limit),
+            t.limit
+                .last_stable
+                .map(|w| format!("{:.4}", w / TARGET_FS))
+                .unwrap_or_else(|| "-".into()),
+            limit(&t.limit_f32),
+            if t.f32_diverged {
+                "diverges".to_string()
+            } else {
+                format!("{:.2e}", t.f32_max_abs_dy)
+            },
+            if t.f32_diverged {
+                "-".to_string()
+            } else {
+                format!("{:.2e}", t.f32_max_abs_du)
+            },
+            t.state_scalars
+        );
+    }
+    if let Some(cfe) = r.target.iter().find(|t| {
+        t.controller == Controller::Ifadrc
+            && matches!(t.method, crate::math::fractional::FracMethod::Cfe { .. })
+    }) {
+        let _ = write!(
+            o,
+            "\nThe CFE-5 finding of Section 5 (claim C18), restated with the verdict: the sampled IFADRC with the order-5 CFE of the Tustin operator is **{}** at the paper's design ({} closed-loop pole(s) outside the unit circle, certified); it is stable only up to `omega_o = {}` rad/s, against {} under Grünwald–Letnikov.\n",
+            cfe.verdict,
+            cfe.unstable_count.map(|c| c.to_string()).unwrap_or_else(|| "?".into()),
+            limit(&cfe.limit),
+            r.target
+                .iter()
+                .find(|t| t.controller == Controller::Ifadrc && t.method == crate::math::fractional::FracMethod::Gl)
+                .map(|t| limit(&t.limit))
+                .unwrap_or_default()
+        );
+    }
+    let _ = write!(o, "\nThe limits of Section 7.6 (simulation scans of `simulate`'s controller: full memory, f64) by bisection on the certified verdict instead. A 1 s run near the limit grows too slowly for the scan's rule (2x between 50-60 % and 90-100 % of the run) to catch, so the scan's last behaving value can lie above the certified limit by that margin; `tests/sampled.rs` runs 140 designs 0.1-20 % either side of the certified limits for 2 s (30 s when a run is still growing slowly) with no disagreement.\n\n| controller | fs (Hz) | certified limit omega_o | simulation scan: last behaving .. first not | certified relative to the scan's last behaving |\n|---|---|---|---|---|\n");
+    for (c, s) in r.certified_limits.iter().zip(&r.sampled_limits) {
+        let gap = match (c.last_stable, s.last_good) {
+            (Some(w), Some(a)) => format!("{:+.2e}", w / a - 1.0),
+            _ => "-".into(),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} .. {} | {gap} |",
+            s.controller.name().to_uppercase(),
+            c.fs,
+            limit(c),
+            opt(s.last_good, |w| format!("{w:.1}")),
+            opt(s.first_bad, |w| format!("{w:.1}")),
+        );
+    }
+    o.push('\n');
 }
 
 /// Section 8: how to reproduce.

@@ -33,6 +33,7 @@ mod frequency;
 mod maps;
 mod markdown;
 mod robustness;
+mod target;
 mod verification;
 
 pub use claims::{Claim, ClaimStatus, INTEGRATOR_DB, INTEGRATOR_DEG};
@@ -40,6 +41,7 @@ pub use derivation::{PolyRow, RootSummary};
 pub use frequency::{BodeDeviation, FamilySpread, MsePoint, CONTROLLER_OMEGAS};
 pub use maps::{BoundaryLine, MapCounts, MapSummary};
 pub use robustness::{RobustnessRow, ROBUSTNESS_FS};
+pub use target::{TargetRow, TARGET_FS, TARGET_HORIZON, TARGET_LIMIT_SEARCH};
 pub use verification::{CountCheck, ObserverGrid, PlantCheck};
 
 /// What to run and where to write it.
@@ -131,6 +133,11 @@ pub struct Report {
     pub controller_gains: Vec<(Controller, Vec<f64>)>,
     /// Where the sampled loops (paper parameters) stop working as omega_o grows, at 8 and 16 kHz.
     pub sampled_limits: Vec<SampledLimit>,
+    /// The same limits by bisection on the certified sampled verdict (`simulate`'s controller:
+    /// f64, full GL memory), 8 and 16 kHz.
+    pub certified_limits: Vec<crate::analysis::sampled::CertifiedLimit>,
+    /// Section 7.7: the exported controllers at 8 kHz.
+    pub target: Vec<TargetRow>,
     /// Robustness figures of the three loops at the paper's parameters and the loop-gain
     /// variations (Section 5.1).
     pub robustness: Vec<RobustnessRow>,
@@ -149,7 +156,7 @@ const STEPS: [&str; 10] = [
     "frequency figures (Fig. 4-9) and their numbers",
     "audit of the printed formulas",
     "step responses (Fig. 11-14)",
-    "verification: plant, sampled vs continuous, verdict vs simulation, sampled limits",
+    "verification: plant, sampled vs continuous, verdict vs simulation, sampled limits, the target at 8 kHz",
     "verification: Theorem 1 grid, root counts",
     "stability maps (analysis/*.toml)",
     "critical boundaries",
@@ -243,6 +250,8 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     );
     let ((plant_checks, convergence), behaviour, sampled_limits) =
         (first?, behaviour?, sampled_limits?);
+    let (certified_limits, target) = rayon::join(target::simulated_limits, target::rows);
+    let (certified_limits, target) = (certified_limits?, target?);
 
     progress.next();
     let (observer_grid, count_check) =
@@ -279,6 +288,8 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         count_check,
         controller_gains: frequency.controller_gains,
         sampled_limits,
+        certified_limits,
+        target,
         robustness,
         maps,
         boundaries,
