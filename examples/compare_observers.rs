@@ -7,11 +7,13 @@
 //! Run: `cargo run --release --example compare_observers -- [mu a0 b0 K omega_o fs]`
 //! (defaults: `0.6 2 3 60 300 32000`, i.e. `3 / (s^0.6 + 2)` with `K = 60`, `omega_o = 300`, 32 kHz).
 //!
-//! The continuous verdict does not cover the sampled controller: the script also finds, for each
-//! controller, the largest omega_o at which the sampled loop still behaves at this fs
-//! (`sampled_omega_o_limit`), so a diverging step response comes with its explanation.
+//! The continuous verdict does not cover the sampled controller: the script also gives, for each
+//! controller, the certified verdict of the sampled loop at this fs and the largest omega_o at
+//! which it stays stable (`certified_limit`, bisection on the discrete Nyquist verdict), so a
+//! diverging step response comes with its explanation.
 use foadrc::analysis::frequency::{mismatch, Target};
-use foadrc::analysis::simulate::{sampled_omega_o_limit, simulate, Disturbance, SimConfig};
+use foadrc::analysis::sampled::{certified_limit, Implementation, LimitParameter, SampledLoop};
+use foadrc::analysis::simulate::{simulate, Disturbance, SimConfig};
 use foadrc::analysis::stability::analyze;
 use foadrc::sweep::{boundaries, Base, Param};
 use foadrc::{Controller, Error, Order, Params};
@@ -177,22 +179,39 @@ fn run(args: &[String]) -> Result<Vec<foadrc::analysis::stability::Verdict>, Err
                 .unwrap_or_else(|| "within 2 %".into()),
         );
     }
-    println!("\nsampled-loop limit at {fs} Hz (omega_o scanned 10..1e5, 1 s runs):");
+    println!("\nsampled-loop limit at {fs} Hz (certified sampled verdict, omega_o scanned 10..1e5 and bisected to 1e-6):");
     for c in Controller::ALL {
         let mut cfg = SimConfig::paper(c);
         cfg.mu = mu;
         cfg.params = params;
         cfg.fs = fs;
-        cfg.t_end = 1.0;
-        let limit = sampled_omega_o_limit(&cfg, (10.0, 1e5), 17, 6)?;
-        match (limit.last_good, limit.first_bad) {
-            (_, None) => println!("  {:<8} behaves up to omega_o = 1e5", c.name().to_uppercase()),
+        let imp = Implementation::Simulated;
+        let at_design = SampledLoop::new(&cfg, imp)?.verdict();
+        let limit = certified_limit(&cfg, imp, LimitParameter::OmegaO, (10.0, 1e5), 17, 1e-6)?;
+        let design = format!(
+            "at the design: {} (PM {}, Ms {:.3})",
+            at_design.verdict,
+            at_design
+                .phase_margin_deg
+                .map(|p| format!("{p:.1} deg"))
+                .unwrap_or_else(|| "none".into()),
+            at_design.ms
+        );
+        match (limit.last_stable, limit.first_unstable) {
+            (_, None) => println!(
+                "  {:<8} {design}; stable up to omega_o = 1e5",
+                c.name().to_uppercase()
+            ),
             (good, Some(bad)) => println!(
-                "  {:<8} behaves up to omega_o = {}, not from {bad:.1} (omega_o T = {:.3}; continuous loop there: {})",
+                "  {:<8} {design}; stable up to omega_o = {} (omega_o T = {:.4}), {} beyond",
                 c.name().to_uppercase(),
-                good.map(|g| format!("{g:.1}")).unwrap_or_else(|| "-".into()),
+                good.map(|g| format!("{g:.2}"))
+                    .unwrap_or_else(|| "-".into()),
                 bad / fs,
-                limit.continuous_verdict_at_bad.map(|v| v.to_string()).unwrap_or_default()
+                limit
+                    .verdict_beyond
+                    .map(|v| v.to_string())
+                    .unwrap_or_default()
             ),
         }
     }

@@ -40,9 +40,12 @@ fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm
     let k = d["K"].as_f64().unwrap();
     let w = d["omega_o"].as_f64().unwrap();
     // The design of the README (rounded as printed there).
-    assert_eq!(format!("{k:.0} {w:.1}"), "1000 403.9", "{d}");
+    // (403.9 while the sampled check was a 0.1 s simulation: at 2 x 403.9 = 807.8 rad/s the
+    // sampled loop is certified unstable and diverges in a 3 s run; the certified verdict puts
+    // the design at 402.9.)
+    assert_eq!(format!("{k:.0} {w:.1}"), "1000 402.9", "{d}");
     let settling = d["objective_value"].as_f64().unwrap();
-    assert!((settling - 4.247e-3).abs() < 1e-6, "{settling}");
+    assert!((settling - 4.249e-3).abs() < 1e-6, "{settling}");
     // Active: K's upper bound (the initial effort K v / b) and the sampled check.
     let active: Vec<&str> = d["active"]
         .as_array()
@@ -77,7 +80,7 @@ fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm
     assert!(ms <= 1.6 && pm >= 45.0 && dm >= 1.0 / 8000.0);
     assert_eq!(
         format!("{ms:.3} {pm:.1} {:.3}", dm * 1e3),
-        "1.240 106.4 0.647"
+        "1.239 106.4 0.649"
     );
     // Without the hold (the continuous loop as `margins` reports it by default).
     let c = json(&["margins", "--k", &ks, "--omega-o", &ws, "--format", "json"]);
@@ -88,7 +91,7 @@ fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm
             c["phase_margin_deg"].as_f64().unwrap(),
             c["delay_margin"].as_f64().unwrap() * 1e3
         ),
-        "1.000 116.7 0.709"
+        "1.000 116.6 0.711"
     );
     // `simulate` at 8 kHz: the step metrics, and the interpolated settling time within a sample.
     let s = json(&["simulate", "--k", &ks, "--omega-o", &ws, "--format", "json"]);

@@ -2,6 +2,7 @@
 //! elsewhere ([`crate::output`]).
 //!
 //! - [`stability`]: certified roots in `w`, Matignon verdict and margin, argument-principle count.
+//! - [`discrete`]: the discrete controller's coefficients, memory and precision, the target's arithmetic.
 //! - [`delay`]: loops with an input delay: argument-principle verdict and critical delay.
 //! - [`margins`]: gain, phase and delay margins, Ms, Mt, bandwidth, noise gain.
 //! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
@@ -9,6 +10,7 @@
 //! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
 
 pub mod delay;
+pub mod discrete;
 pub mod frequency;
 pub mod margins;
 pub mod sampled;

@@ -4,6 +4,7 @@ use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON}
 use super::simulate::MethodArg;
 use clap::ValueEnum;
 use foadrc::analysis::simulate::{Disturbance, SimConfig};
+use foadrc::math::fractional::FracMethod;
 use foadrc::output::contract;
 use foadrc::output::export::{method_name, quantisation, Coefficients, Precision};
 use foadrc::{Controller, Result};
@@ -56,6 +57,25 @@ pub struct Args {
     format: OutputFormat,
 }
 
+/// `--memory` means the Grünwald–Letnikov memory: refused where there is none (the IADRC, the
+/// filter methods), rather than ignored.
+pub fn check_memory(
+    memory: Option<usize>,
+    controller: Controller,
+    method: FracMethod,
+) -> Result<()> {
+    match memory {
+        Some(l) if controller == Controller::Iadrc || method != FracMethod::Gl => {
+            Err(foadrc::Error::Usage(format!(
+                "--memory {l}: the {} with {} keeps no Grünwald–Letnikov memory (--memory applies to FADRC and IFADRC with --method gl)",
+                controller.name().to_uppercase(),
+                method_name(method)
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Run `export`.
 pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
@@ -75,6 +95,7 @@ pub fn run(a: Args) -> Result<String> {
         PrecisionArg::F64 => Precision::F64,
         PrecisionArg::F32 => Precision::F32,
     };
+    check_memory(a.memory, a.controller, cfg.method)?;
     let coefs = Coefficients::new(&cfg, a.memory, precision)?;
     let files = coefs.write(&a.out)?;
     let q = quantisation(&cfg, &coefs)?;

@@ -166,6 +166,7 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         disturbance: Disturbance::None,
         plant: a.point.plant()?,
     };
+    super::export::check_memory(s.memory, a.controller, cfg.method)?;
     let precision = match s.precision {
         Some(super::export::PrecisionArg::F32) => Precision::F32,
         _ => Precision::F64,

@@ -2,6 +2,7 @@
 //! controller at the paper's design, its sampled limit in `omega_o` by bisection on the verdict,
 //! the single-precision step deviation and the size of the exported state.
 
+use crate::analysis::discrete::{method_name, quantisation, Coefficients, Precision};
 use crate::analysis::sampled::{
     certified_limit, CertifiedLimit, Implementation, LimitParameter, SampledLoop,
 };
@@ -10,7 +11,6 @@ use crate::analysis::stability::Verdict;
 use crate::error::Result;
 use crate::math::fractional::FracMethod;
 use crate::model::Controller;
-use crate::output::export::{method_name, quantisation, Coefficients, Precision};
 use rayon::prelude::*;
 use serde::Serialize;
 

@@ -8,9 +8,10 @@
 //! ([`crate::analysis::margins`]) within the limits, with a sampling rate taken with the zero-order
 //! hold's equivalent delay `T/2` added to the plant's (the first-order effect of sampling on the
 //! loop's phase, which a fast design at a slow rate would otherwise not see), and the sampled loop
-//! (the simulator at `fs`, Grünwald–Letnikov) must behave ([`sampled_behaves`]) at the design and
-//! with the observer bandwidth raised by `sampled_margin` (a safety factor against the sampled
-//! limit, which the continuous figures do not see). The objective is the worst over the box:
+//! (the simulator's controller at `fs`, Grünwald–Letnikov) must be stable by the certified
+//! sampled verdict ([`crate::analysis::sampled`]) at the design and with the observer bandwidth
+//! raised by `sampled_margin` (a safety factor against the sampled limit, which the continuous
+//! figures do not see). The objective is the worst over the box:
 //! the largest 2 % settling time or ITAE of the sampled unit step, or the smallest closed-loop
 //! bandwidth of `V -> Y`.
 //!
@@ -24,8 +25,8 @@
 use super::engine::SolverCache;
 use super::point::Base;
 use super::tune::UncertaintyBox;
+use crate::analysis::sampled::{Implementation, SampledLoop};
 use crate::analysis::simulate::Disturbance;
-use crate::analysis::simulate::{run_behaves, sampled_behaves};
 use crate::analysis::simulate::{simulate, SimConfig};
 use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
@@ -520,7 +521,13 @@ impl Context<'_> {
                         plant: b.plant()?,
                     };
                     let run = simulate(&cfg)?;
-                    f.sampled = run_behaves(&run.y, 1.0, run.metrics.peak_abs);
+                    let certified_stable = |cfg: &SimConfig| -> Result<bool> {
+                        Ok(
+                            SampledLoop::new(cfg, Implementation::Simulated)?.verdict_only()
+                                == Verdict::Stable,
+                        )
+                    };
+                    f.sampled = certified_stable(&cfg)?;
                     if f.sampled && s.sampled_margin > 1.0 {
                         let mut wider = cfg.clone();
                         let q = crate::model::Params::with_omega_o(
@@ -531,7 +538,7 @@ impl Context<'_> {
                             omega_o * s.sampled_margin,
                         );
                         wider.params = q;
-                        f.sampled = sampled_behaves(&wider)?;
+                        f.sampled = certified_stable(&wider)?;
                     }
                     if !f.sampled {
                         violated.push("sampled");

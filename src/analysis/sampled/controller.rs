@@ -1,5 +1,5 @@
 //! The discrete controller in the z-domain: the update equations of
-//! [`crate::analysis::simulate`] (and of the exported code, [`crate::output::export`]) as a
+//! [`crate::analysis::simulate`] (and of the exported code, `crate::output::export`) as a
 //! linear system in `Z1, Z2, U, Y` at `x = z^-1` (the reference `v` does not change stability).
 //!
 //! With `T` the step, `Gamma(x) = sum_(i <= L) g_i x^i` the Grünwald–Letnikov polynomial (full
@@ -22,11 +22,11 @@
 //! from `y` to `-u` is `M43 / M44`. Every entry is a polynomial in `x` (or `(1-x)^mu`, analytic
 //! for `|x| < 1`), except the filters, whose poles `z = -a1` are counted separately.
 
+use crate::analysis::discrete::{Coefficients, Precision};
 use crate::analysis::simulate::SimConfig;
 use crate::error::Result;
 use crate::math::fractional::{FracFilter, FracMethod};
 use crate::model::Controller;
-use crate::output::export::{Coefficients, Precision};
 use num_complex::Complex64 as C;
 
 /// How the controller realises its fractional operator.
@@ -239,7 +239,7 @@ impl DiscreteController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::export::Target;
+    use crate::analysis::discrete::Target;
 
     /// `sum_n u_n r^-n e^{-j n theta}` of the exported controller's response to a unit impulse
     /// in `y` (v = 0), run by [`Target`] (the generated code's arithmetic).

@@ -35,12 +35,12 @@ pub mod plant;
 pub use controller::DiscreteController;
 pub use plant::{ZohPlant, ZohValue};
 
+use crate::analysis::discrete::{Coefficients, Precision};
 use crate::analysis::simulate::SimConfig;
 use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
 use crate::math::grid::log_space;
 use crate::model::Params;
-use crate::output::export::{Coefficients, Precision};
 use num_complex::Complex64 as C;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -52,8 +52,8 @@ pub enum Implementation {
     /// What [`crate::analysis::simulate::simulate`] runs: double precision, Grünwald–Letnikov
     /// with the full memory.
     Simulated,
-    /// What [`crate::output::export`] writes: the GL memory (default
-    /// [`crate::output::export::DEFAULT_MEMORY`]) and the precision of the coefficients.
+    /// What `crate::output::export` writes: the GL memory (default
+    /// [`crate::analysis::discrete::DEFAULT_MEMORY`]) and the precision of the coefficients.
     Exported {
         /// GL memory in samples (`None`: the default).
         memory: Option<usize>,
