@@ -168,10 +168,7 @@ impl DiscreteController {
         match &self.operator {
             Operator::None => C::new(0.0, 0.0),
             Operator::GlFull { mu } => (1.0 - x).powf(*mu),
-            Operator::GlTruncated { weights } => weights
-                .iter()
-                .rev()
-                .fold(C::new(0.0, 0.0), |acc, g| acc * x + g),
+            Operator::GlTruncated { weights } => horner4(weights, x),
             Operator::Filter { gain, sections, .. } => {
                 sections.iter().fold(C::new(*gain, 0.0), |acc, s| {
                     acc * (s[0] + s[1] * x) / (1.0 + s[2] * x)
@@ -236,6 +233,27 @@ impl DiscreteController {
     }
 }
 
+/// `sum_i c_i x^i` as four interleaved Horner chains in `x^4` (independent dependency chains:
+/// the memory polynomial has ~800 terms and one chain is latency-bound).
+fn horner4(c: &[f64], x: C) -> C {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let mut acc = [C::new(0.0, 0.0); 4];
+    let blocks = c.len() / 4;
+    for i in (0..blocks).rev() {
+        for (r, a) in acc.iter_mut().enumerate() {
+            *a = *a * x4 + c[4 * i + r];
+        }
+    }
+    let head = acc[0] + x * acc[1] + x2 * (acc[2] + x * acc[3]);
+    // The last `len % 4` coefficients: x^(4 blocks) sum_j c_(4 blocks + j) x^j.
+    let tail = c[4 * blocks..]
+        .iter()
+        .rev()
+        .fold(C::new(0.0, 0.0), |acc, g| acc * x + g);
+    head + tail * x4.powu(blocks as u32)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -254,6 +272,19 @@ mod tests {
             power *= z_inv;
         }
         acc
+    }
+
+    #[test]
+    fn interleaved_horner_is_horner() {
+        let x = C::from_polar(0.999, 0.7);
+        for n in [0usize, 1, 3, 4, 5, 8, 801] {
+            let c: Vec<f64> = (0..n).map(|i| 1.0 / (i as f64 + 1.0)).collect();
+            let plain = c.iter().rev().fold(C::new(0.0, 0.0), |acc, g| acc * x + g);
+            assert!(
+                (horner4(&c, x) - plain).norm() <= 1e-14 * (1.0 + plain.norm()),
+                "{n}"
+            );
+        }
     }
 
     #[test]

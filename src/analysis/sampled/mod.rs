@@ -354,17 +354,37 @@ impl SampledLoop {
         let mut scan = MarginScan::default();
         let fs = self.fs;
         let lg = |t: f64| self.sample(t).loop_gain;
+        // Illinois false position on a sign change of g(L(theta)), to 1e-12 relative in theta.
         let bisect = |mut lo: f64, mut hi: f64, g: &dyn Fn(C) -> f64, evals: &mut usize| {
-            let mut glo = g(lg(lo));
-            while hi - lo > 1e-12 * hi {
-                let mid = 0.5 * (lo + hi);
+            let (mut glo, mut ghi) = (g(lg(lo)), g(lg(hi)));
+            let mut side = 0i8;
+            for _ in 0..100 {
+                if hi - lo <= 1e-12 * hi {
+                    break;
+                }
+                let mut mid = (lo * ghi - hi * glo) / (ghi - glo);
+                if !(mid > lo && mid < hi) {
+                    mid = 0.5 * (lo + hi);
+                }
                 let gm = g(lg(mid));
                 *evals += 1;
+                if gm == 0.0 {
+                    return mid;
+                }
                 if (gm > 0.0) == (glo > 0.0) {
                     lo = mid;
                     glo = gm;
+                    if side == -1 {
+                        ghi *= 0.5;
+                    }
+                    side = -1;
                 } else {
                     hi = mid;
+                    ghi = gm;
+                    if side == 1 {
+                        glo *= 0.5;
+                    }
+                    side = 1;
                 }
             }
             0.5 * (lo + hi)
@@ -453,19 +473,28 @@ impl SampledLoop {
             let lo = usable[idx.saturating_sub(1)].theta;
             let hi = usable[(idx + 1).min(usable.len() - 1)].theta;
             let s_at = |t: f64| 1.0 / (1.0 + lg(t)).norm();
+            // Golden section, one new point per step, to 1e-9 relative in theta (the peak's
+            // value is then exact to ~1e-18 relative: it is flat there).
             let g = 0.5 * (5f64.sqrt() - 1.0);
             let (mut a, mut b) = (lo, hi);
-            for _ in 0..60 {
-                if b - a <= 1e-12 * b {
-                    break;
-                }
-                let (c, d) = (b - g * (b - a), a + g * (b - a));
-                evals += 2;
-                if s_at(c) > s_at(d) {
+            let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+            let (mut sc, mut sd) = (s_at(c), s_at(d));
+            evals += 2;
+            while b - a > 1e-9 * b {
+                if sc > sd {
                     b = d;
+                    d = c;
+                    sd = sc;
+                    c = b - g * (b - a);
+                    sc = s_at(c);
                 } else {
                     a = c;
+                    c = d;
+                    sc = sd;
+                    d = a + g * (b - a);
+                    sd = s_at(d);
                 }
+                evals += 1;
             }
             let t = 0.5 * (a + b);
             let v = s_at(t);

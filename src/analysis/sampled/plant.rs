@@ -39,6 +39,9 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Most powers of `1/w` in the expansion.
 const MAX_SERIES: usize = 400;
+/// Fewest direct aliases on each side: from `K = 10` on, every zeta argument is `>= 10.5`,
+/// where Euler–Maclaurin needs no direct terms (cheaper than fewer aliases and more powers).
+const MIN_ALIASES: usize = 10;
 /// Most direct aliases on each side.
 const MAX_ALIASES: usize = 1 << 16;
 /// Direct aliases on each side when the delay has a fractional part (the tail is only bounded).
@@ -58,10 +61,10 @@ pub struct ZohValue {
 /// The held plant of one loop at one sampling rate (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct ZohPlant {
-    plant: Plant,
-    mu: f64,
-    a0: f64,
-    b0: f64,
+    /// `N(w)`, `D(w)` at the plant parameters, `w = s^(1/q)`.
+    num: crate::SparsePoly,
+    den: crate::SparsePoly,
+    q: u32,
     dt: f64,
     /// Whole samples of the delay.
     delay_samples: f64,
@@ -135,7 +138,7 @@ impl ZohPlant {
         };
         let omega_min = |k: usize| TAU / dt * (k as f64 + 0.5);
         let sigma = |k: usize| omega_min(k).powf(-1.0 / q as f64);
-        let mut aliases = 1;
+        let mut aliases = MIN_ALIASES;
         while tail_of(sigma(aliases)) > 0.1 * d0 {
             aliases *= 2;
             if aliases > MAX_ALIASES {
@@ -203,10 +206,9 @@ impl ZohPlant {
             .map(|(m, v)| (1.0 + (r as f64 + m as f64) / qf, *v))
             .collect();
         Ok(ZohPlant {
-            plant: free,
-            mu,
-            a0,
-            b0,
+            num,
+            den,
+            q,
             dt,
             delay_samples,
             delay_fraction,
@@ -255,9 +257,12 @@ impl ZohPlant {
         }
         let dt = self.dt;
         let (d, f) = (self.delay_samples, self.delay_fraction);
+        // G(j omega) = N(w)/D(w) on the ray w = |omega|^(1/q) e^{+-j pi/(2q)} (principal branch).
+        let ray = C::from_polar(1.0, FRAC_PI_2 / self.q as f64);
         let g = |omega: f64| {
-            self.plant
-                .response(C::new(0.0, omega), self.mu, self.a0, self.b0)
+            let w =
+                omega.abs().powf(1.0 / self.q as f64) * if omega >= 0.0 { ray } else { ray.conj() };
+            self.num.eval(w) / self.den.eval(w)
         };
         // Delay phase of alias k: -theta (d + f) - 2 pi k f, reduced exactly in k f.
         let delay = |k: i64| {
@@ -368,7 +373,11 @@ mod tests {
         use crate::analysis::simulate::plant_step;
         let fs = 8000.0;
         let z = ZohPlant::new(&Plant::paper(), 0.8, &paper(10.0), fs).unwrap();
-        assert!(z.series_terms() >= 2 && z.aliases() <= 4, "{:?}", z.series);
+        assert!(
+            z.series_terms() >= 2 && z.aliases() == MIN_ALIASES,
+            "{:?}",
+            z.series
+        );
         let dt = 1.0 / fs;
         let n = 1 << 16;
         let h = |i: usize| {
