@@ -230,6 +230,7 @@ fn coefficients_state_the_memory_bound_and_the_state_size() {
     let mut cfe = SimConfig::paper(Controller::Fadrc);
     cfe.method = FracMethod::Cfe { order: 3 };
     let c = Coefficients::new(&cfe, None, Precision::F32).unwrap();
+    // CFE-3's zeros and poles are real: one first-order section each.
     assert_eq!((c.filters.len(), c.filters[0].sections.len()), (2, 3));
     assert!(c.c_source().contains("float") || c.c_header().contains("float"));
 }
@@ -262,7 +263,8 @@ fn the_export_command_writes_the_files_and_rejects_bad_flags() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("coefficients.json")).unwrap())
             .unwrap();
     assert_eq!(coefs["filters"].as_array().unwrap().len(), 2);
-    assert_eq!(coefs["filters"][0]["sections"].as_array().unwrap().len(), 7); // 2N + 1
+    // 2N + 1 = 7 real zero/pole pairs, one first-order section each.
+    assert_eq!(coefs["filters"][0]["sections"].as_array().unwrap().len(), 7);
     for bad in [
         &["--fs", "-8000"][..],
         &["--method", "cfe", "--order", "40"],

@@ -25,15 +25,27 @@ pub enum Precision {
     F32,
 }
 
-/// The section coefficients `b0, b1, a1` (complex, as re/im).
-#[derive(Debug, Clone, Serialize)]
+/// A real second-order section `(b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)`, run in
+/// transposed direct form II: `y = b0 v + s1`, `s1 = b1 v - a1 y + s2`, `s2 = b2 v - a2 y`.
+#[derive(Debug, Clone, Copy, Serialize)]
 pub struct Section {
-    /// `b0` (re, im).
-    pub b0: [f64; 2],
-    /// `b1` (re, im).
-    pub b1: [f64; 2],
-    /// `a1` (re, im): `y_n = b0 v_n + b1 v_(n-1) - a1 y_(n-1)`.
-    pub a1: [f64; 2],
+    /// Numerator.
+    pub b0: f64,
+    /// See `b0`.
+    pub b1: f64,
+    /// See `b0`.
+    pub b2: f64,
+    /// Denominator (`a0 = 1`).
+    pub a1: f64,
+    /// See `a1`.
+    pub a2: f64,
+}
+
+impl Section {
+    /// `[b0, b1, b2, a1, a2]`.
+    pub fn array(&self) -> [f64; 5] {
+        [self.b0, self.b1, self.b2, self.a1, self.a2]
+    }
 }
 
 /// An IIR approximation of `s^alpha`: `gain`, then the sections in cascade.
@@ -43,8 +55,7 @@ pub struct Filter {
     pub alpha: f64,
     /// Input gain.
     pub gain: f64,
-    /// First-order sections (complex coefficients come in conjugate pairs; only the real part
-    /// of the output is used).
+    /// Second-order sections in cascade.
     pub sections: Vec<Section>,
 }
 
@@ -125,11 +136,7 @@ impl Coefficients {
                 let (gain, sections) = f.coefficients();
                 let sections = sections
                     .iter()
-                    .map(|[b0, b1, a1]| Section {
-                        b0: [b0.re, b0.im],
-                        b1: [b1.re, b1.im],
-                        a1: [a1.re, a1.im],
-                    })
+                    .map(|&[b0, b1, b2, a1, a2]| Section { b0, b1, b2, a1, a2 })
                     .collect::<Vec<_>>();
                 for _ in 0..count {
                     filters.push(Filter {
@@ -142,7 +149,7 @@ impl Coefficients {
         }
         let history = memory.map_or(0, |l| l * count);
         let state_scalars =
-            4 + history + filters.iter().map(|f| 4 * f.sections.len()).sum::<usize>();
+            4 + history + filters.iter().map(|f| 2 * f.sections.len()).sum::<usize>();
         Ok(Coefficients {
             controller: cfg.controller,
             mu,
@@ -202,7 +209,7 @@ pub struct Target {
     tmu: f64,
     g: Vec<f64>,
     gain: f64,
-    sections: Vec<[f64; 6]>,
+    sections: Vec<[f64; 5]>,
     z1: f64,
     z2: f64,
     rhs1: f64,
@@ -210,7 +217,7 @@ pub struct Target {
     steps: u64,
     history: Vec<Vec<f64>>,
     pos: usize,
-    filter: Vec<Vec<[f64; 4]>>,
+    filter: Vec<Vec<[f64; 2]>>,
 }
 
 impl Target {
@@ -220,11 +227,7 @@ impl Target {
         let q = |x: f64| if single { x as f32 as f64 } else { x };
         let memory = c.memory.unwrap_or(0);
         let (gain, sections) = c.filters.first().map_or((0.0, vec![]), |f| {
-            let s = f
-                .sections
-                .iter()
-                .map(|s| [s.b0[0], s.b0[1], s.b1[0], s.b1[1], s.a1[0], s.a1[1]].map(q))
-                .collect();
+            let s = f.sections.iter().map(|s| s.array().map(q)).collect();
             (q(f.gain), s)
         });
         Target {
@@ -245,7 +248,7 @@ impl Target {
             steps: 0,
             history: vec![vec![0.0; memory]; c.history_inputs()],
             pos: 0,
-            filter: vec![vec![[0.0; 4]; sections.len()]; c.filters.len()],
+            filter: vec![vec![[0.0; 2]; sections.len()]; c.filters.len()],
             sections,
         }
     }
@@ -335,20 +338,14 @@ impl Target {
 
     fn filter_step(&mut self, f: usize, x: f64) -> f64 {
         let r = self.rounding();
-        let (mut vr, mut vi) = (r(x * self.gain), 0.0);
+        let mut v = r(x * self.gain);
         for (c, st) in self.sections.iter().zip(self.filter[f].iter_mut()) {
-            let t0r = r(r(c[0] * vr) - r(c[1] * vi));
-            let t0i = r(r(c[0] * vi) + r(c[1] * vr));
-            let t1r = r(r(c[2] * st[0]) - r(c[3] * st[1]));
-            let t1i = r(r(c[2] * st[1]) + r(c[3] * st[0]));
-            let t2r = r(r(c[4] * st[2]) - r(c[5] * st[3]));
-            let t2i = r(r(c[4] * st[3]) + r(c[5] * st[2]));
-            let (yr, yi) = (r(r(t0r + t1r) - t2r), r(r(t0i + t1i) - t2i));
-            *st = [vr, vi, yr, yi];
-            vr = yr;
-            vi = yi;
+            let y = r(r(c[0] * v) + st[0]);
+            st[0] = r(r(r(c[1] * v) - r(c[3] * y)) + st[1]);
+            st[1] = r(r(c[2] * v) - r(c[4] * y));
+            v = y;
         }
-        vr
+        v
     }
 }
 

@@ -2,10 +2,18 @@
 //!
 //! - Grünwald–Letnikov with full memory: the weights [`gl_weights`] (used through
 //!   [`crate::math::convolution`], so long horizons cost `O(N log^2 N)`).
-//! - Oustaloup of order `N` on a band: `2N + 1` zero/pole pairs, each first-order section
-//!   discretised by Tustin and run as a cascade (never expanded into one polynomial).
+//! - Oustaloup of order `N` on a band: `2N + 1` zero/pole pairs, each discretised by Tustin and
+//!   run as a cascade (never expanded into one polynomial).
 //! - CFE of the Tustin operator: the `[n/n]` Padé approximant (the continued-fraction convergent)
-//!   of `((1 - z^-1)/(1 + z^-1))^alpha`, factored into first-order sections.
+//!   of `((1 - z^-1)/(1 + z^-1))^alpha`, factored into real sections.
+//!
+//! Every section is a real biquad in transposed direct form II, the form a DSP or FPGA runs:
+//! `y = b0 v + s1`, `s1 = b1 v - a1 y + s2`, `s2 = b2 v - a2 y`. Conjugate roots share a section
+//! (real arithmetic needs them together); **real roots keep a first-order section each**
+//! (`b2 = a2 = 0`): Oustaloup's lowest poles sit within `~1e-6` of `z = 1` at 8 kHz, and two of
+//! them multiplied into one quadratic put the pole pair's position in `sqrt` of the
+//! coefficients' rounding: in single precision the pair moves by `~1e-4`, out of the unit
+//! circle (test `paired_real_poles_near_one_leave_the_circle_in_f32`).
 
 use crate::error::{Error, Result};
 use crate::math::roots::{Method, RootFinder};
@@ -80,21 +88,60 @@ pub fn gl_weights(alpha: f64, n: usize) -> Vec<f64> {
     g
 }
 
-/// A first-order section `y_n = b0 u_n + b1 u_(n-1) - a1 y_(n-1)` (complex coefficients allowed).
+/// A real second-order section `(b0 + b1 x + b2 x^2) / (1 + a1 x + a2 x^2)`, `x = z^-1`, with
+/// its transposed-direct-form-II state.
 #[derive(Debug, Clone, Copy)]
-struct Section {
-    b0: C,
-    b1: C,
-    a1: C,
-    u1: C,
-    y1: C,
+struct Biquad {
+    c: [f64; 5],
+    s1: f64,
+    s2: f64,
 }
 
-/// A cascade of first-order sections with a gain: an IIR approximation of `s^alpha`.
+impl Biquad {
+    fn new(c: [f64; 5]) -> Biquad {
+        Biquad {
+            c,
+            s1: 0.0,
+            s2: 0.0,
+        }
+    }
+}
+
+/// The factors `(1 - x/r)` of the roots `r` as real sections: conjugate pairs multiplied into
+/// one quadratic, real roots one linear factor each; ordered by the root's modulus in `z`
+/// (`1/|r|`), largest first.
+fn root_sections(roots: &[C]) -> Result<Vec<[f64; 3]>> {
+    let complex = |r: &C| r.im.abs() > 1e-12 * r.norm();
+    let upper: Vec<C> = roots
+        .iter()
+        .copied()
+        .filter(|r| complex(r) && r.im > 0.0)
+        .collect();
+    let lower = roots.iter().filter(|r| complex(r) && r.im < 0.0).count();
+    if upper.len() != lower {
+        return Err(Error::Numerical(
+            "CFE: complex roots without their conjugates".into(),
+        ));
+    }
+    let mut out: Vec<(f64, [f64; 3])> = upper
+        .iter()
+        .map(|r| {
+            let inv = r.inv();
+            (inv.norm(), [1.0, -2.0 * inv.re, inv.norm_sqr()])
+        })
+        .collect();
+    for r in roots.iter().filter(|r| !complex(r)) {
+        out.push((1.0 / r.re.abs(), [1.0, -1.0 / r.re, 0.0]));
+    }
+    out.sort_by(|a, b| b.0.total_cmp(&a.0));
+    Ok(out.into_iter().map(|(_, q)| q).collect())
+}
+
+/// A cascade of second-order sections with a gain: an IIR approximation of `s^alpha`.
 #[derive(Debug, Clone)]
 pub struct FracFilter {
     gain: f64,
-    sections: Vec<Section>,
+    sections: Vec<Biquad>,
 }
 
 impl FracFilter {
@@ -104,20 +151,22 @@ impl FracFilter {
         let m = (2 * order + 1) as f64;
         let ratio = hi / lo;
         let c = 2.0 / dt;
-        let mut sections = Vec::new();
+        let mut first: Vec<([f64; 2], [f64; 2])> = Vec::new();
         for k in -n..=n {
             let zero = lo * ratio.powf((k as f64 + n as f64 + 0.5 * (1.0 - alpha)) / m);
             let pole = lo * ratio.powf((k as f64 + n as f64 + 0.5 * (1.0 + alpha)) / m);
             // (s + zero)/(s + pole) with s = c (1 - x)/(1 + x), x = z^-1.
             let den = c + pole;
-            sections.push(Section {
-                b0: C::new((c + zero) / den, 0.0),
-                b1: C::new((zero - c) / den, 0.0),
-                a1: C::new((pole - c) / den, 0.0),
-                u1: C::new(0.0, 0.0),
-                y1: C::new(0.0, 0.0),
-            });
+            first.push((
+                [(c + zero) / den, (zero - c) / den],
+                [1.0, (pole - c) / den],
+            ));
         }
+        // Real zeros and poles: one first-order section each (see the module documentation).
+        let sections = first
+            .iter()
+            .map(|(b, a)| Biquad::new([b[0], b[1], 0.0, a[1], 0.0]))
+            .collect();
         FracFilter {
             gain: hi.powf(alpha),
             sections,
@@ -182,15 +231,14 @@ impl FracFilter {
                 bad.inv()
             )));
         }
-        let sections = zeros
-            .iter()
-            .zip(&poles)
-            .map(|(rho, sigma)| Section {
-                b0: C::new(1.0, 0.0),
-                b1: -rho.inv(),
-                a1: -sigma.inv(),
-                u1: C::new(0.0, 0.0),
-                y1: C::new(0.0, 0.0),
+        // Zero and pole sections side by side (largest modulus first); where one side has
+        // fewer sections, the rest of the other side's sit over a numerator (denominator) of 1.
+        let (zs, ps) = (root_sections(&zeros)?, root_sections(&poles)?);
+        let one = [1.0, 0.0, 0.0];
+        let sections = (0..zs.len().max(ps.len()))
+            .map(|i| {
+                let (b, a) = (zs.get(i).unwrap_or(&one), ps.get(i).unwrap_or(&one));
+                Biquad::new([b[0], b[1], b[2], a[1], a[2]])
             })
             .collect();
         Ok(FracFilter {
@@ -211,35 +259,37 @@ impl FracFilter {
         })
     }
 
-    /// One sample in, one sample out.
+    /// One sample in, one sample out (transposed direct form II per section).
     pub fn step(&mut self, x: f64) -> f64 {
-        let mut v = C::new(x * self.gain, 0.0);
+        let mut v = x * self.gain;
         for s in self.sections.iter_mut() {
-            let y = s.b0 * v + s.b1 * s.u1 - s.a1 * s.y1;
-            s.u1 = v;
-            s.y1 = y;
+            let [b0, b1, b2, a1, a2] = s.c;
+            let y = b0 * v + s.s1;
+            s.s1 = b1 * v - a1 * y + s.s2;
+            s.s2 = b2 * v - a2 * y;
             v = y;
         }
-        v.re
+        v
     }
 
     /// The frequency response at `z = e^{j omega dt}`.
     pub fn response(&self, omega: f64, dt: f64) -> C {
         let x = C::from_polar(1.0, -omega * dt); // z^-1
         self.sections.iter().fold(C::new(self.gain, 0.0), |acc, s| {
-            acc * (s.b0 + s.b1 * x) / (C::new(1.0, 0.0) + s.a1 * x)
+            let [b0, b1, b2, a1, a2] = s.c;
+            acc * (b0 + x * (b1 + x * b2)) / (1.0 + x * (a1 + x * a2))
         })
     }
 
-    /// Number of first-order sections.
+    /// Number of second-order sections.
     pub fn sections(&self) -> usize {
         self.sections.len()
     }
 
-    /// The input gain and each section's `(b0, b1, a1)`, as [`Self::step`] applies them
+    /// The input gain and each section's `[b0, b1, b2, a1, a2]`, as [`Self::step`] applies them
     /// (for exported code).
-    pub fn coefficients(&self) -> (f64, Vec<[C; 3]>) {
-        let sections = self.sections.iter().map(|s| [s.b0, s.b1, s.a1]).collect();
+    pub fn coefficients(&self) -> (f64, Vec<[f64; 5]>) {
+        let sections = self.sections.iter().map(|s| s.c).collect();
         (self.gain, sections)
     }
 }
@@ -316,6 +366,73 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    #[test]
+    fn second_order_sections_are_the_zero_pole_product() {
+        // Independent: Oustaloup's zeros and poles (s + w_z)/(s + w_p) at s = (2/T)(1 - x)/(1 + x),
+        // multiplied out directly, against the cascade of biquads.
+        let dt = 1.0 / 8000.0;
+        for (alpha, order) in [(0.8, 5usize), (-0.8, 4), (0.3, 1)] {
+            let (lo, hi) = (1e-2, 1e5);
+            let f = FracFilter::oustaloup(alpha, order, lo, hi, dt);
+            assert_eq!(f.sections(), 2 * order + 1);
+            let m = (2 * order + 1) as f64;
+            for theta in [1e-4, 0.05, 1.0, 3.0] {
+                let x = C::from_polar(1.0, -theta);
+                let s = (1.0 - x) / (1.0 + x) * (2.0 / dt);
+                let mut direct = C::new(hi.powf(alpha), 0.0);
+                for k in 0..(2 * order + 1) {
+                    let zero = lo * (hi / lo).powf((k as f64 + 0.5 * (1.0 - alpha)) / m);
+                    let pole = lo * (hi / lo).powf((k as f64 + 0.5 * (1.0 + alpha)) / m);
+                    direct *= (s + zero) / (s + pole);
+                }
+                let cascade = f.response(theta / dt, dt);
+                // Each factor b0 + b1 x cancels to ~theta near z = 1: a few ulps / theta each.
+                let tol = 1e-13 + (2 * order + 1) as f64 * 4.0 * f64::EPSILON / theta;
+                assert!(
+                    (cascade - direct).norm() <= tol * direct.norm(),
+                    "alpha {alpha} theta {theta}: {cascade} vs {direct}"
+                );
+            }
+        }
+        // CFE: between n/2 (all roots complex) and n sections (all real).
+        for order in 1..=8 {
+            let f = FracFilter::cfe_tustin(0.8, order, dt).unwrap();
+            assert!(
+                (order.div_ceil(2)..=order).contains(&f.sections()),
+                "{order}"
+            );
+        }
+    }
+
+    #[test]
+    fn paired_real_poles_near_one_leave_the_circle_in_f32() {
+        // Why real roots keep first-order sections: the two lowest Oustaloup poles of s^-0.8 at
+        // 8 kHz (band 1e-2..1e5), as one quadratic rounded to f32, against each alone.
+        let dt = 1.0 / 8000.0;
+        let f = FracFilter::oustaloup(-0.8, 5, 1e-2, 1e5, dt);
+        let (_, c) = f.coefficients();
+        let (p1, p2) = (-c[0][3], -c[1][3]); // poles z = -a1 of the first two sections
+        assert!(
+            1.0 - p1 < 1e-5 && 1.0 - p2 < 1e-4 && p1 < 1.0 && p2 < 1.0,
+            "{p1} {p2}"
+        );
+        let r = |x: f64| x as f32 as f64;
+        // Alone: each pole stays inside, within rounding of where it was.
+        for p in [p1, p2] {
+            assert!(r(p) < 1.0 && (r(p) - p).abs() < 1e-7);
+        }
+        // Paired: z^2 + a1 z + a2 with a1 = -(p1 + p2), a2 = p1 p2 in f32.
+        let (a1, a2) = (r(-(p1 + p2)), r(p1 * p2));
+        let disc = C::new(a1 * a1 - 4.0 * a2, 0.0).sqrt();
+        let roots = [(-a1 + disc) / 2.0, (-a1 - disc) / 2.0];
+        let moved = roots
+            .iter()
+            .map(|z| (z - p1).norm().min((z - p2).norm()))
+            .fold(0.0, f64::max);
+        let outside = roots.iter().any(|z| z.norm() >= 1.0);
+        assert!(moved > 10.0 * (1.0 - p1) || outside, "{roots:?}");
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! `controller.c`), a `no_std` Rust module (`controller.rs`) and `coefficients.json`.
 //!
 //! The generated `step` performs the simulator's floating-point operations in the simulator's
-//! order (complex first-order sections written out in real arithmetic as num-complex does), so
+//! order (real second-order sections in transposed direct form II), so
 //! in double precision it returns the simulator's `u` up to the summation order of the
 //! Grünwald–Letnikov memory (the simulator sums by FFT, the target directly). Grünwald–Letnikov
 //! keeps a finite memory of `L` samples (short-memory principle); the weights `g_i` of
@@ -75,7 +75,7 @@ impl Coefficients {
         if sections > 0 {
             let _ = writeln!(
                 h,
-                "    foadrc_real filter[{}][FOADRC_SECTIONS][4];",
+                "    foadrc_real filter[{}][FOADRC_SECTIONS][2];",
                 self.filters.len()
             );
         }
@@ -121,13 +121,13 @@ impl Coefficients {
         if let Some(f) = self.filters.first() {
             let _ = writeln!(
                 c,
-                "\n/* s^{} as gain and first-order sections {{b0, b1, a1}} (re, im). */",
+                "\n/* s^{} as gain and second-order sections {{b0, b1, b2, a1, a2}}. */",
                 f.alpha
             );
             let _ = writeln!(c, "static const real GAIN = {};", lit(f.gain));
-            c.push_str("static const real SECTION[FOADRC_SECTIONS][6] = {\n");
+            c.push_str("static const real SECTION[FOADRC_SECTIONS][5] = {\n");
             for s in &f.sections {
-                let v = [s.b0[0], s.b0[1], s.b1[0], s.b1[1], s.a1[0], s.a1[1]];
+                let v = s.array();
                 let items: Vec<String> = v.iter().map(|x| lit(*x)).collect();
                 let _ = writeln!(c, "    {{{}}},", items.join(", "));
             }
@@ -240,9 +240,9 @@ impl Coefficients {
         if let Some(f) = self.filters.first() {
             let _ = writeln!(r, "const SECTIONS: usize = {sections};");
             let _ = writeln!(r, "const GAIN: Real = {};", lit(f.gain));
-            r.push_str("/// `{b0, b1, a1}` (re, im) of each first-order section.\nstatic SECTION: [[Real; 6]; SECTIONS] = [\n");
+            r.push_str("/// `{b0, b1, b2, a1, a2}` of each second-order section.\nstatic SECTION: [[Real; 5]; SECTIONS] = [\n");
             for s in &f.sections {
-                let v = [s.b0[0], s.b0[1], s.b1[0], s.b1[1], s.a1[0], s.a1[1]];
+                let v = s.array();
                 let items: Vec<String> = v.iter().map(|x| lit(*x)).collect();
                 let _ = writeln!(r, "    [{}],", items.join(", "));
             }
@@ -267,7 +267,7 @@ impl Coefficients {
         if sections > 0 {
             let _ = writeln!(
                 r,
-                "    filter: [[[Real; 4]; SECTIONS]; {}],",
+                "    filter: [[[Real; 2]; SECTIONS]; {}],",
                 self.filters.len()
             );
         }
@@ -287,7 +287,7 @@ impl Coefficients {
         if sections > 0 {
             let _ = writeln!(
                 r,
-                "            filter: [[[0.0; 4]; SECTIONS]; {}],",
+                "            filter: [[[0.0; 2]; SECTIONS]; {}],",
                 self.filters.len()
             );
         }
@@ -390,25 +390,20 @@ static real gl_past(const real *history, unsigned long pos, unsigned long k)
 }
 ";
 
-const FILTER_C: &str = "/* One sample through the cascade; state per section {v_re, v_im, y_re, y_im} of the last step. */
-static real filter_step(real st[FOADRC_SECTIONS][4], real x)
+const FILTER_C: &str =
+    "/* One sample through the cascade, transposed direct form II; state {s1, s2} per section. */
+static real filter_step(real st[FOADRC_SECTIONS][2], real x)
 {
-    real vr = x * GAIN, vi = 0;
+    real v = x * GAIN;
     int k;
     for (k = 0; k < FOADRC_SECTIONS; k++) {
         const real *c = SECTION[k];
-        real t0r = c[0] * vr - c[1] * vi, t0i = c[0] * vi + c[1] * vr;
-        real t1r = c[2] * st[k][0] - c[3] * st[k][1], t1i = c[2] * st[k][1] + c[3] * st[k][0];
-        real t2r = c[4] * st[k][2] - c[5] * st[k][3], t2i = c[4] * st[k][3] + c[5] * st[k][2];
-        real yr = t0r + t1r - t2r, yi = t0i + t1i - t2i;
-        st[k][0] = vr;
-        st[k][1] = vi;
-        st[k][2] = yr;
-        st[k][3] = yi;
-        vr = yr;
-        vi = yi;
+        real y = c[0] * v + st[k][0];
+        st[k][0] = c[1] * v - c[3] * y + st[k][1];
+        st[k][1] = c[2] * v - c[4] * y;
+        v = y;
     }
-    return vr;
+    return v;
 }
 ";
 
@@ -437,18 +432,15 @@ fn gl_past(history: &[Real; MEMORY], pos: usize, k: u64) -> Real {
 ";
 
 const FILTER_RS: &str = "
-/// One sample through the cascade; per section `{v_re, v_im, y_re, y_im}` of the last step.
-fn filter_step(st: &mut [[Real; 4]; SECTIONS], x: Real) -> Real {
-    let (mut vr, mut vi): (Real, Real) = (x * GAIN, 0.0);
+/// One sample through the cascade, transposed direct form II; state `{s1, s2}` per section.
+fn filter_step(st: &mut [[Real; 2]; SECTIONS], x: Real) -> Real {
+    let mut v = x * GAIN;
     for (c, st) in SECTION.iter().zip(st.iter_mut()) {
-        let (t0r, t0i) = (c[0] * vr - c[1] * vi, c[0] * vi + c[1] * vr);
-        let (t1r, t1i) = (c[2] * st[0] - c[3] * st[1], c[2] * st[1] + c[3] * st[0]);
-        let (t2r, t2i) = (c[4] * st[2] - c[5] * st[3], c[4] * st[3] + c[5] * st[2]);
-        let (yr, yi) = (t0r + t1r - t2r, t0i + t1i - t2i);
-        *st = [vr, vi, yr, yi];
-        vr = yr;
-        vi = yi;
+        let y = c[0] * v + st[0];
+        st[0] = c[1] * v - c[3] * y + st[1];
+        st[1] = c[2] * v - c[4] * y;
+        v = y;
     }
-    vr
+    v
 }
 ";

@@ -44,12 +44,12 @@ enum Operator {
         /// `g_0 .. g_L`.
         weights: Vec<f64>,
     },
-    /// An IIR approximation of `s^alpha`: `gain prod (b0 + b1 x)/(1 + a1 x)`.
+    /// An IIR approximation of `s^alpha`: `gain prod (b0 + b1 x + b2 x^2)/(1 + a1 x + a2 x^2)`.
     Filter {
         /// Input gain.
         gain: f64,
-        /// `(b0, b1, a1)` per section.
-        sections: Vec<[C; 3]>,
+        /// `[b0, b1, b2, a1, a2]` per section.
+        sections: Vec<[f64; 5]>,
         /// Filters in the controller (FADRC 2, IFADRC 1).
         copies: usize,
     },
@@ -121,11 +121,7 @@ impl DiscreteController {
             },
             (_, None, Some(f)) => Operator::Filter {
                 gain: q(f.gain),
-                sections: f
-                    .sections
-                    .iter()
-                    .map(|s| [s.b0, s.b1, s.a1].map(|[re, im]| C::new(q(re), q(im))))
-                    .collect(),
+                sections: f.sections.iter().map(|s| s.array().map(q)).collect(),
                 copies: c.filters.len(),
             },
             (_, None, None) => Operator::None,
@@ -142,21 +138,25 @@ impl DiscreteController {
         }
     }
 
-    /// Poles of the controller's filters at or outside the unit circle (`|a1| >= 1 - 1e-12`),
-    /// counted once per filter: `(outside, on the circle)`.
+    /// Poles of the controller's filters at or outside the unit circle (`|z| >= 1 - 1e-12`, the
+    /// roots of `z^2 + a1 z + a2` of each section), counted once per filter: `(outside, on the
+    /// circle)`.
     pub fn filter_poles_outside(&self) -> (usize, usize) {
         match &self.operator {
             Operator::Filter {
                 sections, copies, ..
             } => {
-                let outside = sections
-                    .iter()
-                    .filter(|s| s[2].norm() > 1.0 + 1e-12)
-                    .count();
-                let on = sections
-                    .iter()
-                    .filter(|s| (s[2].norm() - 1.0).abs() <= 1e-12)
-                    .count();
+                let (mut outside, mut on) = (0, 0);
+                for s in sections {
+                    for p in section_poles(s[3], s[4]) {
+                        let m = p.norm();
+                        if (m - 1.0).abs() <= 1e-12 {
+                            on += 1;
+                        } else if m > 1.0 {
+                            outside += 1;
+                        }
+                    }
+                }
                 (outside * copies, on * copies)
             }
             _ => (0, 0),
@@ -171,7 +171,7 @@ impl DiscreteController {
             Operator::GlTruncated { weights } => horner4(weights, x),
             Operator::Filter { gain, sections, .. } => {
                 sections.iter().fold(C::new(*gain, 0.0), |acc, s| {
-                    acc * (s[0] + s[1] * x) / (1.0 + s[2] * x)
+                    acc * (s[0] + x * (s[1] + x * s[2])) / (1.0 + x * (s[3] + x * s[4]))
                 })
             }
         }
@@ -233,6 +233,22 @@ impl DiscreteController {
     }
 }
 
+/// The poles `z` of a section with denominator `1 + a1 z^-1 + a2 z^-2`: the roots of
+/// `z^2 + a1 z + a2` (one pole at `-a1` when `a2 = 0`).
+fn section_poles(a1: f64, a2: f64) -> Vec<C> {
+    if a2 == 0.0 {
+        return vec![C::new(-a1, 0.0)];
+    }
+    let disc = C::new(a1 * a1 - 4.0 * a2, 0.0).sqrt();
+    // The larger root without cancellation, the other from the product a2.
+    let big = if a1 >= 0.0 {
+        (-a1 - disc) / 2.0
+    } else {
+        (-a1 + disc) / 2.0
+    };
+    vec![big, a2 / big]
+}
+
 /// `sum_i c_i x^i` as four interleaved Horner chains in `x^4` (independent dependency chains:
 /// the memory polynomial has ~800 terms and one chain is latency-bound).
 fn horner4(c: &[f64], x: C) -> C {
@@ -272,6 +288,29 @@ mod tests {
             power *= z_inv;
         }
         acc
+    }
+
+    #[test]
+    fn filter_poles_are_counted_where_they_are() {
+        let mut cfg = SimConfig::paper(Controller::Fadrc);
+        cfg.method = FracMethod::Cfe { order: 5 };
+        let mut d = DiscreteController::simulated(&cfg).unwrap();
+        assert_eq!(d.filter_poles_outside(), (0, 0));
+        // One real pole moved to z = 1.5, one complex pair to |z| = 1 exactly: counted per filter
+        // (FADRC has two).
+        if let Operator::Filter { sections, .. } = &mut d.operator {
+            sections[0][3] = -1.5;
+            sections[0][4] = 0.0;
+            sections[1][3] = -2.0 * 0.6;
+            sections[1][4] = 1.0; // z^2 - 1.2 z + 1: |z| = 1
+        }
+        assert_eq!(d.filter_poles_outside(), (2, 4));
+        assert_eq!(section_poles(-0.5, 0.0), vec![C::new(0.5, 0.0)]);
+        let p = section_poles(0.3, 0.02); // (z + 0.1)(z + 0.2)
+        assert!(
+            (p[0] + 0.2).norm() < 1e-15 && (p[1] + 0.1).norm() < 1e-15,
+            "{p:?}"
+        );
     }
 
     #[test]
