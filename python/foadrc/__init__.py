@@ -33,10 +33,12 @@ __all__ = [
     "boundary",
     "bode",
     "derive",
+    "export",
     "grid",
     "margins",
     "mse",
     "report",
+    "sampled_stability",
     "simulate",
     "stability",
     "sweep",
@@ -84,11 +86,11 @@ _SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o":
 
 
 # Flags without a value, and flags given once per item of a list.
-_SWITCHES = {"continuous"}
+_SWITCHES = {"continuous", "as_simulated"}
 _REPEATED = {"uncertain"}
 # Flags that take a number (a string there is a type error; "none" lifts a tune limit).
 _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
-            "order", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
+            "order", "memory", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
             "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
             "max_noise_gain"}
 
@@ -232,6 +234,42 @@ def stability(controller: str = "ifadrc", *, method: str = "companion", **params
     """
     opts = {"controller": _controller(controller), **_point(params), "method": method}
     return Stability(_document("stability", opts))
+
+
+def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method: str = "gl",
+                      order: Optional[int] = None, band: Optional[str] = None,
+                      memory: Optional[int] = None, precision: Optional[str] = None,
+                      as_simulated: bool = False, **params: Any) -> Dict[str, Any]:
+    """The certified verdict of the *sampled* loop (``foadrc stability --fs``): the exported
+    controller (``method`` ``"gl"``, ``"oustaloup"`` or ``"cfe"``, its ``order``, ``band``, GL
+    ``memory`` and ``precision`` ``"f64"``/``"f32"``; or ``as_simulated=True`` for ``simulate``'s
+    own controller) against the plant held by a zero-order hold, by the discrete Nyquist
+    criterion: ``verdict``, ``unstable_count``, ``certified``, the margins
+    (``phase_margin_deg``, ``gain_margin_db``, ``delay_margin`` in s and
+    ``delay_margin_samples``, ``ms``) and every crossing, as the CLI's JSON document.
+
+    >>> v = sampled_stability("ifadrc", fs=8000, method="cfe")
+    >>> v["verdict"], v["unstable_count"]
+    ('unstable', 1)
+    """
+    return _document("stability", {"controller": _controller(controller), **_point(params),
+                                   "fs": fs, "method": method, "order": order, "band": band,
+                                   "memory": memory, "precision": precision,
+                                   "as_simulated": as_simulated})
+
+
+def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[float] = None,
+           method: Optional[str] = None, order: Optional[int] = None, band: Optional[str] = None,
+           memory: Optional[int] = None, precision: Optional[str] = None,
+           t_end: Optional[float] = None, **params: Any) -> Dict[str, Any]:
+    """Write the discrete controller for a target into ``out`` (``foadrc export``):
+    ``controller.h``, ``controller.c`` (C99), ``controller.rs`` (``no_std``) and
+    ``coefficients.json``; returns the CLI's document (the files, the state size, the GL
+    truncation bound and the step response re-run with the exported controller in the loop)."""
+    return _document("export", {"controller": _controller(controller), **_point(params),
+                                "fs": fs, "method": method, "order": order, "band": band,
+                                "memory": memory, "precision": precision, "t_end": t_end,
+                                "out": out})
 
 
 def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, **params: Any) -> Dict[str, Any]:

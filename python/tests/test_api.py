@@ -289,3 +289,31 @@ def test_report_writes_the_report_the_cli_writes(tmp_path):
     b = json.loads((theirs / "report.json").read_text())
     assert a == b
     assert (mine / "README.md").read_text().replace(str(mine), "") == (theirs / "README.md").read_text().replace(str(theirs), "")
+
+
+def test_sampled_stability_and_export_are_the_cli_documents(tmp_path):
+    flags = ["--fs", "8000", "--method", "cfe", "--precision", "f32", "--k", "100"]
+    assert foadrc.sampled_stability("ifadrc", fs=8000, method="cfe", precision="f32", k=100) == \
+        cli("stability", *flags)
+    # The CFE-5 finding: the sampled IFADRC at the paper's design is certified unstable.
+    v = foadrc.sampled_stability("ifadrc", method="cfe")
+    assert (v["verdict"], v["unstable_count"], v["certified"]) == ("unstable", 1, True)
+    gl = foadrc.sampled_stability("ifadrc", as_simulated=True)
+    assert gl["verdict"] == "stable" and gl["params"]["implementation"]["kind"] == "simulated"
+    assert 1.0 < gl["ms"] < 2.0 and gl["delay_margin_samples"] > 4.0
+    out = tmp_path / "ctl"
+    doc = foadrc.export("fadrc", str(out), method="oustaloup", order=3, precision="f32")
+    assert sorted(p.split("/")[-1] for p in doc["files"]) == \
+        ["coefficients.json", "controller.c", "controller.h", "controller.rs"]
+    assert doc == cli("export", "--controller", "fadrc", "--method", "oustaloup", "--order", "3",
+                      "--precision", "f32", "--out", str(out))
+    for call, message in [
+        (lambda: foadrc.sampled_stability(fs=0), "invalid fs"),
+        (lambda: foadrc.sampled_stability(method="sparse"), "root finder"),
+        (lambda: foadrc.sampled_stability(method="cfe", memory=10), "no Grünwald"),
+        (lambda: foadrc.sampled_stability(precision="f16"), "precision"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            call()
+    with pytest.raises(TypeError, match="memory"):
+        foadrc.sampled_stability(memory="800")
