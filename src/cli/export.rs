@@ -3,6 +3,7 @@
 use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use super::simulate::MethodArg;
 use clap::ValueEnum;
+use foadrc::analysis::sampled::{Implementation, SampledLoop};
 use foadrc::analysis::simulate::{Disturbance, SimConfig};
 use foadrc::math::fractional::FracMethod;
 use foadrc::output::contract;
@@ -99,6 +100,12 @@ pub fn run(a: Args) -> Result<String> {
     let coefs = Coefficients::new(&cfg, a.memory, precision)?;
     let files = coefs.write(&a.out)?;
     let q = quantisation(&cfg, &coefs)?;
+    // The certified verdict of exactly this controller (its coefficients, precision, memory).
+    let imp = Implementation::Exported {
+        memory: a.memory,
+        precision,
+    };
+    let sampled = SampledLoop::new(&cfg, imp)?.verdict();
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     if format == OutputFormat::Json {
         let extra = vec![
@@ -114,8 +121,25 @@ pub fn run(a: Args) -> Result<String> {
             "state_scalars": coefs.state_scalars,
             "truncation_bound": coefs.truncation_bound,
             "step_vs_simulate": q,
+            "sampled_verdict": {
+                "verdict": sampled.verdict,
+                "unstable_count": sampled.unstable_count,
+                "certified": sampled.certified,
+                "phase_margin_deg": sampled.phase_margin_deg,
+                "gain_margin_db": sampled.gain_margin_db,
+                "delay_margin": sampled.delay_margin,
+                "delay_margin_samples": sampled.delay_margin_samples,
+                "ms": sampled.ms,
+            },
         });
-        return to_json(&contract::document(echo, &[], payload));
+        let units = [
+            "fs",
+            "t_end",
+            "phase_margin_deg",
+            "gain_margin_db",
+            "delay_margin",
+        ];
+        return to_json(&contract::document(echo, &units, payload));
     }
     let mut text = format!(
         "{} at {} Hz, {}, {:?}: state of {} scalars",
@@ -138,6 +162,15 @@ pub fn run(a: Args) -> Result<String> {
         q.max_abs_y,
         q.max_abs_du,
         q.diverged_at.map_or(String::new(), |t| format!("; diverged at t = {t:.6} s"))
+    );
+    text += &format!(
+        "certified sampled verdict of this controller at {} Hz (foadrc stability --fs): {}{}, PM {}, GM {}, Ms {:.4}\n",
+        a.fs,
+        sampled.verdict.to_string().to_uppercase(),
+        sampled.unstable_count.map_or(" (not certified)".to_string(), |n| format!(" ({n} poles in |z| >= 1)")),
+        sampled.phase_margin_deg.map_or("none".to_string(), |p| format!("{p:.2} deg")),
+        sampled.gain_margin_db.map_or("none".to_string(), |g| format!("{g:.2} dB")),
+        sampled.ms
     );
     for n in names {
         text += &format!("wrote {n}\n");
