@@ -4,21 +4,9 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use foadrc::analysis::sampled::{Implementation, SampledLoop, ZohPlant};
 use foadrc::analysis::simulate::SimConfig;
-use foadrc::math::fractional::FracMethod;
+use foadrc::math::fractional::DEFAULT_METHODS;
 use foadrc::output::export::{Coefficients, Precision};
 use foadrc::Controller;
-
-fn methods() -> [FracMethod; 3] {
-    [
-        FracMethod::Gl,
-        FracMethod::Oustaloup {
-            order: 5,
-            lo: 1e-2,
-            hi: 1e5,
-        },
-        FracMethod::Cfe { order: 5 },
-    ]
-}
 
 fn bench(c: &mut Criterion) {
     let exported = Implementation::Exported {
@@ -51,7 +39,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("export/nine_variants/files", |b| {
         b.iter(|| {
             for controller in Controller::ALL {
-                for method in methods() {
+                for method in DEFAULT_METHODS {
                     let mut cfg = SimConfig::paper(controller);
                     cfg.method = method;
                     let coefs = Coefficients::new(&cfg, None, Precision::F32).unwrap();

@@ -43,6 +43,18 @@ pub enum FracMethod {
     },
 }
 
+/// The three methods at the CLI's defaults: Grünwald–Letnikov, Oustaloup `N = 5` on
+/// `[1e-2, 1e5]` rad/s, CFE order 5 (the paper's "discrete order 5").
+pub const DEFAULT_METHODS: [FracMethod; 3] = [
+    FracMethod::Gl,
+    FracMethod::Oustaloup {
+        order: 5,
+        lo: 1e-2,
+        hi: 1e5,
+    },
+    FracMethod::Cfe { order: 5 },
+];
+
 impl FracMethod {
     /// Check orders and band.
     pub fn validate(&self) -> Result<()> {

@@ -9,7 +9,7 @@ use crate::analysis::sampled::{
 use crate::analysis::simulate::SimConfig;
 use crate::analysis::stability::Verdict;
 use crate::error::Result;
-use crate::math::fractional::FracMethod;
+use crate::math::fractional::{FracMethod, DEFAULT_METHODS};
 use crate::model::Controller;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -61,20 +61,6 @@ pub struct TargetRow {
     pub state_scalars: usize,
 }
 
-/// The methods of the section: GL with the export's memory, Oustaloup N = 5 on the default
-/// band, CFE order 5 (the paper's "discrete order 5").
-pub fn methods() -> [FracMethod; 3] {
-    [
-        FracMethod::Gl,
-        FracMethod::Oustaloup {
-            order: 5,
-            lo: 1e-2,
-            hi: 1e5,
-        },
-        FracMethod::Cfe { order: 5 },
-    ]
-}
-
 fn row(controller: Controller, method: FracMethod) -> Result<TargetRow> {
     let mut cfg = SimConfig::paper(controller);
     cfg.fs = TARGET_FS;
@@ -124,7 +110,7 @@ fn row(controller: Controller, method: FracMethod) -> Result<TargetRow> {
 pub(super) fn rows() -> Result<Vec<TargetRow>> {
     let cases: Vec<(Controller, FracMethod)> = Controller::ALL
         .iter()
-        .flat_map(|&c| methods().into_iter().map(move |m| (c, m)))
+        .flat_map(|&c| DEFAULT_METHODS.into_iter().map(move |m| (c, m)))
         // The IADRC has no s^mu: one row.
         .filter(|(c, m)| *c != Controller::Iadrc || *m == FracMethod::Gl)
         .collect();
@@ -134,11 +120,7 @@ pub(super) fn rows() -> Result<Vec<TargetRow>> {
 /// The certified limit of the loop `simulate` runs (full memory), to set beside the simulation
 /// scan of Section 7.6.
 pub(super) fn simulated_limits() -> Result<Vec<CertifiedLimit>> {
-    let cases: Vec<(Controller, f64)> = [8000.0, 16000.0]
-        .iter()
-        .flat_map(|&fs| Controller::ALL.iter().map(move |&c| (c, fs)))
-        .collect();
-    cases
+    super::verification::limit_cases()
         .into_par_iter()
         .map(|(c, fs)| {
             let mut cfg = SimConfig::paper(c);

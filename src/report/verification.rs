@@ -180,12 +180,16 @@ pub const SAMPLED_RANGE: (f64, f64, usize, usize) = (100.0, 10_000.0, 21, 8);
 /// Horizon of each sampled-limit run (s).
 pub const SAMPLED_HORIZON: f64 = 1.0;
 
-pub(super) fn sampled_limits() -> Result<Vec<SampledLimit>> {
-    let cases: Vec<(Controller, f64)> = [8000.0, 16000.0]
+/// The loops of the sampled-limit tables: every controller at 8 and 16 kHz.
+pub(super) fn limit_cases() -> Vec<(Controller, f64)> {
+    [8000.0, 16000.0]
         .iter()
         .flat_map(|&fs| Controller::ALL.iter().map(move |&c| (c, fs)))
-        .collect();
-    cases
+        .collect()
+}
+
+pub(super) fn sampled_limits() -> Result<Vec<SampledLimit>> {
+    limit_cases()
         .into_par_iter()
         .map(|(c, fs)| {
             let mut cfg = SimConfig::paper(c);

@@ -265,44 +265,39 @@ impl SampledLoop {
     /// The verdict and margins (see the module documentation).
     pub fn verdict(&self) -> SampledVerdict {
         let (pts, complete, mut notes) = self.samples();
-        let mut turn = 0.0;
-        for w in pts.windows(2) {
-            turn += (w[1].f / w[0].f).arg();
-        }
-        let winding_real = turn / PI;
-        let winding = winding_real.round() as i64;
-        let ratio = pts
-            .iter()
-            .map(|s| s.f.norm() / s.bound.max(f64::MIN_POSITIVE))
-            .fold(f64::INFINITY, f64::min);
-        let separated = ratio > 1.0;
-        let (filter_out, filter_on) = self.controller.filter_poles_outside();
-        let undamped = self.plant.undamped_poles().len();
-        let integral = (winding_real - winding as f64).abs() < 0.05;
-        let count = filter_out as i64 - winding;
-        let certified =
-            complete && separated && integral && count >= 0 && filter_on == 0 && undamped == 0;
-        if !separated {
+        let c = self.count(&pts, complete);
+        if c.ratio <= 1.0 {
             notes.push(format!(
-                "|f| reaches its error bound on the circle (ratio {ratio:.3}): a closed-loop pole within the bound of |z| = 1"
+                "|f| reaches its error bound on the circle (ratio {:.3}): a closed-loop pole within the bound of |z| = 1",
+                c.ratio
             ));
         }
-        if filter_on > 0 {
-            notes.push(format!("{filter_on} controller filter pole(s) on |z| = 1"));
-        }
-        if undamped > 0 {
-            notes.push(format!("{undamped} plant pole(s) on the imaginary axis"));
-        }
-        if filter_out > 0 {
+        if c.filter_on > 0 {
             notes.push(format!(
-                "{filter_out} controller filter pole(s) outside |z| = 1 (counted)"
+                "{} controller filter pole(s) on |z| = 1",
+                c.filter_on
             ));
         }
-        let verdict = match (certified, count) {
-            (true, 0) => Verdict::Stable,
-            (true, _) => Verdict::Unstable,
-            (false, _) => Verdict::Marginal,
-        };
+        if c.undamped > 0 {
+            notes.push(format!(
+                "{} plant pole(s) on the imaginary axis",
+                c.undamped
+            ));
+        }
+        if c.filter_out > 0 {
+            notes.push(format!(
+                "{} controller filter pole(s) outside |z| = 1 (counted)",
+                c.filter_out
+            ));
+        }
+        let (verdict, certified, count, winding, ratio, filter_out) = (
+            c.verdict,
+            c.certified,
+            c.count,
+            c.winding,
+            c.ratio,
+            c.filter_out,
+        );
         let margins = self.margins(&pts);
         SampledVerdict {
             verdict,
@@ -331,22 +326,41 @@ impl SampledLoop {
     /// The verdict alone (no margins): for bisections.
     pub fn verdict_only(&self) -> Verdict {
         let (pts, complete, _) = self.samples();
+        self.count(&pts, complete).verdict
+    }
+
+    /// The argument principle on the samples: winding, count, certificate.
+    fn count(&self, pts: &[Sample], complete: bool) -> Count {
         let turn: f64 = pts.windows(2).map(|w| (w[1].f / w[0].f).arg()).sum();
         let winding_real = turn / PI;
         let winding = winding_real.round() as i64;
-        let separated = pts.iter().all(|s| s.f.norm() > s.bound);
-        let (out, on) = self.controller.filter_poles_outside();
-        let count = out as i64 - winding;
-        let ok = complete
-            && separated
+        let ratio = pts
+            .iter()
+            .map(|s| s.f.norm() / s.bound.max(f64::MIN_POSITIVE))
+            .fold(f64::INFINITY, f64::min);
+        let (filter_out, filter_on) = self.controller.filter_poles_outside();
+        let undamped = self.plant.undamped_poles().len();
+        let count = filter_out as i64 - winding;
+        let certified = complete
+            && ratio > 1.0
             && (winding_real - winding as f64).abs() < 0.05
             && count >= 0
-            && on == 0
-            && self.plant.undamped_poles().is_empty();
-        match (ok, count) {
+            && filter_on == 0
+            && undamped == 0;
+        let verdict = match (certified, count) {
             (true, 0) => Verdict::Stable,
             (true, _) => Verdict::Unstable,
             (false, _) => Verdict::Marginal,
+        };
+        Count {
+            verdict,
+            certified,
+            count,
+            winding,
+            ratio,
+            filter_out,
+            filter_on,
+            undamped,
         }
     }
 
@@ -508,6 +522,18 @@ impl SampledLoop {
         scan.evaluations = evals;
         scan
     }
+}
+
+/// What [`SampledLoop::count`] finds.
+struct Count {
+    verdict: Verdict,
+    certified: bool,
+    count: i64,
+    winding: i64,
+    ratio: f64,
+    filter_out: usize,
+    filter_on: usize,
+    undamped: usize,
 }
 
 #[derive(Debug, Default)]
