@@ -56,11 +56,19 @@ impl Error {
         }
     }
 
-    /// Shorthand for [`Error::InvalidParameter`].
+    /// Shorthand for [`Error::InvalidParameter`]. A number is shown in the shorter of its plain
+    /// and exponent forms (`1e300`, not 301 digits).
     pub fn invalid(name: &'static str, value: impl ToString, expected: &'static str) -> Self {
+        let mut value = value.to_string();
+        if let Ok(x) = value.parse::<f64>() {
+            let short = crate::format::number(x);
+            if x.is_finite() && short.len() < value.len() {
+                value = short;
+            }
+        }
         Error::InvalidParameter {
             name,
-            value: value.to_string(),
+            value,
             expected,
         }
     }
@@ -72,5 +80,22 @@ pub fn require_finite(name: &'static str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(Error::invalid(name, value, "a finite number"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_values_are_shown_short_and_unchanged_otherwise() {
+        let show = |e: Error| e.to_string();
+        assert!(show(Error::invalid("omega_o", 1e300, "x")).contains("omega_o = 1e300:"));
+        assert!(show(Error::invalid("fs", -1.0, "x")).contains("fs = -1:"));
+        assert!(show(Error::invalid("memory", 800usize, "x")).contains("memory = 800:"));
+        assert!(show(Error::invalid("fs", f64::NAN, "x")).contains("fs = NaN:"));
+        assert!(show(Error::invalid("band", "10:1", "x")).contains("band = 10:1:"));
+        assert!(show(Error::invalid("k", 18_446_744_073_709_551_615u64, "x"))
+            .contains("k = 18446744073709551615:"));
     }
 }
