@@ -96,9 +96,13 @@ pub fn draw_mse(dir: &Path, f: &MseFigure) -> Result<FigureFiles> {
     let mut header = vec!["omega".to_string()];
     let mut columns: Vec<&[f64]> = vec![&f.omega];
     for c in &f.curves {
-        panel
-            .series
-            .push(series(&c.label, &f.omega, &c.y, c.dashed));
+        // A dashed curve is the partner of the solid one before it (e_ifo of the same member,
+        // or FADRC against its own target): drawn in its colour.
+        let mut s = series(&c.label, &f.omega, &c.y, c.dashed);
+        if c.dashed {
+            s.style = Style::DashedPartner;
+        }
+        panel.series.push(s);
         header.push(c.column.clone());
         columns.push(&c.y);
     }
