@@ -95,7 +95,9 @@ mod tests {
         assert!(show(Error::invalid("memory", 800usize, "x")).contains("memory = 800:"));
         assert!(show(Error::invalid("fs", f64::NAN, "x")).contains("fs = NaN:"));
         assert!(show(Error::invalid("band", "10:1", "x")).contains("band = 10:1:"));
-        assert!(show(Error::invalid("k", 18_446_744_073_709_551_615u64, "x"))
-            .contains("k = 18446744073709551615:"));
+        assert!(
+            show(Error::invalid("k", 18_446_744_073_709_551_615u64, "x"))
+                .contains("k = 18446744073709551615:")
+        );
     }
 }

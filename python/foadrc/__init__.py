@@ -52,25 +52,10 @@ CONTROLLERS = ("iadrc", "fadrc", "ifadrc")
 
 #: Columns ``sweep`` and ``grid`` can compute (the CLI's ``--outputs``); the robustness figures
 #: (from ``gain_margin_db`` on) cost ~0.1-1 ms per point and are computed only when asked for.
-OUTPUTS = (
-    "verdict",
-    "margin",
-    "margin_s",
-    "unstable_count_eig",
-    "zero_roots",
-    "certified",
-    "pole_re",
-    "pole_im",
-    "damping",
-    "gain_margin_db",
-    "phase_margin_deg",
-    "delay_margin",
-    "ms",
-    "noise_gain",
-)
+OUTPUTS = tuple(_foadrc.OUTPUTS)  # the engine's list (foadrc::sweep::spec::OUTPUTS)
 
 #: The default sweep columns (those of ``foadrc sweep`` without ``--outputs``).
-DEFAULT_OUTPUTS = OUTPUTS[:9]
+DEFAULT_OUTPUTS = OUTPUTS[: _foadrc.DEFAULT_OUTPUTS]
 
 Number = Union[int, float, np.floating, np.integer]
 ArrayLike = Union[Number, Sequence[float], np.ndarray]

@@ -5,6 +5,11 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+OUTPUTS: List[str]
+"""The sweep's output columns, in the engine's order."""
+DEFAULT_OUTPUTS: int
+"""How many of ``OUTPUTS`` a sweep computes by default."""
+
 def document(words: Sequence[str]) -> str:
     """One CLI command's standard output (``words`` are the words after ``foadrc``)."""
 

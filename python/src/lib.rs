@@ -158,5 +158,8 @@ fn _foadrc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(document, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(library_version, m)?)?;
+    // The sweep's columns as the engine names them, and how many are computed by default.
+    m.add("OUTPUTS", foadrc::sweep::spec::OUTPUTS.to_vec())?;
+    m.add("DEFAULT_OUTPUTS", foadrc::sweep::spec::DEFAULT_OUTPUTS)?;
     Ok(())
 }

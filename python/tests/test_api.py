@@ -317,3 +317,16 @@ def test_sampled_stability_and_export_are_the_cli_documents(tmp_path):
             call()
     with pytest.raises(TypeError, match="memory"):
         foadrc.sampled_stability(memory="800")
+
+
+def test_outputs_are_the_engines_list(tmp_path):
+    # From the extension (foadrc::sweep::spec::OUTPUTS), so the two cannot drift apart; a spec
+    # asking for all of them gives the CLI's sweep exactly these columns, in this order.
+    assert foadrc.OUTPUTS[:3] == ("verdict", "margin", "margin_s")
+    assert foadrc.DEFAULT_OUTPUTS == foadrc.OUTPUTS[:9] and "ms" in foadrc.OUTPUTS
+    spec = tmp_path / "all.toml"
+    names = ", ".join(f'"{o}"' for o in foadrc.OUTPUTS)
+    spec.write_text(f'controllers = ["iadrc"]\noutputs = [{names}]\n'
+                    '[[axis]]\nparam = "K"\nlog = [10, 20, 2]\n')
+    header = cli("sweep", str(spec), "--quiet", fmt="csv").splitlines()[0].split(",")
+    assert header[-len(foadrc.OUTPUTS):] == list(foadrc.OUTPUTS)
