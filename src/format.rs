@@ -31,6 +31,16 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// A sampling rate (or any magnitude) for text: plain digits in the usual range (`8000`), the
+/// short form of [`number`] outside it (`1e300`, not 301 digits).
+pub fn rate(x: f64) -> String {
+    if (1e-3..1e12).contains(&x) {
+        format!("{x}")
+    } else {
+        number(x)
+    }
+}
+
 /// [`number`] appended to `out` (for hot CSV writers).
 pub fn push_number(out: &mut String, x: f64) {
     out.push_str(&number(x));

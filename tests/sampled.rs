@@ -344,6 +344,12 @@ fn stability_with_fs_is_the_library_verdict_and_refuses_mixed_flags() {
     assert!((v["ms"].as_f64().unwrap() / lib.ms - 1.0).abs() < 1e-15);
     assert_eq!(v["units"]["delay_margin"], "s");
     assert_eq!(v["params"]["implementation"]["precision"], "f32");
+    // An absurd rate is analysed as given (no horizon it never asked for), its digits short.
+    let (_, text, stderr) = cli(&["stability", "--fs", "1e300"]);
+    assert!(
+        text.contains("at 1e300 Hz") && !stderr.contains("t_end"),
+        "{text}{stderr}"
+    );
     let (ok, text, _) = cli(&["stability", "--fs", "8000", "--as-simulated"]);
     assert!(ok && text.contains("sampled verdict: STABLE") && text.contains("as simulated"));
     for (args, message) in [
@@ -388,6 +394,7 @@ fn stability_with_fs_is_the_library_verdict_and_refuses_mixed_flags() {
             &["stability", "--fs", "8000", "--plant", "(s+1)/(s+2)"][..],
             "strictly proper",
         ),
+        (&["stability", "--fs", "0.001"][..], "at fs = 0.001 Hz"),
     ] {
         let (ok, _, stderr) = cli(args);
         assert!(!ok && stderr.contains(message), "{args:?}: {stderr}");

@@ -104,7 +104,7 @@ impl Coefficients {
     /// The controller of `cfg` (its controller, order, gains, `fs` and method) at `precision`,
     /// with a GL memory of `memory` samples (default [`DEFAULT_MEMORY`]).
     pub fn new(cfg: &SimConfig, memory: Option<usize>, precision: Precision) -> Result<Self> {
-        cfg.validate()?;
+        cfg.validate_controller()?;
         let dt = 1.0 / cfg.fs;
         let mu = cfg.mu;
         let p = cfg.params;

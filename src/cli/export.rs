@@ -144,7 +144,7 @@ pub fn run(a: Args) -> Result<String> {
     let mut text = format!(
         "{} at {} Hz, {}, {:?}: state of {} scalars",
         a.controller.name().to_uppercase(),
-        a.fs,
+        foadrc::format::rate(a.fs),
         method_name(cfg.method),
         precision,
         coefs.state_scalars
@@ -165,7 +165,7 @@ pub fn run(a: Args) -> Result<String> {
     );
     text += &format!(
         "certified sampled verdict of this controller at {} Hz (foadrc stability --fs): {}{}, PM {}, GM {}, Ms {:.4}\n",
-        a.fs,
+        foadrc::format::rate(a.fs),
         sampled.verdict.to_string().to_uppercase(),
         sampled.unstable_count.map_or(" (not certified)".to_string(), |n| format!(" ({n} poles in |z| >= 1)")),
         sampled.phase_margin_deg.map_or("none".to_string(), |p| format!("{p:.2} deg")),

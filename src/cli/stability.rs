@@ -218,7 +218,8 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
             let memory = if cfg.method == foadrc::math::fractional::FracMethod::Gl
                 && a.controller != Controller::Iadrc
             {
-                format!(", GL memory {} samples", memory.unwrap_or(DEFAULT_MEMORY))
+                let l = memory.unwrap_or(DEFAULT_MEMORY);
+                format!(", GL memory {l} samples = {} s", number(l as f64 / fs))
             } else {
                 String::new()
             };
@@ -229,7 +230,7 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         out,
         "{} at {} Hz, {}, {what}; plant {} (a0 = {}, b0 = {}), K = {}, beta1 = {}, beta2 = {}",
         a.controller.name().to_uppercase(),
-        fs,
+        foadrc::format::rate(fs),
         method_name(cfg.method),
         cfg.plant,
         params.a0,

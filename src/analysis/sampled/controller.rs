@@ -73,8 +73,7 @@ impl DiscreteController {
     /// The controller [`crate::analysis::simulate::simulate`] runs for `cfg`: double precision,
     /// Grünwald–Letnikov with the full memory.
     pub fn simulated(cfg: &SimConfig) -> Result<DiscreteController> {
-        cfg.params.validate()?;
-        cfg.method.validate()?;
+        cfg.validate_controller()?;
         let dt = 1.0 / cfg.fs;
         let p = cfg.params;
         let operator = match (cfg.controller, cfg.method) {

@@ -143,8 +143,9 @@ impl ZohPlant {
             aliases *= 2;
             if aliases > MAX_ALIASES {
                 return Err(Error::Numerical(format!(
-                    "the plant's high-frequency expansion does not converge by {} aliases at fs = {fs} Hz",
-                    MAX_ALIASES
+                    "the plant's high-frequency expansion does not converge by {} aliases at fs = {} Hz (a sampling rate this low leaves the aliases below the plant's corner frequencies)",
+                    MAX_ALIASES,
+                    crate::format::rate(fs)
                 )));
             }
         }

@@ -96,6 +96,23 @@ impl SimConfig {
         Ok((0..n).map(|k| k as f64 / self.fs).collect())
     }
 
+    /// Check what the discrete controller depends on: `fs`, `mu`, the parameters, the method
+    /// (not the horizon, the reference or the disturbance).
+    pub fn validate_controller(&self) -> Result<()> {
+        if !(self.fs.is_finite() && self.fs > 0.0) {
+            return Err(Error::invalid("fs", self.fs, "a sampling rate > 0 (Hz)"));
+        }
+        if !(self.mu > 0.0 && self.mu < 1.0 + 1e-12) {
+            return Err(Error::invalid(
+                "mu",
+                self.mu,
+                "0 < mu <= 1 for the time-domain plant",
+            ));
+        }
+        self.params.validate()?;
+        self.method.validate()
+    }
+
     /// Check every field; returns the number of samples `floor(t_end fs) + 1`.
     pub fn validate(&self) -> Result<usize> {
         if !(self.fs.is_finite() && self.fs > 0.0) {
@@ -112,13 +129,7 @@ impl SimConfig {
                 "at most 20000000 samples (shorten t_end or lower fs)",
             ));
         }
-        if !(self.mu > 0.0 && self.mu < 1.0 + 1e-12) {
-            return Err(Error::invalid(
-                "mu",
-                self.mu,
-                "0 < mu <= 1 for the time-domain plant",
-            ));
-        }
+        self.validate_controller()?;
         if !self.reference.is_finite() {
             return Err(Error::invalid(
                 "reference",
@@ -126,8 +137,6 @@ impl SimConfig {
                 "a finite step amplitude",
             ));
         }
-        self.params.validate()?;
-        self.method.validate()?;
         self.disturbance.validate()?;
         Ok(n as usize)
     }
