@@ -25,6 +25,16 @@ pub enum Precision {
     F32,
 }
 
+impl Precision {
+    /// `x` rounded to this precision (to nearest; `f64` unchanged).
+    pub fn round(self, x: f64) -> f64 {
+        match self {
+            Precision::F64 => x,
+            Precision::F32 => x as f32 as f64,
+        }
+    }
+}
+
 /// A real second-order section `(b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)`, run in
 /// transposed direct form II: `y = b0 v + s1`, `s1 = b1 v - a1 y + s2`, `s2 = b2 v - a2 y`.
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -200,7 +210,7 @@ pub fn method_name(m: FracMethod) -> String {
 #[derive(Debug, Clone)]
 pub struct Target {
     controller: Controller,
-    single: bool,
+    precision: Precision,
     k: f64,
     b: f64,
     beta1: f64,
@@ -223,8 +233,7 @@ pub struct Target {
 impl Target {
     /// The controller of `c`, at rest.
     pub fn new(c: &Coefficients) -> Target {
-        let single = c.precision == Precision::F32;
-        let q = |x: f64| if single { x as f32 as f64 } else { x };
+        let q = |x: f64| c.precision.round(x);
         let memory = c.memory.unwrap_or(0);
         let (gain, sections) = c.filters.first().map_or((0.0, vec![]), |f| {
             let s = f.sections.iter().map(|s| s.array().map(q)).collect();
@@ -232,7 +241,7 @@ impl Target {
         });
         Target {
             controller: c.controller,
-            single,
+            precision: c.precision,
             k: q(c.k),
             b: q(c.b),
             beta1: q(c.beta1),
@@ -319,8 +328,8 @@ impl Target {
 
     /// Rounding of one operation's result to the target's precision.
     fn rounding(&self) -> impl Fn(f64) -> f64 {
-        let single = self.single;
-        move |x| if single { x as f32 as f64 } else { x }
+        let precision = self.precision;
+        move |x| precision.round(x)
     }
 
     /// `sum_(i = 1 .. min(k, L)) g_i x_(k-i)` of input `j`, in the generated code's order.

@@ -251,45 +251,42 @@ impl Coefficients {
         let history = self.history_inputs();
         let uses_rhs = self.controller == Controller::Fadrc;
         let uses_k = uses_rhs || gl;
-        r.push_str("\n/// The whole state (static size).\n#[derive(Clone)]\npub struct State {\n    z1: Real,\n    z2: Real,\n");
+        // Each field of the state with its type and its value at rest, written once for the
+        // declaration and for `State::new`.
+        let mut fields: Vec<(&str, String, String)> = vec![
+            ("z1", "Real".into(), "0.0".into()),
+            ("z2", "Real".into(), "0.0".into()),
+        ];
         if uses_rhs {
-            r.push_str("    rhs1: Real,\n    rhs2: Real,\n");
+            fields.push(("rhs1", "Real".into(), "0.0".into()));
+            fields.push(("rhs2", "Real".into(), "0.0".into()));
         }
         if uses_k {
-            r.push_str("    k: u64,\n");
+            fields.push(("k", "u64".into(), "0".into()));
         }
         if gl {
-            let _ = writeln!(
-                r,
-                "    history: [[Real; MEMORY]; {history}],\n    pos: usize,"
-            );
+            fields.push((
+                "history",
+                format!("[[Real; MEMORY]; {history}]"),
+                format!("[[0.0; MEMORY]; {history}]"),
+            ));
+            fields.push(("pos", "usize".into(), "0".into()));
         }
         if sections > 0 {
-            let _ = writeln!(
-                r,
-                "    filter: [[[Real; 2]; SECTIONS]; {}],",
-                self.filters.len()
-            );
+            let n = self.filters.len();
+            fields.push((
+                "filter",
+                format!("[[[Real; 2]; SECTIONS]; {n}]"),
+                format!("[[[0.0; 2]; SECTIONS]; {n}]"),
+            ));
         }
-        r.push_str("}\n\nimpl State {\n    /// The loop at rest.\n    pub const fn new() -> State {\n        State {\n            z1: 0.0,\n            z2: 0.0,\n");
-        if uses_rhs {
-            r.push_str("            rhs1: 0.0,\n            rhs2: 0.0,\n");
+        r.push_str("\n/// The whole state (static size).\n#[derive(Clone)]\npub struct State {\n");
+        for (name, ty, _) in &fields {
+            let _ = writeln!(r, "    {name}: {ty},");
         }
-        if uses_k {
-            r.push_str("            k: 0,\n");
-        }
-        if gl {
-            let _ = writeln!(
-                r,
-                "            history: [[0.0; MEMORY]; {history}],\n            pos: 0,"
-            );
-        }
-        if sections > 0 {
-            let _ = writeln!(
-                r,
-                "            filter: [[[0.0; 2]; SECTIONS]; {}],",
-                self.filters.len()
-            );
+        r.push_str("}\n\nimpl State {\n    /// The loop at rest.\n    pub const fn new() -> State {\n        State {\n");
+        for (name, _, rest) in &fields {
+            let _ = writeln!(r, "            {name}: {rest},");
         }
         r.push_str("        }\n    }\n}\n\nimpl Default for State {\n    fn default() -> State {\n        State::new()\n    }\n}\n");
         if gl {

@@ -22,7 +22,7 @@
 //! from `y` to `-u` is `M43 / M44`. Every entry is a polynomial in `x` (or `(1-x)^mu`, analytic
 //! for `|x| < 1`), except the filters, whose poles `z = -a1` are counted separately.
 
-use crate::analysis::discrete::{Coefficients, Precision};
+use crate::analysis::discrete::Coefficients;
 use crate::analysis::simulate::SimConfig;
 use crate::error::Result;
 use crate::math::fractional::{FracFilter, FracMethod};
@@ -109,10 +109,7 @@ impl DiscreteController {
     /// The exported controller `c`: its coefficients in its precision (single precision
     /// rounds every coefficient, as the generated code holds them).
     pub fn exported(c: &Coefficients) -> DiscreteController {
-        let q = |x: f64| match c.precision {
-            Precision::F32 => x as f32 as f64,
-            Precision::F64 => x,
-        };
+        let q = |x: f64| c.precision.round(x);
         let operator = match (c.controller, c.memory, c.filters.first()) {
             (Controller::Iadrc, _, _) => Operator::None,
             (_, Some(_), _) => Operator::GlTruncated {
@@ -272,7 +269,7 @@ fn horner4(c: &[f64], x: C) -> C {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::discrete::Target;
+    use crate::analysis::discrete::{Precision, Target};
 
     /// `sum_n u_n r^-n e^{-j n theta}` of the exported controller's response to a unit impulse
     /// in `y` (v = 0), run by [`Target`] (the generated code's arithmetic).
