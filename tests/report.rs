@@ -133,6 +133,7 @@ fn every_linked_file_exists_and_every_figure_is_shown() {
         "### 7.4 Theorem 1 on a grid",
         "### 7.5 Root counts: eigenvalues against the argument principle",
         "### 7.6 Where the sampled loops stop working",
+        "### 7.7 On the target at 8 kHz",
     ] {
         assert!(md.contains(heading), "missing: {heading}");
     }
@@ -354,6 +355,35 @@ fn numbers_in_the_report_are_the_librarys() {
         foadrc::analysis::simulate::sampled_omega_o_limit(&cfg, (100.0, 10_000.0), 21, 8).unwrap();
     assert_eq!(shown, &fresh);
     assert!(md.contains(&format!("{:.1}", fresh.first_bad.unwrap())));
+    // Section 7.7: every exported controller's row against a fresh certified search, and the
+    // CFE-5 finding (the sampled IFADRC certified unstable at the paper's design, one pole out).
+    use foadrc::analysis::sampled::{certified_limit, Implementation, LimitParameter};
+    use foadrc::report::TARGET_LIMIT_SEARCH;
+    assert_eq!(report.target.len(), 7); // IADRC once, FADRC and IFADRC with three methods each
+    let (lo, hi, points, tol) = TARGET_LIMIT_SEARCH;
+    for row in &report.target {
+        let mut cfg = SimConfig::paper(row.controller);
+        cfg.method = row.method;
+        let imp = Implementation::Exported {
+            memory: None,
+            precision: foadrc::output::export::Precision::F64,
+        };
+        let fresh =
+            certified_limit(&cfg, imp, LimitParameter::OmegaO, (lo, hi), points, tol).unwrap();
+        assert_eq!(row.limit, fresh, "{:?} {:?}", row.controller, row.method);
+        let w = fresh.last_stable.unwrap();
+        assert!(md.contains(&format!("{w:.2}")), "{w}");
+    }
+    let cfe = report
+        .target
+        .iter()
+        .find(|t| t.controller == Controller::Ifadrc && t.method_name.starts_with("CFE"))
+        .unwrap();
+    assert_eq!(
+        (cfe.verdict.to_string(), cfe.unstable_count),
+        ("unstable".into(), Some(1))
+    );
+    assert!(md.contains("The CFE-5 finding of Section 5 (claim C18), restated with the verdict"));
     // The verification tables pass their own tolerances.
     assert!(report.plant_checks.iter().all(|c| c.passes));
     assert!(report.behaviour.iter().all(|b| b.agrees));
