@@ -50,6 +50,44 @@ fn files(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Every file in `dir` and `dir/chunks` that a reader or a rerun could meet, with the
+/// temporaries among them named (for a loud failure message).
+fn listing(dir: &Path) -> String {
+    let mut out = String::new();
+    for sub in [dir.to_path_buf(), dir.join("chunks")] {
+        if let Ok(names) = std::fs::read_dir(&sub) {
+            let mut names: Vec<String> = names
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            for n in names {
+                let tag = if foadrc::io::is_temporary(&n) {
+                    "   <- a killed run's temporary"
+                } else {
+                    ""
+                };
+                out.push_str(&format!("  {}/{n}{tag}\n", sub.display()));
+            }
+        }
+    }
+    out
+}
+
+fn finished_parts(dir: &Path) -> usize {
+    std::fs::read_dir(dir.join("chunks"))
+        .map(|d| {
+            d.flatten()
+                .filter(|e| e.file_name().to_string_lossy().starts_with("part-"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+/// Killed with SIGKILL at points of the run's own progress (not after a fixed sleep, so the
+/// test does the same on an idle and on a loaded machine): each round waits until the run has
+/// finished at least one more part than before, then kills it wherever it is, usually inside
+/// the next part's write. The last `--resume` must give the reference dataset byte for byte and
+/// leave no temporary.
 #[test]
 fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
     let reference = tmp("reference");
@@ -58,16 +96,24 @@ fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
         .output()
         .unwrap();
     assert!(status.status.success());
+    let parts = files(&reference.join("chunks"));
+    assert_eq!(parts.len(), 36);
     let dir = tmp("killed");
     let mut rng = Lcg(14);
     let mut kills = 0;
     for _ in 0..6 {
+        let before = finished_parts(&dir);
         let mut child = Command::new(env!("CARGO_BIN_EXE_foadrc"))
             .args(sweep_args(&dir))
             .arg("--resume")
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(20 + (rng.next() * 150.0) as u64));
+        // One to three more finished parts, then a short random wait inside the next one.
+        let target = before + 1 + (rng.next() * 3.0) as usize;
+        while child.try_wait().unwrap().is_none() && finished_parts(&dir) < target {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        std::thread::sleep(Duration::from_micros((rng.next() * 3000.0) as u64));
         // SIGKILL: no handler runs, a part being written stays a hidden temporary file.
         if child.try_wait().unwrap().is_none() {
             child.kill().unwrap();
@@ -75,9 +121,13 @@ fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
         }
         child.wait().unwrap();
     }
-    assert!(
-        kills >= 3,
-        "the sweep finished too fast to be killed ({kills} kills)"
+    // At most 6 x 3 of the 36 parts are waited for, so every round kills a running sweep
+    // (whatever the machine's speed); a round that found it finished would be a test defect.
+    assert_eq!(
+        kills,
+        6,
+        "a round found the sweep finished:\n{}",
+        listing(&dir)
     );
     let done = Command::new(env!("CARGO_BIN_EXE_foadrc"))
         .args(sweep_args(&dir))
@@ -90,12 +140,11 @@ fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
         String::from_utf8_lossy(&done.stderr)
     );
     // Every part byte for byte, the spec, and nothing else in the dataset directory.
-    let parts = files(&reference.join("chunks"));
-    assert_eq!(parts.len(), 36);
     assert_eq!(
         files(&dir.join("chunks")),
         parts,
-        "stray files after resume"
+        "stray files after resume:\n{}",
+        listing(&dir)
     );
     for p in &parts {
         assert_eq!(
@@ -110,6 +159,140 @@ fn killed_at_random_points_and_resumed_the_dataset_is_identical() {
     );
     let _ = std::fs::remove_dir_all(&reference);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn foadrc(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "foadrc {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Plant what killed runs leave (a part, a table, a map and a spec temporary, of other PIDs)
+/// and check that `--resume`, `--force` and `merge` remove them or never take them for output.
+#[test]
+fn stale_temporaries_are_removed_by_resume_force_and_merge() {
+    let dir = tmp("stale");
+    let d = dir.to_str().unwrap();
+    let small = [
+        "sweep",
+        "--controller",
+        "iadrc",
+        "--axis",
+        "K=log:1:1000:6",
+        "--axis",
+        "omega_o=log:10:5000:5",
+        "--chunk-size",
+        "4",
+        "--quiet",
+        "--out",
+        d,
+    ];
+    foadrc(&small);
+    let reference: Vec<(String, Vec<u8>)> = files(&dir.join("chunks"))
+        .into_iter()
+        .map(|p| {
+            let bytes = std::fs::read(dir.join("chunks").join(&p)).unwrap();
+            (p, bytes)
+        })
+        .collect();
+    assert_eq!(reference.len(), 8);
+    let plant = |dir: &Path| {
+        for (sub, name) in [
+            ("chunks", ".part-000002.parquet.tmp999"),
+            ("chunks", ".part-000005.parquet.tmp26645"),
+            ("", ".map_stable.png.tmp31337.png"),
+            ("", ".sweep.csv.tmp12"),
+            ("", ".spec.json.tmp7"),
+        ] {
+            std::fs::write(dir.join(sub).join(name), "PAR1 half").unwrap();
+        }
+    };
+    let temporaries = |dir: &Path| -> Vec<String> {
+        [dir.to_path_buf(), dir.join("chunks")]
+            .iter()
+            .flat_map(|d| foadrc::io::temporaries(d))
+            .map(|p| p.display().to_string())
+            .collect()
+    };
+    // --resume: the missing part is rewritten, every temporary goes.
+    plant(&dir);
+    std::fs::remove_file(dir.join("chunks/part-000002.parquet")).unwrap();
+    let mut resume = small.to_vec();
+    resume.push("--resume");
+    foadrc(&resume);
+    assert!(
+        temporaries(&dir).is_empty(),
+        "after --resume:\n{}",
+        listing(&dir)
+    );
+    for (p, bytes) in &reference {
+        assert_eq!(
+            &std::fs::read(dir.join("chunks").join(p)).unwrap(),
+            bytes,
+            "{p}"
+        );
+    }
+    // Without a flag the directory (temporaries alone count too) is refused.
+    let other = tmp("stale-only");
+    std::fs::create_dir_all(other.join("chunks")).unwrap();
+    std::fs::write(other.join("chunks/.part-000000.parquet.tmp5"), "x").unwrap();
+    let mut into_other = small.to_vec();
+    let o = other.to_str().unwrap();
+    *into_other.last_mut().unwrap() = o;
+    let refused = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(&into_other)
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("--force"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
+    // --force: everything of the earlier run goes, temporaries included.
+    plant(&dir);
+    let mut force = small.to_vec();
+    force.push("--force");
+    foadrc(&force);
+    assert!(
+        temporaries(&dir).is_empty(),
+        "after --force:\n{}",
+        listing(&dir)
+    );
+    assert_eq!(files(&dir.join("chunks")).len(), 8);
+    // merge: a shard's temporaries are not copied, and those of a killed merge in --out go.
+    plant(&dir);
+    let merged = tmp("stale-merged");
+    std::fs::create_dir_all(merged.join("chunks")).unwrap();
+    plant(&merged);
+    foadrc(&["merge", d, "--out", merged.to_str().unwrap()]);
+    assert!(
+        temporaries(&merged).is_empty(),
+        "after merge:\n{}",
+        listing(&merged)
+    );
+    for (p, bytes) in &reference {
+        assert_eq!(
+            &std::fs::read(merged.join("chunks").join(p)).unwrap(),
+            bytes,
+            "{p}"
+        );
+    }
+    // The table as read ignores the temporaries that stand in the shard.
+    assert_eq!(temporaries(&dir).len(), 5);
+    let table = foadrc::sweep::read_table(&dir).unwrap();
+    assert_eq!(table.rows(), 30);
+    assert_eq!(table, foadrc::sweep::read_table(&merged).unwrap());
+    for d in [&dir, &other, &merged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 /// The dataset read by pyarrow (or polars, DuckDB) equals the CSV table cell for cell, typed.

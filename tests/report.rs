@@ -395,6 +395,16 @@ fn numbers_in_the_report_are_the_librarys() {
 fn a_second_run_gives_the_same_bytes() {
     let (dir, _) = report();
     let again = out_dir("b");
+    // What a killed earlier report left in the same directory (a figure, report.json): the
+    // rerun must remove it, so the file lists below compare equal.
+    std::fs::create_dir_all(again.join("figures")).unwrap();
+    for name in [
+        ".report.json.tmp4242",
+        "figures/.fig4.png.tmp77.png",
+        "figures/.fig4.csv.tmp77",
+    ] {
+        std::fs::write(again.join(name), "half").unwrap();
+    }
     build(&options(again.clone())).unwrap();
     let mut files = Vec::new();
     fn walk(root: &Path, rel: &Path, out: &mut Vec<PathBuf>) {

@@ -5,6 +5,7 @@
 //! - [`discrete`]: the discrete controller's coefficients, memory and precision, the target's arithmetic.
 //! - [`delay`]: loops with an input delay: argument-principle verdict and critical delay.
 //! - [`margins`]: gain, phase and delay margins, Ms, Mt, bandwidth, noise gain.
+//! - [`robust`]: stability and `Ms` proven over a box of plant parameters (zero exclusion).
 //! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
 //! - [`sampled`]: the sampled loop's certified verdict (discrete Nyquist) and margins.
 //! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
@@ -13,6 +14,7 @@ pub mod delay;
 pub mod discrete;
 pub mod frequency;
 pub mod margins;
+pub mod robust;
 pub mod sampled;
 pub mod simulate;
 pub mod stability;

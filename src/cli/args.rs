@@ -95,16 +95,27 @@ pub struct PointArgs {
     /// Input delay of the plant in seconds, e^(-s tau) [default: 0].
     #[arg(long, allow_negative_numbers = true)]
     pub delay: Option<f64>,
+    /// A named parameter of --plant, NAME=VALUE (repeat: --set k=2.5 --set alpha=1.2); an
+    /// exponent's value is read exactly (1.2 = 6/5).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
 }
 
 impl PointArgs {
     /// The plant in force (the paper's unless `--plant` / `--delay` are given).
     pub fn plant(&self) -> Result<Plant> {
+        let values = self.plant_values()?;
         let plant = match &self.plant {
-            Some(text) => Plant::parse(text)?,
-            None => Plant::paper(),
+            Some(text) => Plant::parse_with(text, &values)?,
+            None if values.is_empty() => Plant::paper(),
+            None => Plant::parse_with(foadrc::model::DEFAULT_PLANT, &values)?,
         };
         plant.with_delay(self.delay.unwrap_or(0.0))
+    }
+
+    /// The values of `--set`.
+    pub fn plant_values(&self) -> Result<foadrc::model::plant::PlantValues> {
+        foadrc::model::plant::parse_values(&self.set)
     }
 
     /// The characteristic polynomial of `controller` at `order` on the plant in force.
@@ -169,6 +180,10 @@ impl PointArgs {
         }
         if self.plant.is_some() {
             base.plant = self.plant.clone();
+        }
+        let values = self.plant_values()?;
+        if !values.is_empty() {
+            base.plant_params = values;
         }
         if let Some(d) = self.delay {
             base.delay = d;
@@ -238,6 +253,8 @@ impl PictureArgs {
             if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
                 std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
             }
+            // A killed earlier run's temporary of this very file goes (nothing else beside it).
+            crate::io::remove_temporaries_of(path)?;
         }
         if let Some(p) = &self.png {
             figure.write_png(p)?;

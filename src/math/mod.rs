@@ -2,7 +2,7 @@
 //!
 //! Exact orders ([`order`]), exact multivariate polynomials ([`symbolic`]), sparse polynomials in
 //! `w` ([`wpoly`]), certified roots ([`roots`]), the principal branch ([`branch`]), grids and
-//! bisection ([`grid`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
+//! bisection ([`grid`]), interval arithmetic with outward rounding ([`interval`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
 //! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
 //! ([`laplace`]).
 //!
@@ -13,6 +13,7 @@ pub mod branch;
 pub mod convolution;
 pub mod fractional;
 pub mod grid;
+pub mod interval;
 pub mod laplace;
 pub mod order;
 pub mod roots;

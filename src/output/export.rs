@@ -347,6 +347,8 @@ impl Coefficients {
     /// Write `controller.h`, `controller.c`, `controller.rs` and `coefficients.json` into `dir`.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        // A killed export's temporaries go before this one writes.
+        crate::io::remove_temporaries(dir)?;
         let json = serde_json::to_string_pretty(self)
             .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?;
         let files = [

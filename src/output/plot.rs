@@ -135,6 +135,7 @@ pub trait Drawable {
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
 
     /// Write a PNG, anti-aliased by 2 x 2 supersampling (plotters draws lines without).
+    /// Atomic ([`crate::io::write_atomic_with`]): a killed run leaves no half image.
     fn write_png(&self, path: &Path) -> Result<()> {
         use super::supersample::{buffer, downsample, Supersampled};
         register_fonts();
@@ -146,18 +147,22 @@ pub trait Drawable {
             root.present().map_err(|e| Error::io(path, e))?;
         }
         let small = downsample(&big, size);
-        let mut out = BitMapBackend::new(path, size);
-        out.blit_bitmap((0, 0), size, &small)
-            .map_err(|e| Error::io(path, e))?;
-        out.present().map_err(|e| Error::io(path, e))
+        crate::io::write_atomic_with(path, |tmp| {
+            let mut out = BitMapBackend::new(tmp, size);
+            out.blit_bitmap((0, 0), size, &small)
+                .map_err(|e| Error::io(path, e))?;
+            out.present().map_err(|e| Error::io(path, e))
+        })
     }
 
-    /// Write an SVG.
+    /// Write an SVG (atomic, as [`Drawable::write_png`]).
     fn write_svg(&self, path: &Path) -> Result<()> {
         register_fonts();
-        let root = SVGBackend::new(path, self.size()).into_drawing_area();
-        self.draw(&root).map_err(|e| Error::io(path, e))?;
-        root.present().map_err(|e| Error::io(path, e))
+        crate::io::write_atomic_with(path, |tmp| {
+            let root = SVGBackend::new(tmp, self.size()).into_drawing_area();
+            self.draw(&root).map_err(|e| Error::io(path, e))?;
+            root.present().map_err(|e| Error::io(path, e))
+        })
     }
 }
 
@@ -594,11 +599,11 @@ pub fn csv_string(header: &[&str], columns: &[&[f64]]) -> Option<String> {
     Some(out)
 }
 
-/// Write [`csv_string`] to `path`.
+/// Write [`csv_string`] to `path` (atomic: [`crate::io::write_atomic`]).
 pub fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> Result<()> {
     let text = csv_string(header, columns)
         .ok_or_else(|| Error::io(path, "CSV columns of unequal length"))?;
-    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+    crate::io::write_atomic(path, &text)
 }
 
 /// A colour map of a scalar on a 2-D grid, with boundary lines between cells of different class.

@@ -215,6 +215,10 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     };
     let fig_dir = opts.out.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|e| Error::io(&fig_dir, e))?;
+    // What a killed report left: its temporaries go (the figures it finished are rewritten;
+    // `sweeps/<spec>/` is removed whole before each map runs).
+    crate::io::remove_temporaries(&opts.out)?;
+    crate::io::remove_temporaries(&fig_dir)?;
     let mut figures = Vec::new();
     let in_figures = |files| prefixed(files, "figures");
 

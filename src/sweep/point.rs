@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::model::{validate_omega_o, Params, Plant, PAPER};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// A sweepable parameter. Names are the same everywhere: `mu a0 b0 b K omega_o`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -89,6 +90,9 @@ pub struct Base {
     /// The plant's input delay in seconds.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub delay: f64,
+    /// Values of the plant's named parameters (`--set`, a spec's `[plant.params]`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub plant_params: BTreeMap<String, f64>,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -107,6 +111,7 @@ impl Default for Base {
             q_max: DEFAULT_Q_MAX,
             plant: None,
             delay: 0.0,
+            plant_params: BTreeMap::new(),
         }
     }
 }
@@ -135,8 +140,9 @@ impl Base {
     /// The plant of this point, parsed and with its delay (validated).
     pub fn plant(&self) -> Result<Plant> {
         let plant = match &self.plant {
-            Some(text) => Plant::parse(text)?,
-            None => Plant::paper(),
+            Some(text) => Plant::parse_with(text, &self.plant_params)?,
+            None if self.plant_params.is_empty() => Plant::paper(),
+            None => Plant::parse_with(crate::model::DEFAULT_PLANT, &self.plant_params)?,
         };
         plant.with_delay(self.delay)
     }

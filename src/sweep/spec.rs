@@ -234,6 +234,8 @@ struct BaseFile {
     q_max: Option<u32>,
     plant: Option<String>,
     delay: Option<f64>,
+    /// `[base.plant_params]`: values of the plant's named parameters.
+    plant_params: Option<std::collections::BTreeMap<String, f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -307,6 +309,7 @@ impl SweepSpec {
             }
             base.plant = b.plant;
             base.delay = b.delay.unwrap_or(0.0);
+            base.plant_params = b.plant_params.unwrap_or_default();
         }
         base.validate().map_err(|e| {
             spec_error(

@@ -7,7 +7,7 @@ use super::engine::RunSummary;
 use super::spec::SweepSpec;
 use super::table::SweepTable;
 use crate::error::{Error, Result};
-use crate::io::write_atomic;
+use crate::io::{is_temporary, remove_temporaries, write_atomic};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -53,7 +53,9 @@ pub(super) fn spec_json(spec: &SweepSpec) -> String {
     serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
-/// The files of a sweep run in `dir`: `spec.json`, the parts, the tables, the maps.
+/// The files of a sweep run in `dir`: `spec.json`, the parts, the tables, the maps, and the
+/// hidden temporaries of writes a killed run left in `dir` and `dir/chunks` (of any process:
+/// [`crate::io::is_temporary`]).
 fn run_files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for name in ["spec.json", "sweep.csv", "sweep.json", "sweep.parquet"] {
@@ -66,8 +68,8 @@ fn run_files(dir: &Path) -> Vec<PathBuf> {
         if let Ok(entries) = std::fs::read_dir(&sub) {
             for e in entries.flatten() {
                 let name = e.file_name().to_string_lossy().into_owned();
-                let ours = (sub != dir
-                    && (name.starts_with("part-") || name.starts_with("chunk-")))
+                let ours = is_temporary(&name)
+                    || (sub != dir && (name.starts_with("part-") || name.starts_with("chunk-")))
                     || (name.starts_with("map_")
                         && (name.ends_with(".png") || name.ends_with(".svg")));
                 if ours {
@@ -99,10 +101,11 @@ pub(super) fn prepare_dir(dir: &Path, spec: &SweepSpec, resume: bool, force: boo
                 ));
             }
         }
-        // A killed run's half-written temporary files go; its finished parts stay.
+        // A killed run's half-written temporary files go (parts, tables, maps, of any PID);
+        // its finished parts stay.
         for p in earlier.iter().filter(|p| {
             p.file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with(".part-"))
+                .is_some_and(|n| is_temporary(&n.to_string_lossy()))
         }) {
             std::fs::remove_file(p).map_err(|e| Error::io(p, e))?;
         }
@@ -201,6 +204,10 @@ pub fn read_spec(dir: &Path) -> Result<SweepSpec> {
 }
 
 /// The complete table of the sweep in `dir` (its dataset, or a compacted `sweep.parquet`).
+///
+/// Only the files the spec names are read (`chunks/part-NNNNNN.parquet` for each chunk index,
+/// or `sweep.parquet`): a killed run's temporaries (`.part-*.tmpPID`) and any other file in the
+/// directory are never part of the table.
 pub fn read_table(dir: &Path) -> Result<SweepTable> {
     let compact = dir.join("sweep.parquet");
     if compact.exists() {
@@ -235,6 +242,10 @@ pub fn compact(dir: &Path) -> Result<PathBuf> {
 /// Join shard directories into the dataset an unsharded run gives: every part checked (row
 /// count and first index from its footer) and copied, byte for byte, into `out/chunks/`; with
 /// `compact`, one `out/sweep.parquet` instead. `formats` adds the CSV / JSON tables.
+///
+/// A shard's parts are found by name (`chunks/part-NNNNNN.parquet`), so a temporary a killed
+/// shard left is never copied; the temporaries an earlier, killed merge left in `out` are
+/// removed.
 pub fn merge(
     dirs: &[PathBuf],
     out: &Path,
@@ -270,6 +281,8 @@ pub fn merge(
         })
         .collect::<Result<_>>()?;
     std::fs::create_dir_all(out.join("chunks")).map_err(|e| Error::io(out, e))?;
+    remove_temporaries(out)?;
+    remove_temporaries(&out.join("chunks"))?;
     write_atomic(&out.join("spec.json"), &spec_text)?;
     let mut table = SweepTable::parse(&(spec.header() + "\n"))?;
     for (c, holder) in holders.iter().enumerate() {

@@ -2,9 +2,11 @@
 //! optional input delay `e^{-s tau}`, written by the user as an expression.
 //!
 //! `N` and `D` are sums of terms `coefficient * s^exponent`. A coefficient is a number, one of the
-//! plant parameters `a0`, `b0`, or a product of both (`2*a0`); an exponent is a non-negative
-//! rational read *exactly* from a decimal (`1.31` is 131/100) or a fraction (`3/2`), or the name
-//! `mu`, the order the observer assumes. The default plant `b0/(s^mu + a0)` is the paper's.
+//! plant parameters `a0`, `b0`, named parameters (`k`, `T`: any identifier not taken, given a
+//! value with `--set k=2.5`; see [`template`]), or a product of them (`2*a0`, `k*T`); an
+//! exponent is a non-negative rational read *exactly* from a decimal (`1.31` is 131/100) or a
+//! fraction (`3/2`), the name `mu`, the order the observer assumes, or a named parameter
+//! (`s^alpha`). The default plant `b0/(s^mu + a0)` is the paper's.
 //!
 //! Grammar (spaces are ignored, `*` may be omitted between factors):
 //!
@@ -13,13 +15,21 @@
 //! side     := '(' sum ')' | term
 //! sum      := [sign] term { sign term }
 //! term     := factor { ['*'] factor }
-//! factor   := number | 'a0' | 'b0' | 's' [ '^' exponent ]
-//! exponent := digits ['.' digits] [ '/' digits ] | '(' exponent ')' | 'mu'
+//! factor   := number | 'a0' | 'b0' | name | 's' [ '^' exponent ]
+//! exponent := digits ['.' digits] [ '/' digits ] | '(' exponent ')' | 'mu' | name
 //! ```
 //!
 //! The parser is total: any input gives a plant or an [`Error::Parse`] naming the column and what
 //! was expected; input length, term count and exponent size are bounded, so no input can make it
 //! loop or allocate without bound.
+
+mod parse;
+pub mod template;
+
+pub use template::{
+    check_name, exponent_value, parse_values, PlantTemplate, PlantValues, TemplatePower,
+    TemplateTerm,
+};
 
 use super::blocks::{Equation, Signal};
 use crate::error::{Error, Result};
@@ -44,7 +54,7 @@ pub const MAX_PLANT_TERMS: usize = 40;
 /// Largest exponent accepted (`s^20`).
 pub const MAX_EXPONENT: u32 = 20;
 /// Most digits of an exponent (numerator or denominator, decimals included).
-const MAX_EXPONENT_DIGITS: usize = 9;
+pub(crate) const MAX_EXPONENT_DIGITS: usize = 9;
 
 /// A plant parameter that may appear as a coefficient.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
@@ -166,16 +176,23 @@ impl Plant {
             .clone()
     }
 
-    /// Parse a plant expression (no delay; see [`Plant::with_delay`]).
+    /// Parse a plant expression (no delay; see [`Plant::with_delay`]); a named parameter is an
+    /// error naming it (give values with [`Plant::parse_with`]).
     pub fn parse(text: &str) -> Result<Plant> {
-        let (numerator, denominator) = Parser::new(text)?.plant()?;
-        let plant = Plant {
-            text: text.trim().to_string(),
-            numerator,
-            denominator,
-            delay: 0.0,
-        };
-        Ok(plant)
+        Plant::parse_with(text, &PlantValues::new())
+    }
+
+    /// Parse a plant expression with values for its named parameters (`--set`): every name
+    /// needs a value and every value a name of the plant.
+    ///
+    /// ```
+    /// use foadrc::model::{plant::PlantValues, Plant};
+    /// let values = PlantValues::from([("k".to_string(), 2.5), ("alpha".to_string(), 1.2)]);
+    /// let g = Plant::parse_with("k/(s^alpha + 1)", &values).unwrap();
+    /// assert_eq!(g.common_denominator(), 5); // 1.2 = 6/5
+    /// ```
+    pub fn parse_with(text: &str, values: &PlantValues) -> Result<Plant> {
+        PlantTemplate::parse(text)?.instantiate(values)
     }
 
     /// From coefficient / exponent lists, `N = sum c_k s^(e_k)`. Each exponent is read as the
@@ -426,383 +443,6 @@ pub(crate) fn lcm(a: u64, b: u64) -> u64 {
         return 0;
     }
     (a / gcd(a, b)).saturating_mul(b)
-}
-
-struct Parser<'a> {
-    text: &'a str,
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-const EXPECTED_PLANT: &str =
-    "N/D with N, D sums of coefficient*s^exponent, e.g. \"1/(s^1.5 + 3*s^0.5 + 4)\"";
-
-impl<'a> Parser<'a> {
-    fn new(text: &'a str) -> Result<Parser<'a>> {
-        let parser = Parser {
-            text,
-            bytes: text.as_bytes(),
-            pos: 0,
-        };
-        if text.chars().count() > MAX_PLANT_LEN {
-            return Err(parser.error_at(
-                MAX_PLANT_LEN,
-                &format!("longer than {MAX_PLANT_LEN} characters"),
-            ));
-        }
-        if let Some((i, c)) = text.char_indices().find(|(_, c)| !c.is_ascii()) {
-            let column = text[..i].chars().count();
-            return Err(parser.error_at(column, &format!("unexpected character {c:?}")));
-        }
-        Ok(parser)
-    }
-
-    fn error_at(&self, byte: usize, reason: &str) -> Error {
-        Error::Parse {
-            name: "plant",
-            input: self.text.to_string(),
-            reason: format!("column {}: {reason}; expected {EXPECTED_PLANT}", byte + 1),
-        }
-    }
-
-    fn error(&self, reason: &str) -> Error {
-        self.error_at(self.pos, reason)
-    }
-
-    fn skip_spaces(&mut self) {
-        while self.pos < self.bytes.len() && self.bytes[self.pos].is_ascii_whitespace() {
-            self.pos += 1;
-        }
-    }
-
-    fn peek(&mut self) -> Option<u8> {
-        self.skip_spaces();
-        self.bytes.get(self.pos).copied()
-    }
-
-    fn eat(&mut self, c: u8) -> bool {
-        if self.peek() == Some(c) {
-            self.pos += 1;
-            true
-        } else {
-            false
-        }
-    }
-
-    fn found(&mut self) -> String {
-        match self.peek() {
-            None => "end of input".into(),
-            Some(c) => format!("{:?}", c as char),
-        }
-    }
-
-    fn plant(&mut self) -> Result<(Vec<PlantTerm>, Vec<PlantTerm>)> {
-        if self.peek().is_none() {
-            return Err(self.error("empty plant"));
-        }
-        let numerator = self.side()?;
-        let denominator = if self.eat(b'/') {
-            self.side()?
-        } else {
-            vec![PlantTerm {
-                coefficient: 1.0,
-                parameter: None,
-                power: Power::Rational { num: 0, den: 1 },
-            }]
-        };
-        if self.peek().is_some() {
-            let what = format!("unexpected {} after the plant", self.found());
-            return Err(self.error(&what));
-        }
-        if numerator.is_empty() {
-            return Err(self.error_at(0, "the numerator is zero"));
-        }
-        if denominator.is_empty() {
-            return Err(self.error_at(0, "the denominator is zero"));
-        }
-        Ok((numerator, denominator))
-    }
-
-    fn side(&mut self) -> Result<Vec<PlantTerm>> {
-        if self.eat(b'(') {
-            let terms = self.sum()?;
-            if !self.eat(b')') {
-                let what = format!("expected ')' or a sign, found {}", self.found());
-                return Err(self.error(&what));
-            }
-            Ok(terms)
-        } else {
-            let mut terms = Vec::new();
-            let start = self.pos;
-            let t = self.term(1.0)?;
-            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
-            Ok(terms)
-        }
-    }
-
-    fn sum(&mut self) -> Result<Vec<PlantTerm>> {
-        let mut terms: Vec<PlantTerm> = Vec::new();
-        let mut sign = if self.eat(b'-') {
-            -1.0
-        } else {
-            self.eat(b'+');
-            1.0
-        };
-        loop {
-            let start = self.pos;
-            let t = self.term(sign)?;
-            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
-            sign = if self.eat(b'+') {
-                1.0
-            } else if self.eat(b'-') {
-                -1.0
-            } else {
-                break;
-            };
-        }
-        Ok(terms)
-    }
-
-    /// `factor { ['*'] factor }`: at most one `s` factor and one parameter.
-    fn term(&mut self, sign: f64) -> Result<PlantTerm> {
-        let mut coefficient = sign;
-        let mut parameter = None;
-        let mut power = None;
-        let mut factors = 0;
-        loop {
-            let starred = factors > 0 && self.eat(b'*');
-            let start = {
-                self.skip_spaces();
-                self.pos
-            };
-            match self.peek() {
-                Some(c) if c.is_ascii_digit() || c == b'.' => {
-                    coefficient *= self.number()?;
-                    if !coefficient.is_finite() {
-                        return Err(self.error_at(start, "the coefficient overflows a double"));
-                    }
-                }
-                Some(b's') if !self.name_follows("s") => {
-                    self.pos += 1;
-                    if power.is_some() {
-                        return Err(self.error_at(start, "s appears twice in one term"));
-                    }
-                    power = Some(if self.eat(b'^') {
-                        self.exponent()?
-                    } else {
-                        Power::Rational { num: 1, den: 1 }
-                    });
-                }
-                Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
-                    let name = self.name();
-                    let p = match name {
-                        "a0" => PlantParameter::A0,
-                        "b0" => PlantParameter::B0,
-                        "mu" => {
-                            return Err(self.error_at(start, "mu may only be an exponent (s^mu)"))
-                        }
-                        "b" | "K" | "k" | "beta1" | "beta2" | "omega_o" => {
-                            let what = format!(
-                                "{name} is a controller parameter; a plant coefficient may use a0 and b0"
-                            );
-                            return Err(self.error_at(start, &what));
-                        }
-                        _ => {
-                            let what = format!(
-                                "unknown name {name:?}; a plant uses s, numbers, a0, b0 and the exponent mu"
-                            );
-                            return Err(self.error_at(start, &what));
-                        }
-                    };
-                    if parameter.is_some() {
-                        return Err(
-                            self.error_at(start, "at most one parameter (a0 or b0) per term")
-                        );
-                    }
-                    parameter = Some(p);
-                }
-                _ => {
-                    if factors == 0 || starred {
-                        let what =
-                            format!("expected a number, a0, b0 or s, found {}", self.found());
-                        return Err(self.error(&what));
-                    }
-                    break;
-                }
-            }
-            factors += 1;
-        }
-        Ok(PlantTerm {
-            coefficient,
-            parameter,
-            power: power.unwrap_or(Power::Rational { num: 0, den: 1 }),
-        })
-    }
-
-    /// Is the identifier at the cursor longer than `name` (so `s` is not the Laplace variable)?
-    fn name_follows(&self, name: &str) -> bool {
-        self.bytes
-            .get(self.pos + name.len())
-            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
-    }
-
-    fn name(&mut self) -> &'a str {
-        let start = self.pos;
-        while self
-            .bytes
-            .get(self.pos)
-            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
-        {
-            self.pos += 1;
-        }
-        &self.text[start..self.pos]
-    }
-
-    /// A decimal number with optional exponent (`1.5e-3`), as a double.
-    fn number(&mut self) -> Result<f64> {
-        let start = self.pos;
-        let digits = |p: &mut Self| {
-            let s = p.pos;
-            while p.bytes.get(p.pos).is_some_and(u8::is_ascii_digit) {
-                p.pos += 1;
-            }
-            p.pos - s
-        };
-        let mut n = digits(self);
-        if self.bytes.get(self.pos) == Some(&b'.') {
-            self.pos += 1;
-            n += digits(self);
-        }
-        if n == 0 {
-            return Err(self.error_at(start, "a number needs a digit"));
-        }
-        if matches!(self.bytes.get(self.pos), Some(b'e' | b'E')) {
-            let mark = self.pos;
-            self.pos += 1;
-            if matches!(self.bytes.get(self.pos), Some(b'+' | b'-')) {
-                self.pos += 1;
-            }
-            if digits(self) == 0 {
-                self.pos = mark;
-                return Err(self.error_at(mark, "an exponent of ten needs digits (1e-3)"));
-            }
-        }
-        self.text[start..self.pos]
-            .parse::<f64>()
-            .map_err(|_| self.error_at(start, "not a number"))
-    }
-
-    /// `digits ['.' digits] ['/' digits] | '(' exponent ')' | mu`, exact.
-    fn exponent(&mut self) -> Result<Power> {
-        let start = {
-            self.skip_spaces();
-            self.pos
-        };
-        if self.eat(b'(') {
-            let p = self.exponent()?;
-            if !self.eat(b')') {
-                let what = format!("expected ')' after the exponent, found {}", self.found());
-                return Err(self.error(&what));
-            }
-            return Ok(p);
-        }
-        if self
-            .bytes
-            .get(self.pos)
-            .is_some_and(u8::is_ascii_alphabetic)
-        {
-            let name = self.name();
-            if name == "mu" {
-                return Ok(Power::Mu);
-            }
-            let what = format!("an exponent is a number >= 0, p/q or mu, not {name:?}");
-            return Err(self.error_at(start, &what));
-        }
-        if self.bytes.get(self.pos) == Some(&b'-') {
-            return Err(self.error_at(start, "exponents must be >= 0"));
-        }
-        let (mut num, mut den) = self.exact_decimal(start)?;
-        // `p/q` when the slash is followed by a digit (`s^3/2`); `s^1/(...)` is a division.
-        let slash = self.pos;
-        self.skip_spaces();
-        if self.bytes.get(self.pos) == Some(&b'/')
-            && self.bytes.get(self.pos + 1).is_some_and(u8::is_ascii_digit)
-        {
-            self.pos += 1;
-            let (dn, dd) = self.exact_decimal(self.pos)?;
-            if dn == 0 {
-                return Err(self.error_at(slash, "division by zero in the exponent"));
-            }
-            num *= dd;
-            den *= dn;
-        } else {
-            self.pos = slash;
-        }
-        let g = gcd(num, den);
-        let (num, den) = (num / g, den / g);
-        if num > MAX_EXPONENT as u64 * den {
-            let what = format!("exponent above the largest accepted, {MAX_EXPONENT}");
-            return Err(self.error_at(start, &what));
-        }
-        let den =
-            u32::try_from(den).map_err(|_| self.error_at(start, "exponent too finely resolved"))?;
-        Ok(Power::Rational {
-            num: num as u32,
-            den,
-        })
-    }
-
-    /// Digits with an optional decimal point as an exact `(num, den)`.
-    fn exact_decimal(&mut self, start: usize) -> Result<(u64, u64)> {
-        let (mut num, mut den, mut digits) = (0u64, 1u64, 0usize);
-        let mut seen_point = false;
-        while let Some(&c) = self.bytes.get(self.pos) {
-            if c.is_ascii_digit() {
-                digits += 1;
-                if digits > MAX_EXPONENT_DIGITS {
-                    let what = format!("an exponent has at most {MAX_EXPONENT_DIGITS} digits");
-                    return Err(self.error_at(start, &what));
-                }
-                num = num * 10 + (c - b'0') as u64;
-                if seen_point {
-                    den *= 10;
-                }
-            } else if c == b'.' && !seen_point {
-                seen_point = true;
-            } else {
-                break;
-            }
-            self.pos += 1;
-        }
-        if digits == 0 {
-            let what = format!("expected an exponent, found {}", self.found());
-            return Err(self.error_at(start, &what));
-        }
-        Ok((num, den))
-    }
-}
-
-/// Add a term, merging it into an equal power and parameter (`s + 2*s` is `3*s`); drops terms
-/// that cancel; bounded by [`MAX_PLANT_TERMS`].
-fn push_term(terms: &mut Vec<PlantTerm>, t: PlantTerm, too_many: impl Fn() -> Error) -> Result<()> {
-    if let Some(old) = terms
-        .iter_mut()
-        .find(|o| o.power == t.power && o.parameter == t.parameter)
-    {
-        old.coefficient += t.coefficient;
-        if old.coefficient == 0.0 {
-            terms.retain(|o| o.coefficient != 0.0);
-        }
-        return Ok(());
-    }
-    if t.coefficient == 0.0 {
-        return Ok(());
-    }
-    if terms.len() >= MAX_PLANT_TERMS {
-        return Err(too_many());
-    }
-    terms.push(t);
-    Ok(())
 }
 
 #[cfg(test)]

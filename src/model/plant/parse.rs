@@ -1,0 +1,461 @@
+//! The plant expression's parser: text to the terms of a [`PlantTemplate`], named parameters
+//! kept as symbols (the grammar is in the [module doc](super)).
+
+use super::template::{PlantTemplate, TemplatePower, TemplateTerm, RESERVED};
+use super::{
+    gcd, PlantParameter, Power, MAX_EXPONENT, MAX_EXPONENT_DIGITS, MAX_PLANT_LEN, MAX_PLANT_TERMS,
+};
+use crate::error::{Error, Result};
+
+pub(super) struct Parser<'a> {
+    text: &'a str,
+    bytes: &'a [u8],
+    pos: usize,
+    /// Named parameters in order of first appearance, with that byte position.
+    names: Vec<(String, usize)>,
+}
+
+const EXPECTED_PLANT: &str =
+    "N/D with N, D sums of coefficient*s^exponent, e.g. \"1/(s^1.5 + 3*s^0.5 + 4)\"";
+
+impl<'a> Parser<'a> {
+    /// The whole expression as a template.
+    pub(super) fn template(text: &'a str) -> Result<PlantTemplate> {
+        let mut parser = Parser::new(text)?;
+        let (numerator, denominator) = parser.plant()?;
+        Ok(PlantTemplate {
+            text: text.trim().to_string(),
+            numerator,
+            denominator,
+            names: parser.names,
+        })
+    }
+
+    /// The exact exponent a parameter's value stands for (`1.2` is 6/5: the shortest decimal
+    /// that rounds to the double), or why it cannot be one.
+    pub(super) fn exponent_value(value: f64) -> std::result::Result<Power, String> {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err("an exponent must be a finite number >= 0".into());
+        }
+        let text = format!("{}", value + 0.0);
+        let mut p = Parser::new(&text).map_err(|e| e.to_string())?;
+        let power = p.exponent().map_err(|e| match e {
+            Error::Parse { reason, .. } => reason
+                .split_once(": ")
+                .map(|(_, r)| r.split("; expected").next().unwrap_or(r).to_string())
+                .unwrap_or(reason),
+            other => other.to_string(),
+        })?;
+        match (power, p.peek()) {
+            (TemplatePower::Fixed(power), None) => Ok(power),
+            _ => Err(format!("{text} is not an exact decimal exponent")),
+        }
+    }
+
+    /// The index of a named parameter, added at its first appearance.
+    fn intern(&mut self, name: &str, at: usize) -> usize {
+        match self.names.iter().position(|(n, _)| n == name) {
+            Some(i) => i,
+            None => {
+                self.names.push((name.to_string(), at));
+                self.names.len() - 1
+            }
+        }
+    }
+
+    fn new(text: &'a str) -> Result<Parser<'a>> {
+        let parser = Parser {
+            text,
+            bytes: text.as_bytes(),
+            pos: 0,
+            names: Vec::new(),
+        };
+        if text.chars().count() > MAX_PLANT_LEN {
+            return Err(parser.error_at(
+                MAX_PLANT_LEN,
+                &format!("longer than {MAX_PLANT_LEN} characters"),
+            ));
+        }
+        if let Some((i, c)) = text.char_indices().find(|(_, c)| !c.is_ascii()) {
+            let column = text[..i].chars().count();
+            return Err(parser.error_at(column, &format!("unexpected character {c:?}")));
+        }
+        Ok(parser)
+    }
+
+    fn error_at(&self, byte: usize, reason: &str) -> Error {
+        Error::Parse {
+            name: "plant",
+            input: self.text.to_string(),
+            reason: format!("column {}: {reason}; expected {EXPECTED_PLANT}", byte + 1),
+        }
+    }
+
+    fn error(&self, reason: &str) -> Error {
+        self.error_at(self.pos, reason)
+    }
+
+    fn skip_spaces(&mut self) {
+        while self.pos < self.bytes.len() && self.bytes[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+    }
+
+    fn peek(&mut self) -> Option<u8> {
+        self.skip_spaces();
+        self.bytes.get(self.pos).copied()
+    }
+
+    fn eat(&mut self, c: u8) -> bool {
+        if self.peek() == Some(c) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn found(&mut self) -> String {
+        match self.peek() {
+            None => "end of input".into(),
+            Some(c) => format!("{:?}", c as char),
+        }
+    }
+
+    fn plant(&mut self) -> Result<(Vec<TemplateTerm>, Vec<TemplateTerm>)> {
+        if self.peek().is_none() {
+            return Err(self.error("empty plant"));
+        }
+        let numerator = self.side()?;
+        let denominator = if self.eat(b'/') {
+            self.side()?
+        } else {
+            vec![TemplateTerm {
+                coefficient: 1.0,
+                parameter: None,
+                factors: Vec::new(),
+                power: TemplatePower::Fixed(Power::Rational { num: 0, den: 1 }),
+            }]
+        };
+        if self.peek().is_some() {
+            let what = format!("unexpected {} after the plant", self.found());
+            return Err(self.error(&what));
+        }
+        if numerator.is_empty() {
+            return Err(self.error_at(0, "the numerator is zero"));
+        }
+        if denominator.is_empty() {
+            return Err(self.error_at(0, "the denominator is zero"));
+        }
+        Ok((numerator, denominator))
+    }
+
+    fn side(&mut self) -> Result<Vec<TemplateTerm>> {
+        if self.eat(b'(') {
+            let terms = self.sum()?;
+            if !self.eat(b')') {
+                let what = format!("expected ')' or a sign, found {}", self.found());
+                return Err(self.error(&what));
+            }
+            Ok(terms)
+        } else {
+            let mut terms = Vec::new();
+            let start = self.pos;
+            let t = self.term(1.0)?;
+            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            Ok(terms)
+        }
+    }
+
+    fn sum(&mut self) -> Result<Vec<TemplateTerm>> {
+        let mut terms: Vec<TemplateTerm> = Vec::new();
+        let mut sign = if self.eat(b'-') {
+            -1.0
+        } else {
+            self.eat(b'+');
+            1.0
+        };
+        loop {
+            let start = self.pos;
+            let t = self.term(sign)?;
+            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            sign = if self.eat(b'+') {
+                1.0
+            } else if self.eat(b'-') {
+                -1.0
+            } else {
+                break;
+            };
+        }
+        Ok(terms)
+    }
+
+    /// `factor { ['*'] factor }`: at most one `s` factor and one of `a0`, `b0`; named
+    /// parameters multiply.
+    fn term(&mut self, sign: f64) -> Result<TemplateTerm> {
+        let mut coefficient = sign;
+        let mut parameter = None;
+        let mut factors = Vec::new();
+        let mut power = None;
+        let mut count = 0;
+        loop {
+            let starred = count > 0 && self.eat(b'*');
+            let start = {
+                self.skip_spaces();
+                self.pos
+            };
+            match self.peek() {
+                Some(c) if c.is_ascii_digit() || c == b'.' => {
+                    coefficient *= self.number()?;
+                    if !coefficient.is_finite() {
+                        return Err(self.error_at(start, "the coefficient overflows a double"));
+                    }
+                }
+                Some(b's') if !self.name_follows("s") => {
+                    self.pos += 1;
+                    if power.is_some() {
+                        return Err(self.error_at(start, "s appears twice in one term"));
+                    }
+                    power = Some(if self.eat(b'^') {
+                        self.exponent()?
+                    } else {
+                        TemplatePower::Fixed(Power::Rational { num: 1, den: 1 })
+                    });
+                }
+                Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
+                    let name = self.name();
+                    let p = match name {
+                        "a0" => PlantParameter::A0,
+                        "b0" => PlantParameter::B0,
+                        "mu" => {
+                            return Err(self.error_at(start, "mu may only be an exponent (s^mu)"))
+                        }
+                        _ if RESERVED.contains(&name) => {
+                            let what = format!(
+                                "{name} is a controller parameter; a plant coefficient may use a0, b0 and named parameters (--set NAME=VALUE)"
+                            );
+                            return Err(self.error_at(start, &what));
+                        }
+                        _ => {
+                            if factors.len() >= MAX_NAMED_FACTORS {
+                                return Err(
+                                    self.error_at(start, "too many named factors in one term")
+                                );
+                            }
+                            let i = self.intern(name, start);
+                            factors.push(i);
+                            count += 1;
+                            continue;
+                        }
+                    };
+                    if parameter.is_some() {
+                        return Err(
+                            self.error_at(start, "at most one parameter (a0 or b0) per term")
+                        );
+                    }
+                    parameter = Some(p);
+                }
+                _ => {
+                    if count == 0 || starred {
+                        let what = format!(
+                            "expected a number, a0, b0, a named parameter or s, found {}",
+                            self.found()
+                        );
+                        return Err(self.error(&what));
+                    }
+                    break;
+                }
+            }
+            count += 1;
+        }
+        factors.sort_unstable();
+        Ok(TemplateTerm {
+            coefficient,
+            parameter,
+            factors,
+            power: power.unwrap_or(TemplatePower::Fixed(Power::Rational { num: 0, den: 1 })),
+        })
+    }
+
+    /// Is the identifier at the cursor longer than `name` (so `s` is not the Laplace variable)?
+    fn name_follows(&self, name: &str) -> bool {
+        self.bytes
+            .get(self.pos + name.len())
+            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
+    }
+
+    fn name(&mut self) -> &'a str {
+        let start = self.pos;
+        while self
+            .bytes
+            .get(self.pos)
+            .is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_')
+        {
+            self.pos += 1;
+        }
+        &self.text[start..self.pos]
+    }
+
+    /// A decimal number with optional exponent (`1.5e-3`), as a double.
+    fn number(&mut self) -> Result<f64> {
+        let start = self.pos;
+        let digits = |p: &mut Self| {
+            let s = p.pos;
+            while p.bytes.get(p.pos).is_some_and(u8::is_ascii_digit) {
+                p.pos += 1;
+            }
+            p.pos - s
+        };
+        let mut n = digits(self);
+        if self.bytes.get(self.pos) == Some(&b'.') {
+            self.pos += 1;
+            n += digits(self);
+        }
+        if n == 0 {
+            return Err(self.error_at(start, "a number needs a digit"));
+        }
+        if matches!(self.bytes.get(self.pos), Some(b'e' | b'E')) {
+            let mark = self.pos;
+            self.pos += 1;
+            if matches!(self.bytes.get(self.pos), Some(b'+' | b'-')) {
+                self.pos += 1;
+            }
+            if digits(self) == 0 {
+                self.pos = mark;
+                return Err(self.error_at(mark, "an exponent of ten needs digits (1e-3)"));
+            }
+        }
+        self.text[start..self.pos]
+            .parse::<f64>()
+            .map_err(|_| self.error_at(start, "not a number"))
+    }
+
+    /// `digits ['.' digits] ['/' digits] | '(' exponent ')' | mu | name`, exact.
+    fn exponent(&mut self) -> Result<TemplatePower> {
+        let start = {
+            self.skip_spaces();
+            self.pos
+        };
+        if self.eat(b'(') {
+            let p = self.exponent()?;
+            if !self.eat(b')') {
+                let what = format!("expected ')' after the exponent, found {}", self.found());
+                return Err(self.error(&what));
+            }
+            return Ok(p);
+        }
+        if self
+            .bytes
+            .get(self.pos)
+            .is_some_and(u8::is_ascii_alphabetic)
+        {
+            let name = self.name();
+            if name == "mu" {
+                return Ok(TemplatePower::Fixed(Power::Mu));
+            }
+            if RESERVED.contains(&name) || name == "a0" || name == "b0" {
+                let what = format!(
+                    "an exponent is a number >= 0, p/q, mu or a named parameter, not {name:?}"
+                );
+                return Err(self.error_at(start, &what));
+            }
+            let i = self.intern(name, start);
+            return Ok(TemplatePower::Named(i));
+        }
+        if self.bytes.get(self.pos) == Some(&b'-') {
+            return Err(self.error_at(start, "exponents must be >= 0"));
+        }
+        let (mut num, mut den) = self.exact_decimal(start)?;
+        // `p/q` when the slash is followed by a digit (`s^3/2`); `s^1/(...)` is a division.
+        let slash = self.pos;
+        self.skip_spaces();
+        if self.bytes.get(self.pos) == Some(&b'/')
+            && self.bytes.get(self.pos + 1).is_some_and(u8::is_ascii_digit)
+        {
+            self.pos += 1;
+            let (dn, dd) = self.exact_decimal(self.pos)?;
+            if dn == 0 {
+                return Err(self.error_at(slash, "division by zero in the exponent"));
+            }
+            num *= dd;
+            den *= dn;
+        } else {
+            self.pos = slash;
+        }
+        let g = gcd(num, den);
+        let (num, den) = (num / g, den / g);
+        if num > MAX_EXPONENT as u64 * den {
+            let what = format!("exponent above the largest accepted, {MAX_EXPONENT}");
+            return Err(self.error_at(start, &what));
+        }
+        let den =
+            u32::try_from(den).map_err(|_| self.error_at(start, "exponent too finely resolved"))?;
+        Ok(TemplatePower::Fixed(Power::Rational {
+            num: num as u32,
+            den,
+        }))
+    }
+
+    /// Digits with an optional decimal point as an exact `(num, den)`.
+    fn exact_decimal(&mut self, start: usize) -> Result<(u64, u64)> {
+        let (mut num, mut den, mut digits) = (0u64, 1u64, 0usize);
+        let mut seen_point = false;
+        while let Some(&c) = self.bytes.get(self.pos) {
+            if c.is_ascii_digit() {
+                digits += 1;
+                if digits > MAX_EXPONENT_DIGITS {
+                    let what = format!("an exponent has at most {MAX_EXPONENT_DIGITS} digits");
+                    return Err(self.error_at(start, &what));
+                }
+                num = num * 10 + (c - b'0') as u64;
+                if seen_point {
+                    den *= 10;
+                }
+            } else if c == b'.' && !seen_point {
+                seen_point = true;
+            } else {
+                break;
+            }
+            self.pos += 1;
+        }
+        if digits == 0 {
+            let what = format!("expected an exponent, found {}", self.found());
+            return Err(self.error_at(start, &what));
+        }
+        Ok((num, den))
+    }
+}
+
+/// Most named factors in one term (`k*T*T`).
+const MAX_NAMED_FACTORS: usize = 8;
+
+/// Add a term, merging it into an equal power, parameter and named factors (`s + 2*s` is
+/// `3*s`); drops terms that cancel; bounded by [`MAX_PLANT_TERMS`].
+pub(super) fn push_term<T: Mergeable>(
+    terms: &mut Vec<T>,
+    t: T,
+    too_many: impl Fn() -> Error,
+) -> Result<()> {
+    if let Some(old) = terms.iter_mut().find(|o| o.same_kind(&t)) {
+        *old.coefficient_mut() += t.coefficient();
+        if old.coefficient() == 0.0 {
+            terms.retain(|o| o.coefficient() != 0.0);
+        }
+        return Ok(());
+    }
+    if t.coefficient() == 0.0 {
+        return Ok(());
+    }
+    if terms.len() >= MAX_PLANT_TERMS {
+        return Err(too_many());
+    }
+    terms.push(t);
+    Ok(())
+}
+
+/// A term that merges with terms of the same kind by adding coefficients.
+pub(super) trait Mergeable {
+    fn same_kind(&self, other: &Self) -> bool;
+    fn coefficient(&self) -> f64;
+    fn coefficient_mut(&mut self) -> &mut f64;
+}
