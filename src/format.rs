@@ -47,7 +47,7 @@ pub fn push_number(out: &mut String, x: f64) {
 }
 
 /// Units of the quantities the outputs hold (the names are the contract's).
-pub const UNITS: [(&str, &str); 29] = [
+pub const UNITS: [(&str, &str); 30] = [
     ("omega", "rad/s"),
     ("omega_o", "rad/s"),
     ("magnitude_db", "dB"),
@@ -77,6 +77,7 @@ pub const UNITS: [(&str, &str); 29] = [
     ("omega_ms", "rad/s"),
     ("omega_mt", "rad/s"),
     ("bandwidth", "rad/s"),
+    ("omega_max", "rad/s"),
 ];
 
 /// The `units` object for the given quantity names (each must be in [`UNITS`]).

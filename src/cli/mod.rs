@@ -12,6 +12,7 @@ mod figures;
 mod frequency;
 mod margins;
 mod report;
+mod robust;
 mod simulate;
 mod stability;
 mod sweep;
@@ -49,6 +50,8 @@ enum Command {
     Merge(sweep::MergeArgs),
     /// Critical values of one parameter: every change of verdict, bisected to 1e-9 relative.
     Boundary(boundary::Args),
+    /// Stability (and Ms) proven over a box of uncertain plant parameters, or a certified-unstable point.
+    Robust(robust::Args),
     /// Choose K and omega_o maximising the worst-case margin over an uncertainty box.
     Tune(tune::Args),
     /// The main job: reproduce the paper and its verification as a Markdown report with figures.
@@ -162,6 +165,7 @@ fn execute(command: Command) -> foadrc::Result<Outcome> {
         Command::Derive(a) => derive::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Margins(a) => margins::run(a),
+        Command::Robust(a) => robust::run(a),
         Command::Audit(a) => audit::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => sweep::run_merge(a),

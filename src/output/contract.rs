@@ -50,7 +50,11 @@ pub fn plant_fields(plant: &Plant) -> Vec<(&'static str, Value)> {
     if plant.is_paper() {
         return vec![];
     }
-    vec![("plant", json!(plant.text)), ("delay", json!(plant.delay))]
+    let mut out = vec![("plant", json!(plant.text)), ("delay", json!(plant.delay))];
+    if !plant.params.is_empty() {
+        out.push(("plant_params", json!(plant.params)));
+    }
+    out
 }
 
 /// [`plant_fields`] plus `w_denominator`, the `q` of `w = s^(1/q)` the analysis used (the least

@@ -159,6 +159,9 @@ pub struct Plant {
     pub denominator: Vec<PlantTerm>,
     /// Input delay `tau` in seconds (`e^{-s tau}` on the plant input), `>= 0`.
     pub delay: f64,
+    /// The values its named parameters were given (empty for a plant written with numbers).
+    #[serde(skip_serializing_if = "PlantValues::is_empty")]
+    pub params: PlantValues,
 }
 
 impl Default for Plant {

@@ -219,6 +219,7 @@ impl PlantTemplate {
             numerator: side(&self.numerator, "numerator")?,
             denominator: side(&self.denominator, "denominator")?,
             delay: 0.0,
+            params: values.clone(),
         })
     }
 
