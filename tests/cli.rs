@@ -1202,3 +1202,150 @@ fn tune_designs_on_a_user_plant_with_delay_and_the_design_holds() {
     assert_eq!(s["verdict"], "stable");
     assert!(s["critical_delay"].as_f64().unwrap() > 1e-4);
 }
+
+/// Named plant parameters: `--set` gives the same analysis as the numbers written in, on every
+/// command that takes a plant, and names without values or values without names are errors.
+#[test]
+fn named_plant_parameters_are_set_on_every_command() {
+    let named = [
+        "--plant",
+        "k/(T*s^alpha + c*s^beta + 1)",
+        "--set",
+        "k=2.5",
+        "--set",
+        "T=120",
+        "--set",
+        "alpha=1.2",
+        "--set",
+        "c=15",
+        "--set",
+        "beta=0.6",
+    ];
+    let numbers = ["--plant", "2.5/(120*s^1.2 + 15*s^0.6 + 1)"];
+    let gains = ["--b", "0.0208", "--k", "0.5", "--omega-o", "2"];
+    for command in ["stability", "margins"] {
+        let mut a = vec![command];
+        a.extend(named);
+        a.extend(gains);
+        a.extend(["--format", "json"]);
+        let mut b = vec![command];
+        b.extend(numbers);
+        b.extend(gains);
+        b.extend(["--format", "json"]);
+        let (mut x, mut y) = (json(&a), json(&b));
+        assert_eq!(
+            x["params"]["plant_params"]["alpha"], 1.2,
+            "{command}: the values are echoed"
+        );
+        for v in [&mut x, &mut y] {
+            let p = v["params"].as_object_mut().unwrap();
+            p.remove("plant");
+            p.remove("plant_params");
+        }
+        assert_eq!(x, y, "{command}");
+    }
+    for (args, what) in [
+        (vec!["stability", "--plant", "k/(s + 1)"], "--set k=VALUE"),
+        (
+            vec![
+                "stability",
+                "--plant",
+                "k/(s + 1)",
+                "--set",
+                "k=1",
+                "--set",
+                "x=2",
+            ],
+            "no parameter \"x\"",
+        ),
+        (
+            vec!["stability", "--plant", "k/(s + 1)", "--set", "K=1"],
+            "taken",
+        ),
+        (
+            vec![
+                "stability",
+                "--plant",
+                "k/(s^alpha + 1)",
+                "--set",
+                "k=1",
+                "--set",
+                "alpha=-1",
+            ],
+            ">= 0",
+        ),
+    ] {
+        let out = foadrc(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(what), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn robust_proves_refutes_and_grows() {
+    // The paper's IFADRC over gain and pole: proven, with the Ms bound.
+    let v = json(&[
+        "robust",
+        "--uncertain",
+        "b0=0.5:2",
+        "--uncertain",
+        "a0=-20:20",
+        "--max-ms",
+        "1.6",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["verdict"], "robustly stable");
+    assert_eq!(v["params"]["uncertain"][0]["param"], "b0");
+    assert_eq!(v["ms"]["proven"], true);
+    assert!(v["ms"]["upper"].as_f64().unwrap() >= v["ms"]["attained"].as_f64().unwrap());
+    assert_eq!(v["units"]["omega_max"], "rad/s");
+    // A conditionally stable loop: corners and centre stable, the interior not.
+    let conditional = [
+        "robust",
+        "--plant",
+        "b0/(s^2 + 0.05*s + 25)",
+        "--k",
+        "2",
+        "--omega-o",
+        "5",
+        "--b",
+        "1",
+        "--b0",
+        "10.15",
+    ];
+    let mut a = conditional.to_vec();
+    a.extend(["--uncertain", "b0=0.3:20"]);
+    let out = String::from_utf8(foadrc(&a).stdout).unwrap();
+    assert!(
+        out.contains("not robustly stable: certified unstable at b0 = "),
+        "{out}"
+    );
+    let mut a = conditional.to_vec();
+    a.extend(["--uncertain", "b0=9:20", "--grow", "--format", "json"]);
+    let v = json(&a);
+    assert_eq!(v["verdict"], "robustly stable");
+    let r = v["growth"]["r"].as_f64().unwrap();
+    // The stable branch ends at b0 = 8.6338: r = (10.15 - 8.6338) / (10.15 - 9) = 1.3184.
+    assert!((r - 1.3184).abs() < 2e-3, "{r}");
+    // Bad input is named.
+    for (args, what) in [
+        (vec!["robust"], "--uncertain"),
+        (vec!["robust", "--uncertain", "K=1:2"], "design"),
+        (vec!["robust", "--uncertain", "b0=2:1"], "LO <= HI"),
+        (
+            vec!["robust", "--uncertain", "b0=1:2", "--max-ms", "0.9"],
+            "max_ms",
+        ),
+        (
+            vec!["robust", "--uncertain", "b0=1:2", "--format", "csv"],
+            "csv",
+        ),
+    ] {
+        let out = foadrc(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(what), "{args:?}: {err}");
+    }
+}

@@ -112,7 +112,7 @@ impl Range {
             "b" => Uncertain::B,
             "delay" => Uncertain::Delay,
             other => {
-                if matches!(other, "K" | "k" | "omega_o" | "beta1" | "beta2" | "mu") {
+                if matches!(other, "K" | "omega_o" | "beta1" | "beta2" | "mu") {
                     return Err(Error::invalid(
                         "uncertain",
                         text,
@@ -1040,4 +1040,38 @@ fn ms_upper(da_hi: f64, f_lo: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests;
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_decimals_inside_a_range() {
+        assert_eq!(simple_decimal_in(0.7, 0.9, 0.8), 0.8);
+        assert_eq!(simple_decimal_in(1.1234, 1.1236, 1.12351), 1.1235);
+        assert_eq!(simple_decimal_in(2.0, 2.0, 2.0), 2.0);
+        let x = simple_decimal_in(0.123456, 0.123457, 0.1234565);
+        assert!((0.123456..=0.123457).contains(&x));
+    }
+
+    #[test]
+    fn scaling_keeps_the_nominal_point() {
+        let lp = RobustLoop {
+            controller: Controller::Iadrc,
+            order: Order::parse("0.8").unwrap(),
+            params: Params::paper(),
+            plant: PlantTemplate::parse("b0/(s^mu + a0)").unwrap(),
+            values: PlantValues::new(),
+            delay: 0.0,
+            ranges: vec![
+                Range::parse("b0=0.5:2").unwrap(),
+                Range::parse("delay=0:0.001").unwrap(),
+            ],
+            q_max: 100,
+        };
+        let half = lp.scaled(0.5);
+        assert_eq!((half.ranges[0].lo, half.ranges[0].hi), (0.75, 1.5));
+        assert_eq!((half.ranges[1].lo, half.ranges[1].hi), (0.0, 0.0005));
+        assert_eq!(half.nominal(), vec![1.0, 0.0]);
+        let zero = lp.scaled(0.0);
+        assert_eq!((zero.ranges[0].lo, zero.ranges[0].hi), (1.0, 1.0));
+    }
+}
