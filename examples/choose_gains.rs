@@ -45,6 +45,7 @@ fn run(controller: Option<String>) -> Result<(f64, f64, f64, f64), foadrc::Error
     let uncertainty = UncertaintyBox {
         ranges: vec![(Param::B0, 0.5, 1.5)],
         points: 3,
+        extra_points: vec![],
     };
     let spec = DesignSpec {
         objective: Objective::Settling,

@@ -135,6 +135,7 @@ fn the_worst_cases_are_the_worst_over_the_box_and_the_active_limit_binds() {
     let ub = UncertaintyBox {
         ranges: vec![(Param::B0, 0.5, 2.0), (Param::A0, -20.0, 20.0)],
         points: 3,
+        extra_points: vec![],
     };
     let sp = spec(Objective::Bandwidth, 1.4);
     let d = design(Controller::Iadrc, &Base::default(), &ub, &sp).unwrap();
@@ -219,6 +220,7 @@ fn sampled_objectives_and_bad_limits() {
     let nominal = UncertaintyBox {
         ranges: vec![],
         points: 2,
+        extra_points: vec![],
     };
     let mut sp = spec(Objective::Settling, 1.6);
     // Settling is measured on the sampled step response: no sampling rate is an error.

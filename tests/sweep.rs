@@ -345,6 +345,7 @@ fn tune_finds_a_robust_design() {
     let ub = UncertaintyBox {
         ranges: vec![(Param::B0, 0.5, 1.5), (Param::A0, -20.0, 20.0)],
         points: 3,
+        extra_points: vec![],
     };
     let t = tune(
         Controller::Ifadrc,

@@ -2,7 +2,7 @@
 
 The Rust library underneath is the one the ``foadrc`` command line runs. Every function takes the
 command's flags as keyword arguments (``mu, a0, b0, b, k, omega_o, beta1, beta2, q_max, plant,
-delay``), each optional with the paper's defaults (Li & Zhu, Section V: ``mu = 0.8, a0 = 10,
+delay``, and ``params={"k": 2.5, ...}`` for the named parameters of ``plant``), each optional with the paper's defaults (Li & Zhu, Section V: ``mu = 0.8, a0 = 10,
 b0 = b = 1, K = 150, omega_o = 400``), and returns the numbers the CLI's ``--format json``
 prints, with arrays as numpy arrays. ``sweep`` and ``grid`` evaluate many points in parallel
 with the GIL released.
@@ -38,6 +38,7 @@ __all__ = [
     "margins",
     "mse",
     "report",
+    "robust",
     "sampled_stability",
     "simulate",
     "stability",
@@ -61,7 +62,8 @@ Number = Union[int, float, np.floating, np.integer]
 ArrayLike = Union[Number, Sequence[float], np.ndarray]
 
 # The point's flags, in the CLI's order.
-_POINT = ("mu", "a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "plant", "delay")
+_POINT = ("mu", "a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "plant", "delay",
+          "params")
 # The paper's values (the CLI's defaults), for the sweep's fixed values.
 _BASE = {"mu": 0.8, "a0": 10.0, "b0": 1.0, "b": None, "k": 150.0, "omega_o": 400.0,
          "q_max": 100, "plant": None, "delay": 0.0}
@@ -71,13 +73,13 @@ _SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o":
 
 
 # Flags without a value, and flags given once per item of a list.
-_SWITCHES = {"continuous", "as_simulated"}
+_SWITCHES = {"continuous", "as_simulated", "grow"}
 _REPEATED = {"uncertain"}
 # Flags that take a number (a string there is a type error; "none" lifts a tune limit).
 _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
             "order", "memory", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
             "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
-            "max_noise_gain"}
+            "max_noise_gain", "max_cells"}
 
 
 def _text(name: str, value: Any) -> str:
@@ -106,6 +108,16 @@ def _words(command: str, options: Dict[str, Any]) -> List[str]:
             continue
         if value is True and name in _SWITCHES:
             words.append(_flag(name))
+        elif name == "params":
+            # The plant's named parameters: one --set NAME=VALUE each.
+            if not isinstance(value, dict):
+                raise TypeError(f"invalid params: expected a dict of plant parameter values, got {type(value).__name__}")
+            for n, v in value.items():
+                if not isinstance(n, str):
+                    raise TypeError(f"invalid params: names are strings, got {type(n).__name__}")
+                if isinstance(v, str):
+                    raise TypeError(f"invalid params[{n!r}]: expected a number, got the string {v!r}")
+                words.append(f"--set={n}={_text(n, v)}")
         elif isinstance(value, (list, tuple)) and name in _REPEATED:
             for v in value:
                 words.append(f"{_flag(name)}={_text(name, v)}")
@@ -342,6 +354,22 @@ def tune(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str], Non
                               "min_delay_margin": min_delay_margin, "max_noise_gain": max_noise_gain,
                               "fs": fs, "t_end": t_end, "sampled_margin": sampled_margin,
                               "continuous": continuous, "grid": grid, **_point(params)})
+
+
+def robust(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str]],
+           max_ms: Optional[float] = None, max_cells: Optional[int] = None, grow: bool = False,
+           **params: Any) -> Dict[str, Any]:
+    """Stability proven over a box of uncertain plant parameters (``foadrc robust``), or a
+    certified-unstable point of it: ``uncertain`` holds ``NAME=LO:HI`` ranges (``a0``, ``b0``,
+    ``delay``, the controller's ``b``, or a named plant parameter of ``plant`` given in
+    ``params``); ``max_ms`` also proves ``|S| <= max_ms`` and bounds Ms over the box; ``grow``
+    finds the largest proven scaling of the box. Returns the command's JSON document
+    (``verdict``: ``"robustly stable"``, ``"not robustly stable"`` or ``"undecided"``)."""
+    if isinstance(uncertain, str):
+        uncertain = [uncertain]
+    return _document("robust", {"controller": _controller(controller), "uncertain": list(uncertain),
+                                "max_ms": max_ms, "max_cells": max_cells, "grow": grow,
+                                **_point(params)})
 
 
 def report(out: str = "reports", *, analysis: Optional[str] = None, map_points: Optional[int] = None,

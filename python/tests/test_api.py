@@ -330,3 +330,37 @@ def test_outputs_are_the_engines_list(tmp_path):
                     '[[axis]]\nparam = "K"\nlog = [10, 20, 2]\n')
     header = cli("sweep", str(spec), "--quiet", fmt="csv").splitlines()[0].split(",")
     assert header[-len(foadrc.OUTPUTS):] == list(foadrc.OUTPUTS)
+
+
+# ---------------------------------------------------------------- named parameters, robust
+
+
+def test_named_plant_parameters_are_the_cli_document():
+    params = {"k": 2.5, "T": 120, "alpha": 1.2}
+    s = foadrc.margins("ifadrc", plant="k/(T*s^alpha + 1)", params=params, b=0.02, k=0.5, omega_o=2.0)
+    c = cli("margins", "--controller=ifadrc", "--plant=k/(T*s^alpha + 1)", "--set=k=2.5",
+            "--set=T=120", "--set=alpha=1.2", "--b=0.02", "--k=0.5", "--omega-o=2.0")
+    assert plain(s) == c
+    assert s["params"]["plant_params"] == {"T": 120.0, "alpha": 1.2, "k": 2.5}
+    with pytest.raises(ValueError, match="--set alpha=VALUE"):
+        foadrc.stability("ifadrc", plant="k/(s^alpha + 1)", params={"k": 1.0})
+    with pytest.raises(TypeError, match="params"):
+        foadrc.stability("ifadrc", plant="k/(s + 1)", params={"k": "one"})
+    with pytest.raises(TypeError, match="params"):
+        foadrc.stability("ifadrc", plant="k/(s + 1)", params=[("k", 1.0)])
+
+
+def test_robust_is_the_cli_document():
+    r = foadrc.robust("iadrc", uncertain=["b0=0.5:2", "a0=-20:20"], max_ms=1.6)
+    c = cli("robust", "--controller=iadrc", "--uncertain=b0=0.5:2", "--uncertain=a0=-20:20",
+            "--max-ms=1.6")
+    assert r == c
+    assert r["verdict"] == "robustly stable" and r["ms"]["proven"] is True
+    bad = foadrc.robust("ifadrc", plant="b0/(s^2 + 0.05*s + 25)", k=2.0, omega_o=5.0, b=1.0,
+                        b0=10.15, uncertain="b0=0.3:20")
+    assert bad["verdict"] == "not robustly stable"
+    b0 = bad["counterexample"]["point"]["b0"]
+    assert foadrc.stability("ifadrc", plant="b0/(s^2 + 0.05*s + 25)", k=2.0, omega_o=5.0, b=1.0,
+                            b0=b0).verdict == "unstable"
+    with pytest.raises(ValueError, match="design"):
+        foadrc.robust(uncertain="K=1:2")

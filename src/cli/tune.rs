@@ -193,7 +193,7 @@ fn run_design(
         omega_o_range: range_arg("omega_o_range", &a.omega_o_range)?,
         grid: a.grid.unwrap_or(16),
     };
-    let d = sweep::design(a.controller, &base, &uncertainty, &spec)?;
+    let d = sweep::certified_design(a.controller, &base, &uncertainty, &spec)?;
     match format {
         OutputFormat::Json => {
             let echo = contract::base_params(
@@ -259,7 +259,9 @@ fn design_text(d: &Design) -> String {
         d.objective.unit(),
         point(&d.objective_at),
     );
-    s.push_str("constraint          limit        worst over the box   slack     where\n");
+    s.push_str(
+        "constraint          limit        worst over the box   slack     proof                    where\n",
+    );
     for c in &d.constraints {
         let limit = c
             .limit
@@ -269,11 +271,12 @@ fn design_text(d: &Design) -> String {
             .slack
             .map_or("-".to_string(), |x| format!("{:+.1}%", 100.0 * x));
         s.push_str(&format!(
-            "{:<19} {:<12} {:<20} {:<9} {}{}\n",
+            "{:<19} {:<12} {:<20} {:<9} {:<24} {}{}\n",
             c.name,
             limit,
             worst,
             slack,
+            c.proof,
             point(&c.at),
             if c.active { "  (active)" } else { "" }
         ));

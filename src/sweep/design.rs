@@ -185,6 +185,8 @@ pub struct ConstraintReport {
     pub slack: Option<f64>,
     /// A design 1 % away in some direction violates it.
     pub active: bool,
+    /// `proven over the box` (by [`super::certify`]) or `checked at points only`.
+    pub proof: &'static str,
 }
 
 /// The result of [`design`].
@@ -254,7 +256,7 @@ struct Evaluation {
 ///     omega_o_range: (10.0, 5000.0),
 ///     grid: 6,
 /// };
-/// let nominal = UncertaintyBox { ranges: vec![], points: 2 };
+/// let nominal = UncertaintyBox { ranges: vec![], points: 2, extra_points: vec![] };
 /// let d = design(Controller::Iadrc, &Base::default(), &nominal, &spec).unwrap();
 /// let ms = d.constraints.iter().find(|c| c.name == "ms").unwrap();
 /// assert!(ms.worst.unwrap() <= 1.4);
@@ -615,6 +617,7 @@ impl Context<'_> {
                     at,
                     slack: slack.filter(|s| s.is_finite()),
                     active: active.iter().any(|a| a == name),
+                    proof: super::certify::POINTS_ONLY,
                 });
             };
         push(

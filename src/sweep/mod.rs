@@ -14,6 +14,7 @@
 //! [`design`](mod@design) (gain selection for performance under robustness limits).
 
 pub mod boundary;
+pub mod certify;
 pub mod dataset;
 pub mod design;
 pub mod engine;
@@ -27,6 +28,7 @@ pub use boundary::{
     boundaries, boundary, figure_boundary, Boundary, Crossing, Figure, FigureBoundary,
     FigureCrossing, BOUNDARY_RTOL,
 };
+pub use certify::certified_design;
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
 pub use engine::{evaluate_points, run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};

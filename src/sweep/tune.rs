@@ -17,6 +17,10 @@ pub struct UncertaintyBox {
     pub ranges: Vec<(Param, f64, f64)>,
     /// Points per range (>= 2; the corners are always included).
     pub points: usize,
+    /// Points added to the grid (`tune`'s certification adds its counterexamples here): the
+    /// values of some of the ranged parameters, the others at the base.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub extra_points: Vec<Vec<(Param, f64)>>,
 }
 
 impl UncertaintyBox {
@@ -41,7 +45,11 @@ impl UncertaintyBox {
             let num = |t: &str| t.trim().parse::<f64>().map_err(|_| bad());
             ranges.push((p, num(lo)?, num(hi)?));
         }
-        let b = UncertaintyBox { ranges, points };
+        let b = UncertaintyBox {
+            ranges,
+            points,
+            extra_points: vec![],
+        };
         b.validate()?;
         Ok(b)
     }
@@ -77,6 +85,13 @@ impl UncertaintyBox {
                 }
             }
             out = next;
+        }
+        for extra in &self.extra_points {
+            let mut c = base.clone();
+            for &(p, v) in extra {
+                c.set(p, v);
+            }
+            out.push(c);
         }
         out
     }

@@ -193,11 +193,23 @@ impl std::fmt::Display for RobustVerdict {
     }
 }
 
-/// A point of the box, one value per range.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A point of the box, one value per range (in JSON an object `{"b0": 1.25, ...}` in the
+/// order of the ranges).
+#[derive(Debug, Clone, PartialEq)]
 pub struct BoxPoint {
     /// `(name, value)` in the order of the ranges.
     pub values: Vec<(String, f64)>,
+}
+
+impl Serialize for BoxPoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.values.len()))?;
+        for (n, v) in &self.values {
+            m.serialize_entry(n, v)?;
+        }
+        m.end()
+    }
 }
 
 /// A certified-unstable point of the box.
@@ -233,8 +245,10 @@ pub struct MsBound {
     pub at: BoxPoint,
     /// The limit asked for, if any, and whether it is proven.
     pub limit: Option<f64>,
-    /// `upper <= limit`: proven on the box.
+    /// `upper <= limit`: proven on the box (`Some(false)`: violated or not decided).
     pub proven: Option<bool>,
+    /// `attained > limit`: the point `at` violates the limit.
+    pub violated: bool,
 }
 
 /// The result over the box.
@@ -971,7 +985,9 @@ impl<'a> Search<'a> {
         loop {
             let top = ranked.peek().map(|r| r.bound).unwrap_or(0.0).max(tail_ms);
             let tight = top <= attained.0 * (1.0 + self.opts.ms_tolerance);
-            if tight || attained.0 > limit {
+            // A limit inside the gap keeps the refinement going until it is decided.
+            let undecided_limit = attained.0 <= limit && limit < top;
+            if (tight && !undecided_limit) || attained.0 > limit {
                 break;
             }
             if self.cells >= self.opts.max_cells {
@@ -1018,6 +1034,7 @@ impl<'a> Search<'a> {
             at: self.lp.point(&attained.2),
             limit: self.opts.max_ms,
             proven: if violated { Some(false) } else { proven },
+            violated,
         });
     }
 }

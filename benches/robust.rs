@@ -1,0 +1,75 @@
+//! Robust stability over boxes (`foadrc::analysis::robust`), one core: the paper's loops over
+//! `b0 in [0.5, 2] x a0 in [-20, 20]` (goal: the IFADRC in <= 20 ms), a three-parameter box with
+//! an uncertain plant order (goal <= 200 ms), the Ms bound over the box, and `--grow`.
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use foadrc::analysis::robust::{Range, RobustLoop, RobustOptions};
+use foadrc::model::plant::{PlantTemplate, PlantValues};
+use foadrc::{Controller, Order, Params};
+
+fn paper(
+    controller: Controller,
+    plant: &str,
+    values: &[(&str, f64)],
+    ranges: &[&str],
+) -> RobustLoop {
+    RobustLoop {
+        controller,
+        order: Order::parse("0.8").unwrap(),
+        params: Params::paper(),
+        plant: PlantTemplate::parse(plant).unwrap(),
+        values: values
+            .iter()
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect::<PlantValues>(),
+        delay: 0.0,
+        ranges: ranges.iter().map(|r| Range::parse(r).unwrap()).collect(),
+        q_max: 100,
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let opts = RobustOptions::default();
+    for controller in Controller::ALL {
+        let l = paper(
+            controller,
+            "b0/(s^mu + a0)",
+            &[],
+            &["b0=0.5:2", "a0=-20:20"],
+        );
+        c.bench_function(&format!("robust/{controller}/b0_a0"), |b| {
+            b.iter(|| black_box(&l).prove(&opts).unwrap())
+        });
+    }
+    let three = paper(
+        Controller::Ifadrc,
+        "b0/(s^alpha + a0)",
+        &[("alpha", 0.8)],
+        &["alpha=0.7:0.9", "b0=0.8:1.25", "delay=0:0.0001"],
+    );
+    c.bench_function("robust/ifadrc/alpha_b0_delay", |b| {
+        b.iter(|| black_box(&three).prove(&opts).unwrap())
+    });
+    let iadrc = paper(
+        Controller::Iadrc,
+        "b0/(s^mu + a0)",
+        &[],
+        &["b0=0.5:2", "a0=-20:20"],
+    );
+    let with_ms = RobustOptions {
+        max_ms: Some(1.6),
+        ..RobustOptions::default()
+    };
+    c.bench_function("robust/iadrc/b0_a0/ms_bound_1e-3", |b| {
+        b.iter(|| black_box(&iadrc).prove(&with_ms).unwrap())
+    });
+    c.bench_function("robust/iadrc/b0_a0/grow", |b| {
+        b.iter(|| black_box(&iadrc).grow(&opts).unwrap())
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = bench
+}
+criterion_main!(benches);

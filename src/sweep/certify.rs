@@ -1,0 +1,212 @@
+//! `tune` certifies its design: the search runs on box points ([`super::design`]), then the
+//! result is proven over the whole box by [`crate::analysis::robust`] (stability, and `Ms` when
+//! limited). A counterexample (a certified-unstable point, or a point violating the `Ms` limit)
+//! joins the box points and the search runs again, at most [`MAX_ROUNDS`] times. Every limit is
+//! then reported as *proven over the box* or *checked at points only* (phase and delay margins,
+//! the noise gain and the sampled loop are point checks; so is everything when `mu`, the
+//! observer's own order, is uncertain).
+
+use super::design::{design, Design, DesignSpec};
+use super::point::{Base, Param};
+use super::tune::UncertaintyBox;
+use crate::analysis::robust::{Range, RobustLoop, RobustOptions, RobustVerdict, Uncertain};
+use crate::error::Result;
+use crate::math::order::Order;
+use crate::model::plant::PlantTemplate;
+use crate::model::{Controller, DEFAULT_PLANT};
+
+/// Most redesigns after counterexamples.
+pub const MAX_ROUNDS: usize = 4;
+
+/// What is proven about a design over the box.
+pub const PROVEN: &str = "proven over the box";
+/// What is checked only at the box points.
+pub const POINTS_ONLY: &str = "checked at points only";
+/// Without a box the figures are those of the one loop there is.
+pub const NO_BOX: &str = "no box (the point)";
+
+/// The robust loop of a design at `(k, omega_o)` over `uncertainty` (the hold's `T/2` added to
+/// the delay, as the design's figures have it); `None` when the box holds `mu`.
+pub fn robust_loop(
+    controller: Controller,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    k: f64,
+    omega_o: f64,
+    hold_delay: f64,
+) -> Result<Option<RobustLoop>> {
+    let mut point = base.with_b_fixed();
+    point.k = k;
+    point.omega_o = omega_o;
+    let (order, params): (Order, _) = point.resolve()?;
+    let mut ranges = Vec::new();
+    for &(p, lo, hi) in &uncertainty.ranges {
+        let param = match p {
+            Param::A0 => Uncertain::A0,
+            Param::B0 => Uncertain::B0,
+            Param::B => Uncertain::B,
+            Param::Delay => Uncertain::Delay,
+            Param::Mu | Param::K | Param::OmegaO => return Ok(None),
+        };
+        let shift = if p == Param::Delay { hold_delay } else { 0.0 };
+        ranges.push(Range {
+            param,
+            lo: lo + shift,
+            hi: hi + shift,
+        });
+    }
+    let text = base
+        .plant
+        .clone()
+        .unwrap_or_else(|| DEFAULT_PLANT.to_string());
+    Ok(Some(RobustLoop {
+        controller,
+        order,
+        params,
+        plant: PlantTemplate::parse(&text)?,
+        values: base.plant_params.clone(),
+        delay: base.delay + hold_delay,
+        ranges,
+        q_max: base.q_max,
+    }))
+}
+
+/// [`design`], certified over the box (see the module doc). The design's constraints carry
+/// their `proof`; the notes say what was proven, what was added to the box and why.
+pub fn certified_design(
+    controller: Controller,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    spec: &DesignSpec,
+) -> Result<Design> {
+    let mut ub = uncertainty.clone();
+    let mut notes = Vec::new();
+    // A redesign that returns the same design after its counterexample joined the box (the
+    // point figures meet the limit there, at the rounding of the figures) ends the rounds.
+    let mut previous = None;
+    for round in 0..=MAX_ROUNDS {
+        let mut d = design(controller, base, &ub, spec)?;
+        let hold = d.hold_delay.unwrap_or(0.0);
+        let Some(lp) = robust_loop(controller, base, &ub, d.k, d.omega_o, hold)? else {
+            notes.push(
+                "mu (the observer's own order) is uncertain: every limit is checked at the box points only"
+                    .to_string(),
+            );
+            mark(&mut d, false, false);
+            d.notes.extend(notes);
+            return Ok(d);
+        };
+        if lp.ranges.is_empty() {
+            // No box: the point figures are the whole truth.
+            for c in &mut d.constraints {
+                c.proof = NO_BOX;
+            }
+            return Ok(d);
+        }
+        let opts = RobustOptions {
+            max_ms: spec.limits.max_ms,
+            ..RobustOptions::default()
+        };
+        let report = lp.prove(&opts)?;
+        let stable = report.verdict == RobustVerdict::RobustlyStable;
+        let ms_proven = report.ms.as_ref().and_then(|m| m.proven) == Some(true);
+        // A counterexample to stability, or the point where |S| exceeds the limit.
+        let refuting = match (&report.counterexample, &report.ms) {
+            (Some(c), _) => Some((c.point.clone(), "certified unstable")),
+            (None, Some(m)) if m.violated => Some((m.at.clone(), "violates the Ms limit")),
+            _ => None,
+        };
+        match refuting {
+            Some((point, why)) if round < MAX_ROUNDS && previous != Some((d.k, d.omega_o)) => {
+                previous = Some((d.k, d.omega_o));
+                let values: Vec<(Param, f64)> = point
+                    .values
+                    .iter()
+                    .map(|(n, v)| {
+                        let p: Param = n.parse().expect("a box parameter");
+                        let shift = if p == Param::Delay { hold } else { 0.0 };
+                        (p, v - shift)
+                    })
+                    .collect();
+                notes.push(format!(
+                    "round {}: K = {}, omega_o = {} {why} at {}: the point joins the box and the search runs again",
+                    round + 1,
+                    crate::format::number(d.k),
+                    crate::format::number(d.omega_o),
+                    values
+                        .iter()
+                        .map(|(p, v)| format!("{} = {}", p.name(), crate::format::number(*v)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+                ub.extra_points.push(values);
+                continue;
+            }
+            _ => {}
+        }
+        let hold_note = if hold > 0.0 {
+            format!(
+                " (continuous loop with the hold's T/2 = {} s in the delay)",
+                crate::format::number(hold)
+            )
+        } else {
+            String::new()
+        };
+        notes.push(match report.verdict {
+            RobustVerdict::RobustlyStable => format!(
+                "stability proven over the whole box{hold_note} ({} cells){}",
+                report.cells,
+                report
+                    .ms
+                    .as_ref()
+                    .map(|m| match m.proven {
+                        Some(true) => format!(
+                            "; Ms <= {:.4} certified over the box ({:.4} attained)",
+                            m.upper, m.attained
+                        ),
+                        _ if m.violated => format!(
+                            "; Ms {:.4} > the limit at a box point the point checks do not hold",
+                            m.attained
+                        ),
+                        _ => format!(
+                            "; Ms over the box certified <= {:.4}, {:.4} attained: the limit is not proven",
+                            m.upper, m.attained
+                        ),
+                    })
+                    .unwrap_or_default()
+            ),
+            RobustVerdict::NotRobustlyStable => format!(
+                "the design is NOT stable over the whole box{hold_note}: certified unstable at {} (after {MAX_ROUNDS} redesigns)",
+                report
+                    .counterexample
+                    .as_ref()
+                    .map(|c| c
+                        .point
+                        .values
+                        .iter()
+                        .map(|(n, v)| format!("{n} = {}", crate::format::number(*v)))
+                        .collect::<Vec<_>>()
+                        .join(", "))
+                    .unwrap_or_default()
+            ),
+            RobustVerdict::Undecided => format!(
+                "stability over the whole box undecided{hold_note}: {}",
+                report.notes.join("; ")
+            ),
+        });
+        mark(&mut d, stable, stable && ms_proven);
+        d.notes.extend(notes);
+        return Ok(d);
+    }
+    unreachable!("the loop returns in its last round")
+}
+
+fn mark(d: &mut Design, stable: bool, ms: bool) {
+    for c in &mut d.constraints {
+        c.proof = match c.name {
+            "stable" if stable => PROVEN,
+            "ms" if ms => PROVEN,
+            _ => POINTS_ONLY,
+        };
+    }
+}
