@@ -448,3 +448,61 @@ fn bad_report_options_are_errors() {
     let e = build(&opts).unwrap_err().to_string();
     assert!(e.contains("/nonexistent/analysis"), "{e}");
 }
+
+/// Section 5.2: every loop's largest proven box is the library's, the box at `r` is proven by
+/// a fresh call and the box just beyond is not, and the table shows it.
+#[test]
+fn the_proven_boxes_are_fresh_proofs() {
+    use foadrc::analysis::robust::{RobustOptions, RobustVerdict};
+    let (dir, report) = report();
+    let md = readme(dir);
+    assert!(md.contains("### 5.2 Proven over a range"));
+    assert_eq!(report.proven_boxes.len(), 6);
+    for row in &report.proven_boxes {
+        let r = row.r.expect("the paper's point is proven");
+        assert!(r > 0.0, "{row:?}");
+        // The proven box, proven again; a box 1 % larger is not proven.
+        let lp = foadrc::analysis::robust::RobustLoop {
+            controller: row.controller,
+            order: Order::parse("0.8").unwrap(),
+            params: Params::paper(),
+            plant: foadrc::model::plant::PlantTemplate::parse(if row.family == "plant order" {
+                "b0/(s^alpha + a0)"
+            } else {
+                "b0/(s^mu + a0)"
+            })
+            .unwrap(),
+            values: if row.family == "plant order" {
+                [("alpha".to_string(), 0.8)].into()
+            } else {
+                Default::default()
+            },
+            delay: 0.0,
+            ranges: row.reference.clone(),
+            q_max: 100,
+        };
+        let opts = RobustOptions::default();
+        assert_eq!(lp.scaled(r).ranges, row.proven_box);
+        assert_eq!(
+            lp.scaled(r).prove(&opts).unwrap().verdict,
+            RobustVerdict::RobustlyStable
+        );
+        if !row.capped {
+            assert_ne!(
+                lp.scaled(r * 1.01).prove(&opts).unwrap().verdict,
+                RobustVerdict::RobustlyStable,
+                "{row:?}"
+            );
+        }
+        let line = format!(
+            "| {} | {} |",
+            row.controller.name().to_uppercase(),
+            row.family
+        );
+        let shown = md
+            .lines()
+            .find(|l| l.starts_with(&line))
+            .expect("a table row");
+        assert!(shown.contains(&format!("{r:.4}")), "{shown}");
+    }
+}

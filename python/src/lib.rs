@@ -92,6 +92,7 @@ fn evaluate<'py>(
         q_max,
         plant,
         delay,
+        plant_params: Default::default(),
     };
     let controllers = controllers
         .iter()

@@ -309,6 +309,7 @@ fn time_domain(o: &mut String, r: &Report) {
     }
     o.push('\n');
     robustness(o, r);
+    proven_boxes(o, r);
 }
 
 /// Section 5.1: the robustness figures of the loops of Fig. 11-14.
@@ -339,6 +340,67 @@ fn robustness(o: &mut String, r: &Report) {
         );
     }
     o.push_str("\nThe paper's robustness claims read by these figures are in the summary (the last two claims): a loop is *more robust* on a figure when its worst value over the rows is better (smaller Ms, larger phase and delay margins).\n\n");
+}
+
+/// Section 5.2: the largest boxes proven stable.
+fn proven_boxes(o: &mut String, r: &Report) {
+    o.push_str("### 5.2 Proven over a range
+
+The figures above hold at points. Here each loop is *proven* stable over a box of plants around the paper's point (`foadrc robust --grow`): zero exclusion of the characteristic function `f(j omega; theta)` by interval branch and bound over frequency and the box (outward rounding; the high-frequency end closed by the dominant terms), with the certified point verdict at the paper's point. The reference box (`r = 1`) is scaled by `r` about the paper's point; `r` is the largest proven scaling, bisected to 1e-3 relative, and the slightly larger box just beyond is refuted by a certified-unstable point where one was found. The plant order is the true plant's `b0/(s^alpha + a0)` while every observer keeps `mu = 0.8`.
+
+| controller | uncertainty | reference box (r = 1) | largest proven r | proven box | just beyond r | proofs |
+|---|---|---|---|---|---|---|
+");
+    let ranges = |rs: &[crate::analysis::robust::Range]| {
+        rs.iter()
+            .map(|x| format!("`{}` in [{}, {}]", x.param.name(), fmt4(x.lo), fmt4(x.hi)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for row in &r.proven_boxes {
+        let beyond = match (&row.beyond, row.beyond_verdict) {
+            (Some(p), _) => format!(
+                "unstable at {}",
+                p.iter()
+                    .map(|(n, v)| format!("`{n}` = {}", fmt4(*v)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            (None, Some(v)) => v.to_string(),
+            (None, None) if row.capped => "(search capped)".into(),
+            (None, None) => "-".into(),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {beyond} | {} |",
+            row.controller.name().to_uppercase(),
+            row.family,
+            ranges(&row.reference),
+            row.r.map_or("none".into(), |x| format!("{x:.4}")),
+            ranges(&row.proven_box),
+            row.proofs
+        );
+    }
+    let best = |family: &str| {
+        r.proven_boxes
+            .iter()
+            .filter(|b| b.family == family)
+            .max_by(|a, b| a.r.unwrap_or(0.0).total_cmp(&b.r.unwrap_or(0.0)))
+            .map(|b| b.controller.name().to_uppercase())
+            .unwrap_or_default()
+    };
+    let _ = writeln!(
+        o,
+        "
+A proven reading of the paper's robustness claims: the loop proven over the largest gain-and-pole box is the {}, over the largest plant-order box the {} (the claims' statuses in the summary keep their stated rules on the point figures).
+",
+        best("gain and pole"),
+        best("plant order")
+    );
+}
+
+fn fmt4(x: f64) -> String {
+    crate::format::number(crate::output::plot::round_significant(x, 4))
 }
 
 /// Section 6: the stability maps and the critical boundaries.

@@ -32,6 +32,7 @@ mod derivation;
 mod frequency;
 mod maps;
 mod markdown;
+mod proven;
 mod robustness;
 mod target;
 mod verification;
@@ -40,6 +41,7 @@ pub use claims::{Claim, ClaimStatus, INTEGRATOR_DB, INTEGRATOR_DEG};
 pub use derivation::{PolyRow, RootSummary};
 pub use frequency::{BodeDeviation, FamilySpread, MsePoint, CONTROLLER_OMEGAS};
 pub use maps::{BoundaryLine, MapCounts, MapSummary};
+pub use proven::ProvenBox;
 pub use robustness::{RobustnessRow, ROBUSTNESS_FS};
 pub use target::{TargetRow, TARGET_FS, TARGET_HORIZON, TARGET_LIMIT_SEARCH};
 pub use verification::{CountCheck, ObserverGrid, PlantCheck};
@@ -141,6 +143,8 @@ pub struct Report {
     /// Robustness figures of the three loops at the paper's parameters and the loop-gain
     /// variations (Section 5.1).
     pub robustness: Vec<RobustnessRow>,
+    /// Section 5.2: the largest boxes proven stable around the paper's point.
+    pub proven_boxes: Vec<ProvenBox>,
     /// Sweep maps.
     pub maps: Vec<MapSummary>,
     /// Critical boundaries.
@@ -269,6 +273,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     progress.next();
     let boundaries = maps::boundary_lines(opts.boundary_samples)?;
     let robustness = robustness::rows()?;
+    let proven_boxes = proven::rows()?;
 
     progress.next();
     let mut report = Report {
@@ -295,6 +300,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         certified_limits,
         target,
         robustness,
+        proven_boxes,
         maps,
         boundaries,
         figures,
