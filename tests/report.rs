@@ -506,3 +506,102 @@ fn the_proven_boxes_are_fresh_proofs() {
         assert!(shown.contains(&format!("{r:.4}")), "{shown}");
     }
 }
+
+/// Section 5.1's sampled figures are fresh certified sampled verdicts, the fourth reading of
+/// C21/C22 (C23, C24) follows its stated rule, and the figure of |1 + L| is shown.
+#[test]
+fn the_sampled_robustness_figures_are_fresh_verdicts_and_their_claims_follow_the_rule() {
+    use foadrc::analysis::sampled::{Implementation, SampledLoop};
+    use foadrc::analysis::simulate::SimConfig;
+    use foadrc::analysis::stability::Verdict;
+    let (dir, report) = report();
+    let md = readme(dir);
+    assert_eq!(report.sampled_robustness.len(), report.robustness.len());
+    for (row, cont) in report.sampled_robustness.iter().zip(&report.robustness) {
+        assert_eq!(
+            (row.controller, row.b0, row.k),
+            (cont.controller, cont.b0, cont.k)
+        );
+        let mut cfg = SimConfig::paper(row.controller);
+        cfg.params = Params::with_omega_o(10.0, row.b0, 1.0, row.k, 400.0);
+        let v = SampledLoop::new(&cfg, Implementation::Simulated)
+            .unwrap()
+            .verdict();
+        assert_eq!(row.verdict, v.verdict);
+        assert!(row.certified && v.certified);
+        assert_eq!(row.ms, v.ms);
+        assert_eq!(row.omega_ms, v.omega_ms);
+        assert_eq!(row.gain_margin_db, v.gain_margin_db);
+        assert_eq!(row.phase_margin_deg, v.phase_margin_deg);
+        assert_eq!(row.delay_margin, v.delay_margin);
+        assert!(
+            md.contains(&format!("| {:.4} |", row.ms)),
+            "Ms {} shown",
+            row.ms
+        );
+    }
+    // The numbers at the paper's design (Ms 1.426 / 1.219 / 1.878).
+    let paper = |c: Controller| {
+        report
+            .sampled_robustness
+            .iter()
+            .find(|r| r.controller == c && r.reading.is_none())
+            .unwrap()
+    };
+    assert!((paper(Controller::Iadrc).ms - 1.426).abs() < 1e-3);
+    assert!((paper(Controller::Fadrc).ms - 1.219).abs() < 1e-3);
+    assert!((paper(Controller::Ifadrc).ms - 1.878).abs() < 1e-3);
+    // The rule, recomputed from the rows (an unstable row counts as Ms infinite, margins 0).
+    let worst = |c: Controller| {
+        report
+            .sampled_robustness
+            .iter()
+            .filter(|r| r.controller == c)
+            .fold((0.0f64, f64::INFINITY, f64::INFINITY), |(ms, pm, dm), r| {
+                assert_eq!(r.verdict, Verdict::Stable);
+                (
+                    ms.max(r.ms),
+                    pm.min(r.phase_margin_deg.unwrap_or(f64::INFINITY)),
+                    dm.min(r.delay_margin.unwrap_or(f64::INFINITY)),
+                )
+            })
+    };
+    let [io, fo, ifo] = Controller::ALL.map(worst);
+    let better = |a: (f64, f64, f64), b: (f64, f64, f64)| [a.0 < b.0, a.1 > b.1, a.2 > b.2];
+    let n = |v: [bool; 3]| v.iter().filter(|&&x| x).count();
+    let iadrc_worst = (0..3)
+        .filter(|&k| better(fo, io)[k] && better(ifo, io)[k])
+        .count();
+    let iadrc_best = (0..3)
+        .filter(|&k| better(io, fo)[k] && better(io, ifo)[k])
+        .count();
+    let c23 = if iadrc_worst == 3 {
+        "confirmed"
+    } else if iadrc_best >= 2 {
+        "contradicted"
+    } else {
+        "not_decidable"
+    };
+    let c24 = match n(better(ifo, io)) {
+        3 => "confirmed",
+        0 => "contradicted",
+        _ => "not_decidable",
+    };
+    let status = |id: &str| {
+        let c = report.claims.iter().find(|c| c.id == id).unwrap();
+        assert!(
+            c.source.contains("sampled robustness figures"),
+            "{}",
+            c.source
+        );
+        serde_json::to_value(c.status)
+            .unwrap()
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(status("C23"), c23);
+    assert_eq!(status("C24"), c24);
+    assert!(md.contains("![sampled_return_difference]"));
+    assert!(dir.join("figures/sampled_return_difference.csv").exists());
+}

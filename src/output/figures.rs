@@ -152,6 +152,44 @@ pub fn draw_bode(dir: &Path, f: &BodeFigure) -> Result<FigureFiles> {
     write_figure(dir, f.id, &f.caption, &fig, &header, &columns)
 }
 
+/// `|1 + L(j omega)|` of several loops on `omega` (rad/s), with each loop's minimum marked:
+/// the distance of the Nyquist curve from `-1` (its inverse is `|S|`). `curves` are
+/// `(label, csv column, values)`.
+pub fn draw_return_difference(
+    dir: &Path,
+    (id, title, caption): (&str, &str, &str),
+    omega: &[f64],
+    curves: &[(String, String, Vec<f64>)],
+) -> Result<FigureFiles> {
+    let mut panel = log_panel(title, "|1 + L| (distance from -1)", true);
+    let mut header = vec!["omega".to_string()];
+    let mut columns: Vec<&[f64]> = vec![omega];
+    for (label, column, y) in curves {
+        panel.series.push(series(label, omega, y, false));
+        header.push(column.clone());
+        columns.push(y);
+    }
+    for (label, _, y) in curves {
+        if let Some((i, v)) = y.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)) {
+            panel.series.push(Series::markers(
+                format!("{label}: min {} = 1/Ms", crate::format::number(round_4(*v))),
+                vec![omega[i]],
+                vec![*v],
+            ));
+        }
+    }
+    let fig = Figure {
+        panels: vec![panel],
+        width: 1000,
+        height: 650,
+    };
+    write_figure(dir, id, caption, &fig, &header, &columns)
+}
+
+fn round_4(x: f64) -> f64 {
+    crate::output::plot::round_significant(x, 4)
+}
+
 /// Fig. 4-9: MSE families and Bode diagrams of the compensated objects, and the feedback
 /// controllers' gain (`controller_gain`, not in the paper).
 pub fn frequency_figures(dir: &Path) -> Result<Vec<FigureFiles>> {

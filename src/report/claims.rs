@@ -89,6 +89,7 @@ pub(super) fn claims(r: &Report) -> Vec<Claim> {
     all.extend(fig11(r, PAPER_CFE));
     all.extend(loop_gain(r));
     all.extend(robustness_figures(r));
+    all.extend(sampled_robustness_figures(r));
     all.into_iter()
         .enumerate()
         .map(|(i, f)| Claim {
@@ -495,6 +496,54 @@ fn robustness_figures(r: &Report) -> Vec<Finding> {
             c22,
             format!(
                 "{evidence}; the IFADRC is ahead on {} of the three ({}); rule: confirmed if ahead on all three, contradicted if on none",
+                count(&ifo_over_io),
+                ["Ms", "phase margin", "delay margin"]
+                    .iter()
+                    .zip(ifo_over_io)
+                    .map(|(n, b)| format!("{n}: {}", if b { "ahead" } else { "behind" }))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+    ]
+}
+
+/// The same two claims read a fourth way: on the loop the paper runs, sampled at 8 kHz, by the
+/// worst figures of the certified sampled verdict over the same cases (Section 5.1), with the
+/// rules of the third reading.
+fn sampled_robustness_figures(r: &Report) -> Vec<Finding> {
+    let [io, fo, ifo] =
+        Controller::ALL.map(|c| super::robustness::worst_sampled(&r.sampled_robustness, c));
+    let show = |(ms, pm, dm): (f64, f64, f64)| {
+        format!(
+            "Ms {ms:.3}, phase margin {pm:.1} deg, delay margin {:.3} ms",
+            dm * 1e3
+        )
+    };
+    let evidence = format!(
+        "sampled at {} kHz (certified sampled verdict, the controller as simulated), worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
+        super::robustness::ROBUSTNESS_FS / 1000.0,
+        set_text(&PLANT_GAINS),
+        set_text(&CONTROLLER_GAINS),
+        show(io),
+        show(fo),
+        show(ifo)
+    );
+    let (c21, c22, ifo_over_io) = robustness_rules(io, fo, ifo);
+    let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
+    vec![
+        finding(
+            "Sec. V, Fig. 12-14; Sec. VI (by sampled robustness figures)",
+            "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
+            c21,
+            format!("{evidence}; rule (as the third reading): confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
+        ),
+        finding(
+            "Abstract, Sec. I, Sec. VI (by sampled robustness figures)",
+            "the IFADRC is more robust than the IADRC",
+            c22,
+            format!(
+                "{evidence}; the IFADRC is ahead on {} of the three ({}); rule (as the third reading): confirmed if ahead on all three, contradicted if on none",
                 count(&ifo_over_io),
                 ["Ms", "phase margin", "delay margin"]
                     .iter()

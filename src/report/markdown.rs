@@ -339,7 +339,50 @@ fn robustness(o: &mut String, r: &Report) {
             row.noise_gain_nyquist
         );
     }
-    o.push_str("\nThe paper's robustness claims read by these figures are in the summary (the last two claims): a loop is *more robust* on a figure when its worst value over the rows is better (smaller Ms, larger phase and delay margins).\n\n");
+    o.push_str("\nThe paper's robustness claims read by these figures are in the summary (the third reading): a loop is *more robust* on a figure when its worst value over the rows is better (smaller Ms, larger phase and delay margins).\n\n");
+    sampled_robustness(o, r);
+}
+
+/// Section 5.1, continued: the same cases on the loop the paper runs, sampled at 8 kHz.
+fn sampled_robustness(o: &mut String, r: &Report) {
+    let fs = crate::report::ROBUSTNESS_FS;
+    let _ = write!(o, "**Sampled at {} kHz.** The paper's evidence is its {} kHz simulation, so the same cases are read on the sampled loop by the certified sampled verdict (`foadrc stability --fs {}`, the controller as `simulate` runs it: explicit Euler, full Grünwald–Letnikov memory; the plant held exactly by the zero-order hold): `Ms = max 1/|1 + L(e^(j omega T))|` with its frequency, the gain and phase margins nearest to instability, and the delay margin in ms and in samples.\n\n| controller | case | sampled verdict | Ms | at (rad/s) | gain margin (dB) | phase margin (deg) | delay margin (ms) | delay margin (samples) |\n|---|---|---|---|---|---|---|---|---|\n", fs / 1000.0, fs / 1000.0, fs);
+    for row in &r.sampled_robustness {
+        let case = match row.reading {
+            None => "paper".to_string(),
+            Some(GainReading::PlantGain) => format!("b0 = {} (b = 1)", row.b0),
+            Some(GainReading::ControllerGain) => format!("K = {}", row.k),
+        };
+        let at = if (row.omega_ms - std::f64::consts::PI * fs).abs() <= 1e-6 * row.omega_ms {
+            format!("{:.1} (Nyquist)", row.omega_ms)
+        } else {
+            format!("{:.1}", row.omega_ms)
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {case} | {}{} | {:.4} | {at} | {} | {} | {} | {} |",
+            row.controller.name().to_uppercase(),
+            row.verdict,
+            if row.certified {
+                ""
+            } else {
+                " (not certified)"
+            },
+            row.ms,
+            row.gain_margin_db
+                .map_or("none".into(), |x| format!("{x:.2}")),
+            row.phase_margin_deg
+                .map_or("none".into(), |x| format!("{x:.2}")),
+            row.delay_margin
+                .map_or("none".into(), |x| format!("{:.4}", x * 1e3)),
+            row.delay_margin_samples
+                .map_or("none".into(), |x| format!("{x:.2}")),
+        );
+    }
+    o.push_str("\nWhy they differ from the continuous figures: the zero-order hold adds about half a sample of delay (`T/2`, a phase lag `omega T/2` that reaches 90 deg at the Nyquist frequency), and the IFADRC's feedback keeps the gain `|U/Y| -> beta1/b` of its `q_hat` path up to the Nyquist frequency (Section 3, `controller_gain`) where the IADRC's and FADRC's roll off: the lag meets that gain at `pi fs`, where the IFADRC's Nyquist curve comes closest to -1. The fourth reading of the robustness claims (the last two of the summary) uses these figures with the third reading's rules.\n\n");
+    if let Some(f) = find(r, super::robustness::RETURN_DIFFERENCE_FIGURE) {
+        figure(o, f);
+    }
 }
 
 /// Section 5.2: the largest boxes proven stable.

@@ -42,7 +42,7 @@ pub use derivation::{PolyRow, RootSummary};
 pub use frequency::{BodeDeviation, FamilySpread, MsePoint, CONTROLLER_OMEGAS};
 pub use maps::{BoundaryLine, MapCounts, MapSummary};
 pub use proven::ProvenBox;
-pub use robustness::{RobustnessRow, ROBUSTNESS_FS};
+pub use robustness::{RobustnessRow, SampledRobustnessRow, ROBUSTNESS_FS};
 pub use target::{TargetRow, TARGET_FS, TARGET_HORIZON, TARGET_LIMIT_SEARCH};
 pub use verification::{CountCheck, ObserverGrid, PlantCheck};
 
@@ -143,6 +143,8 @@ pub struct Report {
     /// Robustness figures of the three loops at the paper's parameters and the loop-gain
     /// variations (Section 5.1).
     pub robustness: Vec<RobustnessRow>,
+    /// The same loops sampled at 8 kHz: the certified sampled verdict's figures (Section 5.1).
+    pub sampled_robustness: Vec<SampledRobustnessRow>,
     /// Section 5.2: the largest boxes proven stable around the paper's point.
     pub proven_boxes: Vec<ProvenBox>,
     /// Sweep maps.
@@ -273,6 +275,10 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
     progress.next();
     let boundaries = maps::boundary_lines(opts.boundary_samples)?;
     let robustness = robustness::rows()?;
+    let sampled_robustness = robustness::sampled_rows(&robustness)?;
+    figures.extend(in_figures(vec![robustness::return_difference_figure(
+        &fig_dir,
+    )?]));
     let proven_boxes = proven::rows()?;
 
     progress.next();
@@ -300,6 +306,7 @@ pub fn build(opts: &ReportOptions) -> Result<Report> {
         certified_limits,
         target,
         robustness,
+        sampled_robustness,
         proven_boxes,
         maps,
         boundaries,

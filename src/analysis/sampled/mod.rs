@@ -205,6 +205,12 @@ impl SampledLoop {
         &self.plant
     }
 
+    /// The loop gain `L(e^{j theta}) = P M43 / M44` broken at the plant input (`theta = omega T`
+    /// in `(0, pi]`), as the verdict's margins use it: `|1 + L|` is `1 / |S|`.
+    pub fn loop_gain(&self, theta: f64) -> C {
+        self.sample(theta).loop_gain
+    }
+
     fn sample(&self, theta: f64) -> Sample {
         let p = self.plant.response(theta);
         let (m44, m43) = self.controller.minors(theta);
