@@ -144,61 +144,66 @@ pub fn certified_design(
             }
             _ => {}
         }
-        let hold_note = if hold > 0.0 {
-            format!(
-                " (continuous loop with the hold's T/2 = {} s in the delay)",
-                crate::format::number(hold)
-            )
-        } else {
-            String::new()
-        };
-        notes.push(match report.verdict {
-            RobustVerdict::RobustlyStable => format!(
-                "stability proven over the whole box{hold_note} ({} cells){}",
-                report.cells,
-                report
-                    .ms
-                    .as_ref()
-                    .map(|m| match m.proven {
-                        Some(true) => format!(
-                            "; Ms <= {:.4} certified over the box ({:.4} attained)",
-                            m.upper, m.attained
-                        ),
-                        _ if m.violated => format!(
-                            "; Ms {:.4} > the limit at a box point the point checks do not hold",
-                            m.attained
-                        ),
-                        _ => format!(
-                            "; Ms over the box certified <= {:.4}, {:.4} attained: the limit is not proven",
-                            m.upper, m.attained
-                        ),
-                    })
-                    .unwrap_or_default()
-            ),
-            RobustVerdict::NotRobustlyStable => format!(
-                "the design is NOT stable over the whole box{hold_note}: certified unstable at {} (after {MAX_ROUNDS} redesigns)",
-                report
-                    .counterexample
-                    .as_ref()
-                    .map(|c| c
-                        .point
-                        .values
-                        .iter()
-                        .map(|(n, v)| format!("{n} = {}", crate::format::number(*v)))
-                        .collect::<Vec<_>>()
-                        .join(", "))
-                    .unwrap_or_default()
-            ),
-            RobustVerdict::Undecided => format!(
-                "stability over the whole box undecided{hold_note}: {}",
-                report.notes.join("; ")
-            ),
-        });
+        notes.push(verdict_note(&report, hold));
         mark(&mut d, stable, stable && ms_proven);
         d.notes.extend(notes);
         return Ok(d);
     }
     unreachable!("the loop returns in its last round")
+}
+
+/// What the proof found, in one sentence for the design's notes.
+fn verdict_note(report: &crate::analysis::robust::RobustReport, hold: f64) -> String {
+    let hold_note = if hold > 0.0 {
+        format!(
+            " (continuous loop with the hold's T/2 = {} s in the delay)",
+            crate::format::number(hold)
+        )
+    } else {
+        String::new()
+    };
+    match report.verdict {
+        RobustVerdict::RobustlyStable => format!(
+            "stability proven over the whole box{hold_note} ({} cells){}",
+            report.cells,
+            report
+                .ms
+                .as_ref()
+                .map(|m| match m.proven {
+                    Some(true) => format!(
+                        "; Ms <= {:.4} certified over the box ({:.4} attained)",
+                        m.upper, m.attained
+                    ),
+                    _ if m.violated => format!(
+                        "; Ms {:.4} exceeds the limit at a box point (after the redesigns)",
+                        m.attained
+                    ),
+                    _ => format!(
+                        "; Ms over the box certified <= {:.4}, {:.4} attained: the limit is not proven",
+                        m.upper, m.attained
+                    ),
+                })
+                .unwrap_or_default()
+        ),
+        RobustVerdict::NotRobustlyStable => format!(
+            "the design is NOT stable over the whole box{hold_note}: certified unstable at {} (after the redesigns)",
+            report
+                .counterexample
+                .as_ref()
+                .map(|c| c
+                    .point
+                    .values
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {}", crate::format::number(*v)))
+                    .collect::<Vec<_>>()
+                    .join(", "))
+                .unwrap_or_default()
+        ),
+        RobustVerdict::Undecided => format!(
+            "stability over the whole box undecided{hold_note}: {}",
+            report.notes.join("; ")
+        ),
+    }
 }
 
 fn mark(d: &mut Design, stable: bool, ms: bool) {
