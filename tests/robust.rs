@@ -422,6 +422,9 @@ fn bad_ranges_are_named() {
         (vec!["b=-1:1"], "excludes 0"),
         (vec!["delay=-1:1"], ">= 0"),
         (vec!["alpha=-0.5:1"], "[0, 20]"),
+        (vec!["alpha=0.5:30"], "[0, 20]"),
+        (vec!["b0=1:2"], "has no b0"),
+        (vec!["a0=1:2"], "has no a0"),
         (vec!["x=1:2"], "no parameter \"x\""),
         (vec!["k=1:2", "k=1:3"], "once"),
     ] {

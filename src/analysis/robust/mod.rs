@@ -320,12 +320,32 @@ impl RobustLoop {
                             self.plant.names().join(", ")
                         ),
                     })?;
-                    if self.plant.is_exponent(i) && r.lo < 0.0 {
+                    if self.plant.is_exponent(i)
+                        && (r.lo < 0.0 || r.hi > crate::model::plant::MAX_EXPONENT as f64)
+                    {
                         return Err(Error::invalid(
                             "uncertain",
                             format!("{n}={}:{}", r.lo, r.hi),
                             "an exponent's range within [0, 20]",
                         ));
+                    }
+                }
+                Uncertain::A0 | Uncertain::B0 => {
+                    let which = if r.param == Uncertain::A0 {
+                        crate::model::PlantParameter::A0
+                    } else {
+                        crate::model::PlantParameter::B0
+                    };
+                    if !self.plant.terms().any(|t| t.parameter == Some(which)) {
+                        return Err(Error::Parse {
+                            name: "uncertain",
+                            input: r.param.name().to_string(),
+                            reason: format!(
+                                "the plant {} has no {} (a range of it would change nothing)",
+                                self.plant.text,
+                                r.param.name()
+                            ),
+                        });
                     }
                 }
                 _ => {}
@@ -341,13 +361,23 @@ impl RobustLoop {
             .iter()
             .map(|r| {
                 let v = self.value_of(&r.param);
+                let mid = 0.5 * (r.lo + r.hi);
                 if r.lo <= v && v <= r.hi {
                     v
+                } else if self.is_exponent(&r.param) {
+                    simple_decimal_in(r.lo, r.hi, mid)
                 } else {
-                    simple_decimal_in(r.lo, r.hi, 0.5 * (r.lo + r.hi))
+                    mid
                 }
             })
             .collect()
+    }
+
+    fn is_exponent(&self, p: &Uncertain) -> bool {
+        match p {
+            Uncertain::Named(n) => self.plant.index(n).is_some_and(|i| self.plant.is_exponent(i)),
+            _ => false,
+        }
     }
 
     fn value_of(&self, p: &Uncertain) -> f64 {
