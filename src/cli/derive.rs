@@ -26,6 +26,9 @@ pub struct Args {
     /// P0(w) + e^(-tau s) P1(w), printed as its two parts.
     #[arg(long, allow_negative_numbers = true)]
     delay: Option<f64>,
+    /// A named parameter of --plant, NAME=VALUE (repeat).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    set: Vec<String>,
     /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
@@ -35,9 +38,11 @@ pub struct Args {
 pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let order = Order::parse_with_bound(&a.mu, a.q_max)?;
+    let values = foadrc::model::plant::parse_values(&a.set)?;
     let plant = match &a.plant {
-        Some(text) => Plant::parse(text)?,
-        None => Plant::paper(),
+        Some(text) => Plant::parse_with(text, &values)?,
+        None if values.is_empty() => Plant::paper(),
+        None => Plant::parse_with(foadrc::model::DEFAULT_PLANT, &values)?,
     }
     .with_delay(a.delay.unwrap_or(0.0))?;
     let cp = CharPoly::with_plant(a.controller, order, &plant, a.q_max)?;

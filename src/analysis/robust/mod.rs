@@ -375,7 +375,10 @@ impl RobustLoop {
 
     fn is_exponent(&self, p: &Uncertain) -> bool {
         match p {
-            Uncertain::Named(n) => self.plant.index(n).is_some_and(|i| self.plant.is_exponent(i)),
+            Uncertain::Named(n) => self
+                .plant
+                .index(n)
+                .is_some_and(|i| self.plant.is_exponent(i)),
             _ => false,
         }
     }
