@@ -466,54 +466,35 @@ fn loop_gain(r: &Report) -> Vec<Finding> {
 /// The same two claims read a third way: by the worst Ms, phase margin and delay margin over the
 /// paper's parameters and both loop-gain readings (Section 5.1).
 fn robustness_figures(r: &Report) -> Vec<Finding> {
-    let [io, fo, ifo] = Controller::ALL.map(|c| super::robustness::worst(&r.robustness, c));
-    let show = |(ms, pm, dm): (f64, f64, f64)| {
-        format!(
-            "Ms {ms:.3}, phase margin {pm:.1} deg, delay margin {:.3} ms",
-            dm * 1e3
-        )
-    };
-    let evidence = format!(
-        "worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
-        set_text(&PLANT_GAINS),
-        set_text(&CONTROLLER_GAINS),
-        show(io),
-        show(fo),
-        show(ifo)
-    );
-    let (c21, c22, ifo_over_io) = robustness_rules(io, fo, ifo);
-    let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
-    vec![
-        finding(
-            "Sec. V, Fig. 12-14; Sec. VI (by robustness figures)",
-            "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
-            c21,
-            format!("{evidence}; rule: confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
-        ),
-        finding(
-            "Abstract, Sec. I, Sec. VI (by robustness figures)",
-            "the IFADRC is more robust than the IADRC",
-            c22,
-            format!(
-                "{evidence}; the IFADRC is ahead on {} of the three ({}); rule: confirmed if ahead on all three, contradicted if on none",
-                count(&ifo_over_io),
-                ["Ms", "phase margin", "delay margin"]
-                    .iter()
-                    .zip(ifo_over_io)
-                    .map(|(n, b)| format!("{n}: {}", if b { "ahead" } else { "behind" }))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ),
-    ]
+    let worst = Controller::ALL.map(|c| super::robustness::worst(&r.robustness, c));
+    robustness_reading("by robustness figures", String::new(), worst, "")
 }
 
 /// The same two claims read a fourth way: on the loop the paper runs, sampled at 8 kHz, by the
 /// worst figures of the certified sampled verdict over the same cases (Section 5.1), with the
 /// rules of the third reading.
 fn sampled_robustness_figures(r: &Report) -> Vec<Finding> {
-    let [io, fo, ifo] =
-        Controller::ALL.map(|c| super::robustness::worst_sampled(&r.sampled_robustness, c));
+    let worst = Controller::ALL.map(|c| super::robustness::worst_sampled(&r.sampled_robustness, c));
+    robustness_reading(
+        "by sampled robustness figures",
+        format!(
+            "sampled at {} kHz (certified sampled verdict, the controller as simulated), ",
+            super::robustness::ROBUSTNESS_FS / 1000.0
+        ),
+        worst,
+        " (as the third reading)",
+    )
+}
+
+/// C21 and C22 read on the worst figures `[IADRC, FADRC, IFADRC]` by [`robustness_rules`];
+/// `tag` names the reading in the source, `preamble` opens the evidence, `rule_note` follows
+/// the word "rule".
+fn robustness_reading(
+    tag: &str,
+    preamble: String,
+    [io, fo, ifo]: [Worst; 3],
+    rule_note: &str,
+) -> Vec<Finding> {
     let show = |(ms, pm, dm): (f64, f64, f64)| {
         format!(
             "Ms {ms:.3}, phase margin {pm:.1} deg, delay margin {:.3} ms",
@@ -521,8 +502,7 @@ fn sampled_robustness_figures(r: &Report) -> Vec<Finding> {
         )
     };
     let evidence = format!(
-        "sampled at {} kHz (certified sampled verdict, the controller as simulated), worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
-        super::robustness::ROBUSTNESS_FS / 1000.0,
+        "{preamble}worst over the paper's parameters, b0 in {} (b = 1) and K in {}: IADRC {}; FADRC {}; IFADRC {}",
         set_text(&PLANT_GAINS),
         set_text(&CONTROLLER_GAINS),
         show(io),
@@ -533,17 +513,17 @@ fn sampled_robustness_figures(r: &Report) -> Vec<Finding> {
     let count = |v: &[bool]| v.iter().filter(|&&x| x).count();
     vec![
         finding(
-            "Sec. V, Fig. 12-14; Sec. VI (by sampled robustness figures)",
+            &format!("Sec. V, Fig. 12-14; Sec. VI ({tag})"),
             "the FADRC and the IFADRC are robust to loop gain variation (the IADRC, by contrast, is not)",
             c21,
-            format!("{evidence}; rule (as the third reading): confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
+            format!("{evidence}; rule{rule_note}: confirmed if the IADRC has the largest worst Ms and the smallest worst phase and delay margins, contradicted if it is the most robust on at least two of the three"),
         ),
         finding(
-            "Abstract, Sec. I, Sec. VI (by sampled robustness figures)",
+            &format!("Abstract, Sec. I, Sec. VI ({tag})"),
             "the IFADRC is more robust than the IADRC",
             c22,
             format!(
-                "{evidence}; the IFADRC is ahead on {} of the three ({}); rule (as the third reading): confirmed if ahead on all three, contradicted if on none",
+                "{evidence}; the IFADRC is ahead on {} of the three ({}); rule{rule_note}: confirmed if ahead on all three, contradicted if on none",
                 count(&ifo_over_io),
                 ["Ms", "phase margin", "delay margin"]
                     .iter()
