@@ -1,4 +1,4 @@
-//! `tune` certifies its design: the search runs on box points ([`super::design`]), then the
+//! `tune` certifies its design: the search runs on box points ([`super::design()`]), then the
 //! result is proven over the whole box by [`crate::analysis::robust`] (stability, and `Ms` when
 //! limited). A counterexample (a certified-unstable point, or a point violating the `Ms` limit)
 //! joins the box points and the search runs again, at most [`MAX_ROUNDS`] times. Every limit is

@@ -1,14 +1,14 @@
 //! Robust stability over a box of plant parameters, proven on the continuum.
 //!
 //! **The principle (zero exclusion).** For every `theta` in the box the closed loop's
-//! characteristic function `f(s; theta) = D A + e^{-s tau} N B` ([`enclosure`]) is analytic in
+//! characteristic function `f(s; theta) = D A + e^{-s tau} N B` (module `enclosure`) is analytic in
 //! the open right half-plane of the principal sheet and continuous up to its boundary, and
 //! jointly continuous in `theta`. If
 //! 1. the loop is stable at one point of the box (the certified point verdict,
 //!    [`crate::analysis::stability`] or [`crate::analysis::delay`] with a delay),
 //! 2. `f(j omega; theta) != 0` for every `omega` in `[0, Omega]` and every `theta` in the box,
 //! 3. `|N B e^{-s tau}| < |D A|` for every `|s| >= Omega` in the closed right half-plane and
-//!    every `theta` (the leading terms dominate: [`enclosure`]'s tail bound, which needs a
+//!    every `theta` (the leading terms dominate: the tail bound of `enclosure`, which needs a
 //!    strictly proper loop and a leading coefficient that does not vanish on the box),
 //!
 //! then the number of right-half-plane zeros is the same for every `theta` (the argument
