@@ -104,13 +104,8 @@ pub struct PointArgs {
 impl PointArgs {
     /// The plant in force (the paper's unless `--plant` / `--delay` are given).
     pub fn plant(&self) -> Result<Plant> {
-        let values = self.plant_values()?;
-        let plant = match &self.plant {
-            Some(text) => Plant::parse_with(text, &values)?,
-            None if values.is_empty() => Plant::paper(),
-            None => Plant::parse_with(foadrc::model::DEFAULT_PLANT, &values)?,
-        };
-        plant.with_delay(self.delay.unwrap_or(0.0))
+        Plant::from_flags(self.plant.as_deref(), &self.plant_values()?)?
+            .with_delay(self.delay.unwrap_or(0.0))
     }
 
     /// The values of `--set`.

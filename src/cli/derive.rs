@@ -39,12 +39,8 @@ pub fn run(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let order = Order::parse_with_bound(&a.mu, a.q_max)?;
     let values = foadrc::model::plant::parse_values(&a.set)?;
-    let plant = match &a.plant {
-        Some(text) => Plant::parse_with(text, &values)?,
-        None if values.is_empty() => Plant::paper(),
-        None => Plant::parse_with(foadrc::model::DEFAULT_PLANT, &values)?,
-    }
-    .with_delay(a.delay.unwrap_or(0.0))?;
+    let plant =
+        Plant::from_flags(a.plant.as_deref(), &values)?.with_delay(a.delay.unwrap_or(0.0))?;
     let cp = CharPoly::with_plant(a.controller, order, &plant, a.q_max)?;
     if !plant.is_paper() {
         return user_plant(&a, &cp, format);

@@ -139,12 +139,7 @@ impl Base {
 
     /// The plant of this point, parsed and with its delay (validated).
     pub fn plant(&self) -> Result<Plant> {
-        let plant = match &self.plant {
-            Some(text) => Plant::parse_with(text, &self.plant_params)?,
-            None if self.plant_params.is_empty() => Plant::paper(),
-            None => Plant::parse_with(crate::model::DEFAULT_PLANT, &self.plant_params)?,
-        };
-        plant.with_delay(self.delay)
+        Plant::from_flags(self.plant.as_deref(), &self.plant_params)?.with_delay(self.delay)
     }
 
     /// The order and validated parameters of this point.

@@ -198,6 +198,17 @@ impl Plant {
         PlantTemplate::parse(text)?.instantiate(values)
     }
 
+    /// The plant a command's flags name: `text` with `values` for its named parameters, or the
+    /// paper's plant without `--plant` (the default expression when values are given, so that a
+    /// stray `--set` is refused by name). No delay.
+    pub fn from_flags(text: Option<&str>, values: &PlantValues) -> Result<Plant> {
+        match text {
+            Some(t) => Plant::parse_with(t, values),
+            None if values.is_empty() => Ok(Plant::paper()),
+            None => Plant::parse_with(DEFAULT_PLANT, values),
+        }
+    }
+
     /// From coefficient / exponent lists, `N = sum c_k s^(e_k)`. Each exponent is read as the
     /// shortest decimal that rounds to it (`0.97` stays 97/100), so lists typed in a script mean
     /// what they say.
