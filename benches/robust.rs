@@ -65,6 +65,45 @@ fn bench(c: &mut Criterion) {
     c.bench_function("robust/iadrc/b0_a0/grow", |b| {
         b.iter(|| black_box(&iadrc).grow(&opts).unwrap())
     });
+    c.bench_function("robust/ifadrc/b0/delay_margin", |b| {
+        let l = paper(Controller::Ifadrc, "b0/(s^mu + a0)", &[], &["b0=0.5:2"]);
+        b.iter(|| black_box(&l).prove_delay_margin(4e-4, &opts).unwrap())
+    });
+    c.bench_function("robust/ifadrc/b0_a0/phase_margin", |b| {
+        let l = paper(
+            Controller::Ifadrc,
+            "b0/(s^mu + a0)",
+            &[],
+            &["b0=0.5:2", "a0=-20:20"],
+        );
+        b.iter(|| black_box(&l).prove_phase_margin(45.0, &opts).unwrap())
+    });
+    // One row of a robust map: 100 points of a K x omega_o grid (both sides of the robust
+    // boundary) over the box, one thread, through the sweep engine.
+    let ks: Vec<f64> = (0..100)
+        .map(|i| 10f64.powf(3.0 * (i / 10) as f64 / 9.0))
+        .collect();
+    let ws: Vec<f64> = (0..100)
+        .map(|i| 10f64.powf(1.0 + 3.0 * (i % 10) as f64 / 9.0))
+        .collect();
+    let outputs = ["robust".to_string()];
+    let uncertain = ["b0=0.5:2".to_string(), "a0=-20:20".to_string()];
+    c.bench_function("robust/ifadrc/map_100_points", |b| {
+        b.iter(|| {
+            foadrc::sweep::evaluate_points_over(
+                &foadrc::sweep::Base::default(),
+                &[Controller::Ifadrc],
+                &[
+                    (foadrc::sweep::Param::K, &ks),
+                    (foadrc::sweep::Param::OmegaO, &ws),
+                ],
+                &outputs,
+                &uncertain,
+                Some(1),
+            )
+            .unwrap()
+        })
+    });
 }
 
 criterion_group! {

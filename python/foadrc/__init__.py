@@ -72,6 +72,9 @@ _SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o":
               "delay": "delay"}
 
 
+# Names a plant parameter cannot have (foadrc::model::plant::RESERVED; Python's k is K).
+_RESERVED = {"s", "mu", "a0", "b0", "b", "K", "beta1", "beta2", "omega_o", "delay"}
+
 # Flags without a value, and flags given once per item of a list.
 _SWITCHES = {"continuous", "as_simulated", "grow"}
 _REPEATED = {"uncertain"}
@@ -132,6 +135,37 @@ def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Any:
         words.append(f"--format={fmt}")
     out = _foadrc.document(words)
     return json.loads(out) if fmt == "json" else out
+
+
+def _bound(where: str, value: Any) -> str:
+    """One end of a range: a real number (not a string, not a bool), in shortest round-trip form."""
+    if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"invalid {where}: expected a number, got {value!r}")
+    return repr(float(value)) if not isinstance(value, numbers.Integral) else str(int(value))
+
+
+def _ranges(uncertain: Any) -> List[str]:
+    """``uncertain`` as ``NAME=LO:HI`` texts: one text, a list of them, or a dict
+    ``{"b0": (2, 3), ...}`` of ``(lo, hi)`` pairs."""
+    if uncertain is None:
+        return []
+    if isinstance(uncertain, str):
+        return [uncertain]
+    if isinstance(uncertain, dict):
+        out = []
+        for name, pair in uncertain.items():
+            if not isinstance(name, str):
+                raise TypeError(f"invalid uncertain: names are strings, got {type(name).__name__}")
+            if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
+                raise TypeError(f"invalid uncertain[{name!r}]: expected a (lo, hi) pair of numbers, got {pair!r}")
+            lo, hi = (_bound(f"uncertain[{name!r}]", v) for v in pair)
+            out.append(f"{name}={lo}:{hi}")
+        return out
+    items = list(uncertain)
+    for item in items:
+        if not isinstance(item, str):
+            raise TypeError(f"invalid uncertain: expected NAME=LO:HI strings or a dict of (lo, hi) pairs, got {item!r}")
+    return items
 
 
 def _point(kwargs: Dict[str, Any]) -> Dict[str, Any]:
@@ -334,7 +368,8 @@ def boundary(controller: str = "ifadrc", *, vary: str, from_: float, to: float,
                                   **_point(params)})
 
 
-def tune(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str], None] = None,
+def tune(controller: str = "ifadrc", *,
+         uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
          objective: Optional[str] = None, k_range: Optional[str] = None,
          omega_o_range: Optional[str] = None, max_ms: Union[float, str, None] = None,
          min_phase_margin: Union[float, str, None] = None,
@@ -347,7 +382,7 @@ def tune(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str], Non
     (settling, bandwidth, itae, or the sector margin) over the uncertainty box under the limits
     (Ms, phase margin, delay margin, noise gain; ``"none"`` lifts one), with every limit's worst
     value, its slack and the active ones."""
-    return _document("tune", {"controller": _controller(controller), "uncertain": uncertain,
+    return _document("tune", {"controller": _controller(controller), "uncertain": _ranges(uncertain) or None,
                               "box_points": box_points, "k_range": k_range,
                               "omega_o_range": omega_o_range, "objective": objective,
                               "max_ms": max_ms, "min_phase_margin": min_phase_margin,
@@ -356,19 +391,24 @@ def tune(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str], Non
                               "continuous": continuous, "grid": grid, **_point(params)})
 
 
-def robust(controller: str = "ifadrc", *, uncertain: Union[str, Sequence[str]],
-           max_ms: Optional[float] = None, max_cells: Optional[int] = None, grow: bool = False,
+def robust(controller: str = "ifadrc", *,
+           uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]]],
+           max_ms: Optional[float] = None, min_phase_margin: Optional[float] = None,
+           min_delay_margin: Optional[float] = None,
+           max_cells: Optional[int] = None, grow: bool = False,
            **params: Any) -> Dict[str, Any]:
     """Stability proven over a box of uncertain plant parameters (``foadrc robust``), or a
     certified-unstable point of it: ``uncertain`` holds ``NAME=LO:HI`` ranges (``a0``, ``b0``,
     ``delay``, the controller's ``b``, or a named plant parameter of ``plant`` given in
-    ``params``); ``max_ms`` also proves ``|S| <= max_ms`` and bounds Ms over the box; ``grow``
-    finds the largest proven scaling of the box. Returns the command's JSON document
-    (``verdict``: ``"robustly stable"``, ``"not robustly stable"`` or ``"undecided"``)."""
-    if isinstance(uncertain, str):
-        uncertain = [uncertain]
-    return _document("robust", {"controller": _controller(controller), "uncertain": list(uncertain),
-                                "max_ms": max_ms, "max_cells": max_cells, "grow": grow,
+    ``params``), or a dict ``{"b0": (0.5, 2), ...}``; ``max_ms`` also proves ``|S| <= max_ms``
+    and bounds Ms over the box; ``min_phase_margin`` (degrees) and ``min_delay_margin`` (s) prove
+    the margins at every point of the box (``phase_margin``, ``delay_margin`` in the result); ``grow`` finds the largest proven scaling of the box. Returns the
+    command's JSON document (``verdict``: ``"robustly stable"``, ``"not robustly stable"`` or
+    ``"undecided"``)."""
+    return _document("robust", {"controller": _controller(controller), "uncertain": _ranges(uncertain),
+                                "max_ms": max_ms, "min_phase_margin": min_phase_margin,
+                                "min_delay_margin": min_delay_margin,
+                                "max_cells": max_cells, "grow": grow,
                                 **_point(params)})
 
 
@@ -406,7 +446,8 @@ def _table(columns: Dict[str, Any]) -> Dict[str, np.ndarray]:
 
 
 def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequence[str]],
-              params: Dict[str, Any], outer: bool) -> Dict[str, np.ndarray]:
+              params: Dict[str, Any], outer: bool, uncertain: Any = None,
+              named: Optional[Dict[str, Any]] = None) -> Dict[str, np.ndarray]:
     for name in ("beta1", "beta2"):
         if name in params:
             raise ValueError(f"invalid {name}: sweeps use the bandwidth form beta1 = 2 omega_o, "
@@ -432,7 +473,24 @@ def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequenc
         controllers = [controller]
     else:
         controllers = [_controller(c) for c in np.asarray(controller, dtype=object).ravel()]
+    if named is not None and not isinstance(named, dict):
+        raise TypeError(f"invalid params: expected a dict of plant parameter values, got {type(named).__name__}")
+    plant_params: Dict[str, float] = {}
     arrays: List[Tuple[str, np.ndarray]] = []
+    # The engine's name of each parameter: the point's (k is K), or a named plant parameter's own.
+    engine_name = dict(_SWEEPABLE)
+    for name, value in (named or {}).items():
+        if not isinstance(name, str):
+            raise TypeError(f"invalid params: names are strings, got {type(name).__name__}")
+        if name in _RESERVED:
+            raise ValueError(f"invalid params[{name!r}]: {name} is a parameter of the loop, not a named "
+                             "parameter of the plant; give it as a keyword")
+        values = _values(f"params[{name!r}]", value)
+        # The base needs a value of every named parameter; an array's first stands in.
+        plant_params[name] = float(np.atleast_1d(values)[0])
+        if values.ndim == 1 or outer:
+            engine_name[name] = name
+            arrays.append((name, np.atleast_1d(values)))
     for name, value in params.items():
         values = _values(name, value)
         if values.ndim == 0 and not outer:
@@ -461,20 +519,29 @@ def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequenc
                          f"{arrays[0][1].shape[0]} points (one, or one per point)")
     chosen = list(outputs) if outputs is not None else list(DEFAULT_OUTPUTS)
     b = base["b"]
+    ranges = _ranges(uncertain)
+    if ranges and outputs is None:
+        chosen.append("robust")
     columns = _foadrc.evaluate(
-        controllers, [(_SWEEPABLE[name], a) for name, a in arrays], chosen, threads,
+        controllers, [(engine_name[name], a) for name, a in arrays], chosen, threads,
         float(base["mu"]), float(base["a0"]), float(base["b0"]), None if b is None else float(b),
         float(base["k"]), float(base["omega_o"]), int(base["q_max"]), base["plant"],
-        float(base["delay"]))
+        float(base["delay"]), plant_params, ranges)
     return _table(columns)
 
 
 def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[int] = None,
-          outputs: Optional[Sequence[str]] = None, **params: ArrayLike) -> Dict[str, np.ndarray]:
+          outputs: Optional[Sequence[str]] = None,
+          uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
+          params: Optional[Dict[str, ArrayLike]] = None,
+          **kwargs: ArrayLike) -> Dict[str, np.ndarray]:
     """Verdicts at many points, element-wise: each of ``mu, a0, b0, b, k, omega_o, delay`` a
-    scalar or a 1-D array, arrays broadcast together (not an outer product; see ``grid``);
-    ``plant`` and ``q_max`` fixed. Computed in parallel on ``threads`` threads (``None``: all
-    cores) with the GIL released, by the certified sparse root finder of ``foadrc sweep``.
+    scalar or a 1-D array, and so each named parameter of ``plant`` in ``params`` (a dict),
+    arrays broadcast together (not an outer product; see ``grid``); ``plant`` and ``q_max``
+    fixed. Computed in parallel on ``threads`` threads (``None``: all cores) with the GIL
+    released, by the certified sparse root finder of ``foadrc sweep``. With ``uncertain``
+    (``NAME=LO:HI`` texts or ``{"b0": (0.5, 2)}``) the column ``robust`` holds every point's
+    verdict over that box, proven as ``foadrc robust`` proves it.
 
     Returns ``{column: numpy array}`` with the columns of ``foadrc sweep``: ``index``,
     ``controller``, the array parameters (``K`` for ``k``), ``p``, ``q`` and ``outputs``
@@ -485,18 +552,25 @@ def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional
     >>> r = sweep("ifadrc", k=[50.0, 150.0, 450.0], omega_o=400.0)
     >>> list(r["verdict"]), r["margin"].dtype
     (['stable', 'stable', 'stable'], dtype('float64'))
+    >>> list(sweep("ifadrc", omega_o=[20.0, 400.0], uncertain={"b0": (0.5, 2), "a0": (-20, 20)})["robust"])
+    ['not robustly stable', 'robustly stable']
     """
-    return _evaluate(controller, threads, outputs, dict(params), outer=False)
+    return _evaluate(controller, threads, outputs, dict(kwargs), outer=False,
+                     uncertain=uncertain, named=params)
 
 
 def grid(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[int] = None,
-         outputs: Optional[Sequence[str]] = None, **params: ArrayLike) -> Dict[str, np.ndarray]:
+         outputs: Optional[Sequence[str]] = None,
+         uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
+         params: Optional[Dict[str, ArrayLike]] = None,
+         **kwargs: ArrayLike) -> Dict[str, np.ndarray]:
     """Like ``sweep`` but over the outer product of the array parameters, in the order given
-    (the first slowest), row for row the table of ``foadrc sweep`` with one ``--axis`` per
-    array parameter in that order.
+    (the first slowest; the named parameters of ``params`` first), row for row the table of
+    ``foadrc sweep`` with one ``--axis`` per array parameter in that order.
 
     >>> g = grid("ifadrc", k=[50.0, 150.0], omega_o=[100.0, 400.0, 1600.0])
-    >>> len(g["verdict"]), list(g["K"][:3])
+    >>> len(g["verdict"]), g["K"][:3].tolist()
     (6, [50.0, 50.0, 50.0])
     """
-    return _evaluate(controller, threads, outputs, dict(params), outer=True)
+    return _evaluate(controller, threads, outputs, dict(kwargs), outer=True,
+                     uncertain=uncertain, named=params)

@@ -27,6 +27,8 @@ def evaluate(
     q_max: int,
     plant: Optional[str],
     delay: float,
+    plant_params: Dict[str, float],
+    uncertain: Sequence[str],
 ) -> Dict[str, Union[np.ndarray, Tuple[npt.NDArray[np.int32], List[str]]]]:
     """The sweep engine's rows at the given points, element-wise, as numpy arrays."""
 

@@ -2,14 +2,14 @@
 //!
 //! - [`document`]: one CLI command's stdout (`foadrc::cli::document`), so every function of the
 //!   package that returns a document returns exactly the CLI's JSON, numbers and errors alike;
-//! - [`evaluate`]: the sweep engine's rows at given points ([`foadrc::sweep::evaluate_points`]),
+//! - [`evaluate`]: the sweep engine's rows at given points ([`foadrc::sweep::evaluate_points_over`]),
 //!   element-wise, in parallel with the GIL released, as numpy arrays.
 //!
 //! Every call runs inside `catch_unwind`: a library error is a `ValueError` (an `OSError` for
 //! files) with the CLI's message, and a panic (a bug) is a `RuntimeError`, never a Rust panic
 //! crossing into Python.
 
-use foadrc::sweep::{evaluate_points, Base, Column, Param};
+use foadrc::sweep::{evaluate_points_over, Base, Column, Param};
 use foadrc::Controller;
 use numpy::{IntoPyArray, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
@@ -45,12 +45,13 @@ fn document(py: Python<'_>, words: Vec<String>) -> PyResult<String> {
 
 /// The sweep engine's rows at the given points, element-wise.
 ///
-/// `params`: `(name, values)` pairs (`mu a0 b0 b K omega_o delay`), every array 1-D float64 of
-/// one length; the other values come from the scalars. Returns `{column: array}` in the
+/// `params`: `(name, values)` pairs (`mu a0 b0 b K omega_o delay` or a named parameter of
+/// `plant`), every array 1-D float64 of one length; the other values come from the scalars and
+/// `plant_params`. `uncertain`: the box of the `robust` outputs (`NAME=LO:HI` each). Returns `{column: array}` in the
 /// sweep's column order: floats as float64 (NaN where empty), counts as int64 (float64 with NaN
 /// if some row has none), booleans as bool, text columns as `(codes int32, categories)`.
 #[pyfunction]
-#[pyo3(signature = (controllers, params, outputs, threads, mu, a0, b0, b, k, omega_o, q_max, plant, delay))]
+#[pyo3(signature = (controllers, params, outputs, threads, mu, a0, b0, b, k, omega_o, q_max, plant, delay, plant_params, uncertain))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate<'py>(
     py: Python<'py>,
@@ -67,6 +68,8 @@ fn evaluate<'py>(
     q_max: u32,
     plant: Option<String>,
     delay: f64,
+    plant_params: std::collections::BTreeMap<String, f64>,
+    uncertain: Vec<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut columns: Vec<(Param, Vec<f64>)> = Vec::with_capacity(params.len());
     for (name, values) in &params {
@@ -92,7 +95,7 @@ fn evaluate<'py>(
         q_max,
         plant,
         delay,
-        plant_params: Default::default(),
+        plant_params,
     };
     let controllers = controllers
         .iter()
@@ -102,7 +105,7 @@ fn evaluate<'py>(
         guarded(|| {
             let refs: Vec<(Param, &[f64])> =
                 columns.iter().map(|(p, v)| (*p, v.as_slice())).collect();
-            evaluate_points(&base, &controllers, &refs, &outputs, threads)
+            evaluate_points_over(&base, &controllers, &refs, &outputs, &uncertain, threads)
         })
     })?;
     let out = PyDict::new(py);

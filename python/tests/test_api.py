@@ -326,7 +326,7 @@ def test_outputs_are_the_engines_list(tmp_path):
     assert foadrc.DEFAULT_OUTPUTS == foadrc.OUTPUTS[:9] and "ms" in foadrc.OUTPUTS
     spec = tmp_path / "all.toml"
     names = ", ".join(f'"{o}"' for o in foadrc.OUTPUTS)
-    spec.write_text(f'controllers = ["iadrc"]\noutputs = [{names}]\n'
+    spec.write_text(f'controllers = ["iadrc"]\noutputs = [{names}]\nuncertain = ["b0=0.5:2"]\n'
                     '[[axis]]\nparam = "K"\nlog = [10, 20, 2]\n')
     header = cli("sweep", str(spec), "--quiet", fmt="csv").splitlines()[0].split(",")
     assert header[-len(foadrc.OUTPUTS):] == list(foadrc.OUTPUTS)
@@ -364,3 +364,43 @@ def test_robust_is_the_cli_document():
                             b0=b0).verdict == "unstable"
     with pytest.raises(ValueError, match="design"):
         foadrc.robust(uncertain="K=1:2")
+
+
+def test_sweeps_take_named_parameters_and_a_box():
+    # A named parameter of the plant as an array: the rows of the plant written with numbers.
+    g = foadrc.grid("ifadrc", plant="k/(s^alpha + 10)", params={"k": 2.0, "alpha": [0.5, 0.9]},
+                    omega_o=[100.0, 400.0])
+    assert list(g["alpha"]) == [0.5, 0.5, 0.9, 0.9] and list(g["omega_o"][:2]) == [100.0, 400.0]
+    for i, alpha in enumerate(g["alpha"]):
+        one = foadrc.sweep("ifadrc", plant=f"2/(s^{alpha} + 10)", omega_o=float(g["omega_o"][i]))
+        assert one["margin"][0] == g["margin"][i]
+    # A box: the robust column, from a dict of pairs or NAME=LO:HI texts alike.
+    r = foadrc.sweep("ifadrc", omega_o=[20.0, 400.0], uncertain={"b0": (0.5, 2), "a0": (-20, 20)})
+    assert list(r["robust"]) == ["not robustly stable", "robustly stable"]
+    t = foadrc.sweep("ifadrc", omega_o=[20.0, 400.0], uncertain=["b0=0.5:2", "a0=-20:20"],
+                     outputs=["verdict", "robust", "robust_cells"])
+    assert list(t["robust"]) == list(r["robust"]) and t["robust_cells"].dtype == np.int64
+    # The same verdict as foadrc.robust at each point.
+    for i, w in enumerate([20.0, 400.0]):
+        doc = foadrc.robust("ifadrc", uncertain={"b0": (0.5, 2), "a0": (-20, 20)}, omega_o=w)
+        assert doc["verdict"] == r["robust"][i]
+    with pytest.raises(TypeError, match="uncertain"):
+        foadrc.sweep("ifadrc", uncertain={"b0": "0.5:2"})
+    with pytest.raises(ValueError, match="not also an axis"):
+        foadrc.sweep("ifadrc", b0=[1.0, 2.0], uncertain={"b0": (0.5, 2)})
+    with pytest.raises(ValueError, match="loop"):
+        foadrc.sweep("ifadrc", params={"omega_o": [1.0]})
+
+
+def test_the_docstring_examples_run():
+    import doctest
+    result = doctest.testmod(foadrc)
+    assert result.attempted >= 10 and result.failed == 0, result
+
+
+def test_robust_proves_a_delay_margin():
+    r = foadrc.robust("ifadrc", uncertain={"b0": (0.5, 2)}, min_delay_margin=1e-4, min_phase_margin=45)
+    assert r["delay_margin"]["verdict"] == "robustly stable" and r["delay_margin"]["limit"] == 1e-4
+    assert r["phase_margin"]["verdict"] == "robustly stable"
+    assert r == cli("robust", "--controller=ifadrc", "--uncertain=b0=0.5:2", "--min-delay-margin=0.0001",
+                    "--min-phase-margin=45")

@@ -15,7 +15,7 @@ pub struct Args {
     /// Controller: iadrc, fadrc or ifadrc.
     #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
     controller: Controller,
-    /// The parameter to vary: mu a0 b0 b K omega_o.
+    /// The parameter to vary: mu a0 b0 b K omega_o delay, or a named coefficient of --plant.
     #[arg(long)]
     vary: String,
     /// Lower end of the search interval.

@@ -3,8 +3,8 @@
 
 use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
 use foadrc::analysis::robust::{
-    BoxPoint, Growth, Range, RobustLoop, RobustOptions, RobustReport, RobustVerdict,
-    DEFAULT_MAX_CELLS,
+    BoxPoint, DelayMarginProof, Growth, PhaseMarginProof, Range, RobustLoop, RobustOptions,
+    RobustReport, RobustVerdict, DEFAULT_MAX_CELLS,
 };
 use foadrc::format::number;
 use foadrc::model::plant::PlantTemplate;
@@ -28,6 +28,13 @@ pub struct Args {
     /// Also prove |S(j omega)| <= MS on the whole box (and bound Ms over it).
     #[arg(long, allow_negative_numbers = true)]
     max_ms: Option<f64>,
+    /// Also prove phase margin >= DEG degrees at every point of the box, or give a point below.
+    #[arg(long)]
+    min_phase_margin: Option<f64>,
+    /// Also prove delay margin >= T seconds at every point of the box (the box's delay widened
+    /// by T), or give a plant of the box whose margin is at most T.
+    #[arg(long)]
+    min_delay_margin: Option<f64>,
     /// Budget of cells before the verdict is `undecided`.
     #[arg(long, default_value_t = DEFAULT_MAX_CELLS)]
     max_cells: usize,
@@ -92,6 +99,14 @@ pub fn run(a: Args) -> Result<String> {
     };
     let report = lp.prove(&opts)?;
     let growth = if a.grow { Some(lp.grow(&opts)?) } else { None };
+    let phase_margin = match a.min_phase_margin {
+        Some(deg) => Some(lp.prove_phase_margin(deg, &opts)?),
+        None => None,
+    };
+    let delay_margin = match a.min_delay_margin {
+        Some(t) => Some(lp.prove_delay_margin(t, &opts)?),
+        None => None,
+    };
     if format == OutputFormat::Json {
         let mut extra = vec![
             (
@@ -106,6 +121,8 @@ pub fn run(a: Args) -> Result<String> {
             ("plant_params", json!(lp.values)),
             ("uncertain", json!(lp.ranges)),
             ("max_ms", json!(a.max_ms)),
+            ("min_phase_margin", json!(a.min_phase_margin)),
+            ("min_delay_margin", json!(a.min_delay_margin)),
             ("max_cells", json!(a.max_cells)),
         ];
         extra.push(("grow", json!(a.grow)));
@@ -119,9 +136,87 @@ pub fn run(a: Args) -> Result<String> {
                     .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?,
             );
         }
+        if let (Some(p), serde_json::Value::Object(m)) = (&phase_margin, &mut payload) {
+            m.insert(
+                "phase_margin".into(),
+                serde_json::to_value(p)
+                    .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?,
+            );
+        }
+        if let (Some(d), serde_json::Value::Object(m)) = (&delay_margin, &mut payload) {
+            m.insert(
+                "delay_margin".into(),
+                serde_json::to_value(d)
+                    .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?,
+            );
+        }
         return to_json(&contract::document(echo, &["omega", "omega_max"], payload));
     }
-    Ok(text(&lp, &report, growth.as_ref()))
+    let mut out = text(&lp, &report, growth.as_ref());
+    if let Some(p) = &phase_margin {
+        out.push_str(&phase_margin_text(p));
+    }
+    if let Some(d) = &delay_margin {
+        out.push_str(&delay_margin_text(d));
+    }
+    Ok(out)
+}
+
+fn phase_margin_text(p: &PhaseMarginProof) -> String {
+    let limit = number(p.limit);
+    match p.verdict {
+        RobustVerdict::RobustlyStable => format!(
+            "phase margin >= {limit} deg: proven at every point of the box ({} cells)\n",
+            p.cells
+        ),
+        RobustVerdict::NotRobustlyStable => format!(
+            "phase margin >= {limit} deg: violated at {} ({})\n",
+            p.counterexample
+                .as_ref()
+                .map(point_text)
+                .unwrap_or_default(),
+            p.phase_margin_deg
+                .map(|pm| format!("phase margin {} deg there", short(pm)))
+                .unwrap_or_else(|| "the loop is unstable there".into())
+        ),
+        RobustVerdict::Undecided => format!(
+            "phase margin >= {limit} deg: undecided after {} cells ({})\n",
+            p.cells,
+            p.notes.join("; ")
+        ),
+    }
+}
+
+fn delay_margin_text(d: &DelayMarginProof) -> String {
+    let limit = number(d.limit);
+    let range = format!(
+        "total delays {} to {} s",
+        short(d.delay_range.0),
+        short(d.delay_range.1)
+    );
+    match d.verdict {
+        RobustVerdict::RobustlyStable => format!(
+            "delay margin >= {limit} s: proven at every point of the box (stable for all {range}, {} cells)\n",
+            d.cells
+        ),
+        RobustVerdict::NotRobustlyStable => format!(
+            "delay margin >= {limit} s: violated; certified unstable at {} (so a plant of the box has delay margin <= {} s)\n",
+            d.counterexample
+                .as_ref()
+                .map(|c| point_text(&c.point))
+                .unwrap_or_default(),
+            short(d.margin_at_most.unwrap_or(d.limit))
+        ),
+        RobustVerdict::Undecided => format!(
+            "delay margin >= {limit} s: undecided after {} cells over {range}{}\n",
+            d.cells,
+            if d.notes.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", d.notes.join("; "))
+            }
+        ),
+    }
 }
 
 fn point_text(p: &BoxPoint) -> String {

@@ -14,9 +14,19 @@ pub struct Args {
     /// Controllers (repeat or comma-separate; default: the spec's, else all three).
     #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
     controller: Vec<Controller>,
-    /// An axis: NAME=lin:FROM:TO:N, NAME=log:FROM:TO:N or NAME=V1,V2,... (NAME: mu a0 b0 b K omega_o).
+    /// An axis: NAME=lin:FROM:TO:N, NAME=log:FROM:TO:N or NAME=V1,V2,... (NAME: mu a0 b0 b K
+    /// omega_o delay, or a named parameter of --plant).
     #[arg(long, allow_hyphen_values = true)]
     axis: Vec<String>,
+    /// An uncertain range NAME=LO:HI (repeat; a0 b0 b delay or a named plant parameter): adds
+    /// the output `robust`, every grid point's controller proven (or refuted) over this box
+    /// (see `foadrc robust`), and with two axes a robust map.
+    #[arg(long, allow_hyphen_values = true)]
+    uncertain: Vec<String>,
+    /// Budget of cells of each point's robust proof (a point that needs more is undecided)
+    /// [default: 20000].
+    #[arg(long)]
+    max_cells: Option<usize>,
     #[command(flatten)]
     point: PointArgs,
     /// Output directory: spec.json, the Parquet dataset chunks/part-NNNNNN.parquet (one part per
@@ -86,6 +96,15 @@ pub fn run(a: Args) -> Result<String> {
     }
     if let Some(c) = a.chunk_size {
         spec.chunk_size = c;
+    }
+    if !a.uncertain.is_empty() {
+        for u in &a.uncertain {
+            foadrc::analysis::robust::Range::parse(u)?;
+        }
+        spec.set_uncertain(a.uncertain.clone());
+    }
+    if a.max_cells.is_some() {
+        spec.robust_max_cells = a.max_cells;
     }
     let shard = match &a.shard {
         Some(t) => Shard::parse(t)?,

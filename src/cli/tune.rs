@@ -16,7 +16,7 @@ pub struct Args {
     /// Controller: iadrc, fadrc or ifadrc.
     #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
     controller: Controller,
-    /// An uncertain parameter: NAME=LO:HI (NAME: mu a0 b0 b), e.g. b0=0.5:2 (repeatable).
+    /// An uncertain parameter: NAME=LO:HI (NAME: mu a0 b0 b delay, or a named parameter of --plant), e.g. b0=0.5:2 (repeatable).
     #[arg(long = "uncertain", allow_hyphen_values = true)]
     uncertain: Vec<String>,
     /// Points per uncertain range (corners always included).
@@ -130,17 +130,14 @@ pub fn run(a: Args) -> Result<String> {
 fn text(t: &TuneResult) -> String {
     let w = &t.best.worst_point;
     let mut s = format!(
-        "{}: best K = {:.6}, omega_o = {:.6} rad/s, worst-case margin {:+.6e} rad in s (q x margin; {:+.6e} rad in w) ({} at mu = {}, a0 = {}, b0 = {}, b = {})\n",
+        "{}: best K = {:.6}, omega_o = {:.6} rad/s, worst-case margin {:+.6e} rad in s (q x margin; {:+.6e} rad in w) ({} at {})\n",
         t.controller.name().to_uppercase(),
         t.best.k,
         t.best.omega_o,
         t.best.worst_margin_s,
         t.best.worst_margin,
         t.best.worst_verdict,
-        w.mu,
-        w.a0,
-        w.b0,
-        w.b.unwrap_or(w.b0)
+        point(w)
     );
     s.push_str(&format!(
         "stable K over the whole box at omega_o = {}:",
@@ -304,15 +301,5 @@ fn num(x: f64) -> String {
 }
 
 fn point(b: &Base) -> String {
-    let mut s = format!(
-        "mu = {}, a0 = {}, b0 = {}, b = {}",
-        b.mu,
-        b.a0,
-        b.b0,
-        b.b.unwrap_or(b.b0)
-    );
-    if b.delay > 0.0 {
-        s.push_str(&format!(", delay = {}", b.delay));
-    }
-    s
+    b.describe()
 }

@@ -316,6 +316,9 @@ pub fn sweep_maps(
             stability: &boundary,
         };
         out.extend(figure_maps(dir, table, &frame, *c, &grid)?);
+        if let Ok(robust) = table.texts("robust") {
+            out.push(robust_map(dir, &frame, *c, &grid, robust, &spec.uncertain)?);
+        }
         overlay.push((c.name().to_uppercase(), boundary));
     }
     let title = format!("Stability boundaries over {yname} and {xname}");
@@ -494,6 +497,62 @@ fn figure_maps(
         )?);
     }
     Ok(out)
+}
+
+/// The robust map of controller `c`: each cell coloured by its verdict over the box
+/// `uncertain` (blue proven, red a counterexample, white undecided, grey rejected), with the
+/// nominal stability boundary and the boundary of the proven region.
+fn robust_map(
+    dir: &Path,
+    frame: &HeatMap,
+    c: Controller,
+    grid: &MapCells,
+    robust: &[crate::sweep::table::Text],
+    uncertain: &[String],
+) -> Result<FigureFiles> {
+    let class: Vec<Option<f64>> = grid
+        .cells
+        .iter()
+        .map(|i| match robust[grid.block.start + i].as_ref() {
+            "robustly stable" => Some(1.0),
+            "not robustly stable" => Some(-1.0),
+            "undecided" => Some(0.0),
+            _ => None,
+        })
+        .collect();
+    let tx: Vec<f64> = frame.x.iter().map(|&v| transform(v, frame.log_x)).collect();
+    let ty: Vec<f64> = frame.y.iter().map(|&v| transform(v, frame.log_y)).collect();
+    // The proven region's edge: the zero contour of +1 (proven) / -1 (not proven).
+    let proven: Vec<f64> = class
+        .iter()
+        .map(|v| v.map_or(f64::NAN, |v| if v > 0.0 { 1.0 } else { -1.0 }))
+        .collect();
+    let title = format!(
+        "{}: robust stability over {} (by {} and {})",
+        c.name().to_uppercase(),
+        uncertain.join(", "),
+        frame.y_label,
+        frame.x_label
+    );
+    let map = HeatMap {
+        title: title.clone(),
+        z: class,
+        scale: 1.0,
+        z_label: "1 proven, 0 undecided, -1 refuted".into(),
+        boundaries: vec![
+            (
+                "stability boundary (nominal)".into(),
+                grid.stability.to_vec(),
+            ),
+            ("proven region".into(), contour_segments(&tx, &ty, &proven)),
+        ],
+        width: 1000,
+        ..frame.clone()
+    };
+    let caption = format!(
+        "{title} (blue: robustly stable, proven on the whole box; red: a certified-unstable point in the box; white: undecided within the budget; grey: rejected point; lines: nominal stability boundary, edge of the proven region)"
+    );
+    write_map(dir, &format!("map_robust_{}", c.name()), &caption, &map)
 }
 
 /// A map's pictures; its data is the sweep table.

@@ -94,6 +94,26 @@ fn sample_points(param: Param, from: f64, to: f64, samples: usize) -> Result<Vec
     .values()
 }
 
+/// A named exponent of the plant cannot be bisected: every value needs a common denominator
+/// with `mu` within `q_max`, and a bisection's midpoints have ever more digits.
+fn refuse_named_exponent(base: &Base, param: Param) -> Result<()> {
+    let (Param::Named(name), Some(text)) = (param, base.plant.as_deref()) else {
+        return Ok(());
+    };
+    let template = crate::model::plant::PlantTemplate::parse(text)?;
+    if template
+        .index(name)
+        .is_some_and(|i| template.is_exponent(i))
+    {
+        return Err(Error::invalid(
+            "vary",
+            name,
+            "a coefficient: a named exponent's values need a common denominator with mu within q_max, which a bisection's midpoints do not have; sweep it on an axis of decimals (--axis NAME=0.5,0.6,...) or prove a range with robust --uncertain NAME=LO:HI --grow",
+        ));
+    }
+    Ok(())
+}
+
 /// All changes between stable and not stable along `param` in `[from, to]`.
 ///
 /// The interval is sampled (`samples` points, logarithmic when both ends are positive and span
@@ -119,6 +139,7 @@ pub fn boundary(
     to: f64,
     samples: usize,
 ) -> Result<Boundary> {
+    refuse_named_exponent(base, param)?;
     let xs = sample_points(param, from, to, samples)?;
     let mut cache = SolverCache::default();
     let base = &base.with_b_fixed();

@@ -1,15 +1,18 @@
 //! `tune` certifies its design: the search runs on box points ([`super::design()`]), then the
-//! result is proven over the whole box by [`crate::analysis::robust`] (stability, and `Ms` when
-//! limited). A counterexample (a certified-unstable point, or a point violating the `Ms` limit)
-//! joins the box points and the search runs again, at most [`MAX_ROUNDS`] times. Every limit is
-//! then reported as *proven over the box* or *checked at points only* (phase and delay margins,
-//! the noise gain and the sampled loop are point checks; so is everything when `mu`, the
-//! observer's own order, is uncertain).
+//! result is proven over the whole box by [`crate::analysis::robust`] (stability, and `Ms`, the
+//! phase and the delay margin when limited). A counterexample (a certified-unstable point, a
+//! point violating the `Ms` limit, a plant whose phase or delay margin is below the limit) joins
+//! the box points and the search runs again, at most [`MAX_ROUNDS`] times. Every limit is then
+//! reported as *proven over the box* or *checked at points only* (the noise gain and the sampled
+//! loop are point checks; so is everything when `mu`, the observer's own order, is uncertain).
 
 use super::design::{design, Design, DesignSpec};
 use super::point::{Base, Param};
 use super::tune::UncertaintyBox;
-use crate::analysis::robust::{Range, RobustLoop, RobustOptions, RobustVerdict, Uncertain};
+use crate::analysis::robust::{
+    BoxPoint, DelayMarginProof, PhaseMarginProof, Range, RobustLoop, RobustOptions, RobustVerdict,
+    Uncertain,
+};
 use crate::error::Result;
 use crate::math::order::Order;
 use crate::model::plant::PlantTemplate;
@@ -38,7 +41,6 @@ pub fn robust_loop(
     let mut point = base.with_b_fixed();
     point.k = k;
     point.omega_o = omega_o;
-    let (order, params): (Order, _) = point.resolve()?;
     let mut ranges = Vec::new();
     for &(p, lo, hi) in &uncertainty.ranges {
         let param = match p {
@@ -46,6 +48,7 @@ pub fn robust_loop(
             Param::B0 => Uncertain::B0,
             Param::B => Uncertain::B,
             Param::Delay => Uncertain::Delay,
+            Param::Named(n) => Uncertain::Named(n.to_string()),
             Param::Mu | Param::K | Param::OmegaO => return Ok(None),
         };
         let shift = if p == Param::Delay { hold_delay } else { 0.0 };
@@ -55,20 +58,32 @@ pub fn robust_loop(
             hi: hi + shift,
         });
     }
-    let text = base
+    point.delay += hold_delay;
+    robust_loop_at(controller, &point, &ranges).map(Some)
+}
+
+/// The robust loop of `controller` at the point `point` (its gains, its plant and delay as the
+/// nominal values) over the box `ranges`.
+pub fn robust_loop_at(
+    controller: Controller,
+    point: &Base,
+    ranges: &[Range],
+) -> Result<RobustLoop> {
+    let (order, params): (Order, _) = point.resolve()?;
+    let text = point
         .plant
         .clone()
         .unwrap_or_else(|| DEFAULT_PLANT.to_string());
-    Ok(Some(RobustLoop {
+    Ok(RobustLoop {
         controller,
         order,
         params,
         plant: PlantTemplate::parse(&text)?,
-        values: base.plant_params.clone(),
-        delay: base.delay + hold_delay,
-        ranges,
-        q_max: base.q_max,
-    }))
+        values: point.plant_params.clone(),
+        delay: point.delay,
+        ranges: ranges.to_vec(),
+        q_max: point.q_max,
+    })
 }
 
 /// [`design`], certified over the box (see the module doc). The design's constraints carry
@@ -92,7 +107,7 @@ pub fn certified_design(
                 "mu (the observer's own order) is uncertain: every limit is checked at the box points only"
                     .to_string(),
             );
-            mark(&mut d, false, false);
+            mark(&mut d, Proven::default());
             d.notes.extend(notes);
             return Ok(d);
         };
@@ -110,12 +125,35 @@ pub fn certified_design(
         let report = lp.prove(&opts)?;
         let stable = report.verdict == RobustVerdict::RobustlyStable;
         let ms_proven = report.ms.as_ref().and_then(|m| m.proven) == Some(true);
-        // A counterexample to stability, or the point where |S| exceeds the limit.
-        let refuting = match (&report.counterexample, &report.ms) {
-            (Some(c), _) => Some((c.point.clone(), "certified unstable")),
-            (None, Some(m)) if m.violated => Some((m.at.clone(), "violates the Ms limit")),
+        // The delay margin over the box: the box's delay widened by the limit (only once
+        // stability itself is proven).
+        let delay_margin = match spec.limits.min_delay_margin {
+            Some(t) if stable => Some(lp.prove_delay_margin(t, &opts)?),
             _ => None,
         };
+        let phase_margin = match spec.limits.min_phase_margin {
+            Some(deg) if stable => Some(lp.prove_phase_margin(deg, &opts)?),
+            _ => None,
+        };
+        // A counterexample to stability, or the point where |S| exceeds the limit, or a plant
+        // of the box whose delay margin is below the limit.
+        let refuting = match (&report.counterexample, &report.ms, &delay_margin) {
+            (Some(c), _, _) => Some((c.point.clone(), "certified unstable")),
+            (None, Some(m), _) if m.violated => Some((m.at.clone(), "violates the Ms limit")),
+            (None, _, Some(d)) if d.counterexample.is_some() => {
+                Some((dm_plant(&lp, d), "has a delay margin below the limit"))
+            }
+            _ => phase_margin
+                .as_ref()
+                .and_then(|p| p.counterexample.clone())
+                .map(|p| (p, "has a phase margin below the limit")),
+        };
+        let dm_proven = delay_margin
+            .as_ref()
+            .is_some_and(|d| d.verdict == RobustVerdict::RobustlyStable);
+        let pm_proven = phase_margin
+            .as_ref()
+            .is_some_and(|p| p.verdict == RobustVerdict::RobustlyStable);
         match refuting {
             Some((point, why)) if round < MAX_ROUNDS && previous != Some((d.k, d.omega_o)) => {
                 previous = Some((d.k, d.omega_o));
@@ -145,7 +183,21 @@ pub fn certified_design(
             _ => {}
         }
         notes.push(verdict_note(&report, hold));
-        mark(&mut d, stable, stable && ms_proven);
+        if let Some(pm) = &phase_margin {
+            notes.push(phase_margin_note(pm));
+        }
+        if let Some(dm) = &delay_margin {
+            notes.push(delay_margin_note(dm));
+        }
+        mark(
+            &mut d,
+            Proven {
+                stable,
+                ms: stable && ms_proven,
+                phase_margin: pm_proven,
+                delay_margin: dm_proven,
+            },
+        );
         d.notes.extend(notes);
         return Ok(d);
     }
@@ -206,12 +258,89 @@ fn verdict_note(report: &crate::analysis::robust::RobustReport, hold: f64) -> St
     }
 }
 
-fn mark(d: &mut Design, stable: bool, ms: bool) {
+/// Which of a design's limits are proven over the box.
+#[derive(Debug, Clone, Copy, Default)]
+struct Proven {
+    stable: bool,
+    ms: bool,
+    phase_margin: bool,
+    delay_margin: bool,
+}
+
+fn mark(d: &mut Design, proven: Proven) {
     for c in &mut d.constraints {
         c.proof = match c.name {
-            "stable" if stable => PROVEN,
-            "ms" if ms => PROVEN,
+            "stable" if proven.stable => PROVEN,
+            "ms" if proven.ms => PROVEN,
+            "phase_margin_deg" if proven.phase_margin => PROVEN,
+            "delay_margin" if proven.delay_margin => PROVEN,
             _ => POINTS_ONLY,
         };
+    }
+}
+
+/// What the phase-margin proof found, for the design's notes.
+fn phase_margin_note(p: &PhaseMarginProof) -> String {
+    let limit = crate::format::number(p.limit);
+    match p.verdict {
+        RobustVerdict::RobustlyStable => format!(
+            "phase margin >= {limit} deg proven over the whole box ({} cells)",
+            p.cells
+        ),
+        RobustVerdict::NotRobustlyStable => format!(
+            "phase margin >= {limit} deg NOT met over the whole box{} (after the redesigns)",
+            p.phase_margin_deg
+                .map(|pm| format!(": {} deg at a point of the box", crate::format::number(pm)))
+                .unwrap_or_default()
+        ),
+        RobustVerdict::Undecided => format!(
+            "phase margin >= {limit} deg over the whole box undecided: {}",
+            p.notes.join("; ")
+        ),
+    }
+}
+
+/// The plant of the box behind a delay-margin counterexample: its coordinates, with the total
+/// delay brought back into the box's own delay range (the rest is the extra delay at which the
+/// loop is lost).
+fn dm_plant(lp: &crate::analysis::robust::RobustLoop, d: &DelayMarginProof) -> BoxPoint {
+    let own_hi = lp
+        .ranges
+        .iter()
+        .find(|r| r.param == Uncertain::Delay)
+        .map_or(lp.delay, |r| r.hi);
+    let mut point = d
+        .counterexample
+        .as_ref()
+        .map(|c| c.point.clone())
+        .unwrap_or(BoxPoint { values: vec![] });
+    let has_delay_range = lp.ranges.iter().any(|r| r.param == Uncertain::Delay);
+    point
+        .values
+        .retain(|(n, _)| n != "delay" || has_delay_range);
+    for (n, v) in &mut point.values {
+        if n == "delay" {
+            *v = v.min(own_hi);
+        }
+    }
+    point
+}
+
+/// What the delay-margin proof found, for the design's notes.
+fn delay_margin_note(d: &DelayMarginProof) -> String {
+    let limit = crate::format::number(d.limit);
+    match d.verdict {
+        RobustVerdict::RobustlyStable => format!(
+            "delay margin >= {limit} s proven over the whole box ({} cells)",
+            d.cells
+        ),
+        RobustVerdict::NotRobustlyStable => format!(
+            "delay margin >= {limit} s NOT met over the whole box: a plant of the box has delay margin <= {} s (after the redesigns)",
+            crate::format::number(d.margin_at_most.unwrap_or(d.limit))
+        ),
+        RobustVerdict::Undecided => format!(
+            "delay margin >= {limit} s over the whole box undecided: {}",
+            d.notes.join("; ")
+        ),
     }
 }

@@ -2,13 +2,15 @@
 //! from a cached [`VerdictSolver`]; finished chunks go to the store at once, as parts of the
 //! Parquet dataset.
 
+use super::certify::robust_loop_at;
 use super::point::{Base, Param};
-use super::spec::{SweepSpec, MARGIN_OUTPUTS};
+use super::spec::{SweepSpec, MARGIN_OUTPUTS, ROBUST_MAX_CELLS, ROBUST_OUTPUTS};
 use super::store::{
     assemble, chunk_ok, chunk_rows, prepare_dir, write_chunk, write_tables, TableFormats,
 };
 use super::table::{Column, SweepTable};
 use crate::analysis::margins::{MarginSolver, Margins};
+use crate::analysis::robust::{Range, RobustOptions};
 use crate::analysis::stability::{QuickVerdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::format::push_number;
@@ -25,6 +27,26 @@ struct Plan {
     spec: SweepSpec,
     values: Vec<Vec<f64>>,
     per_controller: u64,
+    columns: Columns,
+}
+
+/// What each row computes: the output columns, and the box of the `robust` ones.
+struct Columns {
+    outputs: Vec<String>,
+    /// The uncertain ranges and the budget of cells per point.
+    robust: Option<(Vec<Range>, usize)>,
+}
+
+impl Columns {
+    fn of(spec: &SweepSpec) -> Result<Columns> {
+        let ranges = spec.ranges()?;
+        let robust = (!ranges.is_empty())
+            .then(|| (ranges, spec.robust_max_cells.unwrap_or(ROBUST_MAX_CELLS)));
+        Ok(Columns {
+            outputs: spec.outputs.clone(),
+            robust,
+        })
+    }
 }
 
 impl Plan {
@@ -37,6 +59,7 @@ impl Plan {
             .collect::<Result<_>>()?;
         let per_controller = values.iter().map(|v| v.len() as u64).product();
         Ok(Plan {
+            columns: Columns::of(spec)?,
             spec: spec.clone(),
             values,
             per_controller,
@@ -62,9 +85,26 @@ impl Plan {
     }
 }
 
-/// Which polynomial: controller, `p`, `q` of the order, the plant's text, and whether it has a
-/// delay (the delay's value does not change the polynomial's structure).
-type DerivedKey = (Controller, u32, u32, Option<String>, bool);
+/// Which polynomial: controller, `p`, `q` of the order, the plant's text and the bits of its
+/// named parameters' values (they are the polynomial's coefficients and exponents), and
+/// whether it has a delay (the delay's value does not change the polynomial's structure).
+type DerivedKey = (Controller, u32, u32, PlantKey, bool);
+
+/// A plant as the caches see it: its text and its named parameters' values (bits).
+type PlantKey = (Option<String>, Vec<(String, u64)>);
+
+fn plant_key(base: &Base) -> PlantKey {
+    let values = base
+        .plant_params
+        .iter()
+        .map(|(n, v)| (n.clone(), v.to_bits()))
+        .collect();
+    (base.plant.clone(), values)
+}
+
+/// Most polynomials kept in [`DERIVED`]: a sweep over a named parameter derives one per value,
+/// so the map is emptied when it reaches this size (memory stays bounded; they are rebuilt).
+const MAX_DERIVED: usize = 4096;
 
 /// Characteristic polynomials derived once per key and shared by all workers.
 type Derived = std::sync::Mutex<HashMap<DerivedKey, std::sync::Arc<CharPoly>>>;
@@ -72,11 +112,14 @@ type Derived = std::sync::Mutex<HashMap<DerivedKey, std::sync::Arc<CharPoly>>>;
 static DERIVED: std::sync::OnceLock<Derived> = std::sync::OnceLock::new();
 
 fn derived(c: Controller, order: Order, base: &Base) -> Result<std::sync::Arc<CharPoly>> {
-    let key = (c, order.p, order.q, base.plant.clone(), base.delay > 0.0);
+    let key = (c, order.p, order.q, plant_key(base), base.delay > 0.0);
     let map = DERIVED.get_or_init(Default::default);
     let mut guard = map.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(cp) = guard.get(&key) {
         return Ok(cp.clone());
+    }
+    if guard.len() >= MAX_DERIVED {
+        guard.clear();
     }
     let cp = std::sync::Arc::new(CharPoly::with_plant(c, order, &base.plant()?, base.q_max)?);
     guard.insert(key, cp.clone());
@@ -87,7 +130,7 @@ fn derived(c: Controller, order: Order, base: &Base) -> Result<std::sync::Arc<Ch
 #[derive(Default)]
 pub(super) struct SolverCache {
     /// The plant the solvers were built for (they are dropped when it changes).
-    plant: Option<String>,
+    plant: Option<PlantKey>,
     solvers: HashMap<(Controller, u32, u32, bool), VerdictSolver>,
     /// Margin solvers by controller, order and delay (bits).
     margin_solvers: HashMap<(Controller, u32, u32, u64), MarginSolver>,
@@ -123,10 +166,18 @@ impl SolverCache {
 
     /// Drop the solvers when the plant changes.
     fn check_plant(&mut self, base: &Base) {
-        if self.plant != base.plant {
+        let same = self.plant.as_ref().is_some_and(|(text, values)| {
+            *text == base.plant
+                && values.len() == base.plant_params.len()
+                && values
+                    .iter()
+                    .zip(&base.plant_params)
+                    .all(|((n, bits), (m, v))| n == m && *bits == v.to_bits())
+        });
+        if !same {
             self.solvers.clear();
             self.margin_solvers.clear();
-            self.plant = base.plant.clone();
+            self.plant = Some(plant_key(base));
         }
     }
 
@@ -287,13 +338,13 @@ fn push_row(plan: &Plan, cache: &mut SolverCache, index: u64, table: &mut SweepT
 fn emit_row(plan: &Plan, cache: &mut SolverCache, index: u64, sink: &mut impl RowSink) {
     let mut vals = std::mem::take(&mut cache.values);
     let (c, base) = plan.point(index, &mut vals);
-    emit_point(&plan.spec.outputs, cache, index, c, &base, &vals, sink);
+    emit_point(&plan.columns, cache, index, c, &base, &vals, sink);
     cache.values = vals;
 }
 
 /// One row: `index`, the controller, the point's parameter values `vals`, `p`, `q`, `outputs`.
 fn emit_point(
-    outputs: &[String],
+    columns: &Columns,
     cache: &mut SolverCache,
     index: u64,
     c: Controller,
@@ -306,6 +357,7 @@ fn emit_point(
     for &v in vals {
         sink.float(Some(v));
     }
+    let outputs = &columns.outputs;
     let base = base.clone();
     let resolved = cache.resolve(&base);
     match &resolved {
@@ -326,8 +378,26 @@ fn emit_point(
                 .clone()
                 .and_then(|(order, params)| cache.margins(c, order, &base, &params, None))
         });
+    let robust = columns.robust.as_ref().map(|(ranges, max_cells)| {
+        let opts = RobustOptions {
+            max_cells: *max_cells,
+            ..RobustOptions::default()
+        };
+        robust_loop_at(c, &base, ranges).and_then(|lp| lp.prove(&opts))
+    });
     let result = resolved.and_then(|(order, params)| cache.verdict(c, order, &base, &params));
     for out in outputs {
+        if let Some(r) = robust
+            .as_ref()
+            .filter(|_| ROBUST_OUTPUTS.contains(&out.as_str()))
+        {
+            match (out.as_str(), r) {
+                ("robust", Ok(r)) => sink.text(&r.verdict.to_string()),
+                ("robust", Err(_)) => sink.text("error"),
+                (_, r) => sink.int(r.as_ref().ok().map(|r| r.cells as i64)),
+            }
+            continue;
+        }
         if let Some(m) = figures
             .as_ref()
             .filter(|_| MARGIN_OUTPUTS.contains(&out.as_str()))
@@ -389,6 +459,29 @@ pub fn evaluate_points(
     outputs: &[String],
     threads: Option<usize>,
 ) -> Result<SweepTable> {
+    evaluate_points_over(base, controllers, params, outputs, &[], threads)
+}
+
+/// [`evaluate_points`] with the `robust` outputs over the box `uncertain` (`NAME=LO:HI` each,
+/// as [`SweepSpec::uncertain`]): every point's controller proven or refuted over it.
+///
+/// ```
+/// use foadrc::sweep::{evaluate_points_over, Base, Param};
+/// use foadrc::Controller;
+/// let k = [150.0];
+/// let outputs = ["verdict".to_string(), "robust".to_string()];
+/// let uncertain = ["b0=0.5:2".to_string()];
+/// let table = evaluate_points_over(&Base::default(), &[Controller::Ifadrc], &[(Param::K, &k)], &outputs, &uncertain, Some(1)).unwrap();
+/// assert_eq!(table.texts("robust").unwrap(), ["robustly stable"]);
+/// ```
+pub fn evaluate_points_over(
+    base: &Base,
+    controllers: &[Controller],
+    params: &[(Param, &[f64])],
+    outputs: &[String],
+    uncertain: &[String],
+    threads: Option<usize>,
+) -> Result<SweepTable> {
     let n = params
         .first()
         .map(|p| p.1.len())
@@ -426,7 +519,7 @@ pub fn evaluate_points(
             return Err(Error::invalid(
                 "outputs",
                 o,
-                "distinct names among verdict, margin, margin_s, unstable_count_eig, zero_roots, certified, pole_re, pole_im, damping, gain_margin_db, phase_margin_deg, delay_margin, ms, noise_gain",
+                "distinct names among verdict, margin, margin_s, unstable_count_eig, zero_roots, certified, pole_re, pole_im, damping, gain_margin_db, phase_margin_deg, delay_margin, ms, noise_gain, robust, robust_cells",
             ));
         }
     }
@@ -437,8 +530,20 @@ pub fn evaluate_points(
         controllers: controllers.to_vec(),
         outputs: outputs.to_vec(),
         chunk_size: 1,
+        uncertain: uncertain.to_vec(),
+        robust_max_cells: None,
     };
     spec.validate()?;
+    let columns = Columns::of(&spec)?;
+    for r in columns.robust.iter().flat_map(|(ranges, _)| ranges) {
+        if let Some((p, _)) = params.iter().find(|(p, _)| p.name() == r.param.name()) {
+            return Err(Error::invalid(
+                "uncertain",
+                p.name(),
+                "a parameter that is not also an axis (a point's box would ignore the point's value)",
+            ));
+        }
+    }
     let fixed = base.with_b_fixed();
     for (p, v) in params {
         for &x in v.iter() {
@@ -471,7 +576,7 @@ pub fn evaluate_points(
                         table: &mut table,
                         k: 0,
                     };
-                    emit_point(outputs, cache, i as u64, c, &point, &vals, sink);
+                    emit_point(&columns, cache, i as u64, c, &point, &vals, sink);
                 }
                 table
             })

@@ -30,9 +30,12 @@ pub use boundary::{
 };
 pub use certify::certified_design;
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
-pub use engine::{evaluate_points, run, RunOptions, RunSummary, Shard};
+pub use engine::{evaluate_points, evaluate_points_over, run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
-pub use spec::{Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS};
+pub use spec::{
+    Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS, ROBUST_MAX_CELLS,
+    ROBUST_OUTPUTS,
+};
 pub use store::{compact, merge, read_spec, read_table, TableFormats, MAX_JSON_ROWS};
 pub use table::{csv_to_json, intern, Column, SweepTable, Text};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

@@ -6,33 +6,45 @@ use crate::model::{validate_omega_o, Params, Plant, PAPER};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// A sweepable parameter. Names are the same everywhere: `mu a0 b0 b K omega_o`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// A sweepable parameter. Names are the same everywhere: `mu a0 b0 b K omega_o delay`, and
+/// the named parameters of a plant expression (`k`, `T`, `alpha` in `k/(T*s^alpha + 1)`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Param {
     /// Fractional order (rationally approximated per point).
-    #[serde(rename = "mu")]
     Mu,
     /// Plant pole parameter.
-    #[serde(rename = "a0")]
     A0,
     /// Plant gain.
-    #[serde(rename = "b0")]
     B0,
     /// Controller gain estimate.
-    #[serde(rename = "b")]
     B,
     /// Proportional gain.
-    #[serde(rename = "K")]
     K,
     /// Observer bandwidth.
-    #[serde(rename = "omega_o")]
     OmegaO,
     /// Input delay of the plant (s).
-    #[serde(rename = "delay")]
     Delay,
+    /// A named parameter of the plant expression (a coefficient or an exponent). The name is
+    /// interned (one allocation per distinct name for the life of the process), so that
+    /// `Param` stays `Copy`; whether the plant has it is checked with the plant
+    /// ([`Base::validate`]).
+    Named(&'static str),
 }
 
-pub(super) const PARAM_NAMES: &str = "one of mu, a0, b0, b, K, omega_o, delay";
+pub(super) const PARAM_NAMES: &str =
+    "one of mu, a0, b0, b, K, omega_o, delay or a named parameter of the plant";
+
+/// The one `&'static str` of each parameter name (names are few: those a user typed).
+fn intern(name: &str) -> &'static str {
+    static NAMES: std::sync::Mutex<Vec<&'static str>> = std::sync::Mutex::new(Vec::new());
+    let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(n) = names.iter().find(|n| **n == name) {
+        return n;
+    }
+    let leaked: &'static str = Box::leak(name.to_string().into_boxed_str());
+    names.push(leaked);
+    leaked
+}
 
 impl Param {
     /// The canonical name.
@@ -45,7 +57,15 @@ impl Param {
             Param::K => "K",
             Param::OmegaO => "omega_o",
             Param::Delay => "delay",
+            Param::Named(n) => n,
         }
+    }
+
+    /// A named parameter of the plant: `name` checked as `--set` checks it (an identifier,
+    /// not a reserved name).
+    pub fn named(name: &str) -> Result<Param> {
+        crate::model::plant::check_name(name)?;
+        Ok(Param::Named(intern(name)))
     }
 }
 
@@ -57,11 +77,27 @@ impl std::str::FromStr for Param {
             "a0" => Param::A0,
             "b0" => Param::B0,
             "b" => Param::B,
-            "K" | "k" => Param::K,
+            "K" => Param::K,
             "omega_o" | "omega-o" => Param::OmegaO,
             "delay" => Param::Delay,
-            _ => return Err(Error::invalid("parameter", s, PARAM_NAMES)),
+            other => match crate::model::plant::check_name(other) {
+                Ok(()) => Param::Named(intern(other)),
+                Err(_) => return Err(Error::invalid("parameter", s, PARAM_NAMES)),
+            },
         })
+    }
+}
+
+impl Serialize for Param {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for Param {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Param, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
     }
 }
 
@@ -134,6 +170,9 @@ impl Base {
             Param::K => self.k = v,
             Param::OmegaO => self.omega_o = v,
             Param::Delay => self.delay = v,
+            Param::Named(n) => {
+                self.plant_params.insert(n.to_string(), v);
+            }
         }
     }
 
@@ -156,13 +195,70 @@ impl Base {
         Ok(params)
     }
 
+    /// The point as text, with only the quantities that enter the loop: `mu` (the observer's
+    /// order) and `b` always, `a0` and `b0` where the plant uses them, its named parameters,
+    /// and the delay when there is one (`mu = 0.8, b = 0.02, k = 2.5, T = 120`).
+    pub fn describe(&self) -> String {
+        use crate::format::number;
+        use crate::model::PlantParameter;
+        let text = self.plant.as_deref().unwrap_or(crate::model::DEFAULT_PLANT);
+        let template = crate::model::plant::PlantTemplate::parse(text).ok();
+        let uses = |p: PlantParameter| {
+            template
+                .as_ref()
+                .is_none_or(|t| t.terms().any(|term| term.parameter == Some(p)))
+        };
+        let mut parts = vec![format!("mu = {}", self.mu)];
+        if uses(PlantParameter::A0) {
+            parts.push(format!("a0 = {}", self.a0));
+        }
+        if uses(PlantParameter::B0) {
+            parts.push(format!("b0 = {}", self.b0));
+        }
+        parts.push(format!("b = {}", self.b.unwrap_or(self.b0)));
+        for (name, v) in &self.plant_params {
+            parts.push(format!("{name} = {}", number(*v)));
+        }
+        if self.delay > 0.0 {
+            parts.push(format!("delay = {}", self.delay));
+        }
+        parts.join(", ")
+    }
+
+    /// A named parameter must be one of the plant's (the others always are).
+    pub(super) fn check_name(&self, p: Param) -> Result<()> {
+        if let Param::Named(name) = p {
+            let text = self.plant.as_deref().unwrap_or(crate::model::DEFAULT_PLANT);
+            let template = crate::model::plant::PlantTemplate::parse(text)?;
+            if template.index(name).is_none() {
+                let known = match template.names() {
+                    n if n.is_empty() => "this plant has no named parameters".to_string(),
+                    n => format!("its named parameters are {}", n.join(", ")),
+                };
+                return Err(Error::Parse {
+                    name: "parameter",
+                    input: name.to_string(),
+                    reason: format!(
+                        "expected {PARAM_NAMES}: the plant {text} has no parameter {name:?}; {known}"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Check one value of a parameter on its own (for axes, before any work starts).
     pub(super) fn check(&self, p: Param, v: f64) -> Result<()> {
         let mut b = self.clone();
         b.set(p, v);
         b.resolve()?;
-        if p == Param::Delay {
-            b.plant()?;
+        match p {
+            Param::Delay => {
+                b.plant()?;
+            }
+            // A named exponent changes the polynomial's structure: check that it fits q_max.
+            Param::Named(_) => b.validate()?,
+            _ => {}
         }
         Ok(())
     }

@@ -2,6 +2,7 @@
 //! file, the line and the key.
 
 use super::point::{Base, Param, PARAM_NAMES};
+use crate::analysis::robust::Range;
 use crate::error::{Error, Result};
 use crate::math::grid::{lin_space, log_space};
 use crate::model::Controller;
@@ -166,7 +167,7 @@ impl Axis {
 /// The output columns a sweep can write: the root analysis's, then the robustness figures of
 /// [`crate::analysis::margins`] (summary values; `noise_gain` is `|U/Y|` as omega -> infinity),
 /// which cost ~1 ms per row and are written only when asked for.
-pub const OUTPUTS: [&str; 14] = [
+pub const OUTPUTS: [&str; 16] = [
     "verdict",
     "margin",
     "margin_s",
@@ -181,10 +182,17 @@ pub const OUTPUTS: [&str; 14] = [
     "delay_margin",
     "ms",
     "noise_gain",
+    "robust",
+    "robust_cells",
 ];
 
 /// The columns of a sweep that does not name its outputs (the root analysis's).
 pub const DEFAULT_OUTPUTS: usize = 9;
+
+/// The columns of the verdict over the box [`SweepSpec::uncertain`] at each point
+/// ([`crate::analysis::robust`]): `robust` is `robustly stable`, `not robustly stable` or
+/// `undecided` (`error` where the point is rejected), `robust_cells` the cells the proof took.
+pub const ROBUST_OUTPUTS: [&str; 2] = ["robust", "robust_cells"];
 
 /// The robustness-figure columns (see [`OUTPUTS`]).
 pub const MARGIN_OUTPUTS: [&str; 5] = [
@@ -208,7 +216,20 @@ pub struct SweepSpec {
     pub outputs: Vec<String>,
     /// Rows per chunk (the unit of checkpointing and sharding).
     pub chunk_size: usize,
+    /// The uncertainty box of the `robust` outputs, `NAME=LO:HI` each (`b0=0.5:2`,
+    /// `alpha=1.1:1.3`, `delay=0:0.9`): every grid point's controller is proven (or refuted)
+    /// over this box of plants. Its parameters cannot also be axes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub uncertain: Vec<String>,
+    /// Budget of cells of each point's proof (`None`: [`ROBUST_MAX_CELLS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust_max_cells: Option<usize>,
 }
+
+/// The default budget of cells of a sweep's `robust` verdict per point: a point whose box
+/// needs more is `undecided` (the paper's loops need at most a few thousand; `foadrc robust`
+/// allows [`crate::analysis::robust::DEFAULT_MAX_CELLS`] for one loop).
+pub const ROBUST_MAX_CELLS: usize = 20_000;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -216,6 +237,8 @@ struct SpecFile {
     controllers: Option<Vec<toml::Spanned<String>>>,
     outputs: Option<Vec<toml::Spanned<String>>>,
     chunk_size: Option<usize>,
+    uncertain: Option<Vec<toml::Spanned<String>>>,
+    robust_max_cells: Option<usize>,
     base: Option<BaseFile>,
     #[serde(default)]
     axis: Vec<toml::Spanned<AxisFile>>,
@@ -263,6 +286,26 @@ impl SweepSpec {
                 .map(|s| s.to_string())
                 .collect(),
             chunk_size: 4096,
+            uncertain: vec![],
+            robust_max_cells: None,
+        }
+    }
+
+    /// The uncertainty box of the `robust` outputs, parsed.
+    pub fn ranges(&self) -> Result<Vec<Range>> {
+        self.uncertain.iter().map(|u| Range::parse(u)).collect()
+    }
+
+    /// Set the box of the `robust` outputs and add them to the outputs (in [`OUTPUTS`] order).
+    pub fn set_uncertain(&mut self, uncertain: Vec<String>) {
+        self.uncertain = uncertain;
+        if !self.uncertain.is_empty() && !self.outputs.iter().any(|o| o == "robust") {
+            self.outputs.push("robust".into());
+            self.outputs = OUTPUTS
+                .iter()
+                .filter(|o| self.outputs.iter().any(|c| c == *o))
+                .map(|s| s.to_string())
+                .collect();
         }
     }
 
@@ -354,12 +397,25 @@ impl SweepSpec {
         if let Some(c) = raw.chunk_size {
             spec.chunk_size = c;
         }
+        spec.robust_max_cells = raw.robust_max_cells;
+        if let Some(us) = raw.uncertain {
+            for u in &us {
+                Range::parse(u.get_ref()).map_err(|e| {
+                    spec_error(line_of(text, u.span().start), "uncertain", e.to_string())
+                })?;
+            }
+            spec.set_uncertain(us.iter().map(|u| u.get_ref().clone()).collect());
+        }
         for ax in &raw.axis {
             let line = line_of(text, ax.span().start);
             let a = ax.get_ref();
-            let param: Param = a.param.get_ref().parse().map_err(|e: Error| {
-                spec_error(line_of(text, a.param.span().start), "param", e.to_string())
-            })?;
+            let param_line = line_of(text, a.param.span().start);
+            let param: Param = a
+                .param
+                .get_ref()
+                .parse()
+                .and_then(|p| spec.base.check_name(p).map(|()| p))
+                .map_err(|e: Error| spec_error(param_line, "param", e.to_string()))?;
             let spacing = match (&a.lin, &a.log, &a.values) {
                 (Some((f, t, n)), None, None) => Spacing::Lin(*f, *t, *n),
                 (None, Some((f, t, n)), None) => Spacing::Log(*f, *t, *n),
@@ -408,6 +464,7 @@ impl SweepSpec {
             ));
         }
         for (i, a) in self.axes.iter().enumerate() {
+            self.base.check_name(a.param)?;
             if self.axes[..i].iter().any(|b| b.param == a.param) {
                 return Err(Error::invalid(
                     "axis",
@@ -419,6 +476,7 @@ impl SweepSpec {
                 self.base.with_b_fixed().check(a.param, v)?;
             }
         }
+        self.validate_robust()?;
         let total = self.total_rows();
         if total > 2_000_000_000 {
             return Err(Error::invalid(
@@ -426,6 +484,54 @@ impl SweepSpec {
                 total,
                 "at most 2e9 rows in one sweep (split it into several)",
             ));
+        }
+        Ok(())
+    }
+
+    /// The `robust` outputs need a box, a box needs them, and no axis may range over a
+    /// parameter of the box.
+    fn validate_robust(&self) -> Result<()> {
+        let asked = self
+            .outputs
+            .iter()
+            .any(|o| ROBUST_OUTPUTS.contains(&o.as_str()));
+        if asked && self.uncertain.is_empty() {
+            return Err(Error::invalid(
+                "outputs",
+                "robust",
+                "an uncertainty box for the robust outputs (--uncertain NAME=LO:HI, or uncertain = [...] in the spec)",
+            ));
+        }
+        if !asked && !self.uncertain.is_empty() {
+            return Err(Error::invalid(
+                "uncertain",
+                self.uncertain.join(" "),
+                "robust among the outputs (a box is only used by them)",
+            ));
+        }
+        if self.robust_max_cells == Some(0) {
+            return Err(Error::invalid("robust_max_cells", 0, "at least 1 cell"));
+        }
+        let ranges = self.ranges()?;
+        for (i, r) in ranges.iter().enumerate() {
+            if ranges[..i].iter().any(|o| o.param == r.param) {
+                return Err(Error::invalid(
+                    "uncertain",
+                    r.param.name(),
+                    "each parameter once",
+                ));
+            }
+            if let Some(a) = self.axes.iter().find(|a| a.param.name() == r.param.name()) {
+                return Err(Error::invalid(
+                    "uncertain",
+                    a.param.name(),
+                    "a parameter that is not also an axis (a point's box would ignore the axis value)",
+                ));
+            }
+        }
+        if let (false, Some(c)) = (ranges.is_empty(), self.controllers.first()) {
+            // The box against the plant: names it has, a0/b0 where it uses them.
+            super::certify::robust_loop_at(*c, &self.base.with_b_fixed(), &ranges)?.validate()?;
         }
         Ok(())
     }
@@ -506,7 +612,7 @@ mod tests {
             ("K", "missing '='"),
             ("K=lin:1:2", "FROM:TO:N"),
             ("K=log:0:1:3", "bounds > 0"),
-            ("zeta=1,2", "parameter"),
+            ("2x=1,2", "parameter"),
             ("K=lin:1:2:0", "1 <= n"),
         ] {
             let e = Axis::parse(bad).unwrap_err().to_string();

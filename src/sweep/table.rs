@@ -38,8 +38,10 @@ impl Column {
     /// The empty column of a header name's type.
     pub(crate) fn kind(name: &str) -> fn() -> Column {
         match name {
-            "index" | "p" | "q" | "unstable_count_eig" | "zero_roots" => || Column::Int(Vec::new()),
-            "controller" | "verdict" => || Column::Text(Vec::new()),
+            "index" | "p" | "q" | "unstable_count_eig" | "zero_roots" | "robust_cells" => {
+                || Column::Int(Vec::new())
+            }
+            "controller" | "verdict" | "robust" => || Column::Text(Vec::new()),
             "certified" => || Column::Bool(Vec::new()),
             _ => || Column::Float(Vec::new()),
         }
@@ -252,7 +254,15 @@ impl SweepTable {
         }
     }
 
-    /// A text column (`controller`, `verdict`).
+    /// An integer column (`index`, `p`, `q`, the counts, `robust_cells`).
+    pub fn ints(&self, name: &str) -> Result<&[Option<i64>]> {
+        match self.column(name)? {
+            Column::Int(v) => Ok(v),
+            _ => Err(Error::invalid("outputs", name, "an integer column")),
+        }
+    }
+
+    /// A text column (`controller`, `verdict`, `robust`).
     pub fn texts(&self, name: &str) -> Result<&[Text]> {
         match self.column(name)? {
             Column::Text(v) => Ok(v),

@@ -24,7 +24,7 @@ pub struct UncertaintyBox {
 }
 
 impl UncertaintyBox {
-    /// Parse `NAME=LO:HI` entries (NAME: mu a0 b0 b) with `points` per range.
+    /// Parse `NAME=LO:HI` entries (NAME: mu a0 b0 b delay, or a named parameter of the plant) with `points` per range.
     ///
     /// ```
     /// use foadrc::sweep::{Param, UncertaintyBox};

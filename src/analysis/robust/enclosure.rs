@@ -160,6 +160,9 @@ pub(super) struct Compiled {
     beta1: f64,
     beta2: f64,
     delay: Source,
+    /// A rotation `e^{j phi}` of the loop (the phase-margin proof's extra dimension; fixed 0
+    /// otherwise).
+    rotation: Source,
 }
 
 /// The parts of `f` on a cell: `f = d a + e n b`.
@@ -191,6 +194,9 @@ pub(super) struct DimMap {
     pub(super) b0: Option<usize>,
     pub(super) b: Option<usize>,
     pub(super) delay: Option<usize>,
+    /// The rotation `phi` of the loop, `f = D A + e^{j phi} e^{-s tau} N B` (phase-margin
+    /// proofs only).
+    pub(super) rotation: Option<usize>,
     /// Per named parameter of the template (its index there).
     pub(super) named: Vec<Option<usize>>,
 }
@@ -295,6 +301,7 @@ impl Compiled {
             beta1: params.beta1,
             beta2: params.beta2,
             delay: fixed_or(dims.delay, delay),
+            rotation: fixed_or(dims.rotation, 0.0),
         }
     }
 
@@ -361,10 +368,11 @@ impl Compiled {
             })
         };
         let tau = self.delay.interval(theta);
-        let e = if tau.hi == 0.0 {
+        let phi = self.rotation.interval(theta);
+        let e = if tau.hi == 0.0 && phi == Interval::point(0.0) {
             CInterval::real(Interval::point(1.0))
         } else {
-            let angle = -(omega * tau);
+            let angle = phi - omega * tau;
             CInterval::new(angle.cos(), angle.sin())
         };
         Parts {
@@ -396,7 +404,7 @@ impl Compiled {
                 .sum()
         };
         let tau = self.delay.value(theta);
-        let e = Complex64::from_polar(1.0, -omega * tau);
+        let e = Complex64::from_polar(1.0, self.rotation.value(theta) - omega * tau);
         let da = plant(&self.den) * controller(&self.a);
         (da + e * plant(&self.num) * controller(&self.b), da)
     }

@@ -56,7 +56,7 @@ impl RobustLoop {
     /// The largest scaling `r` of the box about its nominal point that is still proven
     /// (bisected to `1e-3` relative; searched up to `r = 64`), with the verdict just beyond.
     pub fn grow(&self, opts: &RobustOptions) -> Result<Growth> {
-        self.check()?;
+        self.validate()?;
         let proven = |r: f64| -> (bool, Option<RobustReport>) {
             match self.scaled(r).prove(opts) {
                 Ok(rep) => (rep.verdict == RobustVerdict::RobustlyStable, Some(rep)),

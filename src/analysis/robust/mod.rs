@@ -33,11 +33,15 @@
 //! (`|f|_lo Ms_max >= |D A|_hi`), and the certified upper bound of `Ms` over the box is refined
 //! best-first next to the largest value attained at a point.
 
+mod delay_margin;
 mod enclosure;
 mod grow;
+mod phase_margin;
 mod search;
 
+pub use delay_margin::DelayMarginProof;
 pub use grow::{Growth, MAX_GROWTH};
+pub use phase_margin::PhaseMarginProof;
 
 use crate::analysis::stability::{QuickVerdict, Verdict, VerdictSolver};
 use crate::error::{Error, Result};
@@ -279,7 +283,10 @@ pub struct RobustReport {
 }
 
 impl RobustLoop {
-    fn check(&self) -> Result<()> {
+    /// Check the box against the loop: at least one range, each parameter once, `b` ranges
+    /// that exclude 0, delays `>= 0`, names the plant has, exponents within `[0, 20]`, and
+    /// `a0`/`b0` only where the plant uses them.
+    pub fn validate(&self) -> Result<()> {
         if self.ranges.is_empty() {
             return Err(Error::invalid(
                 "uncertain",
@@ -436,6 +443,23 @@ impl RobustLoop {
     /// The certified point verdict at `theta` (one value per range). Named exponents must be
     /// decimals the plant accepts (see [`Self::nominal`]).
     pub fn point_verdict(&self, theta: &[f64]) -> Result<QuickVerdict> {
+        let (params, values, delay) = self.at(theta);
+        let plant = self.plant.instantiate(&values)?.with_delay(delay)?;
+        let cp = CharPoly::with_plant_split(self.controller, self.order, &plant, self.q_max)?;
+        let mut solver = VerdictSolver::with_method(cp, crate::math::roots::Method::Sparse);
+        solver.verdict(&params)
+    }
+
+    /// The robustness figures at `theta` (one value per range), by the crossover search of
+    /// [`crate::analysis::margins`] (a method independent of the proof).
+    pub fn point_margins(&self, theta: &[f64]) -> Result<crate::analysis::margins::Margins> {
+        let (params, values, delay) = self.at(theta);
+        let plant = self.plant.instantiate(&values)?.with_delay(delay)?;
+        crate::analysis::margins::margins(self.controller, self.order, &params, &plant, None)
+    }
+
+    /// The loop's parameters, plant values and delay at `theta`.
+    fn at(&self, theta: &[f64]) -> (Params, PlantValues, f64) {
         let mut params = self.params;
         let mut values = self.values.clone();
         let mut delay = self.delay;
@@ -450,10 +474,7 @@ impl RobustLoop {
                 }
             }
         }
-        let plant = self.plant.instantiate(&values)?.with_delay(delay)?;
-        let cp = CharPoly::with_plant_split(self.controller, self.order, &plant, self.q_max)?;
-        let mut solver = VerdictSolver::with_method(cp, crate::math::roots::Method::Sparse);
-        solver.verdict(&params)
+        (params, values, delay)
     }
 
     /// Prove or refute stability over the box (see the module doc).
@@ -476,7 +497,13 @@ impl RobustLoop {
     /// assert_eq!(report.verdict, RobustVerdict::RobustlyStable);
     /// ```
     pub fn prove(&self, opts: &RobustOptions) -> Result<RobustReport> {
-        self.check()?;
+        self.prove_rotated(opts, None)
+    }
+
+    /// [`Self::prove`], with the loop also rotated by `e^{j phi}` for every `phi` in
+    /// `[-rotation, rotation]` (an extra dimension of the cells; the phase-margin proof).
+    fn prove_rotated(&self, opts: &RobustOptions, rotation: Option<f64>) -> Result<RobustReport> {
+        self.validate()?;
         if let Some(m) = opts.max_ms {
             if !(m.is_finite() && m > 1.0) {
                 return Err(Error::invalid("max_ms", m, "a finite limit > 1"));
@@ -527,13 +554,19 @@ impl RobustLoop {
             &self.named_values(),
             &self.params,
             self.delay,
-            &self.dims(),
+            &DimMap {
+                rotation: rotation.map(|_| self.ranges.len()),
+                ..self.dims()
+            },
         );
-        let whole: Vec<Interval> = self
+        let mut whole: Vec<Interval> = self
             .ranges
             .iter()
             .map(|r| Interval::new(r.lo, r.hi))
             .collect();
+        if let Some(phi) = rotation {
+            whole.push(Interval::new(-phi, phi));
+        }
         // |S| <= 1/(1 - ratio) above Omega: with a limit on Ms the tail must be tight enough
         // not to decide the bound.
         let target = match opts.max_ms {

@@ -129,6 +129,11 @@ impl PlantTemplate {
                 } else {
                     format!("its named parameters are {}", self.names().join(", "))
                 };
+                let known = if name == "k" {
+                    format!("{known} (the proportional gain is K)")
+                } else {
+                    known
+                };
                 return Err(Error::Parse {
                     name: "set",
                     input: name.clone(),
