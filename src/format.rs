@@ -41,6 +41,58 @@ pub fn rate(x: f64) -> String {
     }
 }
 
+/// `x` rounded to `digits` significant digits, as [`number`] writes it (for text outputs).
+///
+/// ```
+/// use foadrc::format::significant;
+/// assert_eq!(significant(0.17912, 4), "0.1791");
+/// assert_eq!(significant(25132.74, 5), "25133");
+/// assert_eq!(significant(-3.0, 4), "-3");
+/// ```
+pub fn significant(x: f64, digits: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return number(x);
+    }
+    let exponent = digits - 1 - x.abs().log10().floor() as i32;
+    // Divide by the power of ten (an exact double up to 1e22) so that the result is the double
+    // nearest the decimal, whose shortest text is that decimal.
+    let rounded = if (0..=22).contains(&exponent) {
+        let scale = 10f64.powi(exponent);
+        (x * scale).round() / scale
+    } else if (-22..0).contains(&exponent) {
+        let scale = 10f64.powi(-exponent);
+        (x / scale).round() * scale
+    } else {
+        format!("{x:.*e}", (digits - 1).max(0) as usize)
+            .parse()
+            .unwrap_or(x)
+    };
+    number(rounded)
+}
+
+/// A duration in the unit that reads best, to 4 significant digits: seconds from 1 s up,
+/// milliseconds from 0.1 ms, else microseconds (`11.97 s`, `0.5612 ms`, `62.5 us`).
+///
+/// ```
+/// use foadrc::format::duration;
+/// assert_eq!(duration(11.9696404), "11.97 s");
+/// assert_eq!(duration(0.0007), "0.7 ms");
+/// assert_eq!(duration(0.0123456), "12.35 ms");
+/// assert_eq!(duration(6.25e-5), "62.5 us");
+/// assert_eq!(duration(0.0), "0 s");
+/// ```
+pub fn duration(seconds: f64) -> String {
+    let a = seconds.abs();
+    if !seconds.is_finite() || a == 0.0 || a >= 1.0 {
+        return format!("{} s", significant(seconds, 4));
+    }
+    if a >= 1e-4 {
+        // 0.1 ms up: milliseconds (0.5612 ms, 12.35 ms, 999.9 ms).
+        return format!("{} ms", significant(seconds * 1e3, 4));
+    }
+    format!("{} us", significant(seconds * 1e6, 4))
+}
+
 /// [`number`] appended to `out` (for hot CSV writers).
 pub fn push_number(out: &mut String, x: f64) {
     out.push_str(&number(x));

@@ -1151,7 +1151,7 @@ fn margins_of_the_paper_loops_and_of_a_conditionally_stable_one() {
     );
     let text = String::from_utf8(foadrc(&["margins"]).stdout).unwrap();
     assert!(
-        text.contains("phase margin 122.434 deg") && text.contains("delay margin 6.99703e-4 s"),
+        text.contains("phase margin 122.434 deg") && text.contains("delay margin 0.6997 ms"),
         "{text}"
     );
 }

@@ -76,7 +76,7 @@ _SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o":
 _RESERVED = {"s", "mu", "a0", "b0", "b", "K", "beta1", "beta2", "omega_o", "delay"}
 
 # Flags without a value, and flags given once per item of a list.
-_SWITCHES = {"continuous", "as_simulated", "grow"}
+_SWITCHES = {"continuous", "as_simulated", "grow", "hold"}
 _REPEATED = {"uncertain"}
 # Flags that take a number (a string there is a type error; "none" lifts a tune limit).
 _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
@@ -303,11 +303,22 @@ def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[
                                 "out": out})
 
 
-def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, **params: Any) -> Dict[str, Any]:
+def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, hold: bool = False,
+            **params: Any) -> Dict[str, Any]:
     """Gain, phase and delay margins at every crossing, Ms, Mt, bandwidth and noise gain of the
-    loop (``foadrc margins``), as its JSON document; ``fs`` adds the zero-order hold's ``T/2``.
+    continuous loop (``foadrc margins``), as its JSON document. ``fs`` adds the noise gain at the
+    Nyquist frequency and leaves the margins alone; with ``hold=True`` the zero-order hold's
+    ``T/2 = 1/(2 fs)`` is added to the plant's delay (the reading ``tune`` constrains). The
+    certified margins of the sampled loop are ``sampled_stability``'s.
+
+    >>> m = margins("ifadrc", delay=2e-4)
+    >>> round(m["critical_delay"] - 2e-4 - m["delay_margin"], 15)
+    0.0
     """
-    return _document("margins", {"controller": _controller(controller), **_point(params), "fs": fs})
+    if hold and fs is None:
+        raise ValueError("invalid hold: the hold's T/2 needs a sampling rate fs")
+    return _document("margins", {"controller": _controller(controller), **_point(params), "fs": fs,
+                                 "hold": bool(hold)})
 
 
 def _arrays(doc: Dict[str, Any], names: Iterable[str]) -> Dict[str, Any]:

@@ -404,3 +404,12 @@ def test_robust_proves_a_delay_margin():
     assert r["phase_margin"]["verdict"] == "robustly stable"
     assert r == cli("robust", "--controller=ifadrc", "--uncertain=b0=0.5:2", "--min-delay-margin=0.0001",
                     "--min-phase-margin=45")
+
+
+def test_margins_fs_and_hold_say_what_they_do():
+    plain, at_fs = foadrc.margins("ifadrc"), foadrc.margins("ifadrc", fs=8000.0)
+    assert plain["delay_margin"] == at_fs["delay_margin"] and at_fs["noise_gain_nyquist"] is not None
+    held = foadrc.margins("ifadrc", fs=8000.0, hold=True)
+    assert held["delay_margin"] == foadrc.margins("ifadrc", fs=8000.0, delay=6.25e-5)["delay_margin"]
+    with pytest.raises(ValueError, match="hold"):
+        foadrc.margins("ifadrc", hold=True)

@@ -67,8 +67,9 @@ pub struct GainCrossover {
     pub omega: f64,
     /// `180 + arg L` in `(-180, 180]` degrees.
     pub phase_margin_deg: f64,
-    /// Extra input delay that puts a root at `j omega` (s), `PM' / omega` with `PM'` in `(0, 2 pi]`.
-    pub delay_margin: f64,
+    /// Extra input delay that puts a root at `j omega` (s), `PM' / omega` with `PM'` in `(0, 2 pi]`:
+    /// a margin only of a stable loop, `None` when the closed loop is not stable.
+    pub delay_margin: Option<f64>,
 }
 
 /// A frequency where `L(j omega)` is real and negative.
@@ -223,7 +224,7 @@ impl MarginSolver {
             gain_crossovers.push(GainCrossover {
                 omega: c.omega,
                 phase_margin_deg: pm,
-                delay_margin: pm_positive / c.omega,
+                delay_margin: (verdict == Verdict::Stable).then_some(pm_positive / c.omega),
             });
         }
         let phase_crossovers = phase_crossovers(&ray, &mut notes)?;
@@ -238,10 +239,12 @@ impl MarginSolver {
         let delay_margin = if verdict == Verdict::Stable {
             gain_crossovers
                 .iter()
-                .map(|c| c.delay_margin)
+                .filter_map(|c| c.delay_margin)
                 .min_by(f64::total_cmp)
         } else {
-            notes.push(format!("the closed loop is {verdict}: no delay margin"));
+            notes.push(format!(
+                "the closed loop is {verdict}: no delay margin, and Ms is not a robustness figure of an unstable loop"
+            ));
             None
         };
         if verdict == Verdict::Stable && gain_crossovers.is_empty() {

@@ -15,7 +15,11 @@ pub struct BodeArgs {
     /// Controller: iadrc, fadrc or ifadrc.
     #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
     controller: Controller,
-    /// plant, compensated (Y/U0), closed-loop (Y/V), disturbance (Y/W), controller (U/Y) or observer-<z1|z2|qhat>-<y|u>.
+    /// plant (Y/U, with the plant's delay: -omega tau in the phase), compensated (Y/U0),
+    /// closed-loop (Y/V), disturbance (Y/W), controller (the feedback law U/Y at v = 0, which is
+    /// -H of the loop L = G H that `margins` breaks at the plant input: its phase is arg H + 180)
+    /// or observer-<z1|z2|qhat>-<y|u>. The phase is unwrapped from its principal value at the
+    /// lowest frequency.
     #[arg(long, default_value = "compensated")]
     object: String,
     #[command(flatten)]

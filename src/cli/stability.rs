@@ -261,31 +261,47 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         x.map(|x| format!("{x:.digits$} {unit}"))
             .unwrap_or_else(|| "none".into())
     };
+    let stable = v.verdict == stability::Verdict::Stable;
+    let delay_margin = |dm: Option<f64>, samples: Option<f64>| match (dm, samples) {
+        (Some(d), Some(n)) => format!("{} ({n:.3} samples)", foadrc::format::duration(d)),
+        _ if !stable => "none (the loop is unstable)".to_string(),
+        _ => "none".to_string(),
+    };
     let _ = writeln!(
         out,
-        "margins: PM {}, GM {}, delay margin {} ({}), Ms {:.4} at {:.1} rad/s",
+        "margins: PM {}, GM {}, delay margin {}, Ms {} at {} rad/s{}",
         fixed(v.phase_margin_deg, 2, "deg"),
         fixed(v.gain_margin_db, 2, "dB"),
-        fixed(v.delay_margin.map(|d| d * 1e3), 4, "ms"),
-        fixed(v.delay_margin_samples, 3, "samples"),
-        v.ms,
-        v.omega_ms
+        delay_margin(v.delay_margin, v.delay_margin_samples),
+        foadrc::format::significant(v.ms, 5),
+        foadrc::format::significant(v.omega_ms, 5),
+        if stable {
+            ""
+        } else {
+            " (not a robustness figure: the loop is unstable)"
+        }
     );
     for g in &v.gain_crossovers {
         let _ = writeln!(
             out,
-            "  |L| = 1 at {:.2} rad/s: PM {:.2} deg, delay margin {:.4} ms ({:.3} samples)",
-            g.omega,
+            "  |L| = 1 at {} rad/s: PM {:.2} deg{}",
+            foadrc::format::significant(g.omega, 5),
             g.phase_margin_deg,
-            g.delay_margin * 1e3,
-            g.delay_margin_samples
+            match (g.delay_margin, g.delay_margin_samples) {
+                (Some(d), Some(n)) => format!(
+                    ", delay margin {} ({n:.3} samples)",
+                    foadrc::format::duration(d)
+                ),
+                _ => String::new(),
+            }
         );
     }
     for p in &v.phase_crossovers {
         let _ = writeln!(
             out,
-            "  L < 0 at {:.2} rad/s: GM {:.2} dB",
-            p.omega, p.gain_margin_db
+            "  L < 0 at {} rad/s: GM {:.2} dB",
+            foadrc::format::significant(p.omega, 5),
+            p.gain_margin_db
         );
     }
     for n in &v.notes {
@@ -317,6 +333,12 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
             ] {
                 m.shift_remove(echoed);
             }
+            // The extra delay tolerated, beside the total at which the loop is lost.
+            let margin = report
+                .critical_delay
+                .filter(|_| report.verdict == stability::Verdict::Stable)
+                .map(|tc| tc - report.delay);
+            m.insert("delay_margin".into(), json!(margin));
         }
         return to_json(&contract::document(
             echo,
@@ -371,9 +393,18 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
     );
     match (r.critical_delay, r.critical_omega) {
         (Some(tc), Some(wc)) => {
+            let margin = if r.verdict == stability::Verdict::Stable {
+                format!(
+                    "; delay margin {} beyond the plant's {}",
+                    foadrc::format::duration(tc - r.delay),
+                    foadrc::format::duration(r.delay)
+                )
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 out,
-                "critical delay: {} s (a root crosses the imaginary axis at omega = {} rad/s)",
+                "critical delay: {} s (a root crosses the imaginary axis at omega = {} rad/s){margin}",
                 number(tc),
                 number(wc)
             );

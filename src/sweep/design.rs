@@ -267,6 +267,7 @@ pub fn design(
     uncertainty: &UncertaintyBox,
     spec: &DesignSpec,
 ) -> Result<Design> {
+    uncertainty.check_gain_sign(base)?;
     for (name, (lo, hi)) in [
         ("k_range", spec.k_range),
         ("omega_o_range", spec.omega_o_range),

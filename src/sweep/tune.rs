@@ -71,6 +71,42 @@ impl UncertaintyBox {
         Ok(())
     }
 
+    /// Refuse a box over which the plant's gain changes sign: `b0` (or the controller's `b`, or
+    /// a named parameter that multiplies every numerator term) ranging over 0. No controller
+    /// with one fixed gain estimate `b` can work for both signs; the search would only report
+    /// "no design".
+    pub fn check_gain_sign(&self, base: &Base) -> Result<()> {
+        let text = base.plant.as_deref().unwrap_or(crate::model::DEFAULT_PLANT);
+        let template = crate::model::plant::PlantTemplate::parse(text)?;
+        let in_every_numerator_term = |p: Param| -> bool {
+            let mut terms = template.numerator.iter().peekable();
+            terms.peek().is_some()
+                && terms.all(|t| match p {
+                    Param::B0 => t.parameter == Some(crate::model::PlantParameter::B0),
+                    Param::Named(n) => template.index(n).is_some_and(|i| t.factors.contains(&i)),
+                    _ => false,
+                })
+        };
+        for &(p, lo, hi) in &self.ranges {
+            let gain = p == Param::B || in_every_numerator_term(p);
+            if gain && lo <= 0.0 && hi >= 0.0 {
+                return Err(Error::Parse {
+                    name: "uncertain",
+                    input: format!("{}={}:{}", p.name(), lo, hi),
+                    reason: if p == Param::B {
+                        "the controller's gain estimate b passes through 0 inside the range (the law divides by b): bound it away from 0".to_string()
+                    } else {
+                        format!(
+                            "the plant's gain changes sign inside the range ({} = 0 is in it): no controller with one gain estimate b works for both signs; split the range at 0 and design for each sign, or bound it away from 0",
+                            p.name()
+                        )
+                    },
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Every point of the box grid (`points` per range, corners included), around `base`.
     pub(super) fn grid_points(&self, base: &Base) -> Vec<Base> {
         let mut out = vec![base.clone()];
@@ -194,6 +230,7 @@ pub fn tune(
     grid: usize,
     omega_o_for_k_range: Option<f64>,
 ) -> Result<TuneResult> {
+    uncertainty.check_gain_sign(base)?;
     for (name, (lo, hi)) in [("k_range", k_range), ("omega_o_range", omega_o_range)] {
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
             return Err(Error::invalid(name, format!("{lo}:{hi}"), "0 < lo < hi"));

@@ -76,10 +76,11 @@ pub struct SampledGainCrossover {
     pub omega: f64,
     /// `180 + arg L` in `(-180, 180]` degrees.
     pub phase_margin_deg: f64,
-    /// `PM' / omega` (s).
-    pub delay_margin: f64,
+    /// `PM' / omega` (s): a margin only of a stable loop, `None` when the sampled loop is not
+    /// stable.
+    pub delay_margin: Option<f64>,
     /// The same in samples, `PM' / theta`.
-    pub delay_margin_samples: f64,
+    pub delay_margin_samples: Option<f64>,
 }
 
 /// A frequency where `L` is real and negative in the sampled loop.
@@ -304,7 +305,19 @@ impl SampledLoop {
             c.ratio,
             c.filter_out,
         );
-        let margins = self.margins(&pts);
+        let mut margins = self.margins(&pts);
+        if verdict != Verdict::Stable {
+            // A delay margin is a figure of a stable loop only.
+            for g in &mut margins.gain {
+                g.delay_margin = None;
+                g.delay_margin_samples = None;
+            }
+            margins.delay_margin = None;
+            margins.delay_margin_samples = None;
+            notes.push(format!(
+                "the sampled loop is {verdict}: no delay margin, and Ms is not a robustness figure of an unstable loop"
+            ));
+        }
         SampledVerdict {
             verdict,
             unstable_count: certified.then_some(count as u32),
@@ -429,8 +442,8 @@ impl SampledLoop {
                 scan.gain.push(SampledGainCrossover {
                     omega: t * fs,
                     phase_margin_deg: pm,
-                    delay_margin: wrapped / (t * fs),
-                    delay_margin_samples: wrapped / t,
+                    delay_margin: Some(wrapped / (t * fs)),
+                    delay_margin_samples: Some(wrapped / t),
                 });
             }
             let (ia, ib) = (a.loop_gain.im, b.loop_gain.im);
@@ -474,9 +487,14 @@ impl SampledLoop {
         let dm = scan
             .gain
             .iter()
-            .min_by(|a, b| a.delay_margin.total_cmp(&b.delay_margin));
-        scan.delay_margin = dm.map(|g| g.delay_margin);
-        scan.delay_margin_samples = dm.map(|g| g.delay_margin_samples);
+            .filter(|g| g.delay_margin.is_some())
+            .min_by(|a, b| {
+                a.delay_margin
+                    .unwrap_or(0.0)
+                    .total_cmp(&b.delay_margin.unwrap_or(0.0))
+            });
+        scan.delay_margin = dm.and_then(|g| g.delay_margin);
+        scan.delay_margin_samples = dm.and_then(|g| g.delay_margin_samples);
         // Ms: the largest |1/(1+L)| on the samples, refined by golden section around it.
         let s_of = |s: &Sample| 1.0 / (1.0 + s.loop_gain).norm();
         let (mut best, mut at) = (0.0, 0.0);

@@ -95,7 +95,18 @@ pub struct PlantTemplate {
 impl PlantTemplate {
     /// Parse an expression (the grammar of [`super`], with named parameters).
     pub fn parse(text: &str) -> Result<PlantTemplate> {
-        Parser::template(text)
+        Parser::template(text).map_err(|e| match (delay_written_in(text), e) {
+            (Some(tau), Error::Parse { name, input, reason }) => Error::Parse {
+                name,
+                input,
+                reason: format!(
+                    "{}; a delay is not part of the expression: write the rational part in --plant and give the delay with --delay{} (Python: delay=)",
+                    reason.split("; expected N/D").next().unwrap_or(&reason),
+                    tau.map(|t| format!(" {t}")).unwrap_or_else(|| " SECONDS".into())
+                ),
+            },
+            (_, e) => e,
+        })
     }
 
     /// The named parameters, in order of first appearance.
@@ -236,6 +247,34 @@ impl PlantTemplate {
             .collect::<Vec<_>>()
             .join(", ")
     }
+}
+
+/// Whether `text` writes a delay `exp(-T*s)` / `e^(-T*s)` into the expression, and `T` when it
+/// reads as a number.
+fn delay_written_in(text: &str) -> Option<Option<String>> {
+    let compact: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    let lower = compact.to_ascii_lowercase();
+    let at = ["exp(", "e^(", "e^-", "exp^("]
+        .iter()
+        .filter_map(|p| lower.find(p).map(|i| i + p.len()))
+        .min()?;
+    // The exponent's argument (up to its closing parenthesis) must hold s to be a delay.
+    let argument: String = lower[at..].chars().take_while(|c| *c != ')').collect();
+    if !argument.contains('s') {
+        return None;
+    }
+    let rest = lower[at..].trim_start_matches(['(', '-']);
+    let number: String = rest
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == 'e')
+        .collect();
+    let tau = number
+        .trim_end_matches('e')
+        .parse::<f64>()
+        .ok()
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .map(|_| number.trim_end_matches('e').to_string());
+    Some(tau)
 }
 
 /// The exact exponent a parameter's value stands for: the shortest decimal that rounds to it
