@@ -229,3 +229,71 @@ fn errors_say_what_is_wrong() {
         assert!(e.contains("--delay 0.8"), "{plant}: {e}");
     }
 }
+
+#[test]
+fn a_user_plant_gets_its_own_b_and_the_defaults_are_stated() {
+    // b defaulted to b0 = 1 where the plant's high-frequency gain is 2.5/120.
+    let plant = ["--plant", "2.5/(120*s^1.2 + 15*s^0.6 + 1)"];
+    let m = json(&[&["margins"][..], &plant].concat());
+    assert_eq!(m["params"]["b"].as_f64().unwrap(), 2.5 / 120.0);
+    let defaulted: Vec<String> = m["params"]["defaulted"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d.as_str().unwrap().to_string())
+        .collect();
+    assert!(
+        defaulted
+            .iter()
+            .any(|d| d.starts_with("b = 0.0208333 defaulted to the plant's high-frequency gain")),
+        "{defaulted:?}"
+    );
+    assert!(
+        defaulted
+            .iter()
+            .any(|d| d.starts_with("K = 150 is the paper's default")),
+        "{defaulted:?}"
+    );
+    assert!(
+        defaulted
+            .iter()
+            .any(|d| d.starts_with("omega_o = 400 rad/s")),
+        "{defaulted:?}"
+    );
+    // Given values are not listed; --b wins over the derived one.
+    let m = json(
+        &[
+            &[
+                "margins",
+                "--b",
+                "0.05",
+                "--k",
+                "2",
+                "--omega-o",
+                "3",
+                "--mu",
+                "1.2",
+            ][..],
+            &plant,
+        ]
+        .concat(),
+    );
+    assert_eq!(m["params"]["b"], 0.05);
+    assert!(m["params"].get("defaulted").is_none(), "{}", m["params"]);
+    // The text says it too, and names only the quantities that enter the loop (no a0, b0).
+    let text = foadrc(&[&["stability"][..], &plant].concat());
+    assert!(text.contains("note: b = 0.0208333 defaulted"), "{text}");
+    assert!(
+        !text.contains("a0 = 10") && !text.contains("b0 = 1"),
+        "{text}"
+    );
+    let text = foadrc(&[&["stability", "--delay", "0.8"][..], &plant].concat());
+    assert!(!text.contains("a0 = 10"), "{text}");
+    // The paper's plant: its values are the paper's, nothing to state, output unchanged.
+    let paper = json(&["margins"]);
+    assert!(paper["params"].get("defaulted").is_none());
+    assert!(foadrc(&["stability"]).contains("a0 = 10, b0 = 1, b = 1"));
+    // The leading terms decide, whatever their order in the text.
+    let g = foadrc::model::Plant::parse("3/(1 + 4*s^0.5 + 8*s^1.5)").unwrap();
+    assert_eq!(g.high_frequency_gain(0.8, 10.0, 1.0), (3.0 / 8.0, 1.5));
+}

@@ -413,3 +413,10 @@ def test_margins_fs_and_hold_say_what_they_do():
     assert held["delay_margin"] == foadrc.margins("ifadrc", fs=8000.0, delay=6.25e-5)["delay_margin"]
     with pytest.raises(ValueError, match="hold"):
         foadrc.margins("ifadrc", hold=True)
+
+
+def test_a_user_plant_says_what_was_defaulted():
+    m = foadrc.margins("ifadrc", plant="2.5/(120*s^1.2 + 15*s^0.6 + 1)")
+    assert m["params"]["b"] == 2.5 / 120
+    assert any(d.startswith("K = 150 is the paper's default") for d in m["params"]["defaulted"])
+    assert "defaulted" not in foadrc.margins("ifadrc")["params"]

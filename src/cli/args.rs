@@ -101,6 +101,24 @@ pub struct PointArgs {
     pub set: Vec<String>,
 }
 
+/// `a0 = 10, b0 = 1` with only those of the two that the plant `plant` (its text) uses: a
+/// user plant without `a0` is not described by one.
+pub fn plant_quantities(plant: &str, params: &Params) -> String {
+    use foadrc::model::PlantParameter;
+    let Ok(template) = foadrc::model::plant::PlantTemplate::parse(plant) else {
+        return format!("a0 = {}, b0 = {}", params.a0, params.b0);
+    };
+    let uses = |p: PlantParameter| template.terms().any(|t| t.parameter == Some(p));
+    let mut parts = Vec::new();
+    if uses(PlantParameter::A0) {
+        parts.push(format!("a0 = {}", params.a0));
+    }
+    if uses(PlantParameter::B0) {
+        parts.push(format!("b0 = {}", params.b0));
+    }
+    parts.join(", ")
+}
+
 impl PointArgs {
     /// The plant in force (the paper's unless `--plant` / `--delay` are given).
     pub fn plant(&self) -> Result<Plant> {
@@ -123,6 +141,86 @@ impl PointArgs {
         self.q_max.unwrap_or(foadrc::math::order::DEFAULT_Q_MAX)
     }
 
+    /// The default `b` of a user plant: its high-frequency gain (the ratio of the leading
+    /// coefficients of `N` and `D`), with that ratio's text.
+    fn derived_b(&self, order: &Order) -> Result<(f64, String)> {
+        let plant = self.plant()?;
+        let (a0, b0) = (self.a0.unwrap_or(PAPER.a0), self.b0.unwrap_or(PAPER.b0));
+        let (gain, relative) = plant.high_frequency_gain(order.value(), a0, b0);
+        Ok((
+            gain,
+            format!(
+                "the plant's high-frequency gain (leading coefficients of N over D, G ~ {} / s^{} as s -> infinity)",
+                foadrc::format::significant(gain, 6),
+                foadrc::format::number(relative)
+            ),
+        ))
+    }
+
+    /// Which loop values were defaulted, and from what, for a user plant (the paper's plant
+    /// takes the paper's values, which need no statement): `b` from the plant, `K`, `omega_o`
+    /// and `mu` from the paper.
+    pub fn defaulted(&self) -> Result<Vec<String>> {
+        if self.plant.is_none() {
+            return Ok(vec![]);
+        }
+        let (order, _) = self.resolve()?;
+        let mut out = Vec::new();
+        if self.b.is_none() {
+            let (b, from) = self.derived_b(&order)?;
+            out.push(format!(
+                "b = {} defaulted to {from}; give --b to set it",
+                foadrc::format::significant(b, 6)
+            ));
+        }
+        if self.k.is_none() {
+            out.push(format!(
+                "K = {} is the paper's default, not derived from this plant; give --k (or design with tune)",
+                PAPER.k
+            ));
+        }
+        if self.omega_o.is_none() && (self.beta1.is_none() || self.beta2.is_none()) {
+            out.push(format!(
+                "omega_o = {} rad/s is the paper's default, not derived from this plant; give --omega-o (or design with tune)",
+                PAPER.omega_o
+            ));
+        }
+        if self.mu.is_none() {
+            out.push(format!(
+                "mu = {} (the observer's order) is the paper's default; give --mu",
+                PAPER.mu
+            ));
+        }
+        Ok(out)
+    }
+
+    /// The JSON echo of a loop ([`contract::loop_params`]) with, for a user plant, the values
+    /// that were defaulted and from what (`defaulted`, see [`Self::defaulted`]).
+    pub fn echo(
+        &self,
+        controller: Controller,
+        order: &Order,
+        params: &Params,
+        extra: &[(&str, serde_json::Value)],
+    ) -> Result<serde_json::Value> {
+        let mut echo =
+            foadrc::output::contract::loop_params(controller, order, self.q_max(), params, extra);
+        let defaulted = self.defaulted()?;
+        if let (false, serde_json::Value::Object(m)) = (defaulted.is_empty(), &mut echo) {
+            m.insert("defaulted".into(), serde_json::json!(defaulted));
+        }
+        Ok(echo)
+    }
+
+    /// `note: ...` lines of the defaulted values (for text outputs).
+    pub fn defaulted_notes(&self) -> Result<String> {
+        Ok(self
+            .defaulted()?
+            .iter()
+            .map(|d| format!("note: {d}\n"))
+            .collect())
+    }
+
     /// The validated order and parameters of one loop (unset flags: the paper's values).
     pub fn resolve(&self) -> Result<(Order, Params)> {
         let base = Base::default();
@@ -130,10 +228,15 @@ impl PointArgs {
             self.mu.as_deref().unwrap_or(PAPER.mu),
             self.q_max.unwrap_or(base.q_max),
         )?;
+        let b = match self.b {
+            Some(b) => Some(b),
+            None if self.plant.is_some() => Some(self.derived_b(&order)?.0),
+            None => None,
+        };
         let params = Params::from_gains(
             self.a0.unwrap_or(PAPER.a0),
             self.b0.unwrap_or(PAPER.b0),
-            self.b,
+            b,
             self.k.unwrap_or(PAPER.k),
             self.omega_o.unwrap_or(PAPER.omega_o),
             self.beta1,

@@ -115,7 +115,7 @@ pub fn run(a: Args) -> Result<String> {
             ("memory", json!(coefs.memory)),
             ("t_end", json!(a.t_end)),
         ];
-        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let echo = a.point.echo(a.controller, &order, &params, &extra)?;
         let payload = json!({
             "files": names,
             "state_scalars": coefs.state_scalars,

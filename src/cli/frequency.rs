@@ -97,13 +97,12 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         width: 1000,
         height: 900,
     };
-    let echo = contract::loop_params(
+    let echo = a.point.echo(
         a.controller,
         &order,
-        a.point.q_max(),
         &params,
         &with_plant(vec![("object", json!(a.object))], &plant),
-    );
+    )?;
     let text = columns(
         a.format,
         echo,
@@ -164,13 +163,12 @@ pub fn run_mse(a: MseArgs) -> Result<super::Outcome> {
         TargetArg::Integrator => "integrator",
         TargetArg::Fractional => "fractional",
     };
-    let echo = contract::loop_params(
+    let echo = a.point.echo(
         a.controller,
         &order,
-        a.point.q_max(),
         &params,
         &with_plant(vec![("target", json!(target))], &plant),
-    );
+    )?;
     let text = columns(
         a.format,
         echo,

@@ -32,6 +32,16 @@ pub struct Args {
 
 /// Run `margins`.
 pub fn run(a: Args) -> Result<String> {
+    // For a user plant, the text says which values were defaulted and from what.
+    let notes = if a.format == OutputFormat::Text {
+        a.point.defaulted_notes()?
+    } else {
+        String::new()
+    };
+    Ok(run_document(a)? + &notes)
+}
+
+fn run_document(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let (order, params) = a.point.resolve()?;
     let mut plant = a.point.plant()?;
@@ -50,7 +60,7 @@ pub fn run(a: Args) -> Result<String> {
     if format == OutputFormat::Json {
         let mut extra = vec![("fs", json!(a.fs)), ("hold", json!(hold))];
         extra.extend(contract::plant_fields(&plant));
-        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let echo = a.point.echo(a.controller, &order, &params, &extra)?;
         let mut payload = serde_json::to_value(&m)
             .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
         if let serde_json::Value::Object(o) = &mut payload {

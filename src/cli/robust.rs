@@ -90,6 +90,16 @@ pub fn robust_loop(
 
 /// Run `robust`.
 pub fn run(a: Args) -> Result<String> {
+    // For a user plant, the text says which values were defaulted and from what.
+    let notes = if a.format == OutputFormat::Text {
+        a.point.defaulted_notes()?
+    } else {
+        String::new()
+    };
+    Ok(run_document(a)? + &notes)
+}
+
+fn run_document(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let lp = robust_loop(a.controller, &a.point, &a.uncertain)?;
     let opts = RobustOptions {
@@ -126,7 +136,7 @@ pub fn run(a: Args) -> Result<String> {
             ("max_cells", json!(a.max_cells)),
         ];
         extra.push(("grow", json!(a.grow)));
-        let echo = contract::loop_params(a.controller, &lp.order, lp.q_max, &lp.params, &extra);
+        let echo = a.point.echo(a.controller, &lp.order, &lp.params, &extra)?;
         let mut payload = serde_json::to_value(&report)
             .map_err(|e| Error::Numerical(format!("JSON output: {e}")))?;
         if let (Some(g), serde_json::Value::Object(m)) = (&growth, &mut payload) {

@@ -110,7 +110,7 @@ pub fn run(a: Args) -> Result<super::Outcome> {
         ("continuous", json!(a.continuous)),
     ];
     extra.extend(contract::plant_fields(&cfg.plant));
-    let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+    let echo = a.point.echo(a.controller, &order, &params, &extra)?;
     let run = if a.continuous {
         continuous(&cfg)?
     } else {

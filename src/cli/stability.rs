@@ -94,6 +94,16 @@ impl SampledArgs {
 
 /// Run `stability`.
 pub fn run(a: Args) -> Result<String> {
+    // For a user plant, the text says which values were defaulted and from what.
+    let notes = if a.format == OutputFormat::Text {
+        a.point.defaulted_notes()?
+    } else {
+        String::new()
+    };
+    Ok(run_document(a)? + &notes)
+}
+
+fn run_document(a: Args) -> Result<String> {
     let format = a.format.require(TEXT_JSON)?;
     let (order, params) = a.point.resolve()?;
     if let Some(fs) = a.fs {
@@ -123,8 +133,7 @@ pub fn run(a: Args) -> Result<String> {
         OutputFormat::Json => {
             let mut extra = vec![("method", json!(report.method))];
             extra.extend(contract::plant_fields_with_q(&cp.plant, cp.q));
-            let echo =
-                contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+            let echo = a.point.echo(a.controller, &order, &params, &extra)?;
             let payload = serde_json::to_value(&report.analysis)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
             to_json(&contract::document(
@@ -192,7 +201,7 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
             ("implementation", json!(imp)),
         ];
         extra.extend(contract::plant_fields(&cfg.plant));
-        let echo = contract::loop_params(a.controller, &order, a.point.q_max(), &params, &extra);
+        let echo = a.point.echo(a.controller, &order, &params, &extra)?;
         let mut payload = serde_json::to_value(&v)
             .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
         if let serde_json::Value::Object(m) = &mut payload {
@@ -228,13 +237,15 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
     };
     let _ = writeln!(
         out,
-        "{} at {} Hz, {}, {what}; plant {} (a0 = {}, b0 = {}), K = {}, beta1 = {}, beta2 = {}",
+        "{} at {} Hz, {}, {what}; plant {}{}, K = {}, beta1 = {}, beta2 = {}",
         a.controller.name().to_uppercase(),
         foadrc::format::rate(fs),
         method_name(cfg.method),
         cfg.plant,
-        params.a0,
-        params.b0,
+        in_parentheses(&super::args::plant_quantities(
+            &cfg.plant.to_string(),
+            &params
+        )),
         params.k,
         params.beta1,
         params.beta2
@@ -316,7 +327,7 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
     if format == OutputFormat::Json {
         let mut extra = vec![("method", json!(report.method))];
         extra.extend(contract::plant_fields_with_q(&cp.plant, cp.q));
-        let echo = contract::loop_params(a.controller, &cp.order, a.point.q_max(), params, &extra);
+        let echo = a.point.echo(a.controller, &cp.order, params, &extra)?;
         let mut payload = serde_json::to_value(&report)
             .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
         if let serde_json::Value::Object(m) = &mut payload {
@@ -364,10 +375,9 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
     );
     let _ = writeln!(
         out,
-        "plant: {} (a0 = {}, b0 = {}) with input delay {} s",
+        "plant: {}{} with input delay {} s",
         r.plant,
-        p.a0,
-        p.b0,
+        in_parentheses(&super::args::plant_quantities(&r.plant.to_string(), p)),
         number(r.delay)
     );
     let count = r
@@ -440,9 +450,20 @@ fn text(r: &StabilityReport, plant: &Plant) -> String {
     }
     let _ = writeln!(
         out,
-        "{} with mu = {} ~ {}/{} (|mu - p/q| = {:.2e}), a0 = {}, b0 = {}, b = {}, K = {}, beta1 = {}, beta2 = {}",
+        "{} with mu = {} ~ {}/{} (|mu - p/q| = {:.2e}), {}b = {}, K = {}, beta1 = {}, beta2 = {}",
         r.controller.name().to_uppercase(),
-        r.mu, r.p, r.q, r.mu_error, p.a0, p.b0, p.b, p.k, p.beta1, p.beta2
+        r.mu,
+        r.p,
+        r.q,
+        r.mu_error,
+        match super::args::plant_quantities(&plant.to_string(), p) {
+            q if q.is_empty() => q,
+            q => format!("{q}, "),
+        },
+        p.b,
+        p.k,
+        p.beta1,
+        p.beta2
     );
     let poly: Vec<String> = r
         .polynomial
@@ -519,4 +540,13 @@ fn text(r: &StabilityReport, plant: &Plant) -> String {
         let _ = writeln!(out, "  s = {:+.10e} {:+.10e} j", pole.re, pole.im);
     }
     out
+}
+
+/// `" (text)"`, or nothing for an empty text.
+fn in_parentheses(text: &str) -> String {
+    if text.is_empty() {
+        String::new()
+    } else {
+        format!(" ({text})")
+    }
 }

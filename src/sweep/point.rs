@@ -110,8 +110,9 @@ pub struct Base {
     pub a0: f64,
     /// `b0`.
     pub b0: f64,
-    /// `b` (`None`: the base `b0`; it stays fixed when `b0` is swept or uncertain, since `b` is
-    /// the controller's estimate chosen at design time).
+    /// `b` (`None`: the base `b0` on the paper's plant, a user plant's high-frequency gain
+    /// ([`Base::b_value`]); it stays fixed when `b0` is swept or uncertain, since `b` is the
+    /// controller's estimate chosen at design time).
     pub b: Option<f64>,
     /// `K`.
     #[serde(rename = "K")]
@@ -153,10 +154,26 @@ impl Default for Base {
 }
 
 impl Base {
+    /// The controller's `b`: as set, else the paper plant's `b0`, else a user plant's
+    /// high-frequency gain (the ratio of the leading coefficients of `N` and `D`, as the
+    /// commands default it).
+    pub fn b_value(&self) -> f64 {
+        if let Some(b) = self.b {
+            return b;
+        }
+        if self.plant.is_none() {
+            return self.b0;
+        }
+        match self.plant() {
+            Ok(p) => p.high_frequency_gain(self.mu, self.a0, self.b0).0,
+            Err(_) => self.b0,
+        }
+    }
+
     /// `b` fixed at its value (the base `b0` if unset), so later changes of `b0` leave it alone.
     pub fn with_b_fixed(&self) -> Base {
         let mut b = self.clone();
-        b.b = Some(self.b.unwrap_or(self.b0));
+        b.b = Some(self.b_value());
         b
     }
 
@@ -189,8 +206,7 @@ impl Base {
     /// The validated loop parameters (everything but the order).
     pub fn params(&self) -> Result<Params> {
         let omega_o = validate_omega_o(self.omega_o)?;
-        let params =
-            Params::with_omega_o(self.a0, self.b0, self.b.unwrap_or(self.b0), self.k, omega_o);
+        let params = Params::with_omega_o(self.a0, self.b0, self.b_value(), self.k, omega_o);
         params.validate()?;
         Ok(params)
     }
@@ -215,7 +231,7 @@ impl Base {
         if uses(PlantParameter::B0) {
             parts.push(format!("b0 = {}", self.b0));
         }
-        parts.push(format!("b = {}", self.b.unwrap_or(self.b0)));
+        parts.push(format!("b = {}", self.b_value()));
         for (name, v) in &self.plant_params {
             parts.push(format!("{name} = {}", number(*v)));
         }

@@ -179,6 +179,36 @@ impl Plant {
             .clone()
     }
 
+    /// The high-frequency gain: the ratio of the leading coefficients (the terms of largest
+    /// exponent) of `N` and `D` at `mu`, `a0`, `b0`, with the relative order `e_D - e_N` (so
+    /// `G ~ gain / s^order` as `s -> infinity`). `b0/(s^mu + a0)` gives `(b0, mu)`,
+    /// `2.5/(120 s^1.2 + 15 s^0.6 + 1)` gives `(2.5/120, 1.2)`.
+    ///
+    /// ```
+    /// use foadrc::model::Plant;
+    /// let g = Plant::parse("2.5/(120*s^1.2 + 15*s^0.6 + 1)").unwrap();
+    /// let (gain, order) = g.high_frequency_gain(0.8, 10.0, 1.0);
+    /// assert_eq!((gain, order), (2.5 / 120.0, 1.2));
+    /// assert_eq!(Plant::paper().high_frequency_gain(0.8, 10.0, 2.0), (2.0, 0.8));
+    /// ```
+    pub fn high_frequency_gain(&self, mu: f64, a0: f64, b0: f64) -> (f64, f64) {
+        let lead = |terms: &[PlantTerm]| -> (f64, f64) {
+            terms
+                .iter()
+                .map(|t| (t.power.value(mu), t.value(a0, b0)))
+                .fold((f64::NEG_INFINITY, 0.0), |best, (e, c)| {
+                    if e > best.0 {
+                        (e, c)
+                    } else {
+                        best
+                    }
+                })
+        };
+        let (en, cn) = lead(&self.numerator);
+        let (ed, cd) = lead(&self.denominator);
+        (cn / cd, ed - en)
+    }
+
     /// Parse a plant expression (no delay; see [`Plant::with_delay`]); a named parameter is an
     /// error naming it (give values with [`Plant::parse_with`]).
     pub fn parse(text: &str) -> Result<Plant> {
