@@ -220,6 +220,18 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         ];
         return to_json(&contract::document(echo, &units, payload));
     }
+    Ok(sampled_text(a, fs, &cfg, imp, &v))
+}
+
+/// The text of a sampled verdict.
+fn sampled_text(
+    a: &Args,
+    fs: f64,
+    cfg: &SimConfig,
+    imp: Implementation,
+    v: &foadrc::analysis::sampled::SampledVerdict,
+) -> String {
+    let params = cfg.params;
     let mut out = String::new();
     let what = match imp {
         Implementation::Simulated => "as simulated (f64, full GL memory)".to_string(),
@@ -318,7 +330,7 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
     for n in &v.notes {
         let _ = writeln!(out, "note: {n}");
     }
-    Ok(out)
+    out
 }
 
 /// A loop with input delay: the argument-principle verdict and the critical delay.

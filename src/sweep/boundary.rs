@@ -1,7 +1,7 @@
 //! Critical values along one parameter: every change between stable and not stable, bisected.
 
-use super::engine::SolverCache;
 use super::point::{Base, Param};
+use super::row::SolverCache;
 use super::spec::{Axis, Spacing};
 use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};

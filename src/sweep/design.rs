@@ -22,8 +22,8 @@
 //! range bound the design sits on. A design on no active constraint is a local optimum of the
 //! objective itself.
 
-use super::engine::SolverCache;
 use super::point::Base;
+use super::row::SolverCache;
 use super::tune::UncertaintyBox;
 use crate::analysis::sampled::{Implementation, SampledLoop};
 use crate::analysis::simulate::Disturbance;

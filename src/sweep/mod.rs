@@ -9,7 +9,8 @@
 //! the parts in order: sharded runs merged give the same bytes.
 //!
 //! Rooms: [`point`] (parameters and base values), [`spec`] (axes, TOML specs), [`engine`]
-//! (parallel chunked runs), [`store`] (the output directory, merge), [`table`] (the table as
+//! (parallel chunked runs; a row's caches and cells in `row`), [`points`] (rows at scattered
+//! points), [`store`] (the output directory, merge), [`table`] (the table as
 //! data), [`boundary`](mod@boundary) (critical values), [`tune`](mod@tune) (gain selection by sector margin),
 //! [`design`](mod@design) (gain selection for performance under robustness limits).
 
@@ -19,6 +20,8 @@ pub mod dataset;
 pub mod design;
 pub mod engine;
 pub mod point;
+pub mod points;
+mod row;
 pub mod spec;
 pub mod store;
 pub mod table;
@@ -30,8 +33,9 @@ pub use boundary::{
 };
 pub use certify::certified_design;
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
-pub use engine::{evaluate_points, evaluate_points_over, run, RunOptions, RunSummary, Shard};
+pub use engine::{run, RunOptions, RunSummary, Shard};
 pub use point::{Base, Param};
+pub use points::{evaluate_points, evaluate_points_over};
 pub use spec::{
     Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS, ROBUST_MAX_CELLS,
     ROBUST_OUTPUTS,

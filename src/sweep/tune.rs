@@ -1,8 +1,8 @@
 //! Gain selection: the `(K, omega_o)` with the largest worst-case margin over an uncertainty box.
 
 use super::boundary::BOUNDARY_RTOL;
-use super::engine::SolverCache;
 use super::point::{Base, Param};
+use super::row::SolverCache;
 use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
 use crate::math::grid::{bisect, log_space, Bracket, Midpoint};
