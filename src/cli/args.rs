@@ -212,6 +212,16 @@ impl PointArgs {
         Ok(echo)
     }
 
+    /// The notes of the defaulted values for an output in `format` (text only; JSON carries
+    /// them in `params.defaulted`).
+    pub fn notes_for(&self, format: OutputFormat) -> Result<String> {
+        if format == OutputFormat::Text {
+            self.defaulted_notes()
+        } else {
+            Ok(String::new())
+        }
+    }
+
     /// `note: ...` lines of the defaulted values (for text outputs).
     pub fn defaulted_notes(&self) -> Result<String> {
         Ok(self

@@ -33,11 +33,7 @@ pub struct Args {
 /// Run `margins`.
 pub fn run(a: Args) -> Result<String> {
     // For a user plant, the text says which values were defaulted and from what.
-    let notes = if a.format == OutputFormat::Text {
-        a.point.defaulted_notes()?
-    } else {
-        String::new()
-    };
+    let notes = a.point.notes_for(a.format)?;
     Ok(run_document(a)? + &notes)
 }
 
