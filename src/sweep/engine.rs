@@ -1,6 +1,6 @@
 //! The sweep engine: rows computed in parallel chunks (rayon), each row a certified verdict
-//! from a cached [`VerdictSolver`]; finished chunks go to the store at once, as parts of the
-//! Parquet dataset.
+//! from a cached [`VerdictSolver`](crate::analysis::stability::VerdictSolver); finished chunks
+//! go to the store at once, as parts of the Parquet dataset.
 
 use super::point::{Base, Param};
 use super::row::{emit_point, ColumnSink, Columns, CsvSink, RowSink, SolverCache};
