@@ -219,6 +219,23 @@ fn errors_say_what_is_wrong() {
     // The controller's own estimate b through 0.
     let e = error_of(&["tune", "--uncertain", "b=-1:1"]);
     assert!(e.contains("divides by b"), "{e}");
+    // Negative margin limits reach our message (not the parser's usage text).
+    let e = error_of(&[
+        "robust",
+        "--uncertain",
+        "b0=0.5:2",
+        "--min-phase-margin",
+        "-5",
+    ]);
+    assert!(e.contains("(0, 180) degrees"), "{e}");
+    let e = error_of(&[
+        "robust",
+        "--uncertain",
+        "b0=0.5:2",
+        "--min-delay-margin",
+        "-0.001",
+    ]);
+    assert!(e.contains("delay margin > 0"), "{e}");
     // A delay written into the plant points to --delay, with its value.
     for plant in [
         "2.5*exp(-0.8*s)/(120*s^1.2 + 15*s^0.6 + 1)",

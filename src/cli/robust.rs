@@ -29,11 +29,11 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     max_ms: Option<f64>,
     /// Also prove phase margin >= DEG degrees at every point of the box, or give a point below.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     min_phase_margin: Option<f64>,
     /// Also prove delay margin >= T seconds at every point of the box (the box's delay widened
     /// by T), or give a plant of the box whose margin is at most T.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     min_delay_margin: Option<f64>,
     /// Budget of cells before the verdict is `undecided`.
     #[arg(long, default_value_t = DEFAULT_MAX_CELLS)]
