@@ -79,16 +79,26 @@ fn exported_c_reproduces_simulate_for_every_controller_and_method() {
         return;
     }
     let root = std::env::temp_dir().join(format!("foadrc-export-{}", std::process::id()));
-    for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+    // The paper's order and one above 1 (the fractional part by the method, `s` or `1/s` as
+    // one more section; the paper's gains are stable there, `foadrc stability --mu 1.31`).
+    for (controller, mu) in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc]
+        .into_iter()
+        .flat_map(|c| [(c, 0.8), (c, 1.31)])
+    {
         for method in methods() {
             let mut cfg = SimConfig::paper(controller);
             cfg.t_end = 0.05;
             cfg.method = method;
+            cfg.mu = mu;
             let sim = simulate(&cfg).unwrap();
             let n = sim.y.len();
             let scale = sim.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
             for (precision, tol) in [(Precision::F64, 1e-12), (Precision::F32, 5e-4)] {
-                let dir = root.join(format!("{}-{:?}-{precision:?}", controller.name(), method));
+                let dir = root.join(format!(
+                    "{}-{mu}-{:?}-{precision:?}",
+                    controller.name(),
+                    method
+                ));
                 // Memory covering the horizon: the same sums as the simulator's full memory.
                 let coefs = Coefficients::new(&cfg, Some(n), precision).unwrap();
                 coefs.write(&dir).unwrap();
@@ -100,7 +110,7 @@ fn exported_c_reproduces_simulate_for_every_controller_and_method() {
                     let ut = target.step(1.0, y);
                     assert!(
                         ut.to_bits() == uc.to_bits(),
-                        "{controller:?} {method:?} {precision:?} step {k}: Target {ut:e} vs C {uc:e}"
+                        "{controller:?} mu {mu} {method:?} {precision:?} step {k}: Target {ut:e} vs C {uc:e}"
                     );
                 }
                 let worst = u
@@ -110,7 +120,7 @@ fn exported_c_reproduces_simulate_for_every_controller_and_method() {
                     .fold(0.0f64, f64::max);
                 assert!(
                     worst <= tol * scale,
-                    "{controller:?} {method:?} {precision:?}: max |u_c - u_sim| = {worst:e} (max |u| {scale:e})"
+                    "{controller:?} mu {mu} {method:?} {precision:?}: max |u_c - u_sim| = {worst:e} (max |u| {scale:e})"
                 );
             }
         }

@@ -260,8 +260,22 @@ impl FracFilter {
     }
 
     /// Build the filter for `method` (not for GL, which is a convolution).
+    ///
+    /// Oustaloup and the CFE approximate orders `|alpha| <= 1` (their zero/pole placement and
+    /// the Tustin operator's singularity at `z = -1` are those of a fractional part). An order
+    /// `1 < |alpha| < 2` is split as `s^alpha = s^(±1) s^(alpha ∓ 1)`: the fractional part by
+    /// the method, the integer part as one more first-order section, the backward difference
+    /// `(1 - z^-1)/dt` for `s` or the accumulator `dt/(1 - z^-1)` for `1/s` (with the
+    /// observer's one-sample delay, forward Euler, as the integer-order observer's). The split
+    /// filter is first-order accurate in `dt` (as Grünwald–Letnikov and the explicit Euler of
+    /// the integer states are), exact in its fractional band as the method is.
     pub fn for_method(method: FracMethod, alpha: f64, dt: f64) -> Result<Option<FracFilter>> {
         method.validate()?;
+        if alpha.abs() > 1.0 {
+            let whole = alpha.signum();
+            let filter = Self::for_method(method, alpha - whole, dt)?;
+            return Ok(filter.map(|f| f.times_integer(whole > 0.0, dt)));
+        }
         Ok(match method {
             FracMethod::Gl => None,
             FracMethod::Oustaloup { order, lo, hi } => {
@@ -269,6 +283,18 @@ impl FracFilter {
             }
             FracMethod::Cfe { order } => Some(FracFilter::cfe_tustin(alpha, order, dt)?),
         })
+    }
+
+    /// This filter times `s` (backward difference, `derivative`) or `1/s` (accumulator).
+    fn times_integer(mut self, derivative: bool, dt: f64) -> FracFilter {
+        if derivative {
+            self.gain /= dt;
+            self.sections.push(Biquad::new([1.0, -1.0, 0.0, 0.0, 0.0]));
+        } else {
+            self.gain *= dt;
+            self.sections.push(Biquad::new([1.0, 0.0, 0.0, -1.0, 0.0]));
+        }
+        self
     }
 
     /// One sample in, one sample out (transposed direct form II per section).

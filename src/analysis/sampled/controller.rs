@@ -52,7 +52,34 @@ enum Operator {
         sections: Vec<[f64; 5]>,
         /// Filters in the controller (FADRC 2, IFADRC 1).
         copies: usize,
+        /// FADRC of order `mu > 1`: the filter's last section is the accumulator `1/(1 - x)`
+        /// (see [`FracFilter::for_method`]), kept out of `sections` and written into the rows
+        /// as IADRC's `(1 - x)` (its pole at `z = 1` is the observer's integrator, not a
+        /// filter pole on the circle).
+        accumulator: bool,
     },
+}
+
+/// The accumulator section `1/(1 - x)` of a split filter (exact in every precision).
+const ACCUMULATOR: [f64; 5] = [1.0, 0.0, 0.0, -1.0, 0.0];
+
+/// The operator of a filter `gain, sections` for `controller`: FADRC's accumulator split off.
+fn filter_operator(
+    controller: Controller,
+    gain: f64,
+    mut sections: Vec<[f64; 5]>,
+    copies: usize,
+) -> Operator {
+    let accumulator = controller == Controller::Fadrc && sections.last() == Some(&ACCUMULATOR);
+    if accumulator {
+        sections.pop();
+    }
+    Operator::Filter {
+        gain,
+        sections,
+        copies,
+        accumulator,
+    }
 }
 
 /// One controller as a discrete linear system (see the module documentation).
@@ -87,11 +114,8 @@ impl DiscreteController {
                 };
                 let f = FracFilter::for_method(m, alpha, dt)?.expect("a filter method");
                 let (gain, sections) = f.coefficients();
-                Operator::Filter {
-                    gain,
-                    sections,
-                    copies: if c == Controller::Fadrc { 2 } else { 1 },
-                }
+                let copies = if c == Controller::Fadrc { 2 } else { 1 };
+                filter_operator(c, gain, sections, copies)
             }
         };
         Ok(DiscreteController {
@@ -115,11 +139,12 @@ impl DiscreteController {
             (_, Some(_), _) => Operator::GlTruncated {
                 weights: c.gl_weights.iter().map(|&g| q(g)).collect(),
             },
-            (_, None, Some(f)) => Operator::Filter {
-                gain: q(f.gain),
-                sections: f.sections.iter().map(|s| s.array().map(q)).collect(),
-                copies: c.filters.len(),
-            },
+            (_, None, Some(f)) => filter_operator(
+                c.controller,
+                q(f.gain),
+                f.sections.iter().map(|s| s.array().map(q)).collect(),
+                c.filters.len(),
+            ),
             (_, None, None) => Operator::None,
         };
         DiscreteController {
@@ -184,6 +209,13 @@ impl DiscreteController {
         let one = C::new(1.0, 0.0);
         let (k, b, beta1, beta2, dt) = (self.k, self.b, self.beta1, self.beta2, self.dt);
         let filter = matches!(self.operator, Operator::Filter { .. });
+        let accumulator = matches!(
+            self.operator,
+            Operator::Filter {
+                accumulator: true,
+                ..
+            }
+        );
         let rows: [[C; 4]; 3] = match self.controller {
             Controller::Iadrc => {
                 let t = x * dt;
@@ -195,7 +227,10 @@ impl DiscreteController {
             }
             Controller::Fadrc => {
                 let op = self.operator_at(x);
-                let (gamma, h) = if filter {
+                // With the accumulator split off, `z = H' x rhs/(1 - x)`: the rows times `1 - x`.
+                let (gamma, h) = if accumulator {
+                    (one - x, op)
+                } else if filter {
                     (one, op)
                 } else {
                     (op, C::new(self.tmu, 0.0))
@@ -335,10 +370,15 @@ mod tests {
             },
             FracMethod::Cfe { order: 4 },
         ];
-        for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+        // Orders below and above 1 (FADRC's accumulator is written into the rows above 1).
+        let cases = [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc]
+            .into_iter()
+            .flat_map(|c| [(c, 0.8), (c, 1.31)]);
+        for (controller, mu) in cases {
             for method in methods {
                 let mut cfg = SimConfig::paper(controller);
                 cfg.method = method;
+                cfg.mu = mu;
                 let coefs = Coefficients::new(&cfg, Some(300), Precision::F64).unwrap();
                 let d = DiscreteController::exported(&coefs);
                 for theta in [0.05, 0.7, 2.5] {
@@ -348,7 +388,7 @@ mod tests {
                     let algebra = -m43 / m44;
                     assert!(
                         (transform - algebra).norm() <= 1e-9 * algebra.norm(),
-                        "{controller:?} {method:?} theta {theta}: {transform} vs {algebra}"
+                        "{controller:?} mu {mu} {method:?} theta {theta}: {transform} vs {algebra}"
                     );
                 }
             }

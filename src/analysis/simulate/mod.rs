@@ -102,11 +102,11 @@ impl SimConfig {
         if !(self.fs.is_finite() && self.fs > 0.0) {
             return Err(Error::invalid("fs", self.fs, "a sampling rate > 0 (Hz)"));
         }
-        if !(self.mu > 0.0 && self.mu < 1.0 + 1e-12) {
+        if !(self.mu > 0.0 && self.mu < 2.0) {
             return Err(Error::invalid(
                 "mu",
                 self.mu,
-                "0 < mu <= 1 for the time-domain plant",
+                "0 < mu < 2 for the time-domain loop",
             ));
         }
         self.params.validate()?;
