@@ -347,3 +347,71 @@ fn drive(exe: &Path, y: &[f64]) -> Vec<f64> {
         .map(|l| l.parse().unwrap())
         .collect()
 }
+
+#[test]
+fn exported_code_clamps_bit_for_bit_as_the_simulator() {
+    // Magnitude, one-sided and slew limits, active for part of the run: the C (both precisions)
+    // is the library's Target bit for bit, the Rust module too, and in double precision both
+    // give simulate's applied u (bit for bit without a memory sum, to 1e-12 with one).
+    use foadrc::model::Actuator;
+    let have_c = have_cc();
+    let root = std::env::temp_dir().join(format!("foadrc-export-lim-{}", std::process::id()));
+    let limits = [
+        Actuator::new(Some(20.0), None, None).unwrap(),
+        Actuator::new(Some(30.0), Some(-2.0), Some(2e4)).unwrap(),
+        Actuator::new(Some(25.0), Some(f64::NEG_INFINITY), None).unwrap(),
+    ];
+    for controller in [Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc] {
+        for method in [FracMethod::Gl, FracMethod::Cfe { order: 3 }] {
+            for (i, actuator) in limits.iter().enumerate() {
+                let mut cfg = SimConfig::paper(controller);
+                cfg.t_end = 0.03;
+                cfg.method = method;
+                cfg.actuator = *actuator;
+                let sim = simulate(&cfg).unwrap();
+                let activity = sim.limits.clone().unwrap();
+                assert!(
+                    activity.fraction > 0.01,
+                    "{controller:?} {i}: the limit is not active ({activity:?})"
+                );
+                let n = sim.y.len();
+                let label = format!("{}-{method:?}-{i}", controller.name());
+                let dir = root.join(&label);
+                let coefs = Coefficients::new(&cfg, Some(n), Precision::F64).unwrap();
+                coefs.write(&dir).unwrap();
+                let exact = coefs.memory.is_none();
+                let check = |u: &[f64], what: &str| {
+                    for (k, (a, b)) in u.iter().zip(&sim.u).enumerate() {
+                        let ok = if exact {
+                            a.to_bits() == b.to_bits()
+                        } else {
+                            (a - b).abs() <= 1e-12 * 40.0
+                        };
+                        assert!(ok, "{label} {what} step {k}: {a:e} vs simulate {b:e}");
+                    }
+                };
+                let mut target = Target::new(&coefs);
+                let tu: Vec<f64> = sim.y.iter().map(|&y| target.step(1.0, y)).collect();
+                check(&tu, "Target");
+                check(&run_rust(&dir, &sim.y), "Rust module");
+                if have_c {
+                    for precision in [Precision::F64, Precision::F32] {
+                        let dir = root.join(format!("{label}-{precision:?}"));
+                        let coefs = Coefficients::new(&cfg, Some(n), precision).unwrap();
+                        coefs.write(&dir).unwrap();
+                        let u = run_c(&dir, &sim.y);
+                        let mut target = Target::new(&coefs);
+                        for (k, (&y, &uc)) in sim.y.iter().zip(&u).enumerate() {
+                            let ut = target.step(1.0, y);
+                            assert!(
+                                ut.to_bits() == uc.to_bits(),
+                                "{label} {precision:?} step {k}: Target {ut:e} vs C {uc:e}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -12,7 +12,7 @@
 use crate::analysis::simulate::SimConfig;
 use crate::error::{Error, Result};
 use crate::math::fractional::{gl_weights, FracFilter, FracMethod};
-use crate::model::Controller;
+use crate::model::{actuator::clamp, Actuator, Controller};
 use serde::Serialize;
 
 /// Arithmetic of the exported code.
@@ -105,6 +105,9 @@ pub struct Coefficients {
     pub filters: Vec<Filter>,
     /// Size of the state in scalars of `precision` (besides one step counter).
     pub state_scalars: usize,
+    /// The actuator's limits the code clamps to (none: not written).
+    #[serde(skip_serializing_if = "Actuator::is_none")]
+    pub actuator: Actuator,
 }
 
 /// Default Grünwald–Letnikov memory (samples) when none is given: 0.1 s at 8 kHz.
@@ -158,8 +161,9 @@ impl Coefficients {
             }
         }
         let history = memory.map_or(0, |l| l * count);
+        let slew = usize::from(cfg.actuator.rate_max.is_finite());
         let state_scalars =
-            4 + history + filters.iter().map(|f| 2 * f.sections.len()).sum::<usize>();
+            4 + slew + history + filters.iter().map(|f| 2 * f.sections.len()).sum::<usize>();
         Ok(Coefficients {
             controller: cfg.controller,
             mu,
@@ -177,7 +181,14 @@ impl Coefficients {
             truncation_bound,
             filters,
             state_scalars,
+            actuator: cfg.actuator,
         })
+    }
+
+    /// The slew limit's largest step per sample `rate_max dt` (`None`: no slew limit).
+    pub fn rate_step(&self) -> Option<f64> {
+        let a = self.actuator;
+        a.rate_max.is_finite().then(|| a.rate_step(self.dt))
     }
 
     /// Inputs with a GL history (FADRC 2: `z1`, `z2`; IFADRC 1: `z1`; none without GL).
@@ -228,6 +239,12 @@ pub struct Target {
     history: Vec<Vec<f64>>,
     pos: usize,
     filter: Vec<Vec<[f64; 2]>>,
+    /// `(u_min, u_max)` in the precision.
+    magnitude: (f64, f64),
+    /// `rate_max dt` in the precision, if slew-limited.
+    rate_step: Option<f64>,
+    /// The previously applied control (slew limit).
+    u_prev: f64,
 }
 
 impl Target {
@@ -259,7 +276,23 @@ impl Target {
             pos: 0,
             filter: vec![vec![[0.0; 2]; sections.len()]; c.filters.len()],
             sections,
+            magnitude: (q(c.actuator.u_min), q(c.actuator.u_max)),
+            rate_step: c.rate_step().map(q),
+            u_prev: 0.0,
         }
+    }
+
+    /// The actuator as the generated code runs it: slew, then magnitude (the simulator's
+    /// comparisons, in the precision).
+    fn limit(&mut self, u: f64) -> f64 {
+        let r = self.rounding();
+        let mut a = u;
+        if let Some(step) = self.rate_step {
+            a = clamp(a, r(self.u_prev - step), r(self.u_prev + step));
+        }
+        a = clamp(a, self.magnitude.0, self.magnitude.1);
+        self.u_prev = a;
+        a
     }
 
     /// One sample: `v(t_n)`, `y(t_n)` in (rounded to the precision), `u` out.
@@ -272,7 +305,7 @@ impl Target {
             Controller::Iadrc => {
                 let (z1, z2) = (self.z1, self.z2);
                 let u0 = r(k * r(v - z1));
-                let u = r(r(u0 - z2) / b);
+                let u = self.limit(r(r(u0 - z2) / b));
                 let d1 = r(r(z2 + r(b * u)) + r(beta1 * r(y - z1)));
                 let d2 = r(beta2 * r(y - z1));
                 self.z1 = r(z1 + r(dt * d1));
@@ -291,7 +324,7 @@ impl Target {
                 }
                 let (z1, z2) = (self.z1, self.z2);
                 let u0 = r(k * r(v - z1));
-                let u = r(r(u0 - z2) / b);
+                let u = self.limit(r(r(u0 - z2) / b));
                 self.rhs1 = r(r(z2 + r(b * u)) + r(beta1 * r(y - z1)));
                 self.rhs2 = r(beta2 * r(y - z1));
                 if gl {
@@ -311,7 +344,13 @@ impl Target {
                 let u0 = r(k * r(v - z1));
                 let z1dot = r(u0 + r(beta1 * r(y - z1)));
                 let q_hat = r(z1dot - dmu);
-                let u = r(r(r(u0 - z2) - q_hat) / b);
+                let u_c = r(r(r(u0 - z2) - q_hat) / b);
+                let u = self.limit(u_c);
+                let z1dot = if u == u_c {
+                    z1dot
+                } else {
+                    r(z1dot + r(b * r(u - u_c)))
+                };
                 if gl {
                     self.history[0][self.pos] = z1;
                     self.pos = (self.pos + 1) % self.history[0].len();

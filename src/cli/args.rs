@@ -432,3 +432,39 @@ mod tests {
             .contains("LO:HI"));
     }
 }
+
+/// The actuator's limits (simulate, export, tune).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ActuatorArgs {
+    /// Largest applied control u (the actuator's upper limit; --u-min defaults to -u_max).
+    #[arg(long, allow_negative_numbers = true)]
+    pub u_max: Option<f64>,
+    /// Smallest applied control u [default: -u_max].
+    #[arg(long, allow_negative_numbers = true)]
+    pub u_min: Option<f64>,
+    /// Largest slew rate |du/dt| of the applied control, per second.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rate_max: Option<f64>,
+}
+
+impl ActuatorArgs {
+    /// The limits (none without a flag); the observer is fed the applied u (anti-windup).
+    pub fn actuator(&self) -> Result<foadrc::model::Actuator> {
+        foadrc::model::Actuator::new(self.u_max, self.u_min, self.rate_max)
+    }
+
+    /// The flags' echo for JSON `params` (none without a flag).
+    pub fn echo(&self) -> Vec<(&'static str, serde_json::Value)> {
+        let mut v = Vec::new();
+        for (name, value) in [
+            ("u_max", self.u_max),
+            ("u_min", self.u_min),
+            ("rate_max", self.rate_max),
+        ] {
+            if let Some(x) = value {
+                v.push((name, serde_json::json!(x)));
+            }
+        }
+        v
+    }
+}

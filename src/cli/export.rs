@@ -1,6 +1,6 @@
 //! `foadrc export`: the discrete controller as C99 and coefficients for a target.
 
-use super::args::{parse_controller, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use super::args::{parse_controller, to_json, ActuatorArgs, OutputFormat, PointArgs, TEXT_JSON};
 use super::simulate::MethodArg;
 use clap::ValueEnum;
 use foadrc::analysis::sampled::{Implementation, SampledLoop};
@@ -53,6 +53,10 @@ pub struct Args {
     /// Directory for controller.h, controller.c, controller.rs and coefficients.json.
     #[arg(long)]
     out: PathBuf,
+    /// The actuator's limits, clamped in the exported step as the simulator clamps (the
+    /// observer is fed the applied u).
+    #[command(flatten)]
+    actuator: ActuatorArgs,
     /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
@@ -91,6 +95,8 @@ pub fn run(a: Args) -> Result<String> {
         reference: 1.0,
         disturbance: Disturbance::None,
         plant: a.point.plant()?,
+        actuator: a.actuator.actuator()?,
+        observer_input: Default::default(),
     };
     let precision = match a.precision {
         PrecisionArg::F64 => Precision::F64,
@@ -115,6 +121,8 @@ pub fn run(a: Args) -> Result<String> {
             ("memory", json!(coefs.memory)),
             ("t_end", json!(a.t_end)),
         ];
+        let mut extra = extra;
+        extra.extend(a.actuator.echo());
         let echo = a.point.echo(a.controller, &order, &params, &extra)?;
         let payload = json!({
             "files": names,
@@ -172,8 +180,36 @@ pub fn run(a: Args) -> Result<String> {
         sampled.gain_margin_db.map_or("none".to_string(), |g| format!("{g:.2} dB")),
         sampled.ms
     );
+    if !cfg.actuator.is_none() {
+        text += &format!(
+            "actuator: {} clamped in the step as simulate clamps (the observer is fed the applied u); the sampled verdict and margins are linear, limits inactive\n",
+            actuator_words(&cfg.actuator)
+        );
+    }
     for n in names {
         text += &format!("wrote {n}\n");
     }
     Ok(text)
+}
+
+/// The limits in words: `u in [-10, 10], |du/dt| <= 100 /s`.
+pub fn actuator_words(a: &foadrc::model::Actuator) -> String {
+    let n = foadrc::format::number;
+    let mut parts = Vec::new();
+    if a.u_min.is_finite() || a.u_max.is_finite() {
+        let end = |x: f64| {
+            if x.is_finite() {
+                n(x)
+            } else if x > 0.0 {
+                "inf".into()
+            } else {
+                "-inf".into()
+            }
+        };
+        parts.push(format!("u in [{}, {}]", end(a.u_min), end(a.u_max)));
+    }
+    if a.rate_max.is_finite() {
+        parts.push(format!("|du/dt| <= {} /s", n(a.rate_max)));
+    }
+    parts.join(", ")
 }

@@ -1,12 +1,13 @@
 //! `foadrc simulate`: the sampled loop's step response, or the continuous loop's.
 
 use super::args::{
-    parse_controller, range_arg, to_json, OutputFormat, PictureArgs, PointArgs, ANY,
+    parse_controller, range_arg, to_json, ActuatorArgs, OutputFormat, PictureArgs, PointArgs, ANY,
 };
 use clap::ValueEnum;
 use foadrc::analysis::simulate::{self, Disturbance, Metrics, SimConfig};
 use foadrc::format::number;
 use foadrc::math::fractional::FracMethod;
+use foadrc::model::ObserverInput;
 use foadrc::output::contract;
 use foadrc::output::plot::{csv_string, round_significant, Figure, Panel, Series};
 use foadrc::{Controller, Error, Result};
@@ -35,6 +36,15 @@ impl MethodArg {
             MethodArg::Cfe => FracMethod::Cfe { order },
         })
     }
+}
+
+/// Which u the observer is fed, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObserverInputArg {
+    /// The applied, limited u (anti-windup).
+    Applied,
+    /// The computed u, before the limits (no anti-windup).
+    Computed,
 }
 
 /// Flags of `simulate`.
@@ -69,6 +79,12 @@ pub struct Args {
     /// The continuous-time closed loop alone (numerical inverse Laplace transform of Y/V), on the same grid.
     #[arg(long)]
     continuous: bool,
+    #[command(flatten)]
+    actuator: ActuatorArgs,
+    /// Which u the observer is fed: applied (the limited u: ADRC's anti-windup) or computed
+    /// (before the limits: the observer winds up while a limit is active; for comparison).
+    #[arg(long, value_enum, default_value_t = ObserverInputArg::Applied)]
+    observer_input: ObserverInputArg,
     /// Output format: text (a summary), json (the params echo, metrics and an object of arrays:
     /// t, y, u, z1, z2, q_hat, f_true) or csv (the same series as columns). Default: text on a
     /// terminal, json otherwise.
@@ -100,7 +116,22 @@ pub fn run(a: Args) -> Result<super::Outcome> {
         reference: a.reference,
         disturbance: Disturbance::parse(&a.disturbance)?,
         plant: a.point.plant()?,
+        actuator: a.actuator.actuator()?,
+        observer_input: match a.observer_input {
+            ObserverInputArg::Applied => ObserverInput::Applied,
+            ObserverInputArg::Computed => ObserverInput::Computed,
+        },
     };
+    if a.continuous && !cfg.actuator.is_none() {
+        return Err(Error::Usage(
+            "--continuous is the linear loop: it takes no --u-max/--u-min/--rate-max (simulate the sampled loop for the limits)".into(),
+        ));
+    }
+    if cfg.observer_input == ObserverInput::Computed && cfg.actuator.is_none() {
+        return Err(Error::Usage(
+            "--observer-input computed differs from applied only with an actuator limit (--u-max, --u-min or --rate-max)".into(),
+        ));
+    }
     let mut extra = vec![
         ("fs", json!(cfg.fs)),
         ("t_end", json!(cfg.t_end)),
@@ -109,6 +140,10 @@ pub fn run(a: Args) -> Result<super::Outcome> {
         ("disturbance", json!(a.disturbance)),
         ("continuous", json!(a.continuous)),
     ];
+    extra.extend(a.actuator.echo());
+    if cfg.observer_input == ObserverInput::Computed {
+        extra.push(("observer_input", json!("computed")));
+    }
     extra.extend(contract::plant_fields(&cfg.plant));
     let echo = a.point.echo(a.controller, &order, &params, &extra)?;
     let run = if a.continuous {
@@ -162,6 +197,9 @@ struct Run {
     q_hat: Vec<f64>,
     has_q_hat: bool,
     f_true: Vec<f64>,
+    /// The computed u before the actuator's limits (with a limit only).
+    u_computed: Option<Vec<f64>>,
+    limits: Option<foadrc::model::LimitActivity>,
     metrics: Metrics,
     withheld: Option<String>,
     diverged_at: Option<f64>,
@@ -171,7 +209,7 @@ struct Run {
 impl Run {
     fn json(&self) -> serde_json::Value {
         let q = self.has_q_hat.then_some(&self.q_hat);
-        json!({
+        let mut doc = json!({
             "diverged": self.diverged_at.is_some(),
             "diverged_at": self.diverged_at,
             "metrics": if self.withheld.is_some() { serde_json::Value::Null } else { json!(self.metrics) },
@@ -179,7 +217,12 @@ impl Run {
             "notes": self.notes,
             "t": self.t, "y": self.y, "u": self.u, "z1": self.z1, "z2": self.z2,
             "q_hat": q, "f_true": self.f_true,
-        })
+        });
+        if let (Some(uc), Some(map)) = (&self.u_computed, doc.as_object_mut()) {
+            map.insert("u_computed".into(), json!(uc));
+            map.insert("limits".into(), json!(self.limits));
+        }
+        doc
     }
 
     fn summary(&self, cfg: &SimConfig, continuous: bool) -> String {
@@ -233,6 +276,8 @@ fn sampled(cfg: &SimConfig) -> Result<Run> {
         z1: r.z1,
         z2: r.z2,
         f_true: r.f_true,
+        u_computed: r.u_computed,
+        limits: r.limits,
         metrics: r.metrics,
         notes: r.notes,
     })
@@ -265,6 +310,8 @@ fn continuous(cfg: &SimConfig) -> Result<Run> {
         z1: r.z1,
         z2: r.z2,
         f_true: r.f_true,
+        u_computed: None,
+        limits: None,
         t,
         metrics,
         notes,

@@ -170,6 +170,8 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         reference: 1.0,
         disturbance: Disturbance::None,
         plant: a.point.plant()?,
+        actuator: foadrc::model::Actuator::NONE,
+        observer_input: Default::default(),
     };
     super::export::check_memory(s.memory, a.controller, cfg.method)?;
     let precision = match s.precision {

@@ -3,12 +3,14 @@
 //! user writes, with its delay ([`plant`]), and the derived characteristic polynomials in
 //! `w = s^(1/q)` ([`charpoly`]).
 
+pub mod actuator;
 pub mod blocks;
 pub mod charpoly;
 pub mod loops;
 pub mod params;
 pub mod plant;
 
+pub use actuator::{Actuator, LimitActivity, ObserverInput};
 pub use blocks::{BlockSystem, Equation, Lin, Signal, TransferFunction};
 pub use charpoly::{CharPoly, Coefficient, SymTerm};
 pub use loops::{

@@ -19,7 +19,7 @@ pub use crate::analysis::discrete::{
     Target, DEFAULT_MEMORY,
 };
 use crate::error::{Error, Result};
-use crate::model::Controller;
+use crate::model::{Actuator, Controller};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -65,6 +65,9 @@ impl Coefficients {
         h.push_str("\n/* The whole state: static size, no allocation. */\n");
         h.push_str("typedef struct foadrc_state {\n");
         h.push_str("    foadrc_real z1, z2, rhs1, rhs2;\n    unsigned long k;\n");
+        if self.rate_step().is_some() {
+            h.push_str("    foadrc_real u_prev;\n");
+        }
         if self.memory.is_some() {
             let _ = writeln!(
                 h,
@@ -134,6 +137,9 @@ impl Coefficients {
             c.push_str("};\n\n");
             c.push_str(FILTER_C);
         }
+        if !self.actuator.is_none() {
+            c.push_str(&self.limit_c());
+        }
         c.push_str(
             "\nvoid foadrc_init(foadrc_state *s)\n{\n    unsigned char *p = (unsigned char *)s;\n    unsigned long i;\n    for (i = 0; i < sizeof *s; i++)\n        p[i] = 0;\n}\n\n",
         );
@@ -182,7 +188,85 @@ impl Coefficients {
                 c.push_str("    s->k++;\n    return u;\n}\n");
             }
         }
+        if self.actuator.is_none() {
+            return c;
+        }
+        let call = if self.rate_step().is_some() {
+            "foadrc_limit(s, u)"
+        } else {
+            "foadrc_limit(u)"
+        };
+        limited_body(
+            &c,
+            &format!("real ua = {call};"),
+            "if (ua != u)\n        z1dot = z1dot + B * (ua - u);",
+            "return ua;",
+        )
+    }
+
+    /// The C actuator: constants and `foadrc_limit` (slew, then magnitude; see
+    /// [`crate::model::actuator`]).
+    fn limit_c(&self) -> String {
+        let lit = |x: f64| self.precision.literal(x);
+        let a = self.actuator;
+        let mut c = String::from("\n/* The actuator: slew limit, then magnitude limits. */\n");
+        let mut body = String::new();
+        if let Some(step) = self.rate_step() {
+            let _ = writeln!(
+                c,
+                "static const real RATE_STEP = {}; /* rate_max dt */",
+                lit(step)
+            );
+            body.push_str("    real lo = s->u_prev - RATE_STEP, hi = s->u_prev + RATE_STEP;\n");
+            body.push_str(
+                "    if (u > hi)\n        u = hi;\n    else if (u < lo)\n        u = lo;\n",
+            );
+        }
+        body.push_str(&magnitude_lines(a, true));
+        for (name, v) in [("U_MIN", a.u_min), ("U_MAX", a.u_max)] {
+            if v.is_finite() {
+                let _ = writeln!(c, "static const real {name} = {};", lit(v));
+            }
+        }
+        if self.rate_step().is_some() {
+            c.push_str("static real foadrc_limit(foadrc_state *s, real u)\n{\n");
+            c.push_str(&body);
+            c.push_str("    s->u_prev = u;\n    return u;\n}\n");
+        } else {
+            c.push_str("static real foadrc_limit(real u)\n{\n");
+            c.push_str(&body);
+            c.push_str("    return u;\n}\n");
+        }
         c
+    }
+
+    /// The Rust actuator: constants and `limit` (as [`Self::limit_c`]).
+    fn limit_rs(&self, lit: &dyn Fn(f64) -> String) -> String {
+        let a = self.actuator;
+        let mut r = String::from("\n/// The actuator: slew limit, then magnitude limits.\n");
+        let mut body = String::from("    let mut u = u;\n");
+        let rate = self.rate_step();
+        if let Some(step) = rate {
+            let _ = writeln!(r, "const RATE_STEP: Real = {}; // rate_max dt", lit(step));
+            body.push_str("    let (lo, hi) = (s.u_prev - RATE_STEP, s.u_prev + RATE_STEP);\n");
+            body.push_str("    if u > hi {\n        u = hi;\n    } else if u < lo {\n        u = lo;\n    }\n");
+        }
+        for (name, v) in [("U_MIN", a.u_min), ("U_MAX", a.u_max)] {
+            if v.is_finite() {
+                let _ = writeln!(r, "const {name}: Real = {};", lit(v));
+            }
+        }
+        body.push_str(&magnitude_lines(a, false));
+        if rate.is_some() {
+            r.push_str("fn limit(s: &mut State, u: Real) -> Real {\n");
+            r.push_str(&body);
+            r.push_str("    s.u_prev = u;\n    u\n}\n");
+        } else {
+            r.push_str("fn limit(u: Real) -> Real {\n");
+            r.push_str(&body);
+            r.push_str("    u\n}\n");
+        }
+        r
     }
 
     /// `controller.rs`: the same step as a `no_std` Rust module (no allocation, no `std`, no
@@ -264,6 +348,9 @@ impl Coefficients {
         if uses_k {
             fields.push(("k", "u64".into(), "0".into()));
         }
+        if self.rate_step().is_some() {
+            fields.push(("u_prev", "Real".into(), "0.0".into()));
+        }
         if gl {
             fields.push((
                 "history",
@@ -294,6 +381,9 @@ impl Coefficients {
         }
         if sections > 0 {
             r.push_str(FILTER_RS);
+        }
+        if !self.actuator.is_none() {
+            r.push_str(&self.limit_rs(&lit));
         }
         r.push_str("\n/// The samples `v(t_n)`, `y(t_n)` in; the `u` applied on `[t_n, t_(n+1))` out.\npub fn step(s: &mut State, v: Real, y: Real) -> Real {\n");
         match self.controller {
@@ -341,7 +431,20 @@ impl Coefficients {
         if !uses_k {
             r = r.replace("    s.k += 1;\n", "");
         }
-        r
+        if self.actuator.is_none() {
+            return r;
+        }
+        let call = if self.rate_step().is_some() {
+            "limit(s, u)"
+        } else {
+            "limit(u)"
+        };
+        limited_body(
+            &r,
+            &format!("let ua = {call};"),
+            "let z1dot = if ua != u {\n        z1dot + B * (ua - u)\n    } else {\n        z1dot\n    };",
+            "ua\n}",
+        )
     }
 
     /// Write `controller.h`, `controller.c`, `controller.rs` and `coefficients.json` into `dir`.
@@ -366,6 +469,66 @@ impl Coefficients {
         Ok(paths)
     }
 }
+/// The magnitude comparisons of the finite limits of `a` in C (`c`) or Rust, as the simulator's
+/// `clamp`: `u > U_MAX` first, then `u < U_MIN` (an infinite limit never binds: left out).
+fn magnitude_lines(a: Actuator, c: bool) -> String {
+    let test = |name: &str, op: &str| {
+        if c {
+            format!("if (u {op} {name})\n        u = {name};\n")
+        } else {
+            format!("if u {op} {name} {{\n        u = {name};\n    }}")
+        }
+    };
+    let (upper, lower) = (test("U_MAX", ">"), test("U_MIN", "<"));
+    let joined = match (a.u_max.is_finite(), a.u_min.is_finite()) {
+        (true, true) if c => format!("{upper}    else {lower}"),
+        (true, true) => format!("{upper} else {lower}\n"),
+        (true, false) if c => upper,
+        (true, false) => upper + "\n",
+        (false, true) if c => lower,
+        (false, true) => lower + "\n",
+        (false, false) => return String::new(),
+    };
+    format!("    {joined}")
+}
+
+/// A generated step with the actuator in it: the applied `ua` after the line computing `u`,
+/// fed to the observer (`B * u` becomes `B * ua`; IFADRC's `z1dot` gains `B (ua - u)`) and
+/// returned (`ret` replaces the step's return).
+fn limited_body(code: &str, limit_line: &str, ifadrc_line: &str, ret: &str) -> String {
+    let mut out = String::with_capacity(code.len() + 256);
+    let marker = ["real foadrc_step(", "pub fn step("]
+        .into_iter()
+        .find(|m| code.contains(m))
+        .expect("the generated code has a step function");
+    let (head, step) = code.split_once(marker).expect("found above");
+    out.push_str(head);
+    out.push_str(marker);
+    for line in step.split_inclusive('\n') {
+        let computes_u = line
+            .trim_start()
+            .trim_start_matches("real ")
+            .trim_start_matches("let ")
+            .starts_with("u = (u0 - z2");
+        if computes_u {
+            out.push_str(line);
+            let _ = writeln!(out, "    {limit_line}");
+            if line.contains("q_hat") {
+                let _ = writeln!(out, "    {ifadrc_line}");
+            }
+            continue;
+        }
+        let line = line.replace("B * u ", "B * ua ");
+        let line = match line.trim() {
+            "return u;" => line.replace("return u;", ret),
+            "u" => line.replace('u', ret.trim_end_matches("\n}")),
+            _ => line,
+        };
+        out.push_str(&line);
+    }
+    out
+}
+
 const IADRC_C: &str = "    real z1 = s->z1, z2 = s->z2;
     real u0 = K * (v - z1);
     real u = (u0 - z2) / B;

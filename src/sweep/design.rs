@@ -522,6 +522,8 @@ impl Context<'_> {
                         reference: 1.0,
                         disturbance: Disturbance::None,
                         plant: b.plant()?,
+                        actuator: crate::model::Actuator::NONE,
+                        observer_input: Default::default(),
                     };
                     let run = simulate(&cfg)?;
                     let certified_stable = |cfg: &SimConfig| -> Result<bool> {

@@ -7,7 +7,7 @@
 use super::SimConfig;
 use crate::error::Result;
 use crate::math::fractional::{FracFilter, FracMethod};
-use crate::model::{Controller, Params};
+use crate::model::{Controller, ObserverInput, Params};
 
 /// One sample's output of a controller.
 pub(super) struct LawOutput {
@@ -29,6 +29,8 @@ pub(super) struct DiscreteLaw {
     dt: f64,
     tmu: f64,
     uses_gl: bool,
+    /// Feed the observer the applied control (anti-windup) or the computed one.
+    input: ObserverInput,
     z1: f64,
     z2: f64,
     /// Fractional right-hand sides of the previous step (FADRC).
@@ -60,6 +62,7 @@ impl DiscreteLaw {
             dt,
             tmu: dt.powf(mu),
             uses_gl: Self::uses_gl(cfg),
+            input: cfg.observer_input,
             z1: 0.0,
             z2: 0.0,
             rhs1: 0.0,
@@ -84,33 +87,59 @@ impl DiscreteLaw {
         }
     }
 
-    /// Sample `k` with measurement `y`; `past`/`x` as in the module documentation.
-    pub(super) fn step(&mut self, k: usize, y: f64, past: &[f64], x: &mut [f64]) -> LawOutput {
+    /// Sample `k` with measurement `y`; `past`/`x` as in the module documentation; `actuator`
+    /// maps the computed control to the applied one ([`crate::model::actuator`]), and the
+    /// returned `u` is the applied one.
+    pub(super) fn step(
+        &mut self,
+        k: usize,
+        y: f64,
+        past: &[f64],
+        x: &mut [f64],
+        actuator: &mut dyn FnMut(f64) -> f64,
+    ) -> LawOutput {
         match self.controller {
-            Controller::Iadrc => self.step_ieso(y),
-            Controller::Fadrc => self.step_feso(k, y, past, x),
-            Controller::Ifadrc => self.step_ifeso(y, past, x),
+            Controller::Iadrc => self.step_ieso(y, actuator),
+            Controller::Fadrc => self.step_feso(k, y, past, x, actuator),
+            Controller::Ifadrc => self.step_ifeso(y, past, x, actuator),
         }
     }
 
-    fn step_ieso(&mut self, y: f64) -> LawOutput {
+    /// The control the observer is fed: the applied `u_a` or the computed `u`.
+    fn fed(&self, u: f64, u_a: f64) -> f64 {
+        match self.input {
+            ObserverInput::Applied => u_a,
+            ObserverInput::Computed => u,
+        }
+    }
+
+    fn step_ieso(&mut self, y: f64, actuator: &mut dyn FnMut(f64) -> f64) -> LawOutput {
         let (p, dt) = (self.p, self.dt);
         let (z1, z2) = (self.z1, self.z2);
         let u0 = p.k * (self.v - z1);
-        let u = (u0 - z2) / p.b;
+        let u_c = (u0 - z2) / p.b;
+        let u_a = actuator(u_c);
+        let u = self.fed(u_c, u_a);
         let d1 = z2 + p.b * u + p.beta1 * (y - z1);
         let d2 = p.beta2 * (y - z1);
         self.z1 += dt * d1;
         self.z2 += dt * d2;
         LawOutput {
-            u,
+            u: u_a,
             z1,
             z2,
             q_hat: 0.0,
         }
     }
 
-    fn step_feso(&mut self, k: usize, y: f64, past: &[f64], x: &mut [f64]) -> LawOutput {
+    fn step_feso(
+        &mut self,
+        k: usize,
+        y: f64,
+        past: &[f64],
+        x: &mut [f64],
+        actuator: &mut dyn FnMut(f64) -> f64,
+    ) -> LawOutput {
         let p = self.p;
         if k > 0 {
             if self.uses_gl {
@@ -124,7 +153,9 @@ impl DiscreteLaw {
         }
         let (z1, z2) = (self.z1, self.z2);
         let u0 = p.k * (self.v - z1);
-        let u = (u0 - z2) / p.b;
+        let u_c = (u0 - z2) / p.b;
+        let u_a = actuator(u_c);
+        let u = self.fed(u_c, u_a);
         self.rhs1 = z2 + p.b * u + p.beta1 * (y - z1);
         self.rhs2 = p.beta2 * (y - z1);
         if self.uses_gl {
@@ -132,14 +163,20 @@ impl DiscreteLaw {
             x[2] = z2;
         }
         LawOutput {
-            u,
+            u: u_a,
             z1,
             z2,
             q_hat: 0.0,
         }
     }
 
-    fn step_ifeso(&mut self, y: f64, past: &[f64], x: &mut [f64]) -> LawOutput {
+    fn step_ifeso(
+        &mut self,
+        y: f64,
+        past: &[f64],
+        x: &mut [f64],
+        actuator: &mut dyn FnMut(f64) -> f64,
+    ) -> LawOutput {
         let (p, dt) = (self.p, self.dt);
         let (z1, z2) = (self.z1, self.z2);
         let dmu_z1 = if self.uses_gl {
@@ -150,13 +187,26 @@ impl DiscreteLaw {
         let u0 = p.k * (self.v - z1);
         let z1dot = u0 + p.beta1 * (y - z1);
         let q_hat = z1dot - dmu_z1;
-        let u = (u0 - z2 - q_hat) / p.b;
+        let u_c = (u0 - z2 - q_hat) / p.b;
+        let u_a = actuator(u_c);
+        // z1' = z2 + b u_fed + q_hat + beta1 (y - z1) = z1dot + b (u_fed - u_c).
+        let u = self.fed(u_c, u_a);
+        let z1dot = if u == u_c {
+            z1dot
+        } else {
+            z1dot + p.b * (u - u_c)
+        };
         if self.uses_gl {
             x[1] = z1;
         }
         let d2 = p.beta2 * (y - z1);
         self.z1 += dt * z1dot;
         self.z2 += dt * d2;
-        LawOutput { u, z1, z2, q_hat }
+        LawOutput {
+            u: u_a,
+            z1,
+            z2,
+            q_hat,
+        }
     }
 }

@@ -36,7 +36,7 @@ use crate::error::{Error, Result};
 use crate::math::convolution::run_online;
 use crate::math::fractional::{gl_weights, FracMethod};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
-use crate::model::{CharPoly, Controller, Params, Plant};
+use crate::model::{Actuator, CharPoly, Controller, LimitActivity, ObserverInput, Params, Plant};
 use laws::{DiscreteLaw, LawOutput};
 use plant::{GeneralKernel, PlantKernel};
 use serde::Serialize;
@@ -71,6 +71,13 @@ pub struct SimConfig {
     /// then the order the observer assumes.
     #[serde(skip_serializing_if = "Plant::is_paper")]
     pub plant: Plant,
+    /// Magnitude and slew limits between the controller and the plant ([`Actuator::NONE`]:
+    /// none, the linear loop).
+    #[serde(skip_serializing_if = "Actuator::is_none")]
+    pub actuator: Actuator,
+    /// Which control the observer is fed (the applied one unless set: ADRC's anti-windup).
+    #[serde(skip_serializing_if = "ObserverInput::is_applied")]
+    pub observer_input: ObserverInput,
 }
 
 impl SimConfig {
@@ -86,6 +93,8 @@ impl SimConfig {
             reference: 1.0,
             disturbance: Disturbance::None,
             plant: Plant::paper(),
+            actuator: Actuator::NONE,
+            observer_input: ObserverInput::Applied,
         }
     }
 
@@ -110,6 +119,7 @@ impl SimConfig {
             ));
         }
         self.params.validate()?;
+        self.actuator.validate()?;
         self.method.validate()
     }
 
@@ -151,8 +161,14 @@ pub struct SimResult {
     pub t: Vec<f64>,
     /// Plant output at the sampling instants (exact for the held input).
     pub y: Vec<f64>,
-    /// Control held over each sample.
+    /// Control held over each sample (the applied one, after the actuator's limits).
     pub u: Vec<f64>,
+    /// The computed control before the limits (only with an actuator limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u_computed: Option<Vec<f64>>,
+    /// Where the actuator limited the run (only with an actuator limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitActivity>,
     /// Observer state `z1`.
     pub z1: Vec<f64>,
     /// Observer state `z2` (the estimated total disturbance).
@@ -218,6 +234,10 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
     }
     let mut law = DiscreteLaw::new(cfg)?;
     let mut out = Trace::new(n);
+    let limited = !cfg.actuator.is_none();
+    let mut computed = if limited { vec![0.0; n] } else { vec![] };
+    let rate_step = cfg.actuator.rate_step(dt);
+    let mut u_applied_prev = 0.0;
     let mut y_prev = 0.0;
     let mut mode = 0.0;
     let mut bad: Option<usize> = None;
@@ -230,14 +250,22 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
         let t = k as f64 * dt;
         let y = plant.output(k, past[0], mode);
         let w = cfg.disturbance.at(k, t);
+        let mut actuator = |u: f64| {
+            let a = cfg.actuator.apply(u, u_applied_prev, rate_step);
+            if limited {
+                computed[k] = u;
+            }
+            u_applied_prev = a;
+            a
+        };
         let LawOutput { u, z1, z2, q_hat } = match external.as_mut() {
             Some(step) => LawOutput {
-                u: step(k, y),
+                u: actuator(step(k, y)),
                 z1: f64::NAN,
                 z2: f64::NAN,
                 q_hat: f64::NAN,
             },
-            None => law.step(k, y, past, x),
+            None => law.step(k, y, past, x, &mut actuator),
         };
         if !(u.is_finite() && y.is_finite()) && bad.is_none() {
             bad = Some(k);
@@ -298,11 +326,25 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
     };
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
+    let limits = limited.then(|| LimitActivity::of(&cfg.actuator, &computed, &out.u, dt));
+    if let Some(a) = &limits {
+        if let Some(t0) = a.first_time {
+            notes.push(format!(
+                "actuator limit active from t = {} on, in {:.1} % of the samples ({:.1} % at u_min/u_max, {:.1} % slew-limited)",
+                crate::format::duration(t0),
+                100.0 * a.fraction,
+                100.0 * a.magnitude_fraction,
+                100.0 * a.rate_fraction
+            ));
+        }
+    }
     Ok(SimResult {
         config: cfg.clone(),
         t,
         y: out.y,
         u: out.u,
+        u_computed: limited.then_some(computed),
+        limits,
         z1: out.z1,
         z2: out.z2,
         q_hat: (controller == Controller::Ifadrc).then_some(out.q_hat),
