@@ -97,6 +97,8 @@ pub fn run(a: Args) -> Result<String> {
         plant: a.point.plant()?,
         actuator: a.actuator.actuator()?,
         observer_input: Default::default(),
+        load: Disturbance::None,
+        noise: None,
     };
     let precision = match a.precision {
         PrecisionArg::F64 => Precision::F64,

@@ -4,7 +4,7 @@ use super::args::{
     parse_controller, range_arg, to_json, ActuatorArgs, OutputFormat, PictureArgs, PointArgs, ANY,
 };
 use clap::ValueEnum;
-use foadrc::analysis::simulate::{self, Disturbance, Metrics, SimConfig};
+use foadrc::analysis::simulate::{self, Disturbance, Metrics, Noise, SimConfig};
 use foadrc::format::number;
 use foadrc::math::fractional::FracMethod;
 use foadrc::model::ObserverInput;
@@ -85,6 +85,14 @@ pub struct Args {
     /// (before the limits: the observer winds up while a limit is active; for comparison).
     #[arg(long, value_enum, default_value_t = ObserverInputArg::Applied)]
     observer_input: ObserverInputArg,
+    /// Load disturbance at the plant input, added to the applied u: none, step:T0:AMP,
+    /// sine:AMP:OMEGA or file:PATH (the metrics of its rejection are reported).
+    #[arg(long, default_value = "none")]
+    load: String,
+    /// White measurement noise at the sensor: SD or SD:SEED (normal, seeded, reproducible);
+    /// the RMS of u it causes is reported beside the sampled loop's prediction.
+    #[arg(long)]
+    noise: Option<String>,
     /// Output format: text (a summary), json (the params echo, metrics and an object of arrays:
     /// t, y, u, z1, z2, q_hat, f_true) or csv (the same series as columns). Default: text on a
     /// terminal, json otherwise.
@@ -121,6 +129,8 @@ pub fn run(a: Args) -> Result<super::Outcome> {
             ObserverInputArg::Applied => ObserverInput::Applied,
             ObserverInputArg::Computed => ObserverInput::Computed,
         },
+        load: Disturbance::parse(&a.load)?,
+        noise: a.noise.as_deref().map(Noise::parse).transpose()?,
     };
     if a.continuous && !cfg.actuator.is_none() {
         return Err(Error::Usage(
@@ -200,6 +210,9 @@ struct Run {
     /// The computed u before the actuator's limits (with a limit only).
     u_computed: Option<Vec<f64>>,
     limits: Option<foadrc::model::LimitActivity>,
+    rejection: Option<simulate::Rejection>,
+    /// With noise: `(sd, measured RMS of u from the noise, the sampled loop's prediction)`.
+    noise: Option<(f64, f64, Option<f64>)>,
     metrics: Metrics,
     withheld: Option<String>,
     diverged_at: Option<f64>,
@@ -218,9 +231,20 @@ impl Run {
             "t": self.t, "y": self.y, "u": self.u, "z1": self.z1, "z2": self.z2,
             "q_hat": q, "f_true": self.f_true,
         });
-        if let (Some(uc), Some(map)) = (&self.u_computed, doc.as_object_mut()) {
-            map.insert("u_computed".into(), json!(uc));
-            map.insert("limits".into(), json!(self.limits));
+        if let Some(map) = doc.as_object_mut() {
+            if let Some(uc) = &self.u_computed {
+                map.insert("u_computed".into(), json!(uc));
+                map.insert("limits".into(), json!(self.limits));
+            }
+            if let Some(r) = &self.rejection {
+                map.insert("rejection".into(), json!(r));
+            }
+            if let Some((sd, measured, predicted)) = self.noise {
+                map.insert(
+                    "noise".into(),
+                    json!({"sd": sd, "u_rms": measured, "u_rms_predicted": predicted}),
+                );
+            }
         }
         doc
     }
@@ -254,6 +278,26 @@ impl Run {
                 ));
             }
         }
+        if let Some(r) = &self.rejection {
+            let short = |x: f64| number(round_significant(x, 4));
+            s.push_str(&format!(
+                "rejection (from t = {} on): IAE {}, peak deviation {} at {} after, recovery to 2 % of the peak {}\n",
+                foadrc::format::duration(r.onset),
+                short(r.iae),
+                short(r.peak_deviation),
+                foadrc::format::duration(r.peak_after),
+                r.recovery_time.map_or("not within the horizon".into(), foadrc::format::duration)
+            ));
+        }
+        if let Some((sd, measured, predicted)) = self.noise {
+            let short = |x: f64| number(round_significant(x, 4));
+            s.push_str(&format!(
+                "noise SD {}: RMS of u from the noise {} (the sampled loop predicts {}; linear, limits inactive)\n",
+                short(sd),
+                short(measured),
+                predicted.map_or("none: the loop is not stable".into(), short)
+            ));
+        }
         for n in &self.notes {
             s.push_str(&format!("note: {n}\n"));
         }
@@ -278,9 +322,22 @@ fn sampled(cfg: &SimConfig) -> Result<Run> {
         f_true: r.f_true,
         u_computed: r.u_computed,
         limits: r.limits,
+        rejection: r.rejection,
+        noise: match (cfg.noise, r.noise_u_rms) {
+            (Some(n), Some(rms)) => Some((n.sd, rms, predicted_noise_rms(cfg).map(|g| g * n.sd))),
+            _ => None,
+        },
         metrics: r.metrics,
         notes: r.notes,
     })
+}
+
+/// The sampled loop's RMS of `u` per unit sensor-noise SD (`None` where it is not stable or
+/// cannot be analysed: no stationary RMS).
+fn predicted_noise_rms(cfg: &SimConfig) -> Option<f64> {
+    use foadrc::analysis::sampled::{Implementation, SampledLoop};
+    let l = SampledLoop::new(cfg, Implementation::Simulated).ok()?;
+    (l.verdict_only() == foadrc::analysis::stability::Verdict::Stable).then(|| l.noise_rms_gain())
 }
 
 fn continuous(cfg: &SimConfig) -> Result<Run> {
@@ -312,6 +369,8 @@ fn continuous(cfg: &SimConfig) -> Result<Run> {
         f_true: r.f_true,
         u_computed: None,
         limits: None,
+        rejection: None,
+        noise: None,
         t,
         metrics,
         notes,

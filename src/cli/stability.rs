@@ -172,6 +172,8 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
         plant: a.point.plant()?,
         actuator: foadrc::model::Actuator::NONE,
         observer_input: Default::default(),
+        load: Disturbance::None,
+        noise: None,
     };
     super::export::check_memory(s.memory, a.controller, cfg.method)?;
     let precision = match s.precision {

@@ -524,6 +524,8 @@ impl Context<'_> {
                         plant: b.plant()?,
                         actuator: crate::model::Actuator::NONE,
                         observer_input: Default::default(),
+                        load: Disturbance::None,
+                        noise: None,
                     };
                     let run = simulate(&cfg)?;
                     let certified_stable = |cfg: &SimConfig| -> Result<bool> {

@@ -30,6 +30,7 @@
 //! crossings bisected to `1e-12` in `theta`, the peak refined by golden section.
 
 pub mod controller;
+pub mod noise;
 pub mod plant;
 
 pub use controller::DiscreteController;

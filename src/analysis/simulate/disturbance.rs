@@ -114,6 +114,11 @@ impl Disturbance {
         }
     }
 
+    /// No disturbance (for serde's `skip_serializing_if`).
+    pub fn is_none(&self) -> bool {
+        *self == Disturbance::None
+    }
+
     /// The largest `|w|` the disturbance reaches.
     pub fn max_abs(&self) -> f64 {
         match self {
@@ -123,6 +128,13 @@ impl Disturbance {
             }
             Disturbance::Series(v) => v.iter().fold(0.0, |m, x| m.max(x.abs())),
         }
+    }
+
+    /// The first sample `k` (of `n` at step `dt`) where the disturbance is not zero (`n`: never).
+    pub fn onset(&self, n: usize, dt: f64) -> usize {
+        (0..n)
+            .find(|&k| self.at(k, k as f64 * dt) != 0.0)
+            .unwrap_or(n)
     }
 
     pub(super) fn at(&self, n: usize, t: f64) -> f64 {
@@ -138,5 +150,72 @@ impl Disturbance {
             Disturbance::Sine { amplitude, omega } => amplitude * (omega * t).sin(),
             Disturbance::Series(v) => v[n.min(v.len() - 1)],
         }
+    }
+}
+
+/// White measurement noise at the sensor: the controller reads `y + n_k`, `n_k` independent,
+/// normal with standard deviation `sd`, from a ChaCha8 generator seeded with `seed`
+/// (reproducible on every platform).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Noise {
+    /// Standard deviation.
+    pub sd: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Noise {
+    /// Parse `SD` or `SD:SEED` (seed 1 by default).
+    ///
+    /// ```
+    /// use foadrc::analysis::simulate::Noise;
+    /// assert_eq!(Noise::parse("0.01:7").unwrap(), Noise { sd: 0.01, seed: 7 });
+    /// assert!(Noise::parse("-1").is_err());
+    /// ```
+    pub fn parse(text: &str) -> Result<Noise> {
+        let bad = |why: String| Error::Parse {
+            name: "noise",
+            input: text.to_string(),
+            reason: format!("{why}; expected SD or SD:SEED (a standard deviation >= 0, a seed)"),
+        };
+        let (sd, seed) = match text.split_once(':') {
+            Some((a, b)) => (a, Some(b)),
+            None => (text, None),
+        };
+        let sd: f64 = sd
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("{sd:?} is not a number")))?;
+        let seed = match seed {
+            Some(s) => s
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("{s:?} is not a seed (an integer >= 0)")))?,
+            None => 1,
+        };
+        let n = Noise { sd, seed };
+        n.validate()?;
+        Ok(n)
+    }
+
+    /// `sd` finite and `>= 0`.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.sd.is_finite() && self.sd >= 0.0) {
+            return Err(Error::invalid(
+                "noise",
+                self.sd,
+                "a standard deviation >= 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The `n` samples of the noise.
+    pub fn samples(&self, n: usize) -> Vec<f64> {
+        use rand::SeedableRng;
+        use rand_distr::Distribution;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+        let normal = rand_distr::Normal::new(0.0, self.sd).expect("sd validated");
+        (0..n).map(|_| normal.sample(&mut rng)).collect()
     }
 }

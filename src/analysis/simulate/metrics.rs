@@ -21,6 +21,50 @@ pub struct Metrics {
     pub peak_abs: f64,
 }
 
+/// How the loop rejected a disturbance that starts at `onset`: `e = y - v` from `onset` on.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Rejection {
+    /// First sample time (s) where the disturbance (or the load) is not zero.
+    pub onset: f64,
+    /// `sum |y - v| T` from the onset on.
+    pub iae: f64,
+    /// `max |y - v|` from the onset on.
+    pub peak_deviation: f64,
+    /// When (s after the onset) that deviation peaks.
+    pub peak_after: f64,
+    /// Time after the onset from which `|y - v|` stays within 2 % of the peak deviation
+    /// (`None`: not within the horizon, e.g. under a sine).
+    pub recovery_time: Option<f64>,
+}
+
+/// [`Rejection`] of `y` at `t` against the reference `v` for a disturbance starting at sample
+/// `onset` (`None` when the disturbance never starts within the horizon).
+pub fn rejection(t: &[f64], y: &[f64], v: f64, onset: usize) -> Option<Rejection> {
+    if onset >= y.len() {
+        return None;
+    }
+    let dt = if t.len() > 1 { t[1] - t[0] } else { 0.0 };
+    let e: Vec<f64> = y[onset..].iter().map(|y| (y - v).abs()).collect();
+    let (peak_index, peak) =
+        e.iter().enumerate().fold(
+            (0, 0.0f64),
+            |(i, m), (j, &x)| if x > m { (j, x) } else { (i, m) },
+        );
+    let band = 0.02 * peak;
+    let recovery_time = match e.iter().rposition(|&x| x > band) {
+        None => Some(0.0),
+        Some(i) if i + 1 < e.len() => Some(t[onset + i + 1] - t[onset]),
+        Some(_) => None,
+    };
+    Some(Rejection {
+        onset: t[onset],
+        iae: e.iter().sum::<f64>() * dt,
+        peak_deviation: peak,
+        peak_after: t[onset + peak_index] - t[onset],
+        recovery_time,
+    })
+}
+
 /// Compute [`Metrics`] of `y` sampled at `t` against the step `v`.
 pub fn metrics(t: &[f64], y: &[f64], v: f64) -> Metrics {
     let n = y.len();

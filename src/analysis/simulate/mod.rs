@@ -26,9 +26,9 @@ mod plant;
 pub use continuous::{
     continuous_response, continuous_response_on, continuous_step, ContinuousResult,
 };
-pub use disturbance::Disturbance;
+pub use disturbance::{Disturbance, Noise};
 pub use limits::{run_behaves, sampled_behaves, sampled_omega_o_limit, SampledLimit};
-pub use metrics::{metrics, Metrics};
+pub use metrics::{metrics, rejection, Metrics, Rejection};
 pub use plant::plant_step;
 
 use crate::analysis::stability::{self, Verdict};
@@ -78,6 +78,13 @@ pub struct SimConfig {
     /// Which control the observer is fed (the applied one unless set: ADRC's anti-windup).
     #[serde(skip_serializing_if = "ObserverInput::is_applied")]
     pub observer_input: ObserverInput,
+    /// A load disturbance at the plant input, added to the applied `u` (the plant receives
+    /// `u + d`; the observer does not see `d`).
+    #[serde(skip_serializing_if = "Disturbance::is_none")]
+    pub load: Disturbance,
+    /// White measurement noise at the sensor (the controller reads `y + n`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub noise: Option<Noise>,
 }
 
 impl SimConfig {
@@ -95,6 +102,8 @@ impl SimConfig {
             plant: Plant::paper(),
             actuator: Actuator::NONE,
             observer_input: ObserverInput::Applied,
+            load: Disturbance::None,
+            noise: None,
         }
     }
 
@@ -148,6 +157,10 @@ impl SimConfig {
             ));
         }
         self.disturbance.validate()?;
+        self.load.validate()?;
+        if let Some(noise) = &self.noise {
+            noise.validate()?;
+        }
         Ok(n as usize)
     }
 }
@@ -186,6 +199,13 @@ pub struct SimResult {
     pub diverged_at: Option<f64>,
     /// The continuous loop's verdict at these parameters (`None` if it could not be analysed).
     pub continuous_verdict: Option<Verdict>,
+    /// How the disturbance and the load were rejected (only with one of them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rejection: Option<Rejection>,
+    /// With measurement noise: the RMS of the part of `u` the noise causes (`u` minus the same
+    /// run without noise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub noise_u_rms: Option<f64>,
     /// Remarks (e.g. an unstable plant's growing kernel).
     pub notes: Vec<String>,
 }
@@ -201,7 +221,23 @@ pub struct SimResult {
 /// assert!(r.metrics.steady_state_error < 0.02);
 /// ```
 pub fn simulate(cfg: &SimConfig) -> Result<SimResult> {
-    run(cfg, None)
+    let mut r = run(cfg, None)?;
+    if cfg.noise.is_some_and(|n| n.sd > 0.0) {
+        let clean = run(
+            &SimConfig {
+                noise: None,
+                ..cfg.clone()
+            },
+            None,
+        )?;
+        let sum: f64 =
+            r.u.iter()
+                .zip(&clean.u)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+        r.noise_u_rms = Some((sum / r.u.len() as f64).sqrt());
+    }
+    Ok(r)
 }
 
 /// [`simulate`] with the controller replaced by `step`: `u_k = step(k, y_k)` (e.g. an exported
@@ -238,10 +274,14 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
     let mut computed = if limited { vec![0.0; n] } else { vec![] };
     let rate_step = cfg.actuator.rate_step(dt);
     let mut u_applied_prev = 0.0;
+    let noise = match cfg.noise {
+        Some(noise) if noise.sd > 0.0 => noise.samples(n),
+        _ => vec![],
+    };
     let mut y_prev = 0.0;
     let mut mode = 0.0;
     let mut bad: Option<usize> = None;
-    let scale = match v.abs() + cfg.disturbance.max_abs() {
+    let scale = match v.abs() + cfg.disturbance.max_abs() + cfg.load.max_abs() {
         0.0 => 1.0,
         s => s,
     };
@@ -249,7 +289,12 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
     run_online(n, &kernels, |k, past, x| {
         let t = k as f64 * dt;
         let y = plant.output(k, past[0], mode);
+        let y_read = match noise.get(k) {
+            Some(n) => y + n,
+            None => y,
+        };
         let w = cfg.disturbance.at(k, t);
+        let d = cfg.load.at(k, t);
         let mut actuator = |u: f64| {
             let a = cfg.actuator.apply(u, u_applied_prev, rate_step);
             if limited {
@@ -260,12 +305,12 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
         };
         let LawOutput { u, z1, z2, q_hat } = match external.as_mut() {
             Some(step) => LawOutput {
-                u: actuator(step(k, y)),
+                u: actuator(step(k, y_read)),
                 z1: f64::NAN,
                 z2: f64::NAN,
                 q_hat: f64::NAN,
             },
-            None => law.step(k, y, past, x, &mut actuator),
+            None => law.step(k, y_read, past, x, &mut actuator),
         };
         if !(u.is_finite() && y.is_finite()) && bad.is_none() {
             bad = Some(k);
@@ -284,10 +329,10 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
                 ydot - p.b * u
             }
             _ if plant.is_general() => -p.b * u, // D^mu y is added after the run
-            _ => -p.a0 * y + (p.b0 - p.b) * u + w,
+            _ => -p.a0 * y + (p.b0 - p.b) * u + w + p.b0 * d,
         };
         y_prev = y;
-        x[0] = plant.input(u, w, &p);
+        x[0] = plant.input(if d == 0.0 { u } else { u + d }, w, &p);
         mode = plant.advance(mode, x[0]);
     });
     if plant.is_general() && controller != Controller::Iadrc {
@@ -327,6 +372,8 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
     let limits = limited.then(|| LimitActivity::of(&cfg.actuator, &computed, &out.u, dt));
+    let onset = cfg.disturbance.onset(n, dt).min(cfg.load.onset(n, dt));
+    let rejection = rejection(&t, &out.y, v, onset);
     if let Some(a) = &limits {
         if let Some(t0) = a.first_time {
             notes.push(format!(
@@ -352,6 +399,8 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
         metrics: m,
         diverged_at: diverged.map(|k| k as f64 * dt),
         continuous_verdict,
+        rejection,
+        noise_u_rms: None,
         notes,
     })
 }
