@@ -54,6 +54,7 @@ fn run(controller: Option<String>) -> Result<(f64, f64, f64, f64), foadrc::Error
             fs: FS,
             t_end: 0.1,
             sampled_margin: 2.0,
+            actuator: foadrc::model::Actuator::NONE,
         }),
         k_range: (1.0, 1000.0),
         omega_o_range: (1.0, 10000.0),

@@ -3,6 +3,7 @@
 //! `margins` and `simulate`, from the command line or the library, at every box point).
 
 use foadrc::analysis::margins::margins;
+use foadrc::analysis::simulate::{simulate, Disturbance, SimConfig};
 use foadrc::model::Plant;
 use foadrc::sweep::design::{design, settling_time, DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{Base, Param, UncertaintyBox};
@@ -120,6 +121,7 @@ fn spec(objective: Objective, max_ms: f64) -> DesignSpec {
             min_phase_margin: Some(45.0),
             min_delay_margin: None,
             max_noise_gain: None,
+            ..Limits::default()
         },
         sampling: None,
         k_range: (10.0, 1000.0),
@@ -230,6 +232,7 @@ fn sampled_objectives_and_bad_limits() {
         fs: 8000.0,
         t_end: 0.1,
         sampled_margin: 2.0,
+        actuator: foadrc::model::Actuator::NONE,
     });
     sp.grid = 5;
     let d = design(Controller::Iadrc, &Base::default(), &nominal, &sp).unwrap();
@@ -419,4 +422,189 @@ fn sweeps_of_ms_and_delay_margin_draw_their_maps() {
     .unwrap();
     assert_eq!(row[col("ms")].parse::<f64>().unwrap(), m.ms);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The sampled set-up of the design tests below (8 kHz, 0.1 s).
+fn sampled_spec(objective: Objective, limits: Limits, grid: usize) -> DesignSpec {
+    DesignSpec {
+        objective,
+        limits,
+        sampling: Some(Sampling {
+            fs: 8000.0,
+            t_end: 0.1,
+            sampled_margin: 2.0,
+            actuator: foadrc::model::Actuator::NONE,
+        }),
+        k_range: (10.0, 1000.0),
+        omega_o_range: (10.0, 5000.0),
+        grid,
+    }
+}
+
+/// The design's sampled loop at a box point `at`.
+fn sim_config(d: &foadrc::sweep::Design, at: &Base, sp: &DesignSpec) -> SimConfig {
+    let mut b = at.clone();
+    b.k = d.k;
+    b.omega_o = d.omega_o;
+    let s = sp.sampling.unwrap();
+    let mut cfg = SimConfig::paper(d.controller);
+    cfg.mu = b.mu;
+    cfg.params = foadrc::Params::with_omega_o(b.a0, b.b0, b.b_value(), d.k, d.omega_o);
+    cfg.plant = b.plant().unwrap();
+    cfg.fs = s.fs;
+    cfg.t_end = s.t_end;
+    cfg.actuator = s.actuator;
+    cfg
+}
+
+#[test]
+fn the_rejection_objective_is_the_load_iae_that_simulate_measures() {
+    // Worst case over b0 in [0.8, 1.25]: the reported IAE, peak deviation and recovery are
+    // those of `simulate --load step:0:1 --reference 0` at the box point named, and no point
+    // of the box's grid does worse (between grid points it is checked at points only, as the
+    // proof column says).
+    let uncertainty = UncertaintyBox::parse(&["b0=0.8:1.25".into()], 3).unwrap();
+    let sp = sampled_spec(Objective::Rejection, Limits::engineering(Some(8000.0)), 5);
+    let d = design(Controller::Ifadrc, &Base::default(), &uncertainty, &sp).unwrap();
+    let load = |at: &Base| {
+        let mut cfg = sim_config(&d, at, &sp);
+        cfg.reference = 0.0;
+        cfg.load = Disturbance::Step {
+            t0: 0.0,
+            amplitude: 1.0,
+        };
+        simulate(&cfg).unwrap().rejection.unwrap()
+    };
+    let worst = load(&d.objective_at);
+    assert!(
+        (worst.iae - d.objective_value).abs() <= 1e-12 * worst.iae,
+        "{} vs {}",
+        worst.iae,
+        d.objective_value
+    );
+    for b0 in [0.8, 1.025, 1.25] {
+        // The controller keeps b = 1 (the nominal b0) over the box.
+        let at = Base {
+            b0,
+            b: Some(1.0),
+            ..Base::default()
+        };
+        assert!(
+            load(&at).iae <= d.objective_value * (1.0 + 1e-12),
+            "b0 {b0}"
+        );
+    }
+    let peak = d
+        .constraints
+        .iter()
+        .find(|c| c.name == "load_peak")
+        .unwrap();
+    let recovery = d
+        .constraints
+        .iter()
+        .find(|c| c.name == "load_recovery")
+        .unwrap();
+    assert!(peak.worst.unwrap() >= worst.peak_deviation * (1.0 - 1e-12));
+    assert!(recovery.worst.unwrap() > 0.0 && recovery.worst.unwrap() < 0.1);
+    // A better rejection than the paper's design (K = 150, omega_o = 400) at its worst point.
+    let paper = {
+        let mut cfg = SimConfig::paper(Controller::Ifadrc);
+        cfg.params.b0 = d.objective_at.b0;
+        cfg.reference = 0.0;
+        cfg.load = Disturbance::Step {
+            t0: 0.0,
+            amplitude: 1.0,
+        };
+        simulate(&cfg).unwrap().rejection.unwrap()
+    };
+    assert!(paper.iae > d.objective_value, "{paper:?}");
+}
+
+#[test]
+fn max_effort_binds_the_peak_control_of_the_sampled_step() {
+    // Free, the settling design kicks with K/b = 1000 at b = 1; with --max-effort 60 the limit is
+    // active and every box point's step stays below it (simulate confirms at the worst point).
+    let uncertainty = UncertaintyBox::parse(&["b0=0.8:1.25".into()], 2).unwrap();
+    let free = design(
+        Controller::Ifadrc,
+        &Base::default(),
+        &uncertainty,
+        &sampled_spec(Objective::Settling, Limits::engineering(Some(8000.0)), 5),
+    )
+    .unwrap();
+    assert!(!free.constraints.iter().any(|c| c.name == "effort"));
+    let limits = Limits {
+        max_effort: Some(60.0),
+        ..Limits::engineering(Some(8000.0))
+    };
+    let sp = sampled_spec(Objective::Settling, limits, 5);
+    let d = design(Controller::Ifadrc, &Base::default(), &uncertainty, &sp).unwrap();
+    let effort = d.constraints.iter().find(|c| c.name == "effort").unwrap();
+    assert!(effort.active && effort.worst.unwrap() <= 60.0, "{effort:?}");
+    assert!(d.active.iter().any(|a| a == "effort"), "{:?}", d.active);
+    let run = simulate(&sim_config(&d, &effort.at, &sp)).unwrap();
+    let peak = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+    assert_eq!(peak, effort.worst.unwrap());
+    assert!(
+        d.objective_value > free.objective_value,
+        "the limit costs speed"
+    );
+    // Limits measured on the step need the sampled loop.
+    let continuous = DesignSpec {
+        sampling: None,
+        objective: Objective::Bandwidth,
+        ..sp
+    };
+    let e = design(
+        Controller::Ifadrc,
+        &Base::default(),
+        &uncertainty,
+        &continuous,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("max_effort"), "{e}");
+}
+
+#[test]
+fn the_rejection_objective_on_the_furnace_at_its_own_rate() {
+    // The README's furnace (IFADRC designed for mu = 1.31, b = 1/14994) at 20 Hz over 30 s: the
+    // load-step IAE tune reports is the one `simulate --load` measures. The search range is kept
+    // narrow around the design a full `foadrc tune --objective rejection` finds (K ~ 0.6,
+    // omega_o at its lower bound 0.5..0.6): each evaluation of this q = 100 loop takes ~1 s.
+    let base = Base {
+        mu: 1.31,
+        b: Some(1.0 / 14994.0),
+        plant: Some("1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)".into()),
+        ..Base::default()
+    };
+    let sp = DesignSpec {
+        sampling: Some(Sampling {
+            fs: 20.0,
+            t_end: 30.0,
+            sampled_margin: 2.0,
+            actuator: foadrc::model::Actuator::NONE,
+        }),
+        k_range: (0.59, 0.6),
+        omega_o_range: (0.59, 0.6),
+        grid: 2,
+        ..sampled_spec(Objective::Rejection, Limits::engineering(Some(20.0)), 2)
+    };
+    let nominal = UncertaintyBox::parse(&[], 2).unwrap();
+    let d = design(Controller::Ifadrc, &base, &nominal, &sp).unwrap();
+    let mut cfg = sim_config(&d, &d.objective_at, &sp);
+    cfg.reference = 0.0;
+    cfg.load = Disturbance::Step {
+        t0: 0.0,
+        amplitude: 1.0,
+    };
+    let r = simulate(&cfg).unwrap().rejection.unwrap();
+    assert!(
+        (r.iae - d.objective_value).abs() <= 1e-12 * r.iae,
+        "{r:?} vs {}",
+        d.objective_value
+    );
+    // The plant's DC gain is 1/1.69: the unit load would move y by 0.59 open loop; the ESO
+    // holds the peak deviation near 1e-4 and recovers within the horizon.
+    assert!(r.peak_deviation < 1e-3, "{r:?}");
+    assert!(r.recovery_time.is_some_and(|t| t < 30.0), "{r:?}");
 }

@@ -2,7 +2,9 @@
 //! robustness limits over an uncertainty box ([`sweep::design`]), or, with `--objective margin`,
 //! the one with the largest worst-case sector margin ([`sweep::tune`]).
 
-use super::args::{parse_controller, range_arg, to_json, OutputFormat, PointArgs, TEXT_JSON};
+use super::args::{
+    parse_controller, range_arg, to_json, ActuatorArgs, OutputFormat, PointArgs, TEXT_JSON,
+};
 use foadrc::output::contract;
 use foadrc::sweep::{
     self, Base, Design, DesignSpec, Limits, Objective, Sampling, TuneResult, UncertaintyBox,
@@ -29,9 +31,24 @@ pub struct Args {
     #[arg(long, default_value = "1:10000")]
     omega_o_range: String,
     /// What to optimise, worst case over the box: settling (2 % settling time of the sampled
-    /// step), bandwidth (closed-loop V -> Y), itae, or margin (the sector margin alone, no limits).
+    /// step), bandwidth (closed-loop V -> Y), itae, rejection (IAE of y after a unit load step at
+    /// the plant input, sampled loop), or margin (the largest sector margin alone, no limits).
     #[arg(long, default_value = "settling")]
     objective: String,
+    /// Largest peak |u| of the sampled unit step at every box point (the way to respect the
+    /// actuator; "none", the default: not constrained).
+    #[arg(long, default_value = "none", value_parser = limit_arg, allow_negative_numbers = true)]
+    max_effort: Limit,
+    /// Largest overshoot (percent) of the sampled unit step at every box point.
+    #[arg(long, default_value = "none", value_parser = limit_arg, allow_negative_numbers = true)]
+    max_overshoot: Limit,
+    /// Largest undershoot (percent, the initial wrong-way excursion) at every box point.
+    #[arg(long, default_value = "none", value_parser = limit_arg, allow_negative_numbers = true)]
+    max_undershoot: Limit,
+    /// The actuator's limits in every simulated run: the design is made with them in the loop
+    /// (the observer fed the applied u); the margins and verdicts stay linear, limits inactive.
+    #[command(flatten)]
+    actuator: ActuatorArgs,
     /// Largest peak sensitivity Ms at every box point ("none": not constrained).
     #[arg(long, default_value = "1.6", value_parser = limit_arg, allow_negative_numbers = true)]
     max_ms: Limit,
@@ -92,6 +109,17 @@ pub fn run(a: Args) -> Result<String> {
     let uncertainty = UncertaintyBox::parse(&a.uncertain, a.box_points)?;
     if a.objective != "margin" {
         return run_design(a, format, base, uncertainty);
+    }
+    let step_flags = [
+        ("--max-effort", a.max_effort.0.is_some()),
+        ("--max-overshoot", a.max_overshoot.0.is_some()),
+        ("--max-undershoot", a.max_undershoot.0.is_some()),
+        ("--u-max/--u-min/--rate-max", !a.actuator.echo().is_empty()),
+    ];
+    if let Some((flag, _)) = step_flags.iter().find(|(_, given)| *given) {
+        return Err(foadrc::Error::Usage(format!(
+            "{flag} applies to the step-response objectives (settling, itae, rejection, bandwidth): --objective margin searches the sector margin alone"
+        )));
     }
     let grid = a.grid.unwrap_or(24);
     let t = sweep::tune(
@@ -171,7 +199,13 @@ fn run_design(
         fs: a.fs,
         t_end: a.t_end,
         sampled_margin: a.sampled_margin,
+        actuator: a.actuator.actuator()?,
     });
+    if a.continuous && !a.actuator.echo().is_empty() {
+        return Err(foadrc::Error::Usage(
+            "--continuous designs the linear loop: --u-max/--u-min/--rate-max need the sampled loop".into(),
+        ));
+    }
     let fs = sampling.map(|s| s.fs);
     let defaults = Limits::engineering(fs.filter(|f| f.is_finite() && *f > 0.0));
     let limits = Limits {
@@ -181,6 +215,9 @@ fn run_design(
             .min_delay_margin
             .map_or(defaults.min_delay_margin, |l| l.0),
         max_noise_gain: a.max_noise_gain.0,
+        max_effort: a.max_effort.0,
+        max_overshoot: a.max_overshoot.0,
+        max_undershoot: a.max_undershoot.0,
     };
     let spec = DesignSpec {
         objective,
@@ -246,13 +283,17 @@ fn search_echo<'a, const N: usize>(
 }
 
 fn design_text(d: &Design) -> String {
+    // The load's IAE is small (a fast loop: ~1e-5); the others keep their six decimals.
+    let value = match d.objective {
+        Objective::Rejection => foadrc::format::significant(d.objective_value, 4),
+        _ => format!("{:.6}", d.objective_value),
+    };
     let mut s = format!(
-        "{}: K = {:.6}, omega_o = {:.6} rad/s; worst-case {} {:.6} {} (at {})\n",
+        "{}: K = {:.6}, omega_o = {:.6} rad/s; worst-case {} {value} {} (at {})\n",
         d.controller.name().to_uppercase(),
         d.k,
         d.omega_o,
         d.objective.name(),
-        d.objective_value,
         d.objective.unit(),
         point(&d.objective_at),
     );
@@ -263,7 +304,13 @@ fn design_text(d: &Design) -> String {
         let limit = c
             .limit
             .map_or("-".to_string(), |l| format!("{} {}", c.sense, num(l)));
-        let worst = c.worst.map_or("inf".to_string(), num);
+        let worst = c.worst.map_or("inf".to_string(), |w| {
+            if c.name == "load_peak" && w.abs() < 1e-3 {
+                foadrc::format::significant(w, 4)
+            } else {
+                num(w)
+            }
+        });
         let slack = c
             .slack
             .map_or("-".to_string(), |x| format!("{:+.1}%", 100.0 * x));

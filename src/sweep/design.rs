@@ -32,7 +32,7 @@ use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
 use crate::math::fractional::FracMethod;
 use crate::math::grid::log_space;
-use crate::model::Controller;
+use crate::model::{Actuator, Controller};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -46,6 +46,10 @@ pub enum Objective {
     Bandwidth,
     /// Smallest ITAE `sum t |v - y| T` of the sampled unit step (needs a sampling rate).
     Itae,
+    /// Smallest IAE `sum |y| T` of the sampled loop's response to a unit load step at the plant
+    /// input (reference 0, the load added to the applied `u` from `t = 0`; needs a sampling
+    /// rate). The peak deviation and the recovery time are reported beside it.
+    Rejection,
 }
 
 impl Objective {
@@ -55,6 +59,7 @@ impl Objective {
             Objective::Settling => "settling",
             Objective::Bandwidth => "bandwidth",
             Objective::Itae => "itae",
+            Objective::Rejection => "rejection",
         }
     }
 
@@ -64,6 +69,7 @@ impl Objective {
             Objective::Settling => "s",
             Objective::Bandwidth => "rad/s",
             Objective::Itae => "s^2",
+            Objective::Rejection => "s (IAE of y per unit load)",
         }
     }
 
@@ -79,10 +85,11 @@ impl std::str::FromStr for Objective {
             "settling" => Ok(Objective::Settling),
             "bandwidth" => Ok(Objective::Bandwidth),
             "itae" => Ok(Objective::Itae),
+            "rejection" => Ok(Objective::Rejection),
             _ => Err(Error::invalid(
                 "objective",
                 s,
-                "settling, bandwidth or itae (or margin for the sector-margin search)",
+                "settling, bandwidth, itae or rejection (or margin for the sector-margin search)",
             )),
         }
     }
@@ -97,10 +104,14 @@ pub struct Sampling {
     pub t_end: f64,
     /// The sampled loop must still behave with `omega_o` multiplied by this (>= 1).
     pub sampled_margin: f64,
+    /// The actuator's limits in every simulated run (none: the linear loop); the observer is
+    /// fed the applied `u`.
+    #[serde(skip_serializing_if = "Actuator::is_none")]
+    pub actuator: Actuator,
 }
 
 /// Limits every box point must meet (`None`: not constrained, still reported).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct Limits {
     /// Largest peak sensitivity `Ms`.
     pub max_ms: Option<f64>,
@@ -111,6 +122,17 @@ pub struct Limits {
     /// Largest feedback noise gain `|U/Y|` (at the Nyquist frequency with a sampling rate, else
     /// as omega -> infinity).
     pub max_noise_gain: Option<f64>,
+    /// Largest peak `|u|` of the sampled unit step (the actuator's effort; needs a sampling
+    /// rate). Reported only when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_effort: Option<f64>,
+    /// Largest overshoot of the sampled unit step (percent). Reported only when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_overshoot: Option<f64>,
+    /// Largest undershoot (the step's initial wrong-way excursion, percent). Reported only when
+    /// set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_undershoot: Option<f64>,
 }
 
 impl Limits {
@@ -122,7 +144,7 @@ impl Limits {
             max_ms: Some(1.6),
             min_phase_margin: Some(45.0),
             min_delay_margin: fs.map(|f| 1.0 / f),
-            max_noise_gain: None,
+            ..Limits::default()
         }
     }
 
@@ -145,7 +167,30 @@ impl Limits {
             }
         }
         positive("min_delay_margin", self.min_delay_margin, "a delay > 0 (s)")?;
+        positive("max_effort", self.max_effort, "a peak |u| > 0")?;
+        for (name, v) in [
+            ("max_overshoot", self.max_overshoot),
+            ("max_undershoot", self.max_undershoot),
+        ] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x >= 0.0) {
+                    return Err(Error::invalid(name, x, "a percentage >= 0"));
+                }
+            }
+        }
         positive("max_noise_gain", self.max_noise_gain, "a gain > 0")
+    }
+
+    /// The limits measured on the sampled step response (they need a sampling rate).
+    fn step_limits(&self) -> Vec<&'static str> {
+        [
+            ("max_effort", self.max_effort),
+            ("max_overshoot", self.max_overshoot),
+            ("max_undershoot", self.max_undershoot),
+        ]
+        .into_iter()
+        .filter_map(|(n, v)| v.map(|_| n))
+        .collect()
     }
 }
 
@@ -228,6 +273,13 @@ struct PointFigures {
     noise_gain: f64,
     sampled: bool,
     objective: f64,
+    /// Peak `|u|`, overshoot and undershoot (percent) of the sampled step.
+    effort: f64,
+    overshoot: f64,
+    undershoot: f64,
+    /// Unit load step: peak deviation and recovery time (rejection objective).
+    load_peak: f64,
+    load_recovery: f64,
 }
 
 /// A design over the box: `None` figures past the first violation when `full` is off.
@@ -250,7 +302,7 @@ struct Evaluation {
 /// use foadrc::Controller;
 /// let spec = DesignSpec {
 ///     objective: Objective::Bandwidth,
-///     limits: Limits { max_ms: Some(1.4), min_phase_margin: Some(50.0), min_delay_margin: None, max_noise_gain: None },
+///     limits: Limits { max_ms: Some(1.4), min_phase_margin: Some(50.0), ..Limits::default() },
 ///     sampling: None,
 ///     k_range: (10.0, 1000.0),
 ///     omega_o_range: (10.0, 5000.0),
@@ -300,7 +352,14 @@ pub fn design(
             return Err(Error::invalid(
                 "objective",
                 spec.objective.name(),
-                "bandwidth without a sampling rate (settling and itae are measured on the sampled step response: give fs)",
+                "bandwidth without a sampling rate (settling, itae and rejection are measured on the sampled loop: give fs)",
+            ))
+        }
+        None if !spec.limits.step_limits().is_empty() => {
+            return Err(Error::invalid(
+                "sampling",
+                "none",
+                "a sampling rate for the limits measured on the sampled step (max_effort, max_overshoot, max_undershoot)",
             ))
         }
         None => {}
@@ -484,6 +543,11 @@ impl Context<'_> {
                 noise_gain: m.noise_gain_nyquist.unwrap_or(m.noise_gain_hf),
                 sampled: true,
                 objective: f64::INFINITY,
+                effort: 0.0,
+                overshoot: 0.0,
+                undershoot: 0.0,
+                load_peak: f64::NAN,
+                load_recovery: f64::NAN,
             };
             let mut violated: Vec<&'static str> = Vec::new();
             if !f.stable {
@@ -522,7 +586,7 @@ impl Context<'_> {
                         reference: 1.0,
                         disturbance: Disturbance::None,
                         plant: b.plant()?,
-                        actuator: crate::model::Actuator::NONE,
+                        actuator: s.actuator,
                         observer_input: Default::default(),
                         load: Disturbance::None,
                         noise: None,
@@ -550,10 +614,31 @@ impl Context<'_> {
                     if !f.sampled {
                         violated.push("sampled");
                     }
+                    f.effort = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+                    f.overshoot = run.metrics.overshoot_percent;
+                    f.undershoot = undershoot_percent(&run.y, 1.0);
+                    if limits.max_effort.is_some_and(|l| above(f.effort, l)) {
+                        violated.push("effort");
+                    }
+                    if limits.max_overshoot.is_some_and(|l| above(f.overshoot, l)) {
+                        violated.push("overshoot_percent");
+                    }
+                    if limits
+                        .max_undershoot
+                        .is_some_and(|l| above(f.undershoot, l))
+                    {
+                        violated.push("undershoot_percent");
+                    }
                     f.objective = match self.spec.objective {
                         Objective::Settling => settling_time(&run.t, &run.y, 1.0),
                         Objective::Itae => run.metrics.itae,
                         Objective::Bandwidth => -m.bandwidth.unwrap_or(0.0),
+                        Objective::Rejection => {
+                            let load = load_step_run(&cfg)?;
+                            f.load_peak = load.peak_deviation;
+                            f.load_recovery = load.recovery_time.unwrap_or(f64::INFINITY);
+                            load.iae
+                        }
                     };
                 } else {
                     f.objective = -m.bandwidth.unwrap_or(0.0);
@@ -658,8 +743,54 @@ impl Context<'_> {
                 worst(|f| f64::from(u8::from(f.sampled)), false),
             );
         }
+        // The step's limits and the load step's figures: only when asked for (the table of a
+        // tune without them is unchanged).
+        if l.max_effort.is_some() {
+            push("effort", "<=", l.max_effort, worst(|f| f.effort, true));
+        }
+        if l.max_overshoot.is_some() {
+            push(
+                "overshoot_percent",
+                "<=",
+                l.max_overshoot,
+                worst(|f| f.overshoot, true),
+            );
+        }
+        if l.max_undershoot.is_some() {
+            push(
+                "undershoot_percent",
+                "<=",
+                l.max_undershoot,
+                worst(|f| f.undershoot, true),
+            );
+        }
+        if self.spec.objective == Objective::Rejection {
+            push("load_peak", "-", None, worst(|f| f.load_peak, true));
+            push("load_recovery", "-", None, worst(|f| f.load_recovery, true));
+        }
         out
     }
+}
+
+/// The step's initial wrong-way excursion: `max(0, -min(y sgn v)) / |v|` in percent.
+pub fn undershoot_percent(y: &[f64], v: f64) -> f64 {
+    let low = y.iter().fold(0.0f64, |m, &x| m.min(x * v.signum()));
+    -low / v.abs() * 100.0
+}
+
+/// The response of the sampled loop of `cfg` (its controller, plant, actuator, rate and
+/// horizon) to a unit load step at the plant input from `t = 0`, reference 0: its rejection.
+pub fn load_step_run(cfg: &SimConfig) -> Result<crate::analysis::simulate::Rejection> {
+    let run = simulate(&SimConfig {
+        reference: 0.0,
+        load: Disturbance::Step {
+            t0: 0.0,
+            amplitude: 1.0,
+        },
+        ..cfg.clone()
+    })?;
+    run.rejection
+        .ok_or_else(|| Error::Numerical("the load step did not start".into()))
 }
 
 /// The 2 % settling time with the last exit from the band interpolated linearly between its
