@@ -82,7 +82,8 @@ _REPEATED = {"uncertain"}
 _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
             "order", "memory", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
             "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
-            "max_noise_gain", "max_cells"}
+            "max_noise_gain", "max_cells", "u_max", "u_min", "rate_max", "max_effort",
+            "max_overshoot", "max_undershoot", "reference"}
 
 
 def _text(name: str, value: Any) -> str:
@@ -292,15 +293,20 @@ def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method:
 def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[float] = None,
            method: Optional[str] = None, order: Optional[int] = None, band: Optional[str] = None,
            memory: Optional[int] = None, precision: Optional[str] = None,
-           t_end: Optional[float] = None, **params: Any) -> Dict[str, Any]:
+           t_end: Optional[float] = None, u_max: Optional[float] = None,
+           u_min: Optional[float] = None, rate_max: Optional[float] = None,
+           **params: Any) -> Dict[str, Any]:
     """Write the discrete controller for a target into ``out`` (``foadrc export``):
     ``controller.h``, ``controller.c`` (C99), ``controller.rs`` (``no_std``) and
     ``coefficients.json``; returns the CLI's document (the files, the state size, the GL
-    truncation bound and the step response re-run with the exported controller in the loop)."""
+    truncation bound and the step response re-run with the exported controller in the loop).
+    ``u_max``, ``u_min`` (default ``-u_max``) and ``rate_max`` (per second) are clamped in the
+    exported step exactly as ``simulate`` clamps, the observer fed the applied ``u``."""
     return _document("export", {"controller": _controller(controller), **_point(params),
                                 "fs": fs, "method": method, "order": order, "band": band,
                                 "memory": memory, "precision": precision, "t_end": t_end,
-                                "out": out})
+                                "out": out, "u_max": u_max, "u_min": u_min,
+                                "rate_max": rate_max})
 
 
 def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, hold: bool = False,
@@ -357,17 +363,51 @@ def mse(controller: str = "ifadrc", *, omega: Any = None, target: Optional[str] 
     return _arrays(doc, ("omega", "delta_re", "delta_im", "mse", "magnitude_db", "phase_deg"))
 
 
+def _noise(noise: Any) -> Optional[str]:
+    """``noise`` as ``SD`` or ``SD:SEED``: a number, an ``(sd, seed)`` pair, or the text."""
+    if noise is None or isinstance(noise, str):
+        return noise
+    if isinstance(noise, (tuple, list)):
+        if len(noise) != 2:
+            raise TypeError(f"invalid noise: expected sd or an (sd, seed) pair, got {noise!r}")
+        sd, seed = noise
+        if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+            raise TypeError(f"invalid noise: the seed is an integer, got {seed!r}")
+        return f"{_bound('noise', sd)}:{int(seed)}"
+    return _bound("noise", noise)
+
+
 def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: Optional[float] = None,
-             method: Optional[str] = None, order: Optional[int] = None, band: Optional[float] = None,
-             disturbance: Optional[str] = None, reference: Optional[str] = None,
-             continuous: bool = False, **params: Any) -> Dict[str, Any]:
+             method: Optional[str] = None, order: Optional[int] = None, band: Optional[str] = None,
+             disturbance: Optional[str] = None, reference: Optional[float] = None,
+             continuous: bool = False, u_max: Optional[float] = None,
+             u_min: Optional[float] = None, rate_max: Optional[float] = None,
+             observer_input: Optional[str] = None, load: Optional[str] = None,
+             noise: Union[float, Tuple[float, int], str, None] = None,
+             **params: Any) -> Dict[str, Any]:
     """Step response of the sampled loop (exact plant, discrete controller) or of the continuous
-    one (``foadrc simulate``): ``t``, ``y``, ``u`` as numpy arrays and the metrics."""
+    one (``foadrc simulate``): ``t``, ``y``, ``u`` as numpy arrays and the metrics.
+
+    ``u_max``, ``u_min`` (default ``-u_max``) and ``rate_max`` (per second) limit the applied
+    ``u`` (``u_computed`` and ``limits`` in the result say where); the observer is fed the
+    applied ``u`` (``observer_input="computed"`` shows the windup without it). ``load`` is a
+    disturbance at the plant input (``"step:T0:AMP"``, ``"sine:AMP:OMEGA"``, ``"file:PATH"``),
+    ``disturbance`` the eq. 2 one; either gives ``rejection`` (IAE, peak deviation, recovery).
+    ``noise`` (an SD, or ``(sd, seed)``) is white sensor noise: ``noise["u_rms"]`` beside the
+    sampled loop's prediction ``noise["u_rms_predicted"]``.
+
+    >>> r = simulate(u_max=15.0, t_end=0.3)
+    >>> r["limits"]["fraction"] > 0 and r["metrics"]["overshoot_percent"] < 1
+    True
+    """
     doc = _document("simulate", {"controller": _controller(controller), **_point(params),
                                  "t_end": t_end, "fs": fs, "method": method, "order": order,
                                  "band": band, "disturbance": disturbance, "reference": reference,
-                                 "continuous": continuous})
-    return _arrays(doc, ("t", "y", "u", "z1", "z2", "q_hat", "f_true", "y_continuous"))
+                                 "continuous": continuous, "u_max": u_max, "u_min": u_min,
+                                 "rate_max": rate_max, "observer_input": observer_input,
+                                 "load": load, "noise": _noise(noise)})
+    return _arrays(doc, ("t", "y", "u", "z1", "z2", "q_hat", "f_true", "y_continuous",
+                         "u_computed"))
 
 
 def boundary(controller: str = "ifadrc", *, vary: str, from_: float, to: float,
@@ -388,18 +428,26 @@ def tune(controller: str = "ifadrc", *,
          max_noise_gain: Union[float, str, None] = None, fs: Optional[float] = None,
          t_end: Optional[float] = None, sampled_margin: Optional[float] = None,
          continuous: bool = False, grid: Optional[int] = None, box_points: Optional[int] = None,
+         max_effort: Union[float, str, None] = None, max_overshoot: Union[float, str, None] = None,
+         max_undershoot: Union[float, str, None] = None, u_max: Optional[float] = None,
+         u_min: Optional[float] = None, rate_max: Optional[float] = None,
          **params: Any) -> Dict[str, Any]:
     """A design one would ship (``foadrc tune``): ``K`` and ``omega_o`` optimising the objective
-    (settling, bandwidth, itae, or the sector margin) over the uncertainty box under the limits
-    (Ms, phase margin, delay margin, noise gain; ``"none"`` lifts one), with every limit's worst
-    value, its slack and the active ones."""
+    (settling, bandwidth, itae, rejection of a unit load step, or the sector margin) over the
+    uncertainty box under the limits (Ms, phase margin, delay margin, noise gain; on the sampled
+    step ``max_effort`` (peak ``|u|``), ``max_overshoot``, ``max_undershoot`` (percent);
+    ``"none"`` lifts one), with every limit's worst value, its slack and the active ones.
+    ``u_max``, ``u_min``, ``rate_max`` put the actuator's limits in every simulated run."""
     return _document("tune", {"controller": _controller(controller), "uncertain": _ranges(uncertain) or None,
                               "box_points": box_points, "k_range": k_range,
                               "omega_o_range": omega_o_range, "objective": objective,
                               "max_ms": max_ms, "min_phase_margin": min_phase_margin,
                               "min_delay_margin": min_delay_margin, "max_noise_gain": max_noise_gain,
                               "fs": fs, "t_end": t_end, "sampled_margin": sampled_margin,
-                              "continuous": continuous, "grid": grid, **_point(params)})
+                              "continuous": continuous, "grid": grid,
+                              "max_effort": max_effort, "max_overshoot": max_overshoot,
+                              "max_undershoot": max_undershoot, "u_max": u_max, "u_min": u_min,
+                              "rate_max": rate_max, **_point(params)})
 
 
 def robust(controller: str = "ifadrc", *,

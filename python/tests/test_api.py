@@ -420,3 +420,46 @@ def test_a_user_plant_says_what_was_defaulted():
     assert m["params"]["b"] == 2.5 / 120
     assert any(d.startswith("K = 150 is the paper's default") for d in m["params"]["defaulted"])
     assert "defaulted" not in foadrc.margins("ifadrc")["params"]
+
+
+def test_actuator_limits_windup_and_the_exported_clamp(tmp_path):
+    free = foadrc.simulate(t_end=0.3)
+    limited = foadrc.simulate(u_max=15.0, t_end=0.3)
+    windup = foadrc.simulate(u_max=15.0, t_end=0.3, observer_input="computed")
+    assert np.all(np.abs(limited["u"]) <= 15.0)
+    assert limited["limits"]["fraction"] > 0 and "u_computed" in limited
+    assert "limits" not in free
+    assert limited["metrics"]["overshoot_percent"] < 1.0
+    assert windup["metrics"]["overshoot_percent"] > 20.0
+    far = foadrc.simulate(u_max=1e9, t_end=0.3)
+    assert np.array_equal(far["y"], free["y"]) and np.array_equal(far["u"], free["u"])
+    doc = foadrc.export(out=str(tmp_path / "c"), u_max=15.0, rate_max=2e4)
+    source = (tmp_path / "c" / "controller.c").read_text()
+    assert "foadrc_limit" in source and "RATE_STEP" in source
+    assert doc["params"]["u_max"] == 15.0
+    with pytest.raises(ValueError, match="u_min"):
+        foadrc.simulate(u_max=1.0, u_min=2.0)
+    with pytest.raises(TypeError, match="u_max"):
+        foadrc.simulate(u_max="big")
+
+
+def test_load_rejection_and_noise_against_the_prediction():
+    r = foadrc.simulate(load="step:0.1:1", reference=0.0, t_end=0.3)
+    assert r["rejection"]["onset"] == pytest.approx(0.1)
+    assert r["rejection"]["recovery_time"] is not None
+    n = foadrc.simulate(noise=(1e-3, 5), reference=0.0, t_end=1.0)
+    assert n["noise"]["u_rms"] == pytest.approx(n["noise"]["u_rms_predicted"], rel=0.1)
+    again = foadrc.simulate(noise=(1e-3, 5), reference=0.0, t_end=1.0)
+    assert np.array_equal(n["u"], again["u"])
+    with pytest.raises(TypeError, match="seed"):
+        foadrc.simulate(noise=(1e-3, 0.5))
+
+
+def test_tune_respects_the_effort_and_rejects_a_load():
+    d = foadrc.tune(max_effort=60.0, grid=4, uncertain={"b0": (0.8, 1.25)}, box_points=2)
+    effort = next(c for c in d["constraints"] if c["name"] == "effort")
+    assert effort["worst"] <= 60.0 and effort["limit"] == 60.0
+    r = foadrc.tune(objective="rejection", grid=4)
+    names = [c["name"] for c in r["constraints"]]
+    assert "load_peak" in names and "load_recovery" in names
+    assert r["objective"] == "rejection"
