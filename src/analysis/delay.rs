@@ -21,7 +21,7 @@
 //! delay, the smallest of them is the critical delay (roots move continuously with `tau` and can
 //! only enter the right half-plane through the axis).
 
-use super::stability::{analyze_with, Verdict};
+use super::stability::{analyze_with, QuickVerdict, Verdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
 use crate::math::grid::{sign_change, Midpoint};
@@ -508,6 +508,31 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
         crossings,
         notes,
     })
+}
+
+/// The delayed verdict lives with the delay analysis (the stability module does not use it).
+impl VerdictSolver {
+    /// The verdict with input delay `tau` (seconds) by the argument principle; the polynomial
+    /// must have been derived for a plant with delay (any value: only the structure counts).
+    pub fn verdict_delayed(&mut self, params: &Params, tau: f64) -> Result<QuickVerdict> {
+        params.validate()?;
+        let cp = &self.charpoly;
+        let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
+            crate::Error::System("the polynomial was derived without a delay part".into())
+        })?;
+        let v = delay_verdict(&p0, &p1, cp.q, tau)?;
+        Ok(QuickVerdict {
+            verdict: v.verdict,
+            margin: None,
+            margin_s: None,
+            unstable_count: v.unstable_count_winding.unwrap_or(0),
+            zero_roots: 0,
+            certified: v.unstable_count_winding.is_some(),
+            method: Method::ArgumentPrinciple,
+            dominant_pole: None,
+            damping: None,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -657,7 +657,8 @@ pub struct QuickVerdict {
 /// ```
 #[derive(Debug, Clone)]
 pub struct VerdictSolver {
-    charpoly: std::sync::Arc<CharPoly>,
+    /// The polynomial (read by the delayed verdict in [`super::delay`]).
+    pub(super) charpoly: std::sync::Arc<CharPoly>,
     finder: RootFinder,
     method: Method,
     poly: SparsePoly,
@@ -714,30 +715,6 @@ impl VerdictSolver {
             zero_roots,
             certified: class.certified,
             method: set.method,
-        })
-    }
-}
-
-impl VerdictSolver {
-    /// The verdict with input delay `tau` (seconds) by the argument principle; the polynomial
-    /// must have been derived for a plant with delay (any value: only the structure counts).
-    pub fn verdict_delayed(&mut self, params: &Params, tau: f64) -> Result<QuickVerdict> {
-        params.validate()?;
-        let cp = &self.charpoly;
-        let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
-            crate::Error::System("the polynomial was derived without a delay part".into())
-        })?;
-        let v = super::delay::delay_verdict(&p0, &p1, cp.q, tau)?;
-        Ok(QuickVerdict {
-            verdict: v.verdict,
-            margin: None,
-            margin_s: None,
-            unstable_count: v.unstable_count_winding.unwrap_or(0),
-            zero_roots: 0,
-            certified: v.unstable_count_winding.is_some(),
-            method: Method::ArgumentPrinciple,
-            dominant_pole: None,
-            damping: None,
         })
     }
 }

@@ -14,17 +14,14 @@ use crate::analysis::robust::{
     Uncertain,
 };
 use crate::error::Result;
-use crate::math::order::Order;
-use crate::model::plant::PlantTemplate;
-use crate::model::{Controller, DEFAULT_PLANT};
+use crate::model::Controller;
 
 /// Most redesigns after counterexamples.
 pub const MAX_ROUNDS: usize = 4;
 
 /// What is proven about a design over the box.
 pub const PROVEN: &str = "proven over the box";
-/// What is checked only at the box points.
-pub const POINTS_ONLY: &str = "checked at points only";
+pub use super::design::POINTS_ONLY;
 /// Without a box the figures are those of the one loop there is.
 pub const NO_BOX: &str = "no box (the point)";
 
@@ -62,29 +59,7 @@ pub fn robust_loop(
     robust_loop_at(controller, &point, &ranges).map(Some)
 }
 
-/// The robust loop of `controller` at the point `point` (its gains, its plant and delay as the
-/// nominal values) over the box `ranges`.
-pub fn robust_loop_at(
-    controller: Controller,
-    point: &Base,
-    ranges: &[Range],
-) -> Result<RobustLoop> {
-    let (order, params): (Order, _) = point.resolve()?;
-    let text = point
-        .plant
-        .clone()
-        .unwrap_or_else(|| DEFAULT_PLANT.to_string());
-    Ok(RobustLoop {
-        controller,
-        order,
-        params,
-        plant: PlantTemplate::parse(&text)?,
-        values: point.plant_params.clone(),
-        delay: point.delay,
-        ranges: ranges.to_vec(),
-        q_max: point.q_max,
-    })
-}
+pub use super::point::robust_loop_at;
 
 /// [`design`], certified over the box (see the module doc). The design's constraints carry
 /// their `proof`; the notes say what was proven, what was added to the box and why.

@@ -194,6 +194,9 @@ impl Limits {
     }
 }
 
+/// What is checked only at the box points (until [`crate::sweep::certified_design`] proves it).
+pub const POINTS_ONLY: &str = "checked at points only";
+
 /// What [`design`] searches.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignSpec {
@@ -230,7 +233,7 @@ pub struct ConstraintReport {
     pub slack: Option<f64>,
     /// A design 1 % away in some direction violates it.
     pub active: bool,
-    /// `proven over the box` (by [`super::certify`]) or `checked at points only`.
+    /// `proven over the box` (by [`crate::sweep::certified_design`]) or `checked at points only`.
     pub proof: &'static str,
 }
 
@@ -707,7 +710,7 @@ impl Context<'_> {
                     at,
                     slack: slack.filter(|s| s.is_finite()),
                     active: active.iter().any(|a| a == name),
-                    proof: super::certify::POINTS_ONLY,
+                    proof: POINTS_ONLY,
                 });
             };
         push(

@@ -6,7 +6,8 @@ use super::point::{Base, Param};
 use super::row::{emit_point, ColumnSink, Columns, CsvSink, RowSink, SolverCache};
 use super::spec::SweepSpec;
 use super::store::{
-    assemble, chunk_ok, chunk_rows, prepare_dir, write_chunk, write_tables, TableFormats,
+    assemble, chunk_ok, chunk_rows, prepare_dir, write_chunk, write_tables, RunSummary,
+    TableFormats,
 };
 use super::table::SweepTable;
 use crate::error::{Error, Result};
@@ -225,30 +226,6 @@ impl Default for RunOptions {
             refine_boundary: false,
         }
     }
-}
-
-/// What a run did.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunSummary {
-    /// Rows in the whole sweep.
-    pub total_rows: u64,
-    /// Chunks in the whole sweep.
-    pub chunks: u64,
-    /// Chunks computed by this run.
-    pub computed_chunks: u64,
-    /// Chunks found on disk and kept (resume).
-    pub reused_chunks: u64,
-    /// Whether the final table is complete (all chunks present).
-    pub complete: bool,
-    /// The final table as CSV (header + rows) when complete and asked for: always without an
-    /// output directory, with one when `sweep.csv` was written (`--table csv`).
-    #[serde(skip)]
-    pub csv: Option<String>,
-    /// The same table, parsed once (maps, counts and JSON read it).
-    #[serde(skip)]
-    pub table: Option<SweepTable>,
-    /// What the run could not do as asked (a format limit, ...), in words.
-    pub notes: Vec<String>,
 }
 
 /// Compute (part of) a sweep.

@@ -33,13 +33,14 @@ pub use boundary::{
 };
 pub use certify::certified_design;
 pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
-pub use engine::{run, RunOptions, RunSummary, Shard};
+pub use engine::{run, RunOptions, Shard};
 pub use point::{Base, Param};
 pub use points::{evaluate_points, evaluate_points_over};
 pub use spec::{
     Axis, Spacing, SweepSpec, DEFAULT_OUTPUTS, MARGIN_OUTPUTS, OUTPUTS, ROBUST_MAX_CELLS,
     ROBUST_OUTPUTS,
 };
+pub use store::RunSummary;
 pub use store::{compact, merge, read_spec, read_table, TableFormats, MAX_JSON_ROWS};
 pub use table::{csv_to_json, intern, Column, SweepTable, Text};
 pub use tune::{tune, TuneResult, UncertaintyBox, WorstCase};

@@ -1,8 +1,10 @@
 //! One point of a sweep: the sweepable parameters ([`Param`]) and the fixed values ([`Base`]).
 
+use crate::analysis::robust::{Range, RobustLoop};
 use crate::error::{Error, Result};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
-use crate::model::{validate_omega_o, Params, Plant, PAPER};
+use crate::model::plant::PlantTemplate;
+use crate::model::{validate_omega_o, Controller, Params, Plant, DEFAULT_PLANT, PAPER};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -292,4 +294,27 @@ impl Base {
         )
         .map(|_| ())
     }
+}
+/// The robust loop of `controller` at the point `point` (its gains, its plant and delay as the
+/// nominal values) over the box `ranges`.
+pub fn robust_loop_at(
+    controller: Controller,
+    point: &Base,
+    ranges: &[Range],
+) -> Result<RobustLoop> {
+    let (order, params): (Order, _) = point.resolve()?;
+    let text = point
+        .plant
+        .clone()
+        .unwrap_or_else(|| DEFAULT_PLANT.to_string());
+    Ok(RobustLoop {
+        controller,
+        order,
+        params,
+        plant: PlantTemplate::parse(&text)?,
+        values: point.plant_params.clone(),
+        delay: point.delay,
+        ranges: ranges.to_vec(),
+        q_max: point.q_max,
+    })
 }

@@ -2,7 +2,7 @@
 //! ([`SolverCache`]), what a row computes ([`Columns`]) and where its cells go (CSV text or the
 //! typed columns of the Parquet parts, [`RowSink`]).
 
-use super::certify::robust_loop_at;
+use super::point::robust_loop_at;
 use super::point::Base;
 use super::spec::{SweepSpec, MARGIN_OUTPUTS, ROBUST_MAX_CELLS, ROBUST_OUTPUTS};
 use super::table::{Column, SweepTable};

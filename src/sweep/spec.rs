@@ -531,7 +531,7 @@ impl SweepSpec {
         }
         if let (false, Some(c)) = (ranges.is_empty(), self.controllers.first()) {
             // The box against the plant: names it has, a0/b0 where it uses them.
-            super::certify::robust_loop_at(*c, &self.base.with_b_fixed(), &ranges)?.validate()?;
+            super::point::robust_loop_at(*c, &self.base.with_b_fixed(), &ranges)?.validate()?;
         }
         Ok(())
     }

@@ -25,6 +25,7 @@
 
 mod parse;
 pub mod template;
+mod terms;
 
 pub use template::{
     check_name, exponent_value, parse_values, PlantTemplate, PlantValues, TemplatePower,

@@ -1,10 +1,8 @@
 //! The plant expression's parser: text to the terms of a [`PlantTemplate`], named parameters
 //! kept as symbols (the grammar is in the [module doc](super)).
 
-use super::template::{PlantTemplate, TemplatePower, TemplateTerm, RESERVED};
-use super::{
-    gcd, PlantParameter, Power, MAX_EXPONENT, MAX_EXPONENT_DIGITS, MAX_PLANT_LEN, MAX_PLANT_TERMS,
-};
+use super::terms::{push_term, TemplatePower, TemplateTerm, RESERVED};
+use super::{gcd, PlantParameter, Power, MAX_EXPONENT, MAX_EXPONENT_DIGITS, MAX_PLANT_LEN};
 use crate::error::{Error, Result};
 
 pub(super) struct Parser<'a> {
@@ -15,20 +13,19 @@ pub(super) struct Parser<'a> {
     names: Vec<(String, usize)>,
 }
 
+/// Numerator, denominator and named parameters (name, kind) of a parsed expression.
+pub(super) type ParsedTemplate = (Vec<TemplateTerm>, Vec<TemplateTerm>, Vec<(String, usize)>);
+
 const EXPECTED_PLANT: &str =
     "N/D with N, D sums of coefficient*s^exponent, e.g. \"1/(s^1.5 + 3*s^0.5 + 4)\"";
 
 impl<'a> Parser<'a> {
-    /// The whole expression as a template.
-    pub(super) fn template(text: &'a str) -> Result<PlantTemplate> {
+    /// The whole expression as a template's parts: numerator, denominator and the named
+    /// parameters with their kinds.
+    pub(super) fn template(text: &'a str) -> Result<ParsedTemplate> {
         let mut parser = Parser::new(text)?;
         let (numerator, denominator) = parser.plant()?;
-        Ok(PlantTemplate {
-            text: text.trim().to_string(),
-            numerator,
-            denominator,
-            names: parser.names,
-        })
+        Ok((numerator, denominator, parser.names))
     }
 
     /// The exact exponent a parameter's value stands for (`1.2` is 6/5: the shortest decimal
@@ -428,34 +425,3 @@ impl<'a> Parser<'a> {
 
 /// Most named factors in one term (`k*T*T`).
 const MAX_NAMED_FACTORS: usize = 8;
-
-/// Add a term, merging it into an equal power, parameter and named factors (`s + 2*s` is
-/// `3*s`); drops terms that cancel; bounded by [`MAX_PLANT_TERMS`].
-pub(super) fn push_term<T: Mergeable>(
-    terms: &mut Vec<T>,
-    t: T,
-    too_many: impl Fn() -> Error,
-) -> Result<()> {
-    if let Some(old) = terms.iter_mut().find(|o| o.same_kind(&t)) {
-        *old.coefficient_mut() += t.coefficient();
-        if old.coefficient() == 0.0 {
-            terms.retain(|o| o.coefficient() != 0.0);
-        }
-        return Ok(());
-    }
-    if t.coefficient() == 0.0 {
-        return Ok(());
-    }
-    if terms.len() >= MAX_PLANT_TERMS {
-        return Err(too_many());
-    }
-    terms.push(t);
-    Ok(())
-}
-
-/// A term that merges with terms of the same kind by adding coefficients.
-pub(super) trait Mergeable {
-    fn same_kind(&self, other: &Self) -> bool;
-    fn coefficient(&self) -> f64;
-    fn coefficient_mut(&mut self) -> &mut f64;
-}

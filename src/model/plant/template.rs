@@ -6,66 +6,15 @@
 //! A value is a double; an exponent's value is read as the shortest decimal that rounds to it
 //! (`1.2` is exactly 6/5), as exponents typed in the expression are.
 
-use super::parse::{push_term, Mergeable, Parser};
-use super::{Plant, PlantParameter, PlantTerm, Power};
+use super::parse::Parser;
+use super::terms::push_term;
+pub use super::terms::{TemplatePower, TemplateTerm, RESERVED};
+use super::{Plant, PlantTerm, Power};
 use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 
 /// Values of a plant's named parameters (`--set NAME=VALUE`, Python `params={...}`).
 pub type PlantValues = BTreeMap<String, f64>;
-
-/// Names a plant parameter may not take: the Laplace variable, the observer's order, the
-/// built-in plant parameters (set them with `--a0`, `--b0`), the controller's parameters and
-/// the delay.
-pub const RESERVED: &[&str] = &[
-    "s", "mu", "a0", "b0", "b", "K", "beta1", "beta2", "omega_o", "delay",
-];
-
-/// An exponent of `s` in a template: fixed, or a named parameter's value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TemplatePower {
-    /// A number or `mu`.
-    Fixed(Power),
-    /// The value of the named parameter with this index.
-    Named(usize),
-}
-
-/// One term `coefficient * [a0|b0] * product of named parameters * s^power`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TemplateTerm {
-    /// The numeric factor.
-    pub coefficient: f64,
-    /// `a0` or `b0`, if a factor.
-    pub parameter: Option<PlantParameter>,
-    /// Indices of the named parameters multiplying the term, sorted, repeated for powers.
-    pub factors: Vec<usize>,
-    /// The exponent of `s`.
-    pub power: TemplatePower,
-}
-
-impl Mergeable for TemplateTerm {
-    fn same_kind(&self, o: &Self) -> bool {
-        self.power == o.power && self.parameter == o.parameter && self.factors == o.factors
-    }
-    fn coefficient(&self) -> f64 {
-        self.coefficient
-    }
-    fn coefficient_mut(&mut self) -> &mut f64 {
-        &mut self.coefficient
-    }
-}
-
-impl Mergeable for PlantTerm {
-    fn same_kind(&self, o: &Self) -> bool {
-        self.power == o.power && self.parameter == o.parameter
-    }
-    fn coefficient(&self) -> f64 {
-        self.coefficient
-    }
-    fn coefficient_mut(&mut self) -> &mut f64 {
-        &mut self.coefficient
-    }
-}
 
 /// A parsed plant expression whose named parameters are still symbols.
 ///
@@ -95,7 +44,7 @@ pub struct PlantTemplate {
 impl PlantTemplate {
     /// Parse an expression (the grammar of [`super`], with named parameters).
     pub fn parse(text: &str) -> Result<PlantTemplate> {
-        Parser::template(text).map_err(|e| match (delay_written_in(text), e) {
+        let parsed = Parser::template(text).map_err(|e| match (delay_written_in(text), e) {
             (Some(tau), Error::Parse { name, input, reason }) => Error::Parse {
                 name,
                 input,
@@ -106,6 +55,13 @@ impl PlantTemplate {
                 ),
             },
             (_, e) => e,
+        });
+        let (numerator, denominator, names) = parsed?;
+        Ok(PlantTemplate {
+            text: text.trim().to_string(),
+            numerator,
+            denominator,
+            names,
         })
     }
 
