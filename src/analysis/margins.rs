@@ -604,27 +604,9 @@ fn complementary_squared(l: C) -> f64 {
 
 /// Golden-section search for the maximum of a unimodal `f` on `[a, b]` (log scale), to `1e-10`.
 fn golden_max(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    let r = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (a.ln(), b.ln());
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let (mut fc, mut fd) = (f(c.exp()), f(d.exp()));
-    while (b - a).abs() > 1e-10 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c.exp());
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d.exp());
-        }
-    }
-    let w = (0.5 * (a + b)).exp();
+    let (m, _) =
+        crate::math::grid::golden_max(|x| f(x.exp()), a.ln(), b.ln(), |a, b| (b - a).abs() > 1e-10);
+    let w = m.exp();
     (w, f(w))
 }
 

@@ -1,7 +1,9 @@
 //! Grids and bisection, written once for every analysis.
 //!
 //! [`lin_space`] and [`log_space`] give `n` points from `a` to `b` with both ends exact;
-//! [`bisect`] narrows a bracket around a change of a side function.
+//! [`bisect`] narrows a bracket around a change of a side function; [`false_position`] finds a
+//! sign change of a continuous function faster (Illinois); [`golden_max`] the peak of a
+//! unimodal one.
 
 /// `n` points equally spaced from `a` to `b` (both ends exact; `n = 1` gives `[a]`).
 pub fn lin_space(a: f64, b: f64, n: usize) -> Vec<f64> {
@@ -106,6 +108,84 @@ pub fn sign_change(f: impl Fn(f64) -> f64, lo: f64, hi: f64, midpoint: Midpoint)
         Ok(b) => b.centre(),
         Err(()) => unreachable!("the closures never fail"),
     }
+}
+
+/// Illinois false position on a sign change of `g` in `[lo, hi]`, until the bracket is within
+/// `rtol hi` (at most `max_steps` steps; a step that leaves the bracket bisects). Returns the root
+/// and the number of evaluations after the two ends'.
+pub fn false_position(
+    g: impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    rtol: f64,
+    max_steps: usize,
+) -> (f64, usize) {
+    let (mut glo, mut ghi) = (g(lo), g(hi));
+    let mut side = 0i8;
+    let mut evals = 0;
+    for _ in 0..max_steps {
+        if hi - lo <= rtol * hi {
+            break;
+        }
+        let mut mid = (lo * ghi - hi * glo) / (ghi - glo);
+        if !(mid > lo && mid < hi) {
+            mid = 0.5 * (lo + hi);
+        }
+        let gm = g(mid);
+        evals += 1;
+        if gm == 0.0 {
+            return (mid, evals);
+        }
+        if (gm > 0.0) == (glo > 0.0) {
+            lo = mid;
+            glo = gm;
+            if side == -1 {
+                ghi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = mid;
+            ghi = gm;
+            if side == 1 {
+                glo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    (0.5 * (lo + hi), evals)
+}
+
+/// Golden-section search for the maximum of a unimodal `f` on `[a, b]`, one new point per step,
+/// while `wide(a, b)` holds. Returns the final bracket's midpoint (the caller evaluates it) and
+/// the number of evaluations.
+pub fn golden_max(
+    f: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    wide: impl Fn(f64, f64) -> bool,
+) -> (f64, usize) {
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    let mut evals = 2;
+    while wide(a, b) {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+        evals += 1;
+    }
+    (0.5 * (a + b), evals)
 }
 
 #[cfg(test)]

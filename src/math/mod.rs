@@ -16,6 +16,7 @@ pub mod grid;
 pub mod interval;
 pub mod laplace;
 pub mod order;
+mod root_starts;
 pub mod roots;
 pub mod symbolic;
 pub mod wpoly;

@@ -332,6 +332,40 @@ impl Coefficients {
             }
             r.push_str("];\n");
         }
+        let uses_k = self.controller == Controller::Fadrc || gl;
+        r.push_str(&self.rust_state(gl, sections));
+        if gl {
+            r.push_str(GL_RS);
+        }
+        if sections > 0 {
+            r.push_str(FILTER_RS);
+        }
+        if !self.actuator.is_none() {
+            r.push_str(&self.limit_rs(&lit));
+        }
+        r.push_str(&self.rust_step(gl));
+        if !uses_k {
+            r = r.replace("    s.k += 1;\n", "");
+        }
+        if self.actuator.is_none() {
+            return r;
+        }
+        let call = if self.rate_step().is_some() {
+            "limit(s, u)"
+        } else {
+            "limit(u)"
+        };
+        limited_body(
+            &r,
+            &format!("let ua = {call};"),
+            "let z1dot = if ua != u {\n        z1dot + B * (ua - u)\n    } else {\n        z1dot\n    };",
+            "ua\n}",
+        )
+    }
+
+    /// The Rust module's `State` (its fields, `new`, `Default`).
+    fn rust_state(&self, gl: bool, sections: usize) -> String {
+        let mut r = String::new();
         let history = self.history_inputs();
         let uses_rhs = self.controller == Controller::Fadrc;
         let uses_k = uses_rhs || gl;
@@ -376,15 +410,12 @@ impl Coefficients {
             let _ = writeln!(r, "            {name}: {rest},");
         }
         r.push_str("        }\n    }\n}\n\nimpl Default for State {\n    fn default() -> State {\n        State::new()\n    }\n}\n");
-        if gl {
-            r.push_str(GL_RS);
-        }
-        if sections > 0 {
-            r.push_str(FILTER_RS);
-        }
-        if !self.actuator.is_none() {
-            r.push_str(&self.limit_rs(&lit));
-        }
+        r
+    }
+
+    /// The Rust module's `step` (before the actuator is written in).
+    fn rust_step(&self, gl: bool) -> String {
+        let mut r = String::new();
         r.push_str("\n/// The samples `v(t_n)`, `y(t_n)` in; the `u` applied on `[t_n, t_(n+1))` out.\npub fn step(s: &mut State, v: Real, y: Real) -> Real {\n");
         match self.controller {
             Controller::Iadrc => r.push_str(IADRC_RS),
@@ -428,23 +459,7 @@ impl Coefficients {
                 r.push_str("    s.k += 1;\n    u\n}\n");
             }
         }
-        if !uses_k {
-            r = r.replace("    s.k += 1;\n", "");
-        }
-        if self.actuator.is_none() {
-            return r;
-        }
-        let call = if self.rate_step().is_some() {
-            "limit(s, u)"
-        } else {
-            "limit(u)"
-        };
-        limited_body(
-            &r,
-            &format!("let ua = {call};"),
-            "let z1dot = if ua != u {\n        z1dot + B * (ua - u)\n    } else {\n        z1dot\n    };",
-            "ua\n}",
-        )
+        r
     }
 
     /// Write `controller.h`, `controller.c`, `controller.rs` and `coefficients.json` into `dir`.

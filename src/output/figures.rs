@@ -5,10 +5,8 @@ use crate::analysis::stability::StabilityReport;
 use crate::error::{Error, Result};
 use crate::math::order::Order;
 use crate::model::Controller;
-use crate::output::plot::{
-    contour_segments, contour_segments_refined, transform, write_csv, Drawable, Figure, HeatMap,
-    Panel, Segment, Series, Style,
-};
+use crate::output::heatmap::{contour_segments, contour_segments_refined, HeatMap, Segment};
+use crate::output::plot::{transform, write_csv, Drawable, Figure, Panel, Series, Style};
 use crate::paper::figures::{
     self as data, BodeFigure, FrequencyFigure, Locus, MseFigure, TimeFigureData,
 };

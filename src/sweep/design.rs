@@ -322,56 +322,7 @@ pub fn design(
     uncertainty: &UncertaintyBox,
     spec: &DesignSpec,
 ) -> Result<Design> {
-    uncertainty.check_gain_sign(base)?;
-    for (name, (lo, hi)) in [
-        ("k_range", spec.k_range),
-        ("omega_o_range", spec.omega_o_range),
-    ] {
-        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
-            return Err(Error::invalid(name, format!("{lo}:{hi}"), "0 < lo < hi"));
-        }
-    }
-    if spec.grid < 2 {
-        return Err(Error::invalid("grid", spec.grid, "at least 2"));
-    }
-    spec.limits.validate()?;
-    match spec.sampling {
-        Some(s) => {
-            if !(s.fs.is_finite() && s.fs > 0.0) {
-                return Err(Error::invalid("fs", s.fs, "a sampling rate > 0 (Hz)"));
-            }
-            if !(s.t_end.is_finite() && s.t_end > 0.0) {
-                return Err(Error::invalid("t_end", s.t_end, "a horizon > 0 (s)"));
-            }
-            if !(s.sampled_margin.is_finite() && s.sampled_margin >= 1.0) {
-                return Err(Error::invalid(
-                    "sampled_margin",
-                    s.sampled_margin,
-                    "a factor >= 1 on omega_o",
-                ));
-            }
-        }
-        None if spec.objective.needs_simulation() => {
-            return Err(Error::invalid(
-                "objective",
-                spec.objective.name(),
-                "bandwidth without a sampling rate (settling, itae and rejection are measured on the sampled loop: give fs)",
-            ))
-        }
-        None if !spec.limits.step_limits().is_empty() => {
-            return Err(Error::invalid(
-                "sampling",
-                "none",
-                "a sampling rate for the limits measured on the sampled step (max_effort, max_overshoot, max_undershoot)",
-            ))
-        }
-        None => {}
-    }
-    uncertainty.validate()?;
-    for &(p, lo, hi) in &uncertainty.ranges {
-        base.check(p, lo)?;
-        base.check(p, hi)?;
-    }
+    validate(base, uncertainty, spec)?;
     let points = uncertainty.grid_points(&base.with_b_fixed());
     let ks = log_space(spec.k_range.0, spec.k_range.1, spec.grid);
     let ws = log_space(spec.omega_o_range.0, spec.omega_o_range.1, spec.grid);
@@ -402,29 +353,7 @@ pub fn design(
             ))
         })?;
     let mut cache = SolverCache::default();
-    let clamp = |x: f64, (lo, hi): (f64, f64)| x.clamp(lo, hi);
-    let mut step = ((spec.k_range.1 / spec.k_range.0).log10() / (spec.grid - 1) as f64)
-        .max((spec.omega_o_range.1 / spec.omega_o_range.0).log10() / (spec.grid - 1) as f64)
-        / 2.0;
-    while step > 1e-3 {
-        let mut improved = false;
-        for (dk, dw) in DIRECTIONS {
-            let k = clamp(best.k * 10f64.powf(dk * step), spec.k_range);
-            let w = clamp(best.omega_o * 10f64.powf(dw * step), spec.omega_o_range);
-            if (k, w) == (best.k, best.omega_o) {
-                continue;
-            }
-            let cand = ctx.evaluate(k, w, false, &mut cache)?;
-            evaluations += 1;
-            if cand.feasible && cand.cost < best.cost {
-                best = cand;
-                improved = true;
-            }
-        }
-        if !improved {
-            step *= 0.5;
-        }
-    }
+    evaluations += refine(&ctx, &mut best, &mut cache)?;
     // The design over the whole box, and its neighbours 1 % away for the active constraints.
     let full = ctx.evaluate(best.k, best.omega_o, true, &mut cache)?;
     let mut active: Vec<String> = Vec::new();
@@ -478,6 +407,92 @@ pub fn design(
         evaluations,
         notes,
     })
+}
+
+/// Check the search's ranges, grid, limits and sampling against the box (before any work).
+fn validate(base: &Base, uncertainty: &UncertaintyBox, spec: &DesignSpec) -> Result<()> {
+    uncertainty.check_gain_sign(base)?;
+    for (name, (lo, hi)) in [
+        ("k_range", spec.k_range),
+        ("omega_o_range", spec.omega_o_range),
+    ] {
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
+            return Err(Error::invalid(name, format!("{lo}:{hi}"), "0 < lo < hi"));
+        }
+    }
+    if spec.grid < 2 {
+        return Err(Error::invalid("grid", spec.grid, "at least 2"));
+    }
+    spec.limits.validate()?;
+    match spec.sampling {
+        Some(s) => {
+            if !(s.fs.is_finite() && s.fs > 0.0) {
+                return Err(Error::invalid("fs", s.fs, "a sampling rate > 0 (Hz)"));
+            }
+            if !(s.t_end.is_finite() && s.t_end > 0.0) {
+                return Err(Error::invalid("t_end", s.t_end, "a horizon > 0 (s)"));
+            }
+            if !(s.sampled_margin.is_finite() && s.sampled_margin >= 1.0) {
+                return Err(Error::invalid(
+                    "sampled_margin",
+                    s.sampled_margin,
+                    "a factor >= 1 on omega_o",
+                ));
+            }
+        }
+        None if spec.objective.needs_simulation() => {
+            return Err(Error::invalid(
+                "objective",
+                spec.objective.name(),
+                "bandwidth without a sampling rate (settling, itae and rejection are measured on the sampled loop: give fs)",
+            ))
+        }
+        None if !spec.limits.step_limits().is_empty() => {
+            return Err(Error::invalid(
+                "sampling",
+                "none",
+                "a sampling rate for the limits measured on the sampled step (max_effort, max_overshoot, max_undershoot)",
+            ))
+        }
+        None => {}
+    }
+    uncertainty.validate()?;
+    for &(p, lo, hi) in &uncertainty.ranges {
+        base.check(p, lo)?;
+        base.check(p, hi)?;
+    }
+    Ok(())
+}
+
+/// The compass search from `best` in `(log K, log omega_o)`: moves only to feasible, better
+/// designs, steps halved down to `1e-3` decades. Returns the designs evaluated.
+fn refine(ctx: &Context<'_>, best: &mut Evaluation, cache: &mut SolverCache) -> Result<u64> {
+    let spec = ctx.spec;
+    let mut evaluations = 0;
+    let clamp = |x: f64, (lo, hi): (f64, f64)| x.clamp(lo, hi);
+    let mut step = ((spec.k_range.1 / spec.k_range.0).log10() / (spec.grid - 1) as f64)
+        .max((spec.omega_o_range.1 / spec.omega_o_range.0).log10() / (spec.grid - 1) as f64)
+        / 2.0;
+    while step > 1e-3 {
+        let mut improved = false;
+        for (dk, dw) in DIRECTIONS {
+            let k = clamp(best.k * 10f64.powf(dk * step), spec.k_range);
+            let w = clamp(best.omega_o * 10f64.powf(dw * step), spec.omega_o_range);
+            if (k, w) == (best.k, best.omega_o) {
+                continue;
+            }
+            let cand = ctx.evaluate(k, w, false, cache)?;
+            evaluations += 1;
+            if cand.feasible && cand.cost < best.cost {
+                *best = cand;
+                improved = true;
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    Ok(evaluations)
 }
 
 const DIRECTIONS: [(f64, f64); 4] = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
@@ -578,74 +593,7 @@ impl Context<'_> {
                 violated.push("noise_gain");
             }
             if f.stable && (full || violated.is_empty()) {
-                if let Some(s) = self.spec.sampling {
-                    let cfg = SimConfig {
-                        controller: self.controller,
-                        mu: b.mu,
-                        params,
-                        fs: s.fs,
-                        t_end: s.t_end,
-                        method: FracMethod::Gl,
-                        reference: 1.0,
-                        disturbance: Disturbance::None,
-                        plant: b.plant()?,
-                        actuator: s.actuator,
-                        observer_input: Default::default(),
-                        load: Disturbance::None,
-                        noise: None,
-                    };
-                    let run = simulate(&cfg)?;
-                    let certified_stable = |cfg: &SimConfig| -> Result<bool> {
-                        Ok(
-                            SampledLoop::new(cfg, Implementation::Simulated)?.verdict_only()
-                                == Verdict::Stable,
-                        )
-                    };
-                    f.sampled = certified_stable(&cfg)?;
-                    if f.sampled && s.sampled_margin > 1.0 {
-                        let mut wider = cfg.clone();
-                        let q = crate::model::Params::with_omega_o(
-                            params.a0,
-                            params.b0,
-                            params.b,
-                            params.k,
-                            omega_o * s.sampled_margin,
-                        );
-                        wider.params = q;
-                        f.sampled = certified_stable(&wider)?;
-                    }
-                    if !f.sampled {
-                        violated.push("sampled");
-                    }
-                    f.effort = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
-                    f.overshoot = run.metrics.overshoot_percent;
-                    f.undershoot = undershoot_percent(&run.y, 1.0);
-                    if limits.max_effort.is_some_and(|l| above(f.effort, l)) {
-                        violated.push("effort");
-                    }
-                    if limits.max_overshoot.is_some_and(|l| above(f.overshoot, l)) {
-                        violated.push("overshoot_percent");
-                    }
-                    if limits
-                        .max_undershoot
-                        .is_some_and(|l| above(f.undershoot, l))
-                    {
-                        violated.push("undershoot_percent");
-                    }
-                    f.objective = match self.spec.objective {
-                        Objective::Settling => settling_time(&run.t, &run.y, 1.0),
-                        Objective::Itae => run.metrics.itae,
-                        Objective::Bandwidth => -m.bandwidth.unwrap_or(0.0),
-                        Objective::Rejection => {
-                            let load = load_step_run(&cfg)?;
-                            f.load_peak = load.peak_deviation;
-                            f.load_recovery = load.recovery_time.unwrap_or(f64::INFINITY);
-                            load.iae
-                        }
-                    };
-                } else {
-                    f.objective = -m.bandwidth.unwrap_or(0.0);
-                }
+                self.run_figures(&b, params, omega_o, &m, &mut f, &mut violated)?;
             }
             if !violated.is_empty() {
                 out.feasible = false;
@@ -665,6 +613,90 @@ impl Context<'_> {
             out.cost = f64::INFINITY;
         }
         Ok(out)
+    }
+
+    /// The figures of one box point's simulated runs (the sampled step, the load step) and the
+    /// certified sampled verdict, with the limits they violate; without a sampling rate, the
+    /// continuous bandwidth objective.
+    fn run_figures(
+        &self,
+        b: &Base,
+        params: crate::model::Params,
+        omega_o: f64,
+        m: &crate::analysis::margins::Margins,
+        f: &mut PointFigures,
+        violated: &mut Vec<&'static str>,
+    ) -> Result<()> {
+        let limits = &self.spec.limits;
+        if let Some(s) = self.spec.sampling {
+            let cfg = SimConfig {
+                controller: self.controller,
+                mu: b.mu,
+                params,
+                fs: s.fs,
+                t_end: s.t_end,
+                method: FracMethod::Gl,
+                reference: 1.0,
+                disturbance: Disturbance::None,
+                plant: b.plant()?,
+                actuator: s.actuator,
+                observer_input: Default::default(),
+                load: Disturbance::None,
+                noise: None,
+            };
+            let run = simulate(&cfg)?;
+            let certified_stable = |cfg: &SimConfig| -> Result<bool> {
+                Ok(
+                    SampledLoop::new(cfg, Implementation::Simulated)?.verdict_only()
+                        == Verdict::Stable,
+                )
+            };
+            f.sampled = certified_stable(&cfg)?;
+            if f.sampled && s.sampled_margin > 1.0 {
+                let mut wider = cfg.clone();
+                let q = crate::model::Params::with_omega_o(
+                    params.a0,
+                    params.b0,
+                    params.b,
+                    params.k,
+                    omega_o * s.sampled_margin,
+                );
+                wider.params = q;
+                f.sampled = certified_stable(&wider)?;
+            }
+            if !f.sampled {
+                violated.push("sampled");
+            }
+            f.effort = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+            f.overshoot = run.metrics.overshoot_percent;
+            f.undershoot = undershoot_percent(&run.y, 1.0);
+            if limits.max_effort.is_some_and(|l| above(f.effort, l)) {
+                violated.push("effort");
+            }
+            if limits.max_overshoot.is_some_and(|l| above(f.overshoot, l)) {
+                violated.push("overshoot_percent");
+            }
+            if limits
+                .max_undershoot
+                .is_some_and(|l| above(f.undershoot, l))
+            {
+                violated.push("undershoot_percent");
+            }
+            f.objective = match self.spec.objective {
+                Objective::Settling => settling_time(&run.t, &run.y, 1.0),
+                Objective::Itae => run.metrics.itae,
+                Objective::Bandwidth => -m.bandwidth.unwrap_or(0.0),
+                Objective::Rejection => {
+                    let load = load_step_run(&cfg)?;
+                    f.load_peak = load.peak_deviation;
+                    f.load_recovery = load.recovery_time.unwrap_or(f64::INFINITY);
+                    load.iae
+                }
+            };
+        } else {
+            f.objective = -m.bandwidth.unwrap_or(0.0);
+        }
+        Ok(())
     }
 
     fn objective_worst(&self, e: &Evaluation) -> (f64, Base) {

@@ -40,7 +40,7 @@ use crate::analysis::discrete::{Coefficients, Precision};
 use crate::analysis::simulate::SimConfig;
 use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
-use crate::math::grid::log_space;
+use crate::math::grid::{false_position, golden_max, log_space};
 use crate::model::Params;
 use num_complex::Complex64 as C;
 use serde::Serialize;
@@ -389,39 +389,10 @@ impl SampledLoop {
         let fs = self.fs;
         let lg = |t: f64| self.sample(t).loop_gain;
         // Illinois false position on a sign change of g(L(theta)), to 1e-12 relative in theta.
-        let bisect = |mut lo: f64, mut hi: f64, g: &dyn Fn(C) -> f64, evals: &mut usize| {
-            let (mut glo, mut ghi) = (g(lg(lo)), g(lg(hi)));
-            let mut side = 0i8;
-            for _ in 0..100 {
-                if hi - lo <= 1e-12 * hi {
-                    break;
-                }
-                let mut mid = (lo * ghi - hi * glo) / (ghi - glo);
-                if !(mid > lo && mid < hi) {
-                    mid = 0.5 * (lo + hi);
-                }
-                let gm = g(lg(mid));
-                *evals += 1;
-                if gm == 0.0 {
-                    return mid;
-                }
-                if (gm > 0.0) == (glo > 0.0) {
-                    lo = mid;
-                    glo = gm;
-                    if side == -1 {
-                        ghi *= 0.5;
-                    }
-                    side = -1;
-                } else {
-                    hi = mid;
-                    ghi = gm;
-                    if side == 1 {
-                        glo *= 0.5;
-                    }
-                    side = 1;
-                }
-            }
-            0.5 * (lo + hi)
+        let bisect = |lo: f64, hi: f64, g: &dyn Fn(C) -> f64, evals: &mut usize| {
+            let (t, n) = false_position(|t| g(lg(t)), lo, hi, 1e-12, 100);
+            *evals += n;
+            t
         };
         let mut evals = 0;
         let usable: Vec<&Sample> = pts
@@ -514,28 +485,8 @@ impl SampledLoop {
             let s_at = |t: f64| 1.0 / (1.0 + lg(t)).norm();
             // Golden section, one new point per step, to 1e-9 relative in theta (the peak's
             // value is then exact to ~1e-18 relative: it is flat there).
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let (mut a, mut b) = (lo, hi);
-            let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-            let (mut sc, mut sd) = (s_at(c), s_at(d));
-            evals += 2;
-            while b - a > 1e-9 * b {
-                if sc > sd {
-                    b = d;
-                    d = c;
-                    sd = sc;
-                    c = b - g * (b - a);
-                    sc = s_at(c);
-                } else {
-                    a = c;
-                    c = d;
-                    sc = sd;
-                    d = a + g * (b - a);
-                    sd = s_at(d);
-                }
-                evals += 1;
-            }
-            let t = 0.5 * (a + b);
+            let (t, n) = golden_max(s_at, lo, hi, |a, b| b - a > 1e-9 * b);
+            evals += n;
             let v = s_at(t);
             if v > best {
                 best = v;

@@ -83,6 +83,89 @@ pub struct ZohPlant {
     dc_gain: f64,
 }
 
+/// The high-frequency expansion of `N~/D~` in powers of `x = 1/w` (see the module
+/// documentation): its inputs.
+struct Expansion<'a> {
+    /// `N~`, `D~` coefficients in `x`.
+    n_rev: &'a [f64],
+    d_rev: &'a [f64],
+    /// Relative degree in `w` and the denominator `q` of the exponents.
+    r: u32,
+    q: u32,
+    /// `sigma` and `omega` at the last direct alias.
+    s_max: f64,
+    w_min: f64,
+    dt: f64,
+    /// `|D~(0)|` and the tail `sum_(k>=1) |d_k| s_max^k` bounding `D~` from below.
+    d0: f64,
+    tail: f64,
+}
+
+impl Expansion<'_> {
+    /// The coefficients `c_m` until the remainder's tail is below `1e-14` of the leading term's
+    /// (at most [`MAX_SERIES`]), and that tail.
+    fn series(&self) -> (Vec<f64>, f64) {
+        let Expansion {
+            n_rev,
+            d_rev,
+            r,
+            q,
+            s_max,
+            w_min,
+            dt,
+            d0,
+            tail,
+        } = *self;
+        let (dn, dd) = (n_rev.len() - 1, d_rev.len() - 1);
+        let qf = q as f64;
+        let mut c: Vec<f64> = Vec::new();
+        let mut remainder_tail = f64::INFINITY;
+        let lead = |c: &[f64]| {
+            c.iter()
+                .enumerate()
+                .find(|(_, v)| **v != 0.0)
+                .map(|(m, v)| {
+                    let beta = 1.0 + (r as f64 + m as f64) / qf;
+                    v.abs() * w_min.powf(-beta) * (1.0 + w_min * dt / TAU / (beta - 1.0))
+                })
+                .unwrap_or(0.0)
+        };
+        for m in 0..=MAX_SERIES {
+            // Remainder after m terms: E = (N~ - D~ C_m) / x^m.
+            let len = (dn + 1).max(dd + m);
+            let mut e = vec![0.0; len + 1];
+            for (i, v) in n_rev.iter().enumerate() {
+                e[i] += v;
+            }
+            for (i, d) in d_rev.iter().enumerate() {
+                for (j, cj) in c.iter().enumerate() {
+                    e[i + j] -= d * cj;
+                }
+            }
+            let e_bound = e[m.min(e.len())..]
+                .iter()
+                .rev()
+                .fold(0.0, |acc: f64, v| acc * s_max + v.abs());
+            let gamma = 1.0 + (r as f64 + m as f64) / qf;
+            let cb = e_bound / (d0 - tail);
+            remainder_tail = 2.0
+                * cb
+                * (w_min.powf(-gamma) + dt / TAU * w_min.powf(1.0 - gamma) / (gamma - 1.0));
+            if m > 0 && remainder_tail <= 1e-14 * lead(&c) {
+                break;
+            }
+            if m == MAX_SERIES {
+                break;
+            }
+            let next = (n_rev.get(m).copied().unwrap_or(0.0)
+                - (1..=m.min(dd)).map(|i| d_rev[i] * c[m - i]).sum::<f64>())
+                / d_rev[0];
+            c.push(next);
+        }
+        (c, remainder_tail)
+    }
+}
+
 impl ZohPlant {
     /// The held plant `plant` (with its delay) at `fs`, with `mu`, `a0`, `b0` as in the loop.
     pub fn new(plant: &Plant, mu: f64, params: &Params, fs: f64) -> Result<ZohPlant> {
@@ -156,50 +239,18 @@ impl ZohPlant {
         let (s_max, w_min) = (sigma(aliases), omega_min(aliases));
         let qf = q as f64;
         // Series c_m of N~/D~.
-        let mut c: Vec<f64> = Vec::new();
-        let mut remainder_tail = f64::INFINITY;
-        let lead = |c: &[f64]| {
-            c.iter()
-                .enumerate()
-                .find(|(_, v)| **v != 0.0)
-                .map(|(m, v)| {
-                    let beta = 1.0 + (r as f64 + m as f64) / qf;
-                    v.abs() * w_min.powf(-beta) * (1.0 + w_min * dt / TAU / (beta - 1.0))
-                })
-                .unwrap_or(0.0)
+        let expansion = Expansion {
+            n_rev: &n_rev,
+            d_rev: &d_rev,
+            r,
+            q,
+            s_max,
+            w_min,
+            dt,
+            d0,
+            tail: tail_of(s_max),
         };
-        for m in 0..=MAX_SERIES {
-            // Remainder after m terms: E = (N~ - D~ C_m) / x^m.
-            let len = (dn + 1).max(dd + m);
-            let mut e = vec![0.0; len + 1];
-            for (i, v) in n_rev.iter().enumerate() {
-                e[i] += v;
-            }
-            for (i, d) in d_rev.iter().enumerate() {
-                for (j, cj) in c.iter().enumerate() {
-                    e[i + j] -= d * cj;
-                }
-            }
-            let e_bound = e[m.min(e.len())..]
-                .iter()
-                .rev()
-                .fold(0.0, |acc: f64, v| acc * s_max + v.abs());
-            let gamma = 1.0 + (r as f64 + m as f64) / qf;
-            let cb = e_bound / (d0 - tail_of(s_max));
-            remainder_tail = 2.0
-                * cb
-                * (w_min.powf(-gamma) + dt / TAU * w_min.powf(1.0 - gamma) / (gamma - 1.0));
-            if m > 0 && remainder_tail <= 1e-14 * lead(&c) {
-                break;
-            }
-            if m == MAX_SERIES {
-                break;
-            }
-            let next = (n_rev.get(m).copied().unwrap_or(0.0)
-                - (1..=m.min(dd)).map(|i| d_rev[i] * c[m - i]).sum::<f64>())
-                / d_rev[0];
-            c.push(next);
-        }
+        let (c, remainder_tail) = expansion.series();
         let series = c
             .iter()
             .enumerate()

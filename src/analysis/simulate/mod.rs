@@ -341,34 +341,8 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
             *f += d;
         }
     }
-    if let Some(k) = diverged {
-        notes.push(format!(
-            "the loop diverged: |y| exceeded {DIVERGENCE_BOUND:e} (|v| + max |w|) at t = {:.6} s",
-            k as f64 * dt
-        ));
-    }
-    if let Some(k) = bad {
-        notes.push(format!(
-            "non-finite values from t = {:.6} s on",
-            k as f64 * dt
-        ));
-    }
-    // The certified fast path (microseconds, also at large q): no roots report needed here.
-    let continuous_verdict = if cfg.plant.is_paper() {
-        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
-            .and_then(|o| stability::VerdictSolver::new(controller, o).verdict(&p))
-            .ok()
-            .map(|v| v.verdict)
-    } else {
-        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
-            .and_then(|o| CharPoly::with_plant(controller, o, &cfg.plant, DEFAULT_Q_MAX))
-            .and_then(|cp| {
-                stability::VerdictSolver::with_method(cp, crate::math::roots::Method::Sparse)
-                    .verdict(&p)
-            })
-            .ok()
-            .map(|v| v.verdict)
-    };
+    run_notes(&mut notes, diverged, bad, dt);
+    let continuous_verdict = continuous_verdict(cfg);
     let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     let m = metrics(&t, &out.y, v);
     let limits = limited.then(|| LimitActivity::of(&cfg.actuator, &computed, &out.u, dt));
@@ -403,6 +377,43 @@ fn run(cfg: &SimConfig, mut external: Option<External<'_>>) -> Result<SimResult>
         noise_u_rms: None,
         notes,
     })
+}
+
+/// The continuous loop's verdict at the run's parameters (`None` if it cannot be analysed), by
+/// the certified fast path (microseconds, also at large q): no roots report needed here.
+fn continuous_verdict(cfg: &SimConfig) -> Option<Verdict> {
+    let (controller, p) = (cfg.controller, cfg.params);
+    if cfg.plant.is_paper() {
+        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
+            .and_then(|o| stability::VerdictSolver::new(controller, o).verdict(&p))
+            .ok()
+            .map(|v| v.verdict)
+    } else {
+        Order::from_f64(cfg.mu, DEFAULT_Q_MAX)
+            .and_then(|o| CharPoly::with_plant(controller, o, &cfg.plant, DEFAULT_Q_MAX))
+            .and_then(|cp| {
+                stability::VerdictSolver::with_method(cp, crate::math::roots::Method::Sparse)
+                    .verdict(&p)
+            })
+            .ok()
+            .map(|v| v.verdict)
+    }
+}
+
+/// The notes of a run that diverged or stopped being finite.
+fn run_notes(notes: &mut Vec<String>, diverged: Option<usize>, bad: Option<usize>, dt: f64) {
+    if let Some(k) = diverged {
+        notes.push(format!(
+            "the loop diverged: |y| exceeded {DIVERGENCE_BOUND:e} (|v| + max |w|) at t = {:.6} s",
+            k as f64 * dt
+        ));
+    }
+    if let Some(k) = bad {
+        notes.push(format!(
+            "non-finite values from t = {:.6} s on",
+            k as f64 * dt
+        ));
+    }
 }
 
 impl SimResult {
