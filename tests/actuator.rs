@@ -172,3 +172,32 @@ fn bad_actuator_input_is_an_error_naming_the_flag() {
     let e = simulate(&cfg).unwrap_err().to_string();
     assert!(e.contains("rate_max"), "{e}");
 }
+
+#[test]
+fn the_furnace_with_a_limit_stays_bounded_at_its_own_rate() {
+    // IFADRC for mu = 1.31 at 20 Hz: an explicit step of the observer's -D^mu z1 term is unstable
+    // there (T^(1-mu) = 2.5 > 2) once a limit engages; the implicit step while limited keeps it
+    // bounded. With a limit that cuts only the first kicks the run settles as the free one does;
+    // with a heater-like limit it sits at the limit, bounded.
+    let mut cfg = SimConfig::paper(Controller::Ifadrc);
+    cfg.plant = foadrc::model::Plant::parse("1/(14994*s^1.31 + 6009.5*s^0.97 + 1.69)").unwrap();
+    cfg.mu = 1.31;
+    cfg.params = foadrc::Params::with_omega_o(10.0, 1.0, 6.67e-5, 0.6, 0.6);
+    cfg.fs = 20.0;
+    cfg.t_end = 300.0;
+    let free = simulate(&cfg).unwrap();
+    cfg.actuator = Actuator::new(Some(1e4), None, None).unwrap();
+    let cut = simulate(&cfg).unwrap();
+    assert!(cut.diverged_at.is_none(), "{:?}", cut.notes);
+    assert!(cut.limits.as_ref().unwrap().first_time.is_some());
+    let (a, b) = (
+        free.metrics.settling_time.unwrap(),
+        cut.metrics.settling_time.unwrap(),
+    );
+    assert!((a - b).abs() < 2.0, "free {a} s, limited {b} s");
+    cfg.actuator = Actuator::new(Some(20.0), None, None).unwrap();
+    let heater = simulate(&cfg).unwrap();
+    assert!(heater.diverged_at.is_none(), "{:?}", heater.notes);
+    assert!(heater.u.iter().all(|u| u.abs() <= 20.0));
+    assert!(heater.z1.iter().all(|z| z.is_finite() && z.abs() < 10.0));
+}

@@ -11,7 +11,7 @@
 
 use crate::analysis::simulate::SimConfig;
 use crate::error::{Error, Result};
-use crate::math::fractional::{gl_weights, FracFilter, FracMethod};
+use crate::math::fractional::{gl_weights, limited_step, FracFilter, FracMethod};
 use crate::model::{actuator::clamp, Actuator, Controller};
 use serde::Serialize;
 
@@ -108,6 +108,10 @@ pub struct Coefficients {
     /// The actuator's limits the code clamps to (none: not written).
     #[serde(skip_serializing_if = "Actuator::is_none")]
     pub actuator: Actuator,
+    /// IFADRC's observer step factor while a limit is active
+    /// ([`crate::math::fractional::limited_step`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limited_step: Option<f64>,
 }
 
 /// Default Grünwald–Letnikov memory (samples) when none is given: 0.1 s at 8 kHz.
@@ -144,8 +148,10 @@ impl Coefficients {
             Controller::Ifadrc => 1,
         };
         let mut filters = Vec::new();
+        let mut direct = 1.0 / dt.powf(mu);
         if !gl {
             if let Some(f) = FracFilter::for_method(cfg.method, alpha, dt)? {
+                direct = f.direct_term();
                 let (gain, sections) = f.coefficients();
                 let sections = sections
                     .iter()
@@ -182,6 +188,8 @@ impl Coefficients {
             filters,
             state_scalars,
             actuator: cfg.actuator,
+            limited_step: (cfg.controller == Controller::Ifadrc && !cfg.actuator.is_none())
+                .then(|| limited_step(dt, direct)),
         })
     }
 
@@ -245,6 +253,8 @@ pub struct Target {
     rate_step: Option<f64>,
     /// The previously applied control (slew limit).
     u_prev: f64,
+    /// IFADRC's step factor while limited, in the precision.
+    limited_step: f64,
 }
 
 impl Target {
@@ -279,6 +289,7 @@ impl Target {
             magnitude: (q(c.actuator.u_min), q(c.actuator.u_max)),
             rate_step: c.rate_step().map(q),
             u_prev: 0.0,
+            limited_step: q(c.limited_step.unwrap_or(1.0)),
         }
     }
 
@@ -349,7 +360,7 @@ impl Target {
                 let z1dot = if u == u_c {
                     z1dot
                 } else {
-                    r(z1dot + r(b * r(u - u_c)))
+                    r(r(z1dot + r(b * r(u - u_c))) * self.limited_step)
                 };
                 if gl {
                     self.history[0][self.pos] = z1;

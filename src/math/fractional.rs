@@ -87,6 +87,16 @@ impl FracMethod {
     }
 }
 
+/// The factor on IFADRC's observer step while an actuator limit is active: `1 / (1 + T c)`
+/// with `c` the current-sample weight of its `D^mu z1` (`T^-mu` for Grünwald–Letnikov, the
+/// filter's direct term otherwise). Fed the applied `u`, the observer's `z1'` carries `-D^mu z1`
+/// (through `q_hat`); taken implicitly in its current sample, the step is stable at any rate
+/// (explicitly it needs `T c < 2`, false for `mu > 1` at fine rates: `0.05^-0.31 = 2.5` at
+/// 20 Hz for `mu = 1.31`).
+pub fn limited_step(dt: f64, direct: f64) -> f64 {
+    1.0 / (1.0 + dt * direct)
+}
+
 /// Grünwald–Letnikov weights `g_j = (-1)^j binom(alpha, j)`, `j = 0..n`.
 pub fn gl_weights(alpha: f64, n: usize) -> Vec<f64> {
     let mut g = Vec::with_capacity(n);
@@ -317,6 +327,12 @@ impl FracFilter {
             let [b0, b1, b2, a1, a2] = s.c;
             acc * (b0 + x * (b1 + x * b2)) / (1.0 + x * (a1 + x * a2))
         })
+    }
+
+    /// The weight of the current input in the output (`gain prod b0`): the filter's direct
+    /// feedthrough.
+    pub fn direct_term(&self) -> f64 {
+        self.sections.iter().fold(self.gain, |acc, s| acc * s.c[0])
     }
 
     /// Number of second-order sections.

@@ -16,7 +16,9 @@
 //! estimate `z2` sees what the plant received and does not integrate the part of `u_c` the
 //! actuator cut off. In the observers' equations (eq. 5, 8, 10) `b u` is `b u_k`; for IFADRC,
 //! `z1' = z2 + b u_k + q_hat + beta1 (y - z1)` with `q_hat` as the sample computed it, which is the
-//! unlimited `z1' = u0 + beta1 (y - z1)` plus `b (u_k - u_c)`. [`ObserverInput::Computed`] feeds
+//! unlimited `z1' = u0 + beta1 (y - z1)` plus `b (u_k - u_c)`, its `-D^mu z1` taken implicitly in
+//! the current sample while limited ([`crate::math::fractional::limited_step`]: stable at any
+//! rate, also for `mu > 1`). [`ObserverInput::Computed`] feeds
 //! the computed `u_c` instead (a controller without anti-windup, for comparison).
 
 use crate::error::{Error, Result};

@@ -210,6 +210,13 @@ impl Coefficients {
         let lit = |x: f64| self.precision.literal(x);
         let a = self.actuator;
         let mut c = String::from("\n/* The actuator: slew limit, then magnitude limits. */\n");
+        if let Some(step) = self.limited_step {
+            let _ = writeln!(
+                c,
+                "static const real LIMITED_STEP = {}; /* 1/(1 + DT c): the observer's D^mu z1 taken implicitly while limited */",
+                lit(step)
+            );
+        }
         let mut body = String::new();
         if let Some(step) = self.rate_step() {
             let _ = writeln!(
@@ -244,6 +251,13 @@ impl Coefficients {
     fn limit_rs(&self, lit: &dyn Fn(f64) -> String) -> String {
         let a = self.actuator;
         let mut r = String::from("\n/// The actuator: slew limit, then magnitude limits.\n");
+        if let Some(step) = self.limited_step {
+            let _ = writeln!(
+                r,
+                "/// `1/(1 + DT c)`: the observer's `D^mu z1` taken implicitly while limited.\nconst LIMITED_STEP: Real = {};",
+                lit(step)
+            );
+        }
         let mut body = String::from("    let mut u = u;\n");
         let rate = self.rate_step();
         if let Some(step) = rate {
@@ -358,7 +372,7 @@ impl Coefficients {
         limited_body(
             &r,
             &format!("let ua = {call};"),
-            "let z1dot = if ua != u {\n        z1dot + B * (ua - u)\n    } else {\n        z1dot\n    };",
+            "let z1dot = if ua != u {\n        (z1dot + B * (ua - u)) * LIMITED_STEP\n    } else {\n        z1dot\n    };",
             "ua\n}",
         )
     }

@@ -6,7 +6,7 @@
 
 use super::SimConfig;
 use crate::error::Result;
-use crate::math::fractional::{FracFilter, FracMethod};
+use crate::math::fractional::{limited_step, FracFilter, FracMethod};
 use crate::model::{Controller, ObserverInput, Params};
 
 /// One sample's output of a controller.
@@ -31,6 +31,8 @@ pub(super) struct DiscreteLaw {
     uses_gl: bool,
     /// Feed the observer the applied control (anti-windup) or the computed one.
     input: ObserverInput,
+    /// IFADRC's step factor while the limit is active ([`limited_step`]).
+    limited: f64,
     z1: f64,
     z2: f64,
     /// Fractional right-hand sides of the previous step (FADRC).
@@ -63,6 +65,10 @@ impl DiscreteLaw {
             tmu: dt.powf(mu),
             uses_gl: Self::uses_gl(cfg),
             input: cfg.observer_input,
+            limited: match &dmu {
+                Some(f) => limited_step(dt, f.direct_term()),
+                None => limited_step(dt, 1.0 / dt.powf(mu)),
+            },
             z1: 0.0,
             z2: 0.0,
             rhs1: 0.0,
@@ -189,12 +195,13 @@ impl DiscreteLaw {
         let q_hat = z1dot - dmu_z1;
         let u_c = (u0 - z2 - q_hat) / p.b;
         let u_a = actuator(u_c);
-        // z1' = z2 + b u_fed + q_hat + beta1 (y - z1) = z1dot + b (u_fed - u_c).
+        // z1' = z2 + b u_fed + q_hat + beta1 (y - z1) = z1dot + b (u_fed - u_c), its -D^mu z1
+        // taken implicitly in the current sample while limited (see `limited_step`).
         let u = self.fed(u_c, u_a);
         let z1dot = if u == u_c {
             z1dot
         } else {
-            z1dot + p.b * (u - u_c)
+            (z1dot + p.b * (u - u_c)) * self.limited
         };
         if self.uses_gl {
             x[1] = z1;
