@@ -590,7 +590,7 @@ fn simulate_outputs_and_bad_input() {
             "band",
         ),
         (&["simulate", "--disturbance", "ramp:1"][..], "disturbance"),
-        (&["simulate", "--mu", "1.5"][..], "mu"),
+        (&["simulate", "--mu", "2.5"][..], "mu"),
     ] {
         let out = foadrc(args);
         assert!(!out.status.success(), "{args:?}");

@@ -220,7 +220,7 @@ fn bad_simulation_input_is_an_error() {
         (Box::new(|c| c.fs = f64::NAN), "fs"),
         (Box::new(|c| c.t_end = -1.0), "t_end"),
         (Box::new(|c| c.t_end = 1e6), "samples"),
-        (Box::new(|c| c.mu = 1.5), "mu"),
+        (Box::new(|c| c.mu = 2.0), "mu"),
         (
             Box::new(|c| c.method = FracMethod::Cfe { order: 40 }),
             "order",
