@@ -31,8 +31,11 @@
 //! 7. [`report`]: the main job, `foadrc report`.
 //!
 //! [`error`], [`format`](mod@format) (how numbers are written) and [`io`] (atomic file
-//! writes) are shared by all. The command line lives in the binary (`src/main.rs`,
-//! `src/cli/`), over this library. `tests/layers.rs` checks the import direction.
+//! writes) are shared by all. The command line is [`cli`] (`src/cli/`), on top of every layer,
+//! in the library so that the Python package runs the same commands
+//! ([`cli::document`]); `src/main.rs` is a thin wrapper over it. `tests/layers.rs` checks the
+//! import direction, `tests/house.rs` the rooms' sizes and that no two files of a folder import
+//! each other.
 //!
 //! ## Worked example: check a design end to end
 //! The paper's Section V loop (IFADRC, `1/(s^0.8 + 10)`, `K = 150`, `omega_o = 400`): derive

@@ -52,7 +52,7 @@ enum Command {
     Boundary(boundary::Args),
     /// Stability (and Ms) proven over a box of uncertain plant parameters, or a certified-unstable point.
     Robust(robust::Args),
-    /// Choose K and omega_o maximising the worst-case margin over an uncertainty box.
+    /// Choose K and omega_o: the best worst-case settling, ITAE, bandwidth or load rejection over an uncertainty box under robustness and effort limits (or, --objective margin, the largest sector margin).
     Tune(tune::Args),
     /// The main job: reproduce the paper and its verification as a Markdown report with figures.
     Report(report::Args),

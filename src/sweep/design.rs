@@ -392,6 +392,11 @@ pub fn design(
     if active.is_empty() {
         notes.push("no limit is active: the design is a local optimum of the objective".into());
     }
+    if spec.sampling.is_some_and(|s| !s.actuator.is_none()) {
+        notes.push(
+            "the actuator's limits are in every simulated run (the step, its effort, the load); the margins, verdicts and the sampled check are of the linear loop, limits inactive".into(),
+        );
+    }
     let constraints = ctx.reports(&full, &active);
     let (objective_value, objective_at) = ctx.objective_worst(&full);
     Ok(Design {
