@@ -199,7 +199,7 @@ impl Coefficients {
         limited_body(
             &c,
             &format!("real ua = {call};"),
-            "if (ua != u)\n        z1dot = z1dot + B * (ua - u);",
+            "if (ua != u)\n        z1dot = (z1dot + B * (ua - u)) * LIMITED_STEP;",
             "return ua;",
         )
     }
