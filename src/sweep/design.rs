@@ -674,7 +674,7 @@ impl Context<'_> {
             }
             f.effort = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
             f.overshoot = run.metrics.overshoot_percent;
-            f.undershoot = undershoot_percent(&run.y, 1.0);
+            f.undershoot = crate::analysis::simulate::undershoot_percent(&run.y, 1.0);
             if limits.max_effort.is_some_and(|l| above(f.effort, l)) {
                 violated.push("effort");
             }
@@ -692,7 +692,7 @@ impl Context<'_> {
                 Objective::Itae => run.metrics.itae,
                 Objective::Bandwidth => -m.bandwidth.unwrap_or(0.0),
                 Objective::Rejection => {
-                    let load = load_step_run(&cfg)?;
+                    let load = crate::analysis::simulate::load_step_rejection(&cfg)?;
                     f.load_peak = load.peak_deviation;
                     f.load_recovery = load.recovery_time.unwrap_or(f64::INFINITY);
                     load.iae
@@ -810,27 +810,6 @@ impl Context<'_> {
         }
         out
     }
-}
-
-/// The step's initial wrong-way excursion: `max(0, -min(y sgn v)) / |v|` in percent.
-pub fn undershoot_percent(y: &[f64], v: f64) -> f64 {
-    let low = y.iter().fold(0.0f64, |m, &x| m.min(x * v.signum()));
-    -low / v.abs() * 100.0
-}
-
-/// The response of the sampled loop of `cfg` (its controller, plant, actuator, rate and
-/// horizon) to a unit load step at the plant input from `t = 0`, reference 0: its rejection.
-pub fn load_step_run(cfg: &SimConfig) -> Result<crate::analysis::simulate::Rejection> {
-    let run = simulate(&SimConfig {
-        reference: 0.0,
-        load: Disturbance::Step {
-            t0: 0.0,
-            amplitude: 1.0,
-        },
-        ..cfg.clone()
-    })?;
-    run.rejection
-        .ok_or_else(|| Error::Numerical("the load step did not start".into()))
 }
 
 /// The 2 % settling time with the last exit from the band interpolated linearly between its

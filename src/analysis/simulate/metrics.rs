@@ -110,6 +110,12 @@ pub fn metrics(t: &[f64], y: &[f64], v: f64) -> Metrics {
     }
 }
 
+/// The step's initial wrong-way excursion: `max(0, -min(y sgn v)) / |v|` in percent.
+pub fn undershoot_percent(y: &[f64], v: f64) -> f64 {
+    let low = y.iter().fold(0.0f64, |m, &x| m.min(x * v.signum()));
+    -low / v.abs() * 100.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -28,7 +28,7 @@ pub use continuous::{
 };
 pub use disturbance::{Disturbance, Noise};
 pub use limits::{run_behaves, sampled_behaves, sampled_omega_o_limit, SampledLimit};
-pub use metrics::{metrics, rejection, Metrics, Rejection};
+pub use metrics::{metrics, rejection, undershoot_percent, Metrics, Rejection};
 pub use plant::plant_step;
 
 use crate::analysis::stability::{self, Verdict};
@@ -554,6 +554,21 @@ fn general_kernel(
         GeneralKernel::new(transfer, &poles, plant.delay, dt, n)?,
         poles,
     ))
+}
+
+/// The response of the sampled loop of `cfg` (its controller, plant, actuator, rate and
+/// horizon) to a unit load step at the plant input from `t = 0`, reference 0: its rejection.
+pub fn load_step_rejection(cfg: &SimConfig) -> Result<Rejection> {
+    let run = simulate(&SimConfig {
+        reference: 0.0,
+        load: Disturbance::Step {
+            t0: 0.0,
+            amplitude: 1.0,
+        },
+        ..cfg.clone()
+    })?;
+    run.rejection
+        .ok_or_else(|| Error::Numerical("the load step did not start".into()))
 }
 
 /// The plant's exact output at the samples `t_n = n / fs` for inputs held over each sample
