@@ -87,11 +87,11 @@ pub struct Args {
     observer_input: ObserverInputArg,
     /// Load disturbance at the plant input, added to the applied u: none, step:T0:AMP,
     /// sine:AMP:OMEGA or file:PATH (the metrics of its rejection are reported).
-    #[arg(long, default_value = "none")]
+    #[arg(long, default_value = "none", allow_hyphen_values = true)]
     load: String,
     /// White measurement noise at the sensor: SD or SD:SEED (normal, seeded, reproducible);
     /// the RMS of u it causes is reported beside the sampled loop's prediction.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     noise: Option<String>,
     /// Output format: text (a summary), json (the params echo, metrics and an object of arrays:
     /// t, y, u, z1, z2, q_hat, f_true) or csv (the same series as columns). Default: text on a
