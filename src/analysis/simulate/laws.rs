@@ -111,6 +111,16 @@ impl DiscreteLaw {
         }
     }
 
+    /// IADRC's and FADRC's law `b u = K (v - z1) - z2`: the applied control and the one the
+    /// observer is fed.
+    fn law(&self, z1: f64, z2: f64, actuator: &mut dyn FnMut(f64) -> f64) -> (f64, f64) {
+        let p = self.p;
+        let u0 = p.k * (self.v - z1);
+        let u_c = (u0 - z2) / p.b;
+        let u_a = actuator(u_c);
+        (u_a, self.fed(u_c, u_a))
+    }
+
     /// The control the observer is fed: the applied `u_a` or the computed `u`.
     fn fed(&self, u: f64, u_a: f64) -> f64 {
         match self.input {
@@ -122,10 +132,7 @@ impl DiscreteLaw {
     fn step_ieso(&mut self, y: f64, actuator: &mut dyn FnMut(f64) -> f64) -> LawOutput {
         let (p, dt) = (self.p, self.dt);
         let (z1, z2) = (self.z1, self.z2);
-        let u0 = p.k * (self.v - z1);
-        let u_c = (u0 - z2) / p.b;
-        let u_a = actuator(u_c);
-        let u = self.fed(u_c, u_a);
+        let (u_a, u) = self.law(z1, z2, actuator);
         let d1 = z2 + p.b * u + p.beta1 * (y - z1);
         let d2 = p.beta2 * (y - z1);
         self.z1 += dt * d1;
@@ -158,10 +165,7 @@ impl DiscreteLaw {
             }
         }
         let (z1, z2) = (self.z1, self.z2);
-        let u0 = p.k * (self.v - z1);
-        let u_c = (u0 - z2) / p.b;
-        let u_a = actuator(u_c);
-        let u = self.fed(u_c, u_a);
+        let (u_a, u) = self.law(z1, z2, actuator);
         self.rhs1 = z2 + p.b * u + p.beta1 * (y - z1);
         self.rhs2 = p.beta2 * (y - z1);
         if self.uses_gl {
