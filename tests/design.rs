@@ -34,30 +34,83 @@ fn constraint<'a>(v: &'a Value, name: &str) -> &'a Value {
 }
 
 /// The README's numbers: `foadrc tune` at its defaults (IFADRC on the paper's plant, settling
-/// time at 8 kHz, Ms <= 1.6, phase margin >= 45 deg, delay margin >= 1/fs beyond the hold).
+/// time at 8 kHz, Ms <= 1.6, phase margin >= 45 deg, delay margin >= 1/fs), every figure the
+/// certified sampled verdict's (`stability --fs 8000 --as-simulated`).
 #[test]
 fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm_it() {
     let d = json(&["tune", "--format", "json"]);
     let k = d["K"].as_f64().unwrap();
     let w = d["omega_o"].as_f64().unwrap();
-    // The design of the README (rounded as printed there).
-    // (403.9 while the sampled check was a 0.1 s simulation: at 2 x 403.9 = 807.8 rad/s the
-    // sampled loop is certified unstable and diverges in a 3 s run; the certified verdict puts
-    // the design at 402.9.)
-    assert_eq!(format!("{k:.0} {w:.1}"), "1000 402.9", "{d}");
+    // The design of the README (rounded as printed there). It was K = 1000, omega_o = 402.9
+    // while the limits were read off the continuous loop with the hold's T/2 (Ms 1.239 there);
+    // the sampled loop of that design has Ms 1.908 (below).
+    assert_eq!(format!("{k:.0} {w:.1}"), "1000 320.0", "{d}");
     let settling = d["objective_value"].as_f64().unwrap();
-    assert!((settling - 4.249e-3).abs() < 1e-6, "{settling}");
-    // Active: K's upper bound (the initial effort K v / b) and the sampled check.
+    assert!((settling - 4.548e-3).abs() < 1e-6, "{settling}");
+    // Active: K's upper bound (the initial effort K v / b) and the sampled Ms.
     let active: Vec<&str> = d["active"]
         .as_array()
         .unwrap()
         .iter()
         .map(|a| a.as_str().unwrap())
         .collect();
-    assert!(active.contains(&"k_range.hi"), "{active:?}");
-    // `margins` on the returned design with the hold's T/2: the same figures, every limit met.
+    assert!(
+        active.contains(&"k_range.hi") && active.contains(&"ms"),
+        "{active:?}"
+    );
+    // The certified sampled verdict on the returned design: the same figures, every limit met.
     let (ks, ws) = (k.to_string(), w.to_string());
-    let m = json(&[
+    let sampled = |k: &str, w: &str| {
+        json(&[
+            "stability",
+            "--k",
+            k,
+            "--omega-o",
+            w,
+            "--fs",
+            "8000",
+            "--as-simulated",
+            "--format",
+            "json",
+        ])
+    };
+    let v = sampled(&ks, &ws);
+    assert_eq!(v["verdict"], "stable");
+    assert_eq!(v["certified"], true);
+    let close = |a: &Value, b: &Value| {
+        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+        (a - b).abs() <= 1e-12 * a.abs()
+    };
+    for (figure, row) in [
+        ("ms", "ms"),
+        ("phase_margin_deg", "phase_margin_deg"),
+        ("gain_margin_db", "gain_margin_db"),
+        ("delay_margin", "delay_margin"),
+    ] {
+        assert!(
+            close(&v[figure], &constraint(&d, row)["worst"]),
+            "{figure}: {v} vs {d}"
+        );
+    }
+    let f = |name: &str| v[name].as_f64().unwrap();
+    assert!(f("ms") <= 1.6 && f("phase_margin_deg") >= 45.0 && f("delay_margin") >= 1.0 / 8000.0);
+    assert_eq!(
+        format!(
+            "{:.4} {:.1} {:.2} {:.3}",
+            f("ms"),
+            f("phase_margin_deg"),
+            f("gain_margin_db"),
+            f("delay_margin") * 1e3
+        ),
+        "1.5988 111.2 8.53 0.956"
+    );
+    // The peak is at the Nyquist frequency, where the T/2 approximation does not see it: there
+    // `margins` with the hold's T/2 gives Ms 1.183 for the same design.
+    assert!(
+        (f("omega_ms") - std::f64::consts::PI * 8000.0).abs() < 1.0,
+        "{v}"
+    );
+    let held = json(&[
         "margins",
         "--k",
         &ks,
@@ -70,43 +123,27 @@ fn tune_at_its_defaults_gives_the_readme_design_and_margins_and_simulate_confirm
         "--format",
         "json",
     ]);
-    assert_eq!(m["verdict"], "stable");
-    let ms = m["ms"].as_f64().unwrap();
-    let pm = m["phase_margin_deg"].as_f64().unwrap();
-    let dm = m["delay_margin"].as_f64().unwrap();
-    let close = |a: f64, b: &Value| (a - b.as_f64().unwrap()).abs() <= 1e-12 * a.abs();
-    assert!(close(ms, &constraint(&d, "ms")["worst"]));
-    assert!(close(pm, &constraint(&d, "phase_margin_deg")["worst"]));
-    assert!(close(dm, &constraint(&d, "delay_margin")["worst"]));
-    assert!(ms <= 1.6 && pm >= 45.0 && dm >= 1.0 / 8000.0);
-    assert_eq!(
-        format!("{ms:.3} {pm:.1} {:.3}", dm * 1e3),
-        "1.239 106.4 0.649"
-    );
-    // Without the hold (the continuous loop as `margins` reports it by default).
-    let c = json(&["margins", "--k", &ks, "--omega-o", &ws, "--format", "json"]);
-    assert_eq!(
-        format!(
-            "{:.3} {:.1} {:.3}",
-            c["ms"].as_f64().unwrap(),
-            c["phase_margin_deg"].as_f64().unwrap(),
-            c["delay_margin"].as_f64().unwrap() * 1e3
-        ),
-        "1.000 116.6 0.711"
-    );
+    assert_eq!(format!("{:.3}", held["ms"].as_f64().unwrap()), "1.183");
+    // The trap the issue found: the old README design meets Ms <= 1.6 by the T/2 figures
+    // (1.239) and misses it by 19 % on the sampled loop.
+    let old = sampled("1000", "402.91");
+    assert_eq!(format!("{:.3}", old["ms"].as_f64().unwrap()), "1.908");
+    // The noise gain is the discrete controller's at the Nyquist frequency, |M43/M44|(e^{j pi}).
+    let noise = constraint(&d, "noise_gain")["worst"].as_f64().unwrap();
+    assert_eq!(format!("{noise:.1}"), "764.8");
     // `simulate` at 8 kHz: the step metrics, and the interpolated settling time within a sample.
     let s = json(&["simulate", "--k", &ks, "--omega-o", &ws, "--format", "json"]);
     let metrics = &s["metrics"];
-    let sampled = metrics["settling_time"].as_f64().unwrap();
-    assert!(sampled >= settling && sampled - settling <= 1.0 / 8000.0 + 1e-12);
-    assert_eq!(metrics["overshoot_percent"].as_f64().unwrap(), 0.0);
+    let measured = metrics["settling_time"].as_f64().unwrap();
+    assert!(measured >= settling && measured - settling <= 1.0 / 8000.0 + 1e-12);
+    assert!(metrics["overshoot_percent"].as_f64().unwrap() < 1e-3);
     assert_eq!(
         format!(
-            "{:.2} {:.2}",
+            "{:.2} {:.3}",
             metrics["rise_time"].as_f64().unwrap() * 1e3,
-            sampled * 1e3
+            measured * 1e3
         ),
-        "2.00 4.25"
+        "2.00 4.625"
     );
     // The paper's own design is slower: its settling time at 8 kHz.
     let paper = json(&["simulate", "--format", "json"]);
@@ -569,8 +606,9 @@ fn max_effort_binds_the_peak_control_of_the_sampled_step() {
 fn the_rejection_objective_on_the_furnace_at_its_own_rate() {
     // The README's furnace (IFADRC designed for mu = 1.31, b = 1/14994) at 20 Hz over 30 s: the
     // load-step IAE tune reports is the one `simulate --load` measures. The search range is kept
-    // narrow around the design a full `foadrc tune --objective rejection` finds (K ~ 0.6,
-    // omega_o at its lower bound 0.5..0.6): each evaluation of this q = 100 loop takes ~1 s.
+    // narrow (a 2 x 2 grid where the sampled phase margin holds, >= 45.4 deg); a full
+    // `foadrc tune --objective rejection --k-range 0.01:10 --omega-o-range 0.01:100` finds
+    // K = 10 (its upper bound), omega_o = 0.829, held by the sampled phase margin.
     let base = Base {
         mu: 1.31,
         b: Some(1.0 / 14994.0),
@@ -584,8 +622,8 @@ fn the_rejection_objective_on_the_furnace_at_its_own_rate() {
             sampled_margin: 2.0,
             actuator: foadrc::model::Actuator::NONE,
         }),
-        k_range: (0.59, 0.6),
-        omega_o_range: (0.59, 0.6),
+        k_range: (0.5, 0.51),
+        omega_o_range: (0.5, 0.51),
         grid: 2,
         ..sampled_spec(Objective::Rejection, Limits::engineering(Some(20.0)), 2)
     };

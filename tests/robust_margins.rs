@@ -113,13 +113,17 @@ fn robust_and_tune_report_the_delay_margin_proof() {
     .unwrap();
     assert_eq!(json["delay_margin"]["verdict"], "not robustly stable");
     assert!(json["delay_margin"]["margin_at_most"].as_f64().unwrap() <= 1.1 * dm);
-    // tune: the delay-margin limit is proven over the box, not only checked at its points.
+    // tune on the continuous loop: the delay-margin limit is proven over the box, not only
+    // checked at its points.
     let tuned: serde_json::Value = serde_json::from_str(&run(&[
         "tune",
         "--uncertain",
         "b0=0.5:2",
         "--min-delay-margin",
         "1e-4",
+        "--continuous",
+        "--objective",
+        "bandwidth",
         "--format",
         "json",
     ]))
@@ -135,6 +139,33 @@ fn robust_and_tune_report_the_delay_margin_proof() {
         .find(|c| c["name"] == "phase_margin_deg")
         .unwrap();
     assert_eq!(pm_row["proof"], "proven over the box", "{pm_row}");
+    // With a sampling rate the margins constrained are the sampled loop's, certified at the box
+    // points: not claimed over the box (only the stability of the loop with the hold's T/2 is).
+    let sampled: serde_json::Value = serde_json::from_str(&run(&[
+        "tune",
+        "--uncertain",
+        "b0=0.5:2",
+        "--min-delay-margin",
+        "1e-4",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    for c in sampled["constraints"].as_array().unwrap() {
+        let expected = if c["name"] == "stable" {
+            "proven over the box"
+        } else {
+            "checked at points only"
+        };
+        assert_eq!(c["proof"], expected, "{c}");
+    }
+    assert!(
+        sampled["notes"].as_array().unwrap().iter().any(|n| n
+            .as_str()
+            .unwrap()
+            .contains("certified sampled verdict's at every box point")),
+        "{sampled}"
+    );
     let text = run(&[
         "robust",
         "--controller",

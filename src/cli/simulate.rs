@@ -55,9 +55,11 @@ pub struct Args {
     controller: Controller,
     #[command(flatten)]
     point: PointArgs,
-    /// Horizon (s).
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    t_end: f64,
+    /// Horizon (s) [default: the paper's 0.1 for its plant; for --plant, 10 time constants of
+    /// the closed loop's slowest pole, doubled until the step is seen settled (stated in the
+    /// notes)].
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
     /// Sampling rate (Hz).
     #[arg(long, default_value_t = 8000.0, allow_negative_numbers = true)]
     fs: f64,
@@ -119,7 +121,7 @@ pub fn run(a: Args) -> Result<super::Outcome> {
         mu: order.mu,
         params,
         fs: a.fs,
-        t_end: a.t_end,
+        t_end: a.t_end.unwrap_or(0.1),
         method,
         reference: a.reference,
         disturbance: Disturbance::parse(&a.disturbance)?,
@@ -142,6 +144,20 @@ pub fn run(a: Args) -> Result<super::Outcome> {
             "--observer-input computed differs from applied only with an actuator limit (--u-max, --u-min or --rate-max)".into(),
         ));
     }
+    let mut cfg = cfg;
+    // The horizon from the loop when the plant is the user's and none is given.
+    let derived = match a.t_end {
+        None if !cfg.plant.is_paper() => {
+            let h = simulate::default_horizon(&cfg)?;
+            cfg.t_end = h.t_end;
+            Some(format!(
+                "t_end defaulted to {}: {}",
+                foadrc::format::duration(h.t_end),
+                h.reason
+            ))
+        }
+        _ => None,
+    };
     let mut extra = vec![
         ("fs", json!(cfg.fs)),
         ("t_end", json!(cfg.t_end)),
@@ -156,11 +172,12 @@ pub fn run(a: Args) -> Result<super::Outcome> {
     }
     extra.extend(contract::plant_fields(&cfg.plant));
     let echo = a.point.echo(a.controller, &order, &params, &extra)?;
-    let run = if a.continuous {
+    let mut run = if a.continuous {
         continuous(&cfg)?
     } else {
         sampled(&cfg)?
     };
+    run.notes.extend(derived);
     let picture = figure(&cfg, &run, a.continuous);
     let text = match format {
         OutputFormat::Json => to_json(&contract::document(

@@ -55,8 +55,13 @@ pub struct Args {
     /// Smallest phase margin (degrees) at every box point ("none": not constrained).
     #[arg(long, default_value = "45", value_parser = limit_arg, allow_negative_numbers = true)]
     min_phase_margin: Limit,
-    /// Smallest delay margin (s) at every box point, beyond the hold's T/2 that the figures
-    /// include (default 1/fs: one sample of computation latency; "none": not constrained).
+    /// Smallest gain margin (dB) at every box point ("none", the default: reported only, for a
+    /// sampled design).
+    #[arg(long, default_value = "none", value_parser = limit_arg, allow_negative_numbers = true)]
+    min_gain_margin: Limit,
+    /// Smallest delay margin (s) at every box point: the extra delay the sampled loop tolerates
+    /// (the hold is in it; default 1/fs: one sample of computation latency; "none": not
+    /// constrained).
     #[arg(long, value_parser = limit_arg, allow_negative_numbers = true)]
     min_delay_margin: Option<Limit>,
     /// Largest feedback noise gain |U/Y| at the Nyquist frequency (as omega -> infinity with
@@ -66,9 +71,11 @@ pub struct Args {
     /// Sampling rate (Hz) of the sampled loop every box point must run on.
     #[arg(long, default_value_t = 8000.0, allow_negative_numbers = true)]
     fs: f64,
-    /// Horizon of the sampled step responses (s).
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    t_end: f64,
+    /// Horizon of the sampled step responses (s) [default: the paper's 0.1 for its plant; for
+    /// --plant, 5 times the plant's time scale plus its delay, doubled (at most 3 times) while
+    /// the worst-case step does not settle in half of it; stated in the notes].
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
     /// The sampled loop must still behave with omega_o multiplied by this factor.
     #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     sampled_margin: f64,
@@ -87,6 +94,9 @@ pub struct Args {
     /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
+    /// No progress display on stderr (shown only on a terminal).
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// A limit flag: a number or `none`.
@@ -195,9 +205,10 @@ fn run_design(
             "only with --objective margin (the stable K range)",
         ));
     }
+    let (t_end, derived) = tune_horizon(&a, &base)?;
     let sampling = (!a.continuous).then_some(Sampling {
         fs: a.fs,
-        t_end: a.t_end,
+        t_end,
         sampled_margin: a.sampled_margin,
         actuator: a.actuator.actuator()?,
     });
@@ -211,6 +222,7 @@ fn run_design(
     let limits = Limits {
         max_ms: a.max_ms.0,
         min_phase_margin: a.min_phase_margin.0,
+        min_gain_margin: a.min_gain_margin.0,
         min_delay_margin: a
             .min_delay_margin
             .map_or(defaults.min_delay_margin, |l| l.0),
@@ -227,7 +239,9 @@ fn run_design(
         omega_o_range: range_arg("omega_o_range", &a.omega_o_range)?,
         grid: a.grid.unwrap_or(16),
     };
-    let d = sweep::certified_design(a.controller, &base, &uncertainty, &spec)?;
+    let mut spec = spec;
+    let d = settled_design(&a, &base, &uncertainty, &mut spec, derived)?;
+    let sampling = spec.sampling;
     match format {
         OutputFormat::Json => {
             let echo = contract::base_params(
@@ -261,6 +275,136 @@ fn run_design(
             ))
         }
         _ => Ok(design_text(&d)),
+    }
+}
+
+/// The horizon of the sampled runs: `--t-end`, the paper's 0.1 s for its plant, or (a user
+/// plant) 5 times the plant's time scale plus its delay, with the sentence that says so.
+fn tune_horizon(a: &Args, base: &Base) -> Result<(f64, Option<String>)> {
+    if let Some(t) = a.t_end {
+        return Ok((t, None));
+    }
+    let plant = base.plant()?;
+    if plant.is_paper() {
+        return Ok((0.1, None));
+    }
+    let params = base.params()?;
+    let tau = foadrc::analysis::simulate::plant_time_scale(&plant, base.mu, params.a0, params.b0);
+    Ok(match tau {
+        Some(tau) => {
+            let t = foadrc::format::significant(5.0 * tau + plant.delay, 2)
+                .parse::<f64>()
+                .unwrap_or(5.0 * tau + plant.delay);
+            (
+                t,
+                Some(format!(
+                    "5 times the plant's time scale {}{}",
+                    foadrc::format::duration(tau),
+                    if plant.delay > 0.0 {
+                        " plus its delay"
+                    } else {
+                        ""
+                    }
+                )),
+            )
+        }
+        None => (
+            0.1,
+            Some("the paper's 0.1 s (the plant has no time scale)".into()),
+        ),
+    })
+}
+
+/// The certified design; with a derived horizon, the horizon doubled (at most 3 times) while the
+/// worst-case step does not settle within half of it. A design no step of which settles within
+/// the horizon is refused, with the reason.
+fn settled_design(
+    a: &Args,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    spec: &mut DesignSpec,
+    derived: Option<String>,
+) -> Result<Design> {
+    let bar = progress_bar(!a.quiet);
+    let mut doublings = 0;
+    loop {
+        let d = sweep::certified_design_with(a.controller, base, uncertainty, spec, &|stage| {
+            show(&bar, stage)
+        });
+        let Some(sampling) = spec.sampling.as_mut() else {
+            bar.finish_and_clear();
+            return d;
+        };
+        let mut d = match d {
+            Ok(d) => d,
+            Err(e) => {
+                bar.finish_and_clear();
+                return Err(e);
+            }
+        };
+        let t_end = sampling.t_end;
+        let settled = d.objective != Objective::Settling || d.objective_value <= 0.5 * t_end;
+        if settled || derived.is_none() || doublings == 3 {
+            bar.finish_and_clear();
+            if let Some(why) = &derived {
+                let extended = if doublings > 0 {
+                    format!(", doubled {doublings} time(s) for the worst-case step to settle in half of it")
+                } else {
+                    String::new()
+                };
+                d.notes.push(format!(
+                    "t_end defaulted to {}: {why}{extended}",
+                    foadrc::format::duration(t_end)
+                ));
+            }
+            if d.objective == Objective::Settling && !d.objective_value.is_finite() {
+                return Err(foadrc::Error::invalid(
+                    "t_end",
+                    t_end,
+                    "a horizon within which the worst-case step of some design settles (none of the designs found settles within it: give a longer --t-end, or widen --k-range/--omega-o-range)",
+                ));
+            }
+            if !settled {
+                d.notes.push(format!(
+                    "the worst-case step settles at {} of a {} horizon: a longer --t-end would show whether it stays settled",
+                    foadrc::format::duration(d.objective_value),
+                    foadrc::format::duration(t_end)
+                ));
+            }
+            return Ok(d);
+        }
+        sampling.t_end = 2.0 * t_end;
+        doublings += 1;
+    }
+}
+
+/// A progress display on stderr (drawn only on a terminal).
+fn progress_bar(show: bool) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("tune {bar:30} {pos}/{len} {msg}, {elapsed}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn show(bar: &indicatif::ProgressBar, stage: sweep::Stage) {
+    match stage {
+        sweep::Stage::Grid { done, total } => {
+            bar.set_length(total);
+            bar.set_position(done);
+            bar.set_message("grid designs");
+        }
+        sweep::Stage::Refine { evaluations } => {
+            bar.set_message(format!("grid done; compass search, {evaluations} designs"))
+        }
+        sweep::Stage::Neighbours => bar.set_message("the design over the box and its neighbours"),
+        sweep::Stage::Proof { round } => {
+            bar.set_message(format!("proof over the box (round {})", round + 1))
+        }
     }
 }
 

@@ -6,9 +6,58 @@
 //! FFT product, then recurses into the right half; every pair `k < n` meets at exactly one node.
 //! Leaves (and small products) are computed directly. Cost: `O(N log^2 N)` per channel instead of
 //! the `O(N^2)` of the direct sum; memory `O(N)`.
+//!
+//! **Reuse.** A node's product needs the spectrum of a leading segment of the kernel, the same
+//! for every node of a level; the spectra are computed once per kernel and remembered across
+//! runs with the same kernel ([`SPECTRA`]: a design search simulates the same plant and the same
+//! Grünwald–Letnikov weights for every candidate), and the FFT plans once per thread. Both give
+//! the very numbers a fresh computation would (the same operations on the same inputs).
 
 use rustfft::num_complex::Complex64 as C;
 use rustfft::FftPlanner;
+use std::cell::RefCell;
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex};
+
+/// The spectra of one kernel's leading segments by `(segment length, FFT size)`.
+type Spectra = HashMap<(usize, usize), Arc<Vec<C>>>;
+
+/// Kernels whose spectra are remembered (the oldest dropped first), and the longest one.
+const SPECTRA_ENTRIES: usize = 16;
+const SPECTRA_SAMPLES: usize = 1 << 16;
+
+/// Remembered spectra: `(kernel, spectra)`, compared by the kernel's values.
+static SPECTRA: Mutex<VecDeque<(Arc<Vec<f64>>, Spectra)>> = Mutex::new(VecDeque::new());
+
+thread_local! {
+    /// FFT plans of this thread (twiddles computed once per size).
+    static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+}
+
+/// The remembered spectra of `kernel` (empty if none).
+fn remembered(kernel: &[f64]) -> Spectra {
+    let memo = SPECTRA.lock().unwrap_or_else(|e| e.into_inner());
+    memo.iter()
+        .find(|(k, _)| k.as_slice() == kernel)
+        .map(|(_, s)| s.clone())
+        .unwrap_or_default()
+}
+
+/// Remember `spectra` of `kernel` (merged with what is there).
+fn remember(kernel: &[f64], spectra: Spectra) {
+    if spectra.is_empty() || kernel.len() > SPECTRA_SAMPLES {
+        return;
+    }
+    let mut memo = SPECTRA.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, s)) = memo.iter_mut().find(|(k, _)| k.as_slice() == kernel) {
+        s.extend(spectra);
+        return;
+    }
+    if memo.len() >= SPECTRA_ENTRIES {
+        memo.pop_front();
+    }
+    memo.push_back((Arc::new(kernel.to_vec()), spectra));
+}
 
 /// Leaf size: below it the direct sum is faster than FFTs.
 const LEAF: usize = 64;
@@ -28,15 +77,22 @@ pub fn run_online(
     for k in kernels {
         assert!(k.len() >= n_steps, "kernel shorter than the horizon");
     }
+    let spectra: Vec<Spectra> = kernels.iter().map(|k| remembered(k)).collect();
+    let known: Vec<usize> = spectra.iter().map(HashMap::len).collect();
     let mut state = State {
         kernels,
         x: vec![vec![0.0; n_steps]; m],
         acc: vec![vec![0.0; n_steps]; m],
-        planner: FftPlanner::new(),
+        spectra,
         past: vec![0.0; m],
         x_new: vec![0.0; m],
     };
     state.solve(0, n_steps, &mut step);
+    for ((k, s), before) in kernels.iter().zip(state.spectra).zip(known) {
+        if s.len() > before {
+            remember(k, s);
+        }
+    }
     state.x
 }
 
@@ -44,7 +100,8 @@ struct State<'a> {
     kernels: &'a [Vec<f64>],
     x: Vec<Vec<f64>>,
     acc: Vec<Vec<f64>>,
-    planner: FftPlanner<f64>,
+    /// Per channel, the kernel segments' spectra.
+    spectra: Vec<Spectra>,
     past: Vec<f64>,
     x_new: Vec<f64>,
 }
@@ -92,19 +149,27 @@ impl State<'_> {
             return;
         }
         let size = (la + lb).next_power_of_two();
-        let fft = self.planner.plan_fft_forward(size);
-        let ifft = self.planner.plan_fft_inverse(size);
+        let (fft, ifft) = PLANNER.with(|p| {
+            let mut p = p.borrow_mut();
+            (p.plan_fft_forward(size), p.plan_fft_inverse(size))
+        });
         let mut a: Vec<C> = vec![C::new(0.0, 0.0); size];
-        let mut b: Vec<C> = vec![C::new(0.0, 0.0); size];
         for (ai, &xv) in a.iter_mut().zip(&self.x[c][l..mid]) {
             *ai = C::new(xv, 0.0);
         }
-        for (bj, &hv) in b.iter_mut().zip(&h[1..lb]) {
-            *bj = C::new(hv, 0.0);
-        }
+        let b = self.spectra[c]
+            .entry((lb, size))
+            .or_insert_with(|| {
+                let mut b: Vec<C> = vec![C::new(0.0, 0.0); size];
+                for (bj, &hv) in b.iter_mut().zip(&h[1..lb]) {
+                    *bj = C::new(hv, 0.0);
+                }
+                fft.process(&mut b);
+                Arc::new(b)
+            })
+            .clone();
         fft.process(&mut a);
-        fft.process(&mut b);
-        for (ai, bi) in a.iter_mut().zip(&b) {
+        for (ai, bi) in a.iter_mut().zip(b.iter()) {
             *ai *= bi;
         }
         ifft.process(&mut a);

@@ -4,7 +4,7 @@
 //! `w` ([`wpoly`]), certified roots ([`roots`]), the principal branch ([`branch`]), grids and
 //! bisection ([`grid`]), interval arithmetic with outward rounding ([`interval`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
 //! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
-//! ([`laplace`]).
+//! ([`laplace`]); a small memo of values shared between computations (`memo`).
 //!
 //! Naming: a function `f_into(.., out)` does what `f(..)` does but writes into caller-owned
 //! buffers (`out` is cleared first), so hot loops allocate nothing.
@@ -15,6 +15,7 @@ pub mod fractional;
 pub mod grid;
 pub mod interval;
 pub mod laplace;
+pub(crate) mod memo;
 pub mod order;
 mod root_starts;
 pub mod roots;

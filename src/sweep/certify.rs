@@ -5,8 +5,14 @@
 //! the box points and the search runs again, at most [`MAX_ROUNDS`] times. Every limit is then
 //! reported as *proven over the box* or *checked at points only* (the noise gain and the sampled
 //! loop are point checks; so is everything when `mu`, the observer's own order, is uncertain).
+//!
+//! With a sampling rate the figures constrained are the certified sampled verdict's at every box
+//! point ([`super::design()`]); what is proven over the box is the stability of the continuous
+//! loop with the hold's `T/2` in the delay (the first filter of the search). The sampled `Ms`
+//! and margins are certified at the box points, not between them: they are *checked at points
+//! only*, and the `T/2` loop's Ms and margins, an approximation of them, are not claimed.
 
-use super::design::{design, Design, DesignSpec};
+use super::design::{design_with, Design, DesignSpec, Stage};
 use super::point::{Base, Param};
 use super::tune::UncertaintyBox;
 use crate::analysis::robust::{
@@ -69,13 +75,25 @@ pub fn certified_design(
     uncertainty: &UncertaintyBox,
     spec: &DesignSpec,
 ) -> Result<Design> {
+    certified_design_with(controller, base, uncertainty, spec, &|_| {})
+}
+
+/// [`certified_design`], telling `progress` where it is.
+pub fn certified_design_with(
+    controller: Controller,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    spec: &DesignSpec,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Design> {
     let mut ub = uncertainty.clone();
     let mut notes = Vec::new();
     // A redesign that returns the same design after its counterexample joined the box (the
     // point figures meet the limit there, at the rounding of the figures) ends the rounds.
     let mut previous = None;
     for round in 0..=MAX_ROUNDS {
-        let mut d = design(controller, base, &ub, spec)?;
+        let mut d = design_with(controller, base, &ub, spec, progress)?;
+        progress(Stage::Proof { round });
         let hold = d.hold_delay.unwrap_or(0.0);
         let Some(lp) = robust_loop(controller, base, &ub, d.k, d.omega_o, hold)? else {
             notes.push(
@@ -93,8 +111,10 @@ pub fn certified_design(
             }
             return Ok(d);
         }
+        // With a sampling rate only stability is proven (see the module documentation).
+        let continuous = spec.sampling.is_none();
         let opts = RobustOptions {
-            max_ms: spec.limits.max_ms,
+            max_ms: spec.limits.max_ms.filter(|_| continuous),
             ..RobustOptions::default()
         };
         let report = lp.prove(&opts)?;
@@ -103,11 +123,11 @@ pub fn certified_design(
         // The delay margin over the box: the box's delay widened by the limit (only once
         // stability itself is proven).
         let delay_margin = match spec.limits.min_delay_margin {
-            Some(t) if stable => Some(lp.prove_delay_margin(t, &opts)?),
+            Some(t) if stable && continuous => Some(lp.prove_delay_margin(t, &opts)?),
             _ => None,
         };
         let phase_margin = match spec.limits.min_phase_margin {
-            Some(deg) if stable => Some(lp.prove_phase_margin(deg, &opts)?),
+            Some(deg) if stable && continuous => Some(lp.prove_phase_margin(deg, &opts)?),
             _ => None,
         };
         // A counterexample to stability, or the point where |S| exceeds the limit, or a plant
@@ -158,6 +178,11 @@ pub fn certified_design(
             _ => {}
         }
         notes.push(verdict_note(&report, hold));
+        if !continuous {
+            notes.push(
+                "Ms, the phase, gain and delay margins and the noise gain are the certified sampled verdict's at every box point (checked at points only)".into(),
+            );
+        }
         if let Some(pm) = &phase_margin {
             notes.push(phase_margin_note(pm));
         }

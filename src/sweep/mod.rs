@@ -31,8 +31,8 @@ pub use boundary::{
     boundaries, boundary, figure_boundary, Boundary, Crossing, Figure, FigureBoundary,
     FigureCrossing, BOUNDARY_RTOL,
 };
-pub use certify::certified_design;
-pub use design::{design, Design, DesignSpec, Limits, Objective, Sampling};
+pub use certify::{certified_design, certified_design_with};
+pub use design::{design, design_with, Design, DesignSpec, Limits, Objective, Sampling, Stage};
 pub use engine::{run, RunOptions, Shard};
 pub use point::{Base, Param};
 pub use points::{evaluate_points, evaluate_points_over};

@@ -86,6 +86,8 @@ pub(super) struct SolverCache {
     margin_solvers: HashMap<(Controller, u32, u32, u64), MarginSolver>,
     orders: HashMap<(u64, u32), Order>,
     pub(super) values: Vec<f64>,
+    /// The box point a design search looks at first (the last one that stopped a design).
+    pub(super) first_point: usize,
 }
 
 impl SolverCache {

@@ -150,6 +150,12 @@ struct Sample {
     plant_relative: f64,
 }
 
+/// Held plants by the plant (its `Debug` text: terms, values, delay) and `(mu, a0, b0, fs)`
+/// bits: a held plant depends on nothing else, and its clones share the responses computed.
+#[allow(clippy::type_complexity)]
+static HELD_PLANTS: crate::math::memo::Memo<(String, [u64; 4]), ZohPlant> =
+    crate::math::memo::Memo::new();
+
 /// The sampled loop: a held plant and a discrete controller.
 #[derive(Debug, Clone)]
 pub struct SampledLoop {
@@ -174,7 +180,15 @@ impl SampledLoop {
     /// assert!(v.certified && v.ms > 1.0 && v.phase_margin_deg.unwrap() > 30.0);
     /// ```
     pub fn new(cfg: &SimConfig, imp: Implementation) -> Result<SampledLoop> {
-        let plant = ZohPlant::new(&cfg.plant, cfg.mu, &cfg.params, cfg.fs)?;
+        let p = cfg.params;
+        let key = (
+            format!("{:?}", cfg.plant),
+            [cfg.mu, p.a0, p.b0, cfg.fs].map(f64::to_bits),
+        );
+        let plant = HELD_PLANTS
+            .get_or_build(key, 1, || ZohPlant::new(&cfg.plant, cfg.mu, &p, cfg.fs))?
+            .as_ref()
+            .clone();
         Self::with_plant(plant, cfg, imp)
     }
 

@@ -16,6 +16,21 @@ use std::f64::consts::PI;
 pub const NOISE_POINTS: usize = 2048;
 
 impl SampledLoop {
+    /// The discrete controller `C(e^{j theta}) = M43/M44`, from `y` to `-u` (the controller
+    /// as `U/Y = -C`): `|C(e^{j pi})|` is the feedback noise gain at the Nyquist frequency.
+    ///
+    /// ```
+    /// use foadrc::analysis::sampled::{Implementation, SampledLoop};
+    /// use foadrc::analysis::simulate::SimConfig;
+    /// use foadrc::Controller;
+    /// let l = SampledLoop::new(&SimConfig::paper(Controller::Iadrc), Implementation::Simulated).unwrap();
+    /// assert!(l.controller_response(std::f64::consts::PI).norm() > 1.0);
+    /// ```
+    pub fn controller_response(&self, theta: f64) -> C {
+        let (m44, m43) = self.controller.minors(theta);
+        m43 / m44
+    }
+
     /// `T(e^{j theta})` from a sensor-noise sample to the applied `u` (see the module
     /// documentation).
     pub fn noise_to_control(&self, theta: f64) -> C {

@@ -81,7 +81,13 @@ pub struct ZohPlant {
     undamped: Vec<C>,
     /// `G(0)`.
     dc_gain: f64,
+    /// Responses computed so far, by `theta` bits (shared by the clones: a design search
+    /// samples the same held plant at the same frequencies for every candidate controller).
+    responses: std::sync::Arc<std::sync::Mutex<std::collections::HashMap<u64, ZohValue>>>,
 }
+
+/// Most responses one held plant remembers.
+const RESPONSES_REMEMBERED: usize = 1 << 16;
 
 /// The high-frequency expansion of `N~/D~` in powers of `x = 1/w` (see the module
 /// documentation): its inputs.
@@ -270,6 +276,7 @@ impl ZohPlant {
             unstable,
             undamped,
             dc_gain: g0.re,
+            responses: Default::default(),
         })
     }
 
@@ -295,6 +302,20 @@ impl ZohPlant {
 
     /// `P(e^{j theta})`, `0 <= theta <= pi`, with its error bound.
     pub fn response(&self, theta: f64) -> ZohValue {
+        let key = theta.to_bits();
+        let lock = || self.responses.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(v) = lock().get(&key) {
+            return *v;
+        }
+        let v = self.compute_response(theta);
+        let mut memo = lock();
+        if memo.len() < RESPONSES_REMEMBERED {
+            memo.insert(key, v);
+        }
+        v
+    }
+
+    fn compute_response(&self, theta: f64) -> ZohValue {
         let x = C::from_polar(1.0, -theta); // z^-1
         let unstable_factor = self
             .unstable

@@ -18,6 +18,7 @@
 
 mod continuous;
 mod disturbance;
+mod horizon;
 mod laws;
 mod limits;
 mod metrics;
@@ -27,6 +28,7 @@ pub use continuous::{
     continuous_response, continuous_response_on, continuous_step, ContinuousResult,
 };
 pub use disturbance::{Disturbance, Noise};
+pub use horizon::{default_horizon, plant_time_scale, Horizon};
 pub use limits::{run_behaves, sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, rejection, undershoot_percent, Metrics, Rejection};
 pub use plant::plant_step;
@@ -35,6 +37,7 @@ use crate::analysis::stability::{self, Verdict};
 use crate::error::{Error, Result};
 use crate::math::convolution::run_online;
 use crate::math::fractional::{gl_weights, FracMethod};
+use crate::math::memo::Memo;
 use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::model::{Actuator, CharPoly, Controller, LimitActivity, ObserverInput, Params, Plant};
 use laws::{DiscreteLaw, LawOutput};
@@ -447,7 +450,13 @@ impl SampledPlant {
         let dt = 1.0 / cfg.fs;
         let p = cfg.params;
         if cfg.plant.is_paper() {
-            let plant = PlantKernel::new(cfg.mu, p.a0, dt, n, cfg.t_end)?;
+            let key = [cfg.mu, p.a0, dt, cfg.t_end].map(f64::to_bits);
+            let plant = PAPER_KERNELS
+                .get_or_build((key, n), n, || {
+                    PlantKernel::new(cfg.mu, p.a0, dt, n, cfg.t_end)
+                })?
+                .as_ref()
+                .clone();
             if let Some((lambda, _)) = plant.unstable {
                 notes.push(format!(
                     "unstable plant: its mode e^({lambda:.4} t) is simulated by an exact recursion, the rest by convolution"
@@ -455,7 +464,15 @@ impl SampledPlant {
             }
             return Ok(SampledPlant::Paper(plant));
         }
-        let (kernel, poles) = general_kernel(&cfg.plant, cfg.mu, &p, dt, n)?;
+        let key = (
+            format!("{:?}", cfg.plant),
+            [cfg.mu, p.a0, p.b0, dt].map(f64::to_bits),
+            n,
+        );
+        let (kernel, poles) = GENERAL_KERNELS
+            .get_or_build(key, n, || general_kernel(&cfg.plant, cfg.mu, &p, dt, n))?
+            .as_ref()
+            .clone();
         let plant = cfg.plant.clone().with_delay(0.0)?;
         let (mu, a0, b0) = (cfg.mu, p.a0, p.b0);
         let growing = kernel.growing_modes();
@@ -527,6 +544,16 @@ impl SampledPlant {
         }
     }
 }
+
+/// The paper plant's kernels by `(mu, a0, dt, t_end)` bits and samples.
+static PAPER_KERNELS: Memo<([u64; 4], usize), PlantKernel> = Memo::new();
+/// General plants' kernels and poles by the plant (its `Debug` text: terms, values and delay),
+/// `(mu, a0, b0, dt)` bits and samples.
+#[allow(clippy::type_complexity)]
+static GENERAL_KERNELS: Memo<
+    (String, [u64; 4], usize),
+    (GeneralKernel, Vec<num_complex::Complex64>),
+> = Memo::new();
 
 /// The kernel of a general plant and the principal-sheet poles of its denominator.
 fn general_kernel(

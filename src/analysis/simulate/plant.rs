@@ -30,6 +30,7 @@ pub fn plant_step(mu: f64, a0: f64, t: f64) -> Result<f64> {
 /// recursion [`PlantKernel::advance_mode`] and only the bounded rest `S - R e^{lambda t}`
 /// (inverted from the pole-free transform) goes through the convolution, so no digits are lost
 /// to a growing kernel.
+#[derive(Clone)]
 pub(super) struct PlantKernel {
     /// Convolution kernel (increments of the bounded part of the step response), `h[0] = 0`.
     pub h: Vec<f64>,
@@ -100,6 +101,7 @@ struct Mode {
 /// `R (A_n - A_{n-1})`, so no digits are lost to a growing kernel. The delay
 /// `tau = (lag - 1) T + (T - theta)` is a shift of `lag` samples and a fractional remainder,
 /// both exact: the kernel samples `S` at `mT - tau`.
+#[derive(Clone)]
 pub(super) struct GeneralKernel {
     /// Convolution kernel (increments of the bounded part), `h[0] = 0`.
     pub h: Vec<f64>,

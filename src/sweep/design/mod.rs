@@ -1,19 +1,20 @@
 //! Design for performance under robustness constraints: the `(K, omega_o)` that optimises a
 //! step-response or bandwidth objective, worst case over an uncertainty box, while every box
-//! point meets the limits an engineer signs off (Ms, phase margin, delay margin, noise gain, the
-//! sampled loop at `fs`).
+//! point meets the limits an engineer signs off (Ms, phase, gain and delay margins, noise gain,
+//! the sampled loop at `fs`).
 //!
-//! **Evaluation of one design.** At every box point (the corners and `points - 1` steps along
-//! each range): the continuous closed loop must be stable (with the plant's delay), its figures
-//! ([`crate::analysis::margins`]) within the limits, with a sampling rate taken with the zero-order
-//! hold's equivalent delay `T/2` added to the plant's (the first-order effect of sampling on the
-//! loop's phase, which a fast design at a slow rate would otherwise not see), and the sampled loop
-//! (the simulator's controller at `fs`, Grünwald–Letnikov) must be stable by the certified
-//! sampled verdict ([`crate::analysis::sampled`]) at the design and with the observer bandwidth
-//! raised by `sampled_margin` (a safety factor against the sampled limit, which the continuous
-//! figures do not see). The objective is the worst over the box:
-//! the largest 2 % settling time or ITAE of the sampled unit step, or the smallest closed-loop
-//! bandwidth of `V -> Y`.
+//! **Evaluation of one design** ([`evaluate`]). At every box point (the corners and `points - 1`
+//! steps along each range). Without a sampling rate: the continuous closed loop must be stable
+//! (with the plant's delay) and its figures ([`crate::analysis::margins`]) within the limits.
+//! With a sampling rate `fs`: the continuous loop with the hold's equivalent delay `T/2` added
+//! must be stable (a cheap first filter, and the loop that is proven over the box), and the
+//! figures constrained and reported are those of the **certified sampled verdict**
+//! ([`crate::analysis::sampled`], the simulator's controller at `fs`, Grünwald–Letnikov): the
+//! sampled loop stable, its `Ms`, phase, gain and delay margins and its noise gain at the Nyquist
+//! frequency, and the sampled loop still stable with the observer bandwidth raised by
+//! `sampled_margin` (a safety factor against the sampled limit). The objective is the worst over
+//! the box: the largest 2 % settling time, ITAE or load-step IAE of the sampled loop, or the
+//! smallest closed-loop bandwidth of `V -> Y`.
 //!
 //! **Search.** A log grid of `(K, omega_o)` (every design in parallel), the best feasible one
 //! refined by a compass search in `(log K, log omega_o)` that only moves to feasible, better
@@ -22,17 +23,15 @@
 //! range bound the design sits on. A design on no active constraint is a local optimum of the
 //! objective itself.
 
+mod evaluate;
+
 use super::point::Base;
 use super::row::SolverCache;
 use super::tune::UncertaintyBox;
-use crate::analysis::sampled::{Implementation, SampledLoop};
-use crate::analysis::simulate::Disturbance;
-use crate::analysis::simulate::{simulate, SimConfig};
-use crate::analysis::stability::Verdict;
 use crate::error::{Error, Result};
-use crate::math::fractional::FracMethod;
 use crate::math::grid::log_space;
 use crate::model::{Actuator, Controller};
+use evaluate::{Bound, Context, Evaluation};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -117,6 +116,10 @@ pub struct Limits {
     pub max_ms: Option<f64>,
     /// Smallest phase margin (degrees, the crossover nearest to instability).
     pub min_phase_margin: Option<f64>,
+    /// Smallest gain margin (dB, the phase crossover nearest to instability). Reported for
+    /// every sampled design, and for a continuous one only when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_gain_margin: Option<f64>,
     /// Smallest delay margin (s).
     pub min_delay_margin: Option<f64>,
     /// Largest feedback noise gain `|U/Y|` (at the Nyquist frequency with a sampling rate, else
@@ -137,8 +140,8 @@ pub struct Limits {
 
 impl Limits {
     /// The defaults of `foadrc tune`: `Ms <= 1.6`, phase margin `>= 45` degrees and, with a
-    /// sampling rate, a delay margin (beyond the hold's `T/2`, which the figures include) of at
-    /// least one sample `1 / fs` (a sample of computation latency tolerated).
+    /// sampling rate, a delay margin of the sampled loop (the extra delay it tolerates, the
+    /// hold being in it) of at least one sample `1 / fs` (a sample of computation latency).
     pub fn engineering(fs: Option<f64>) -> Limits {
         Limits {
             max_ms: Some(1.6),
@@ -166,6 +169,11 @@ impl Limits {
                 return Err(Error::invalid("min_phase_margin", pm, "0 < degrees < 180"));
             }
         }
+        positive(
+            "min_gain_margin",
+            self.min_gain_margin,
+            "a gain margin > 0 (dB)",
+        )?;
         positive("min_delay_margin", self.min_delay_margin, "a delay > 0 (s)")?;
         positive("max_effort", self.max_effort, "a peak |u| > 0")?;
         for (name, v) in [
@@ -251,8 +259,8 @@ pub struct Design {
     pub omega_o: f64,
     /// The objective's worst value over the box.
     pub objective_value: f64,
-    /// The hold's equivalent delay `T/2` (s) added to the plant's for the figures (`None`:
-    /// continuous).
+    /// The hold's equivalent delay `T/2` (s) added to the plant's for the continuous first
+    /// filter and the box proof (`None`: continuous; the figures are the sampled loop's).
     pub hold_delay: Option<f64>,
     /// Where it occurs.
     pub objective_at: Base,
@@ -264,37 +272,6 @@ pub struct Design {
     pub evaluations: u64,
     /// Remarks.
     pub notes: Vec<String>,
-}
-
-/// Per box point figures of one design.
-#[derive(Debug, Clone)]
-struct PointFigures {
-    stable: bool,
-    ms: f64,
-    phase_margin: f64,
-    delay_margin: f64,
-    noise_gain: f64,
-    sampled: bool,
-    objective: f64,
-    /// Peak `|u|`, overshoot and undershoot (percent) of the sampled step.
-    effort: f64,
-    overshoot: f64,
-    undershoot: f64,
-    /// Unit load step: peak deviation and recovery time (rejection objective).
-    load_peak: f64,
-    load_recovery: f64,
-}
-
-/// A design over the box: `None` figures past the first violation when `full` is off.
-#[derive(Debug, Clone)]
-struct Evaluation {
-    k: f64,
-    omega_o: f64,
-    feasible: bool,
-    /// Worst objective as a cost (smaller is better; `-bandwidth`), `inf` when infeasible.
-    cost: f64,
-    points: Vec<(Base, PointFigures)>,
-    violated: Vec<&'static str>,
 }
 
 /// Find the design (see the module documentation).
@@ -322,6 +299,41 @@ pub fn design(
     uncertainty: &UncertaintyBox,
     spec: &DesignSpec,
 ) -> Result<Design> {
+    design_with(controller, base, uncertainty, spec, &|_| {})
+}
+
+/// Where a design search is, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// `done` of the grid's `total` designs evaluated.
+    Grid {
+        /// Designs evaluated.
+        done: u64,
+        /// Designs on the grid.
+        total: u64,
+    },
+    /// The compass search (designs evaluated so far).
+    Refine {
+        /// Designs evaluated by the compass search.
+        evaluations: u64,
+    },
+    /// The design and its neighbours over the whole box (the active constraints).
+    Neighbours,
+    /// The proof over the box, round `round` (0 first; more after counterexamples).
+    Proof {
+        /// The round.
+        round: usize,
+    },
+}
+
+/// [`design`], telling `progress` where it is (from the search's threads).
+pub fn design_with(
+    controller: Controller,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    spec: &DesignSpec,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Design> {
     validate(base, uncertainty, spec)?;
     let points = uncertainty.grid_points(&base.with_b_fixed());
     let ks = log_space(spec.k_range.0, spec.k_range.1, spec.grid);
@@ -335,10 +347,27 @@ pub fn design(
         points: &points,
         spec,
     };
+    // The best feasible cost so far: a design whose objective exceeds it at some point cannot
+    // be the grid's best (strictly: ties are kept, so the minimum is the one a full grid finds).
+    let best_cost = std::sync::Mutex::new(f64::INFINITY);
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let total = designs.len() as u64;
     let results: Vec<Evaluation> = designs
         .par_iter()
         .map_init(SolverCache::default, |cache, &(k, w)| {
-            ctx.evaluate(k, w, false, cache)
+            let lock = || best_cost.lock().unwrap_or_else(|e| e.into_inner());
+            let bound = Bound {
+                cost: *lock(),
+                inclusive: false,
+            };
+            let e = ctx.evaluate_within(k, w, false, bound, cache)?;
+            if e.feasible {
+                let mut b = lock();
+                *b = b.min(e.cost);
+            }
+            let done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(Stage::Grid { done, total });
+            Ok(e)
         })
         .collect::<Result<_>>()?;
     let mut evaluations = results.len() as u64;
@@ -353,7 +382,8 @@ pub fn design(
             ))
         })?;
     let mut cache = SolverCache::default();
-    evaluations += refine(&ctx, &mut best, &mut cache)?;
+    evaluations += refine(&ctx, &mut best, &mut cache, progress)?;
+    progress(Stage::Neighbours);
     // The design over the whole box, and its neighbours 1 % away for the active constraints.
     let full = ctx.evaluate(best.k, best.omega_o, true, &mut cache)?;
     let mut active: Vec<String> = Vec::new();
@@ -471,7 +501,12 @@ fn validate(base: &Base, uncertainty: &UncertaintyBox, spec: &DesignSpec) -> Res
 
 /// The compass search from `best` in `(log K, log omega_o)`: moves only to feasible, better
 /// designs, steps halved down to `1e-3` decades. Returns the designs evaluated.
-fn refine(ctx: &Context<'_>, best: &mut Evaluation, cache: &mut SolverCache) -> Result<u64> {
+fn refine(
+    ctx: &Context<'_>,
+    best: &mut Evaluation,
+    cache: &mut SolverCache,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<u64> {
     let spec = ctx.spec;
     let mut evaluations = 0;
     let clamp = |x: f64, (lo, hi): (f64, f64)| x.clamp(lo, hi);
@@ -486,8 +521,15 @@ fn refine(ctx: &Context<'_>, best: &mut Evaluation, cache: &mut SolverCache) -> 
             if (k, w) == (best.k, best.omega_o) {
                 continue;
             }
-            let cand = ctx.evaluate(k, w, false, cache)?;
+            // Only a strictly better design is taken: one that reaches the best cost at some
+            // point is not.
+            let bound = Bound {
+                cost: best.cost,
+                inclusive: true,
+            };
+            let cand = ctx.evaluate_within(k, w, false, bound, cache)?;
             evaluations += 1;
+            progress(Stage::Refine { evaluations });
             if cand.feasible && cand.cost < best.cost {
                 *best = cand;
                 improved = true;
@@ -502,313 +544,9 @@ fn refine(ctx: &Context<'_>, best: &mut Evaluation, cache: &mut SolverCache) -> 
 
 const DIRECTIONS: [(f64, f64); 4] = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
 
-/// `x > limit`, a NaN figure counting as a violation.
-fn above(x: f64, limit: f64) -> bool {
-    x.is_nan() || x > limit
-}
-
-/// `x < limit`, a NaN figure counting as a violation.
-fn below(x: f64, limit: f64) -> bool {
-    x.is_nan() || x < limit
-}
-
 fn push_unique(v: &mut Vec<String>, s: &str) {
     if !v.iter().any(|x| x == s) {
         v.push(s.to_string());
-    }
-}
-
-struct Context<'a> {
-    controller: Controller,
-    points: &'a [Base],
-    spec: &'a DesignSpec,
-}
-
-impl Context<'_> {
-    /// Evaluate `(k, omega_o)` over the box; without `full`, stop at the first violation.
-    fn evaluate(
-        &self,
-        k: f64,
-        omega_o: f64,
-        full: bool,
-        cache: &mut SolverCache,
-    ) -> Result<Evaluation> {
-        let limits = &self.spec.limits;
-        let mut out = Evaluation {
-            k,
-            omega_o,
-            feasible: true,
-            cost: f64::NEG_INFINITY,
-            points: Vec::with_capacity(self.points.len()),
-            violated: Vec::new(),
-        };
-        for p in self.points {
-            let mut b = p.clone();
-            b.k = k;
-            b.omega_o = omega_o;
-            let (order, params) = cache.resolve(&b)?;
-            let fs = self.spec.sampling.map(|s| s.fs);
-            // The figures of the sampled loop: the hold's equivalent delay T/2 added.
-            let mut held = b.clone();
-            if let Some(f) = fs {
-                held.delay += 0.5 / f;
-            }
-            let m = cache.margins(self.controller, order, &held, &params, fs)?;
-            let mut f = PointFigures {
-                stable: m.verdict == Verdict::Stable,
-                ms: m.ms,
-                phase_margin: m.phase_margin_deg.unwrap_or(f64::INFINITY),
-                delay_margin: if m.verdict == Verdict::Stable {
-                    m.delay_margin.unwrap_or(f64::INFINITY)
-                } else {
-                    0.0
-                },
-                noise_gain: m.noise_gain_nyquist.unwrap_or(m.noise_gain_hf),
-                sampled: true,
-                objective: f64::INFINITY,
-                effort: 0.0,
-                overshoot: 0.0,
-                undershoot: 0.0,
-                load_peak: f64::NAN,
-                load_recovery: f64::NAN,
-            };
-            let mut violated: Vec<&'static str> = Vec::new();
-            if !f.stable {
-                violated.push("stable");
-            }
-            if limits.max_ms.is_some_and(|l| above(f.ms, l)) {
-                violated.push("ms");
-            }
-            if limits
-                .min_phase_margin
-                .is_some_and(|l| below(f.phase_margin, l))
-            {
-                violated.push("phase_margin_deg");
-            }
-            if limits
-                .min_delay_margin
-                .is_some_and(|l| below(f.delay_margin, l))
-            {
-                violated.push("delay_margin");
-            }
-            if limits
-                .max_noise_gain
-                .is_some_and(|l| above(f.noise_gain, l))
-            {
-                violated.push("noise_gain");
-            }
-            if f.stable && (full || violated.is_empty()) {
-                self.run_figures(&b, params, omega_o, &m, &mut f, &mut violated)?;
-            }
-            if !violated.is_empty() {
-                out.feasible = false;
-                for v in violated {
-                    if !out.violated.contains(&v) {
-                        out.violated.push(v);
-                    }
-                }
-            }
-            out.cost = out.cost.max(f.objective);
-            out.points.push((b, f));
-            if !out.feasible && !full {
-                break;
-            }
-        }
-        if !out.feasible {
-            out.cost = f64::INFINITY;
-        }
-        Ok(out)
-    }
-
-    /// The figures of one box point's simulated runs (the sampled step, the load step) and the
-    /// certified sampled verdict, with the limits they violate; without a sampling rate, the
-    /// continuous bandwidth objective.
-    fn run_figures(
-        &self,
-        b: &Base,
-        params: crate::model::Params,
-        omega_o: f64,
-        m: &crate::analysis::margins::Margins,
-        f: &mut PointFigures,
-        violated: &mut Vec<&'static str>,
-    ) -> Result<()> {
-        let limits = &self.spec.limits;
-        if let Some(s) = self.spec.sampling {
-            let cfg = SimConfig {
-                controller: self.controller,
-                mu: b.mu,
-                params,
-                fs: s.fs,
-                t_end: s.t_end,
-                method: FracMethod::Gl,
-                reference: 1.0,
-                disturbance: Disturbance::None,
-                plant: b.plant()?,
-                actuator: s.actuator,
-                observer_input: Default::default(),
-                load: Disturbance::None,
-                noise: None,
-            };
-            let run = simulate(&cfg)?;
-            let certified_stable = |cfg: &SimConfig| -> Result<bool> {
-                Ok(
-                    SampledLoop::new(cfg, Implementation::Simulated)?.verdict_only()
-                        == Verdict::Stable,
-                )
-            };
-            f.sampled = certified_stable(&cfg)?;
-            if f.sampled && s.sampled_margin > 1.0 {
-                let mut wider = cfg.clone();
-                let q = crate::model::Params::with_omega_o(
-                    params.a0,
-                    params.b0,
-                    params.b,
-                    params.k,
-                    omega_o * s.sampled_margin,
-                );
-                wider.params = q;
-                f.sampled = certified_stable(&wider)?;
-            }
-            if !f.sampled {
-                violated.push("sampled");
-            }
-            f.effort = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
-            f.overshoot = run.metrics.overshoot_percent;
-            f.undershoot = crate::analysis::simulate::undershoot_percent(&run.y, 1.0);
-            if limits.max_effort.is_some_and(|l| above(f.effort, l)) {
-                violated.push("effort");
-            }
-            if limits.max_overshoot.is_some_and(|l| above(f.overshoot, l)) {
-                violated.push("overshoot_percent");
-            }
-            if limits
-                .max_undershoot
-                .is_some_and(|l| above(f.undershoot, l))
-            {
-                violated.push("undershoot_percent");
-            }
-            f.objective = match self.spec.objective {
-                Objective::Settling => settling_time(&run.t, &run.y, 1.0),
-                Objective::Itae => run.metrics.itae,
-                Objective::Bandwidth => -m.bandwidth.unwrap_or(0.0),
-                Objective::Rejection => {
-                    let load = crate::analysis::simulate::load_step_rejection(&cfg)?;
-                    f.load_peak = load.peak_deviation;
-                    f.load_recovery = load.recovery_time.unwrap_or(f64::INFINITY);
-                    load.iae
-                }
-            };
-        } else {
-            f.objective = -m.bandwidth.unwrap_or(0.0);
-        }
-        Ok(())
-    }
-
-    fn objective_worst(&self, e: &Evaluation) -> (f64, Base) {
-        let (b, f) = e
-            .points
-            .iter()
-            .max_by(|a, b| a.1.objective.total_cmp(&b.1.objective))
-            .expect("a box has points");
-        let v = match self.spec.objective {
-            Objective::Bandwidth => -f.objective,
-            _ => f.objective,
-        };
-        (v, b.clone())
-    }
-
-    fn reports(&self, e: &Evaluation, active: &[String]) -> Vec<ConstraintReport> {
-        let l = &self.spec.limits;
-        let worst = |key: fn(&PointFigures) -> f64, largest: bool| -> (f64, Base) {
-            let pick = e.points.iter().max_by(|a, b| {
-                let (x, y) = (key(&a.1), key(&b.1));
-                if largest {
-                    x.total_cmp(&y)
-                } else {
-                    y.total_cmp(&x)
-                }
-            });
-            let (b, f) = pick.expect("a box has points");
-            (key(f), b.clone())
-        };
-        let mut out = Vec::new();
-        let mut push =
-            |name: &'static str, sense: &'static str, limit: Option<f64>, (w, at): (f64, Base)| {
-                let slack = limit.map(|l| match sense {
-                    "<=" => (l - w) / l,
-                    ">=" => (w - l) / l,
-                    _ => w - l,
-                });
-                out.push(ConstraintReport {
-                    name,
-                    sense,
-                    limit,
-                    worst: w.is_finite().then_some(w),
-                    at,
-                    slack: slack.filter(|s| s.is_finite()),
-                    active: active.iter().any(|a| a == name),
-                    proof: POINTS_ONLY,
-                });
-            };
-        push(
-            "stable",
-            "=",
-            Some(1.0),
-            worst(|f| f64::from(u8::from(f.stable)), false),
-        );
-        push("ms", "<=", l.max_ms, worst(|f| f.ms, true));
-        push(
-            "phase_margin_deg",
-            ">=",
-            l.min_phase_margin,
-            worst(|f| f.phase_margin, false),
-        );
-        push(
-            "delay_margin",
-            ">=",
-            l.min_delay_margin,
-            worst(|f| f.delay_margin, false),
-        );
-        push(
-            "noise_gain",
-            "<=",
-            l.max_noise_gain,
-            worst(|f| f.noise_gain, true),
-        );
-        if self.spec.sampling.is_some() {
-            push(
-                "sampled",
-                "=",
-                Some(1.0),
-                worst(|f| f64::from(u8::from(f.sampled)), false),
-            );
-        }
-        // The step's limits and the load step's figures: only when asked for (the table of a
-        // tune without them is unchanged).
-        if l.max_effort.is_some() {
-            push("effort", "<=", l.max_effort, worst(|f| f.effort, true));
-        }
-        if l.max_overshoot.is_some() {
-            push(
-                "overshoot_percent",
-                "<=",
-                l.max_overshoot,
-                worst(|f| f.overshoot, true),
-            );
-        }
-        if l.max_undershoot.is_some() {
-            push(
-                "undershoot_percent",
-                "<=",
-                l.max_undershoot,
-                worst(|f| f.undershoot, true),
-            );
-        }
-        if self.spec.objective == Objective::Rejection {
-            push("load_peak", "-", None, worst(|f| f.load_peak, true));
-            push("load_recovery", "-", None, worst(|f| f.load_recovery, true));
-        }
-        out
     }
 }
 
