@@ -47,9 +47,11 @@ pub struct Args {
     /// Arithmetic of the exported code.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
     precision: PrecisionArg,
-    /// Horizon (s) of the step response re-run with the exported controller in the loop.
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
-    t_end: f64,
+    /// Horizon (s) of the step response re-run with the exported controller in the loop
+    /// [default: the paper's 0.1 for its plant; for --plant, derived from the loop as simulate
+    /// derives it].
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
     /// Directory for controller.h, controller.c, controller.rs and coefficients.json.
     #[arg(long)]
     out: PathBuf,
@@ -90,7 +92,7 @@ pub fn run(a: Args) -> Result<String> {
         mu: order.mu,
         params,
         fs: a.fs,
-        t_end: a.t_end,
+        t_end: a.t_end.unwrap_or(0.1),
         method: a.method.resolve(a.order, &a.band)?,
         reference: 1.0,
         disturbance: Disturbance::None,
@@ -100,6 +102,10 @@ pub fn run(a: Args) -> Result<String> {
         load: Disturbance::None,
         noise: None,
     };
+    let mut cfg = cfg;
+    if a.t_end.is_none() && !cfg.plant.is_paper() {
+        cfg.t_end = foadrc::analysis::simulate::default_horizon(&cfg)?.t_end;
+    }
     let precision = match a.precision {
         PrecisionArg::F64 => Precision::F64,
         PrecisionArg::F32 => Precision::F32,
@@ -121,7 +127,7 @@ pub fn run(a: Args) -> Result<String> {
             ("method", json!(cfg.method)),
             ("precision", json!(precision)),
             ("memory", json!(coefs.memory)),
-            ("t_end", json!(a.t_end)),
+            ("t_end", json!(cfg.t_end)),
         ];
         let mut extra = extra;
         extra.extend(a.actuator.echo());

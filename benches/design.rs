@@ -1,0 +1,49 @@
+//! `tune` on the thermal process of issue 27 (`2.5/(120 s^1.2 + 15 s^0.6 + 1)`, 0.8 s delay,
+//! 20 Hz, `b0 in [2, 3]`, `b` +-30 %, `--max-effort 10`, 270 s horizon, 9 box points): the whole
+//! certified design, as `foadrc tune` runs it (goal <= 10 s on 2 cores).
+use criterion::{criterion_group, criterion_main, Criterion};
+use foadrc::sweep::design::{DesignSpec, Limits, Objective, Sampling};
+use foadrc::sweep::{certified_design, Base, UncertaintyBox};
+use foadrc::Controller;
+
+fn bench(c: &mut Criterion) {
+    let b = 2.5 / 120.0;
+    let base = Base {
+        mu: 1.2,
+        b0: 2.5,
+        b: Some(b),
+        delay: 0.8,
+        plant: Some("b0/(120*s^1.2 + 15*s^0.6 + 1)".into()),
+        ..Base::default()
+    };
+    let ranges = [
+        "b0=2:3".to_string(),
+        format!("b={}:{}", 0.7 * b, 1.3 * b),
+    ];
+    let uncertainty = UncertaintyBox::parse(&ranges, 3).unwrap();
+    let spec = DesignSpec {
+        objective: Objective::Settling,
+        limits: Limits {
+            max_effort: Some(10.0),
+            ..Limits::engineering(Some(20.0))
+        },
+        sampling: Some(Sampling {
+            fs: 20.0,
+            t_end: 270.0,
+            sampled_margin: 2.0,
+            actuator: foadrc::model::Actuator::NONE,
+        }),
+        k_range: (0.001, 1.0),
+        omega_o_range: (0.01, 100.0),
+        grid: 16,
+    };
+    let mut g = c.benchmark_group("tune");
+    g.sample_size(10);
+    g.bench_function("thermal_box_9_points_20hz", |bench| {
+        bench.iter(|| certified_design(Controller::Ifadrc, &base, &uncertainty, &spec).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
