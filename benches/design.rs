@@ -16,10 +16,7 @@ fn bench(c: &mut Criterion) {
         plant: Some("b0/(120*s^1.2 + 15*s^0.6 + 1)".into()),
         ..Base::default()
     };
-    let ranges = [
-        "b0=2:3".to_string(),
-        format!("b={}:{}", 0.7 * b, 1.3 * b),
-    ];
+    let ranges = ["b0=2:3".to_string(), format!("b={}:{}", 0.7 * b, 1.3 * b)];
     let uncertainty = UncertaintyBox::parse(&ranges, 3).unwrap();
     let spec = DesignSpec {
         objective: Objective::Settling,

@@ -7,8 +7,20 @@ b0 = b = 1, K = 150, omega_o = 400``), and returns the numbers the CLI's ``--for
 prints, with arrays as numpy arrays. ``sweep`` and ``grid`` evaluate many points in parallel
 with the GIL released.
 
-Errors: a value out of its range is a ``ValueError`` with the CLI's message (naming the parameter
-and the accepted range); a value of the wrong type is a ``TypeError`` naming the parameter.
+A parameter not given is the paper's value, also with a ``plant`` of your own: ``k=None`` is
+``K = 150`` and ``omega_o=None`` is ``400`` (a ``UserWarning`` says so when a ``plant`` is given
+without them; ``tune`` chooses them). The controller's ``b`` defaults to the plant's
+high-frequency gain, and the horizon of a user plant's step to one derived from the loop; the
+documents' ``notes`` say which values were defaulted and from what.
+
+Numbers are Python (or numpy) numbers; a string is never read as a number, except where the
+text is the value: ``mu`` as an exact fraction (``"4/5"``), ``"none"`` to lift one of ``tune``'s
+limits, and the CLI's range texts (``"b0=0.5:2"``). Ranges are ``(lo, hi)`` pairs
+(``k_range=(0.001, 0.2)``, ``band=(1e-2, 1e5)``, ``uncertain={"b0": (2, 3)}``).
+
+Errors: a value out of its range is a ``ValueError`` with the library's message (naming the
+parameter and the accepted range, never the command line's usage text); a value of the wrong
+type is a ``TypeError`` naming the parameter.
 
 >>> import foadrc
 >>> foadrc.stability("ifadrc").verdict
@@ -20,6 +32,8 @@ from __future__ import annotations
 import json
 import math
 import numbers
+import re
+import warnings
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -101,6 +115,20 @@ def _text(name: str, value: Any) -> str:
     raise TypeError(f"invalid {name}: expected a number, got {type(value).__name__}")
 
 
+# Flags that take a range: a (lo, hi) pair, written LO:HI.
+_PAIRS = {"k_range", "omega_o_range", "band"}
+
+
+def _pair(name: str, value: Any) -> str:
+    """A range as the CLI reads it: a ``(lo, hi)`` pair of numbers (or the CLI's ``"lo:hi"``)."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise TypeError(f"invalid {name}: expected a (lo, hi) pair of numbers, got {value!r}")
+    lo, hi = (_bound(name, v) for v in value)
+    return f"{lo}:{hi}"
+
+
 def _flag(name: str) -> str:
     return "--" + name.rstrip("_").replace("_", "-")
 
@@ -125,16 +153,32 @@ def _words(command: str, options: Dict[str, Any]) -> List[str]:
         elif isinstance(value, (list, tuple)) and name in _REPEATED:
             for v in value:
                 words.append(f"{_flag(name)}={_text(name, v)}")
+        elif name in _PAIRS:
+            words.append(f"{_flag(name)}={_pair(name, value)}")
         else:
             words.append(f"{_flag(name)}={_text(name, value)}")
     return words
+
+
+def _pythonic(message: str) -> str:
+    """A command-line parser's message in Python's terms: no usage text, flags as parameters."""
+    text = message.split("\n\nUsage:")[0].split("\n\nFor more information")[0]
+    text = text.removeprefix("error: ").strip()
+    text = re.sub(r"'?--([a-z0-9-]+)(?: <[A-Z0-9_]+>)?'?", lambda m: m.group(1).replace("-", "_"), text)
+    return text
 
 
 def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Any:
     words = _words(command, options)
     if fmt:
         words.append(f"--format={fmt}")
-    out = _foadrc.document(words)
+    try:
+        out = _foadrc.document(words)
+    except ValueError as e:
+        message = str(e)
+        if "Usage:" in message or "try '--help'" in message:
+            raise ValueError(_pythonic(message)) from None
+        raise
     return json.loads(out) if fmt == "json" else out
 
 
@@ -169,16 +213,28 @@ def _ranges(uncertain: Any) -> List[str]:
     return items
 
 
-def _point(kwargs: Dict[str, Any]) -> Dict[str, Any]:
+def _point(kwargs: Dict[str, Any], gains: bool = True) -> Dict[str, Any]:
+    """The point's flags; with ``gains`` (a loop analysed at given K, omega_o), a warning when a
+    plant of one's own is given without them (the paper's values would be used)."""
     unknown = set(kwargs) - set(_POINT)
     if unknown:
         raise TypeError(f"unknown parameter(s) {sorted(unknown)}; expected some of {list(_POINT)}")
+    if gains and kwargs.get("plant") is not None:
+        missing = [n for n in ("k", "omega_o") if kwargs.get(n) is None
+                   and not (n == "omega_o" and kwargs.get("beta1") is not None)]
+        if missing:
+            paper = {"k": "K = 150", "omega_o": "omega_o = 400"}
+            warnings.warn(f"{', '.join(missing)} not given with a plant of your own: the paper's "
+                          f"{' and '.join(paper[n] for n in missing)} are used (tune chooses them)",
+                          UserWarning, stacklevel=3)
     return {name: kwargs[name] for name in _POINT if name in kwargs}
 
 
 def _controller(controller: Any) -> str:
     if not isinstance(controller, str):
         raise TypeError(f"invalid controller: expected one of {CONTROLLERS}, got {type(controller).__name__}")
+    if controller not in CONTROLLERS:
+        raise ValueError(f"invalid controller = {controller!r}: expected one of {', '.join(CONTROLLERS)}")
     return controller
 
 
@@ -269,7 +325,7 @@ def stability(controller: str = "ifadrc", *, method: str = "companion", **params
 
 
 def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method: str = "gl",
-                      order: Optional[int] = None, band: Optional[str] = None,
+                      order: Optional[int] = None, band: Union[Tuple[float, float], str, None] = None,
                       memory: Optional[int] = None, precision: Optional[str] = None,
                       as_simulated: bool = False, **params: Any) -> Dict[str, Any]:
     """The certified verdict of the *sampled* loop (``foadrc stability --fs``): the exported
@@ -291,7 +347,7 @@ def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method:
 
 
 def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[float] = None,
-           method: Optional[str] = None, order: Optional[int] = None, band: Optional[str] = None,
+           method: Optional[str] = None, order: Optional[int] = None, band: Union[Tuple[float, float], str, None] = None,
            memory: Optional[int] = None, precision: Optional[str] = None,
            t_end: Optional[float] = None, u_max: Optional[float] = None,
            u_min: Optional[float] = None, rate_max: Optional[float] = None,
@@ -302,6 +358,9 @@ def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[
     truncation bound and the step response re-run with the exported controller in the loop).
     ``u_max``, ``u_min`` (default ``-u_max``) and ``rate_max`` (per second) are clamped in the
     exported step exactly as ``simulate`` clamps, the observer fed the applied ``u``."""
+    if not isinstance(out, str) and not hasattr(out, "__fspath__"):
+        raise TypeError(f"invalid out: expected the directory to write the controller into, got {out!r}")
+    out = str(out.__fspath__()) if hasattr(out, "__fspath__") else out
     return _document("export", {"controller": _controller(controller), **_point(params),
                                 "fs": fs, "method": method, "order": order, "band": band,
                                 "memory": memory, "precision": precision, "t_end": t_end,
@@ -378,7 +437,7 @@ def _noise(noise: Any) -> Optional[str]:
 
 
 def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: Optional[float] = None,
-             method: Optional[str] = None, order: Optional[int] = None, band: Optional[str] = None,
+             method: Optional[str] = None, order: Optional[int] = None, band: Union[Tuple[float, float], str, None] = None,
              disturbance: Optional[str] = None, reference: Optional[float] = None,
              continuous: bool = False, u_max: Optional[float] = None,
              u_min: Optional[float] = None, rate_max: Optional[float] = None,
@@ -421,8 +480,9 @@ def boundary(controller: str = "ifadrc", *, vary: str, from_: float, to: float,
 
 def tune(controller: str = "ifadrc", *,
          uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
-         objective: Optional[str] = None, k_range: Optional[str] = None,
-         omega_o_range: Optional[str] = None, max_ms: Union[float, str, None] = None,
+         objective: Optional[str] = None,
+         k_range: Union[Tuple[float, float], str, None] = None,
+         omega_o_range: Union[Tuple[float, float], str, None] = None, max_ms: Union[float, str, None] = None,
          min_phase_margin: Union[float, str, None] = None,
          min_delay_margin: Union[float, str, None] = None,
          max_noise_gain: Union[float, str, None] = None, fs: Optional[float] = None,
@@ -447,7 +507,7 @@ def tune(controller: str = "ifadrc", *,
                               "continuous": continuous, "grid": grid,
                               "max_effort": max_effort, "max_overshoot": max_overshoot,
                               "max_undershoot": max_undershoot, "u_max": u_max, "u_min": u_min,
-                              "rate_max": rate_max, **_point(params)})
+                              "rate_max": rate_max, **_point(params, gains=False)})
 
 
 def robust(controller: str = "ifadrc", *,
@@ -621,15 +681,76 @@ def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional
 def grid(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[int] = None,
          outputs: Optional[Sequence[str]] = None,
          uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
-         params: Optional[Dict[str, ArrayLike]] = None,
+         params: Optional[Dict[str, ArrayLike]] = None, fs: Optional[float] = None,
          **kwargs: ArrayLike) -> Dict[str, np.ndarray]:
     """Like ``sweep`` but over the outer product of the array parameters, in the order given
     (the first slowest; the named parameters of ``params`` first), row for row the table of
     ``foadrc sweep`` with one ``--axis`` per array parameter in that order.
 
+    With ``fs`` (Hz) the verdicts and margins are the certified sampled loop's at that rate
+    (``sampled_stability(..., as_simulated=True)`` at every point, on ``threads`` threads): the
+    columns are the array parameters and ``verdict``, ``certified``, ``unstable_count``, ``ms``,
+    ``phase_margin_deg``, ``gain_margin_db``, ``delay_margin`` (NaN where a figure is undefined,
+    e.g. the delay margin of an unstable loop); ``outputs`` and ``uncertain`` are not taken.
+
     >>> g = grid("ifadrc", k=[50.0, 150.0], omega_o=[100.0, 400.0, 1600.0])
     >>> len(g["verdict"]), g["K"][:3].tolist()
     (6, [50.0, 50.0, 50.0])
+    >>> s = grid("ifadrc", k=[1000.0], omega_o=[320.043, 402.91], fs=8000)
+    >>> [round(float(m), 3) for m in s["ms"]]
+    [1.599, 1.908]
     """
+    if fs is not None:
+        if outputs is not None or uncertain is not None:
+            raise ValueError("invalid fs: a sampled grid has its own columns (no outputs, no uncertain)")
+        return _sampled_grid(controller, threads, dict(kwargs), params or {}, fs)
     return _evaluate(controller, threads, outputs, dict(kwargs), outer=True,
                      uncertain=uncertain, named=params)
+
+
+_SAMPLED_COLUMNS = ("ms", "phase_margin_deg", "gain_margin_db", "delay_margin")
+
+
+def _sampled_grid(controller: Any, threads: Optional[int], kwargs: Dict[str, Any],
+                  named: Dict[str, Any], fs: float) -> Dict[str, np.ndarray]:
+    """``grid(..., fs=)``: the certified sampled verdict at every point of the outer product
+    (the named parameters' axes first, then the others in the order given)."""
+    from concurrent.futures import ThreadPoolExecutor
+    import itertools
+    import os
+
+    controller = _controller(controller)
+    axes = [(n, np.asarray(v, dtype=float)) for n, v in named.items() if np.ndim(v) > 0]
+    axes += [(n, np.asarray(v, dtype=float)) for n, v in kwargs.items()
+             if n in _SWEEPABLE and np.ndim(v) > 0]
+    for n, a in axes:
+        if a.ndim != 1:
+            raise ValueError(f"invalid {n}: expected a scalar or a 1-D array")
+    fixed = {n: v for n, v in kwargs.items() if not (n in _SWEEPABLE and np.ndim(v) > 0)}
+    fixed_named = {n: v for n, v in named.items() if np.ndim(v) == 0}
+    points = list(itertools.product(*[a.tolist() for _, a in axes]))
+
+    def one(values: Tuple[float, ...]) -> Dict[str, Any]:
+        point = dict(fixed)
+        plant_values = dict(fixed_named)
+        for (n, _), v in zip(axes, values):
+            if n in named:
+                plant_values[n] = v
+            else:
+                point[n] = v
+        if plant_values:
+            point["params"] = plant_values
+        return sampled_stability(controller, fs=fs, as_simulated=True, **point)
+
+    with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
+        docs = list(pool.map(one, points))
+    out: Dict[str, np.ndarray] = {}
+    for i, (n, _) in enumerate(axes):
+        out[_SWEEPABLE.get(n, n)] = np.array([p[i] for p in points], dtype=float)
+    out["verdict"] = np.array([d["verdict"] for d in docs])
+    out["certified"] = np.array([bool(d["certified"]) for d in docs])
+    out["unstable_count"] = np.array([math.nan if d["unstable_count"] is None
+                                      else d["unstable_count"] for d in docs], dtype=float)
+    for c in _SAMPLED_COLUMNS:
+        out[c] = np.array([math.nan if d[c] is None else d[c] for d in docs], dtype=float)
+    return out

@@ -456,10 +456,64 @@ def test_load_rejection_and_noise_against_the_prediction():
 
 
 def test_tune_respects_the_effort_and_rejects_a_load():
-    d = foadrc.tune(max_effort=60.0, grid=4, uncertain={"b0": (0.8, 1.25)}, box_points=2)
+    d = foadrc.tune(max_effort=60.0, grid=6, uncertain={"b0": (0.8, 1.25)}, box_points=2)
     effort = next(c for c in d["constraints"] if c["name"] == "effort")
     assert effort["worst"] <= 60.0 and effort["limit"] == 60.0
     r = foadrc.tune(objective="rejection", grid=4)
     names = [c["name"] for c in r["constraints"]]
     assert "load_peak" in names and "load_recovery" in names
     assert r["objective"] == "rejection"
+
+
+def test_errors_speak_python_not_the_command_line():
+    # Issue 27: export(out=None) and controller='adrc' gave clap's usage text.
+    with pytest.raises(TypeError, match="invalid out"):
+        foadrc.export(out=None)
+    with pytest.raises(ValueError) as e:
+        foadrc.simulate("adrc")
+    assert "iadrc, fadrc, ifadrc" in str(e.value) and "Usage" not in str(e.value)
+    # Any message of the command line's parser loses its usage text and its flag spelling.
+    with pytest.raises(ValueError) as e:
+        foadrc.stability(method="bogus")
+    message = str(e.value)
+    assert "method" in message and "Usage" not in message and "--" not in message
+    assert "--help" not in message
+
+
+def test_ranges_are_pairs_and_numbers_are_numbers():
+    # Ranges as (lo, hi) pairs, as the CLI's text too: the same design.
+    pair = foadrc.tune("iadrc", k_range=(1, 1000), omega_o_range=(1.0, 10000.0), grid=4)
+    text = foadrc.tune("iadrc", k_range="1:1000", omega_o_range="1:10000", grid=4)
+    assert pair["K"] == text["K"] and pair["omega_o"] == text["omega_o"]
+    a = foadrc.simulate(method="oustaloup", band=(1e-2, 1e5), t_end=0.02)
+    b = foadrc.simulate(method="oustaloup", band="1e-2:1e5", t_end=0.02)
+    assert np.array_equal(a["y"], b["y"])
+    with pytest.raises(TypeError, match="k_range"):
+        foadrc.tune(k_range=(1, "1000"))
+    with pytest.raises(TypeError, match="band"):
+        foadrc.simulate(method="oustaloup", band=(1e-2,))
+    # A string is never a number (mu's exact fraction is the one text of a value).
+    with pytest.raises(TypeError, match="k"):
+        foadrc.margins(k="150")
+    assert foadrc.stability("ifadrc", mu="4/5").verdict == foadrc.stability("ifadrc", mu=0.8).verdict
+
+
+def test_the_paper_gains_with_a_plant_of_ones_own_are_said():
+    with pytest.warns(UserWarning, match="K = 150"):
+        foadrc.margins(plant="1/(s^0.9 + 10)")
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        foadrc.margins(plant="1/(s^0.9 + 10)", k=150.0, omega_o=400.0)
+
+
+def test_grid_with_fs_is_the_certified_sampled_verdict_at_every_point():
+    g = foadrc.grid("ifadrc", k=[500.0, 1000.0], omega_o=[320.043, 402.91], fs=8000)
+    assert g["K"].tolist() == [500.0, 500.0, 1000.0, 1000.0]
+    for i in range(4):
+        v = foadrc.sampled_stability("ifadrc", fs=8000, as_simulated=True, k=g["K"][i],
+                                     omega_o=g["omega_o"][i])
+        assert g["verdict"][i] == v["verdict"] and g["ms"][i] == v["ms"]
+        assert g["phase_margin_deg"][i] == v["phase_margin_deg"]
+    # The README's old design misses Ms <= 1.6 on the sampled loop; the new one meets it.
+    assert g["ms"][2] <= 1.6 < g["ms"][3]

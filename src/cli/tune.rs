@@ -361,7 +361,7 @@ fn settled_design(
                 return Err(foadrc::Error::invalid(
                     "t_end",
                     t_end,
-                    "a horizon within which the worst-case step of some design settles (none of the designs found settles within it: give a longer --t-end, or widen --k-range/--omega-o-range)",
+                    "a horizon within which the worst-case step of some design settles (none of the designs found settles within it: a longer t_end, a finer grid, or wider k_range and omega_o_range)",
                 ));
             }
             if !settled {
