@@ -224,3 +224,32 @@ fn the_thermal_design_holds_by_the_certified_sampled_verdict_at_every_box_point(
         .unwrap();
     assert!((ms_row["worst"].as_f64().unwrap() - worst_ms).abs() <= 1e-12 * worst_ms);
 }
+
+/// `stability --fs` on the delayed thermal plant printed `a0 = 10`, a parameter the plant does
+/// not have (its display text with the delay was not read as the plant's terms).
+#[test]
+fn only_the_parameters_that_enter_the_loop_are_printed() {
+    let out = foadrc(&[
+        "stability",
+        "--plant",
+        THERMAL,
+        "--b0",
+        "2.5",
+        "--mu",
+        "1.2",
+        "--delay",
+        "0.8",
+        "--fs",
+        "20",
+        "--k",
+        "0.04",
+        "--omega-o",
+        "0.126",
+        "--format",
+        "text",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(!text.contains("a0 = "), "{text}");
+    assert!(text.contains("b0 = 2.5"), "{text}");
+}

@@ -105,7 +105,9 @@ pub struct PointArgs {
 /// user plant without `a0` is not described by one.
 pub fn plant_quantities(plant: &str, params: &Params) -> String {
     use foadrc::model::PlantParameter;
-    let Ok(template) = foadrc::model::plant::PlantTemplate::parse(plant) else {
+    // A plant's display text may carry its delay: the terms are before it.
+    let terms = plant.split(" with input delay").next().unwrap_or(plant);
+    let Ok(template) = foadrc::model::plant::PlantTemplate::parse(terms) else {
         return format!("a0 = {}, b0 = {}", params.a0, params.b0);
     };
     let uses = |p: PlantParameter| template.terms().any(|t| t.parameter == Some(p));
