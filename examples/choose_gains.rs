@@ -7,19 +7,19 @@
 //!    step over the b0 range, with `Ms <= 1.6`, phase margin `>= 45` degrees and a delay margin of
 //!    one sample beyond the hold at every b0, and the sampled loop still behaving at twice the
 //!    observer bandwidth.
-//! 2. An independent check of the design at every b0: `margins` (with the hold's `T/2`) and the
-//!    8 kHz step response.
+//! 2. An independent check of the design at every b0: the certified sampled verdict (the
+//!    figures `design` constrains at a sampling rate: Ms and the margins of the sampled loop) and
+//!    the 8 kHz step response.
 //! 3. The stable K interval at the chosen omega_o for every b0 (critical values by bisection), and
 //!    the sector-margin optimum for comparison: it maximises the margin alone and so picks a slow
 //!    loop.
 //!
 //! Run: `cargo run --release --example choose_gains [ifadrc|iadrc|fadrc]`
-use foadrc::analysis::margins::margins;
+use foadrc::analysis::sampled::{Implementation, SampledLoop};
 use foadrc::analysis::simulate::{simulate, SimConfig};
-use foadrc::model::Plant;
 use foadrc::sweep::design::{design, DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{boundaries, tune, Base, Param, UncertaintyBox};
-use foadrc::{Controller, Order, Params};
+use foadrc::{Controller, Params};
 
 const FS: f64 = 8000.0;
 const B0_RANGE: [f64; 3] = [0.5, 1.0, 1.5];
@@ -82,14 +82,12 @@ fn run(controller: Option<String>) -> Result<(f64, f64, f64, f64), foadrc::Error
     println!("        active: {}", d.active.join(", "));
     // Step 2: every figure again, from the analysis layer, at every b0.
     println!("step 2: b0    Ms      phase margin  delay margin  settling (ms)  overshoot (%)");
-    let order = Order::parse("0.8")?;
-    let held = Plant::paper().with_delay(0.5 / FS)?;
     let (mut worst_ms, mut worst_settling) = (0.0f64, 0.0f64);
     for b0 in B0_RANGE {
         let params = Params::with_omega_o(-10.0, b0, 1.0, d.k, d.omega_o);
-        let m = margins(controller, order, &params, &held, Some(FS))?;
         let mut cfg = SimConfig::paper(controller);
         cfg.params = params;
+        let m = SampledLoop::new(&cfg, Implementation::Simulated)?.verdict();
         let step = simulate(&cfg)?.metrics;
         let settling = step.settling_time.unwrap_or(f64::INFINITY);
         println!(
@@ -154,7 +152,8 @@ mod tests {
     fn the_design_meets_its_limits_at_every_b0_and_bad_input_is_an_error() {
         let (k, omega_o, ms, settling) = super::run(None).unwrap();
         assert!(k > 0.0 && omega_o > 0.0);
-        // Checked independently of the search in `run`: margins and simulate at every b0.
+        // Checked independently of the search in `run`: the sampled verdict and simulate at
+        // every b0.
         assert!(ms <= 1.6, "{ms}");
         // The sampled step settles within the horizon at every b0 (metrics' sample-index
         // settling time, at most one sample after the interpolated one the design minimised).

@@ -9,7 +9,7 @@
 //!
 //! **Reuse.** A node's product needs the spectrum of a leading segment of the kernel, the same
 //! for every node of a level; the spectra are computed once per kernel and remembered across
-//! runs with the same kernel ([`SPECTRA`]: a design search simulates the same plant and the same
+//! runs with the same kernel (a design search simulates the same plant and the same
 //! Grünwald–Letnikov weights for every candidate), and the FFT plans once per thread. Both give
 //! the very numbers a fresh computation would (the same operations on the same inputs).
 

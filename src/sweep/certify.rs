@@ -67,7 +67,7 @@ pub fn robust_loop(
 
 pub use super::point::robust_loop_at;
 
-/// [`design`], certified over the box (see the module doc). The design's constraints carry
+/// [`super::design()`], certified over the box (see the module doc). The design's constraints carry
 /// their `proof`; the notes say what was proven, what was added to the box and why.
 pub fn certified_design(
     controller: Controller,

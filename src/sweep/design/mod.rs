@@ -3,7 +3,7 @@
 //! point meets the limits an engineer signs off (Ms, phase, gain and delay margins, noise gain,
 //! the sampled loop at `fs`).
 //!
-//! **Evaluation of one design** ([`evaluate`]). At every box point (the corners and `points - 1`
+//! **Evaluation of one design** (`design/evaluate.rs`). At every box point (the corners and `points - 1`
 //! steps along each range). Without a sampling rate: the continuous closed loop must be stable
 //! (with the plant's delay) and its figures ([`crate::analysis::margins`]) within the limits.
 //! With a sampling rate `fs`: the continuous loop with the hold's equivalent delay `T/2` added
