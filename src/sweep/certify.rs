@@ -111,25 +111,10 @@ pub fn certified_design_with(
             }
             return Ok(d);
         }
-        // With a sampling rate only stability is proven (see the module documentation).
         let continuous = spec.sampling.is_none();
-        let opts = RobustOptions {
-            max_ms: spec.limits.max_ms.filter(|_| continuous),
-            ..RobustOptions::default()
-        };
-        let report = lp.prove(&opts)?;
+        let (report, delay_margin, phase_margin) = prove_limits(&lp, spec)?;
         let stable = report.verdict == RobustVerdict::RobustlyStable;
         let ms_proven = report.ms.as_ref().and_then(|m| m.proven) == Some(true);
-        // The delay margin over the box: the box's delay widened by the limit (only once
-        // stability itself is proven).
-        let delay_margin = match spec.limits.min_delay_margin {
-            Some(t) if stable && continuous => Some(lp.prove_delay_margin(t, &opts)?),
-            _ => None,
-        };
-        let phase_margin = match spec.limits.min_phase_margin {
-            Some(deg) if stable && continuous => Some(lp.prove_phase_margin(deg, &opts)?),
-            _ => None,
-        };
         // A counterexample to stability, or the point where |S| exceeds the limit, or a plant
         // of the box whose delay margin is below the limit.
         let refuting = match (&report.counterexample, &report.ms, &delay_margin) {
@@ -202,6 +187,36 @@ pub fn certified_design_with(
         return Ok(d);
     }
     unreachable!("the loop returns in its last round")
+}
+
+/// The proofs over the box of a design's loop: stability (and `Ms` against its limit), then,
+/// once stability is proven, the delay margin (the box's delay widened by the limit) and the
+/// phase margin. With a sampling rate only stability is proven (see the module documentation).
+#[allow(clippy::type_complexity)]
+fn prove_limits(
+    lp: &RobustLoop,
+    spec: &DesignSpec,
+) -> Result<(
+    crate::analysis::robust::RobustReport,
+    Option<DelayMarginProof>,
+    Option<PhaseMarginProof>,
+)> {
+    let continuous = spec.sampling.is_none();
+    let opts = RobustOptions {
+        max_ms: spec.limits.max_ms.filter(|_| continuous),
+        ..RobustOptions::default()
+    };
+    let report = lp.prove(&opts)?;
+    let stable = report.verdict == RobustVerdict::RobustlyStable;
+    let delay_margin = match spec.limits.min_delay_margin {
+        Some(t) if stable && continuous => Some(lp.prove_delay_margin(t, &opts)?),
+        _ => None,
+    };
+    let phase_margin = match spec.limits.min_phase_margin {
+        Some(deg) if stable && continuous => Some(lp.prove_phase_margin(deg, &opts)?),
+        _ => None,
+    };
+    Ok((report, delay_margin, phase_margin))
 }
 
 /// What the proof found, in one sentence for the design's notes.

@@ -92,6 +92,10 @@ pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
                 }
                 return Ok(Horizon { t_end, reason });
             }
+            _ if run.diverged_at.is_some() => {
+                reason.push_str("; the step diverges (a longer horizon would not settle it)");
+                return Ok(Horizon { t_end, reason });
+            }
             _ if doubling == MAX_DOUBLINGS || 2.0 * t_end > cap => {
                 reason.push_str(&format!(
                     "; the step has not settled within {} (2 % band)",
@@ -99,7 +103,7 @@ pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
                 ));
                 return Ok(Horizon { t_end, reason });
             }
-            _ => t_end *= 2.0,
+            _ => t_end = round_up(2.0 * t_end),
         }
     }
     unreachable!("the loop returns at its last doubling")
@@ -110,8 +114,15 @@ fn round_up(t: f64) -> f64 {
     if !(t.is_finite() && t > 0.0) {
         return t;
     }
-    let unit = 10f64.powf(t.log10().floor() - 1.0);
-    (t / unit).ceil() * unit
+    // Divide by an exact power of ten (not multiply by an inexact one): 3.4, not 3.4000000000000004.
+    let digits = 1 - t.log10().floor() as i32;
+    if digits > 0 {
+        let scale = 10f64.powi(digits);
+        (t * scale).ceil() / scale
+    } else {
+        let unit = 10f64.powi(-digits);
+        (t / unit).ceil() * unit
+    }
 }
 
 /// `-Re s` of the closed loop's rightmost principal-sheet pole (without the delay), if stable.
@@ -134,7 +145,9 @@ mod tests {
     fn horizons_are_rounded_up_to_two_digits() {
         assert_eq!(round_up(349.69), 350.0);
         assert_eq!(round_up(0.1), 0.1);
-        assert!((round_up(0.01234) - 0.013).abs() < 1e-15);
+        assert_eq!(round_up(0.01234), 0.013);
+        assert_eq!(round_up(3.328).to_string(), "3.4");
+        assert_eq!(round_up(0.208).to_string(), "0.21");
     }
 
     #[test]

@@ -45,6 +45,17 @@ pub(super) struct PointFigures {
 }
 
 impl PointFigures {
+    /// Ms, the `[phase, gain, delay]` margins (`None`: no crossing, infinite) and the noise gain
+    /// of a loop; the delay margin is 0 unless the loop is `stable` (a figure of a stable loop).
+    fn set_margins(&mut self, stable: bool, ms: f64, margins: [Option<f64>; 3], noise_gain: f64) {
+        let [pm, gm, dm] = margins.map(|m| m.unwrap_or(f64::INFINITY));
+        self.ms = ms;
+        self.phase_margin = pm;
+        self.gain_margin = gm;
+        self.delay_margin = if stable { dm } else { 0.0 };
+        self.noise_gain = noise_gain;
+    }
+
     fn new() -> PointFigures {
         PointFigures {
             stable: false,
@@ -189,15 +200,12 @@ impl Context<'_> {
         let m = cache.margins(self.controller, order, b, &params, None)?;
         let mut f = PointFigures::new();
         f.stable = m.verdict == Verdict::Stable;
-        f.ms = m.ms;
-        f.phase_margin = m.phase_margin_deg.unwrap_or(f64::INFINITY);
-        f.gain_margin = m.gain_margin_db.unwrap_or(f64::INFINITY);
-        f.delay_margin = if f.stable {
-            m.delay_margin.unwrap_or(f64::INFINITY)
-        } else {
-            0.0
-        };
-        f.noise_gain = m.noise_gain_hf;
+        f.set_margins(
+            f.stable,
+            m.ms,
+            [m.phase_margin_deg, m.gain_margin_db, m.delay_margin],
+            m.noise_gain_hf,
+        );
         f.sampled = true;
         let mut violated = Vec::new();
         if !f.stable {
@@ -238,15 +246,12 @@ impl Context<'_> {
         let lp = SampledLoop::new(&cfg, Implementation::Simulated)?;
         let v = lp.verdict();
         f.sampled = v.verdict == Verdict::Stable;
-        f.ms = v.ms;
-        f.phase_margin = v.phase_margin_deg.unwrap_or(f64::INFINITY);
-        f.gain_margin = v.gain_margin_db.unwrap_or(f64::INFINITY);
-        f.delay_margin = if f.sampled {
-            v.delay_margin.unwrap_or(f64::INFINITY)
-        } else {
-            0.0
-        };
-        f.noise_gain = lp.controller_response(PI).norm();
+        f.set_margins(
+            f.sampled,
+            v.ms,
+            [v.phase_margin_deg, v.gain_margin_db, v.delay_margin],
+            lp.controller_response(PI).norm(),
+        );
         if f.sampled && s.sampled_margin > 1.0 {
             let mut wider = cfg.clone();
             wider.params = Params::with_omega_o(
