@@ -30,6 +30,15 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// `command` on the thermal loop at 20 Hz (plant, `b0`, observer order, delay, rate), then `rest`.
+fn on_thermal<'a>(command: &'a str, rest: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        command, "--plant", THERMAL, "--b0", "2.5", "--mu", "1.2", "--delay", "0.8", "--fs", "20",
+    ];
+    args.extend(rest);
+    args
+}
+
 fn notes(v: &Value) -> Vec<String> {
     v["notes"]
         .as_array()
@@ -62,25 +71,10 @@ fn thermal(b0: f64, b: f64, k: f64, omega_o: f64, t_end: f64) -> SimConfig {
 /// horizon now comes from the loop's slowest pole, is stated, and shows the step settled.
 #[test]
 fn the_horizon_comes_from_the_loop_not_from_the_paper() {
-    let common = [
+    let common = on_thermal(
         "simulate",
-        "--plant",
-        THERMAL,
-        "--b0",
-        "2.5",
-        "--mu",
-        "1.2",
-        "--delay",
-        "0.8",
-        "--fs",
-        "20",
-        "--k",
-        "0.04",
-        "--omega-o",
-        "0.126",
-        "--format",
-        "json",
-    ];
+        &["--k", "0.04", "--omega-o", "0.126", "--format", "json"],
+    );
     let r = json(&common);
     let t_end = r["params"]["t_end"].as_f64().unwrap();
     let settling = r["metrics"]["settling_time"].as_f64().unwrap();
@@ -112,29 +106,21 @@ fn the_horizon_comes_from_the_loop_not_from_the_paper() {
 #[test]
 fn tune_never_returns_a_design_that_does_not_settle() {
     let tune = |extra: &[&str]| {
-        let mut args = vec![
+        let mut args = on_thermal(
             "tune",
-            "--plant",
-            THERMAL,
-            "--b0",
-            "2.5",
-            "--mu",
-            "1.2",
-            "--delay",
-            "0.8",
-            "--fs",
-            "20",
-            "--b",
-            "0.0208333",
-            "--k-range",
-            "0.001:1",
-            "--omega-o-range",
-            "0.01:100",
-            "--grid",
-            "8",
-            "--format",
-            "json",
-        ];
+            &[
+                "--b",
+                "0.0208333",
+                "--k-range",
+                "0.001:1",
+                "--omega-o-range",
+                "0.01:100",
+                "--grid",
+                "8",
+                "--format",
+                "json",
+            ],
+        );
         args.extend(extra);
         foadrc(&args)
     };
@@ -170,31 +156,24 @@ fn tune_never_returns_a_design_that_does_not_settle() {
 fn the_thermal_design_holds_by_the_certified_sampled_verdict_at_every_box_point() {
     let b = 2.5 / 120.0;
     let (b_lo, b_hi) = (0.7 * b, 1.3 * b);
-    let d = json(&[
+    let box_b = format!("b={b_lo}:{b_hi}");
+    let d = json(&on_thermal(
         "tune",
-        "--plant",
-        THERMAL,
-        "--b0",
-        "2.5",
-        "--mu",
-        "1.2",
-        "--delay",
-        "0.8",
-        "--fs",
-        "20",
-        "--uncertain",
-        "b0=2:3",
-        "--uncertain",
-        &format!("b={b_lo}:{b_hi}"),
-        "--k-range",
-        "0.001:1",
-        "--omega-o-range",
-        "0.01:100",
-        "--max-effort",
-        "10",
-        "--format",
-        "json",
-    ]);
+        &[
+            "--uncertain",
+            "b0=2:3",
+            "--uncertain",
+            &box_b,
+            "--k-range",
+            "0.001:1",
+            "--omega-o-range",
+            "0.01:100",
+            "--max-effort",
+            "10",
+            "--format",
+            "json",
+        ],
+    ));
     let (k, omega_o) = (d["K"].as_f64().unwrap(), d["omega_o"].as_f64().unwrap());
     let t_end = d["params"]["sampling"]["t_end"].as_f64().unwrap();
     let mut worst_ms: f64 = 0.0;
@@ -229,25 +208,10 @@ fn the_thermal_design_holds_by_the_certified_sampled_verdict_at_every_box_point(
 /// not have (its display text with the delay was not read as the plant's terms).
 #[test]
 fn only_the_parameters_that_enter_the_loop_are_printed() {
-    let out = foadrc(&[
+    let out = foadrc(&on_thermal(
         "stability",
-        "--plant",
-        THERMAL,
-        "--b0",
-        "2.5",
-        "--mu",
-        "1.2",
-        "--delay",
-        "0.8",
-        "--fs",
-        "20",
-        "--k",
-        "0.04",
-        "--omega-o",
-        "0.126",
-        "--format",
-        "text",
-    ]);
+        &["--k", "0.04", "--omega-o", "0.126", "--format", "text"],
+    ));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
     assert!(!text.contains("a0 = "), "{text}");
