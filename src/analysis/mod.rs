@@ -9,10 +9,12 @@
 //! - [`frequency`]: transfer functions of a loop on `s = j omega`, Bode data, the mismatch `Delta`.
 //! - [`sampled`]: the sampled loop's certified verdict (discrete Nyquist) and margins.
 //! - [`simulate`]: the sampled loop (exact ZOH plant, discrete controller) and its metrics.
+//! - [`identify`]: a plant and its uncertainty from logged or frequency data.
 
 pub mod delay;
 pub mod discrete;
 pub mod frequency;
+pub mod identify;
 pub mod margins;
 pub mod robust;
 pub mod sampled;

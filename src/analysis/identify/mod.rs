@@ -1,0 +1,359 @@
+//! System identification: a fractional-order plant *with its uncertainty* from a logged
+//! experiment (`t, u, y`) or a measured frequency response, ready for `robust` and `tune`.
+//!
+//! - [`data`]: the measurements, checked (every refusal names the column and row);
+//! - [`model`]: a plant expression's named parameters, the delay and the output offset, and the
+//!   model's output: exactly at the samples under the measured, held input (time data), or
+//!   `G(j omega) e^{-j omega delay}` (frequency data);
+//! - [`response`]: step and frequency responses at real exponents (Talbot inversion with the
+//!   principal-sheet poles removed);
+//! - `init`, `fit`: first guesses (heuristics; Levy's linear step for frequency data), bounded
+//!   Levenberg–Marquardt, seeded multi-start;
+//! - `stats`: covariance, intervals, correlations, rank, fit %, residual whiteness.
+//!
+//! ```
+//! use foadrc::analysis::identify::{identify, Data, Options, TimeData};
+//! // A logged unit step of 2/(3 s^0.8 + 1), without noise.
+//! let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
+//! let truth = foadrc::analysis::identify::StepResponse::new(&foadrc::analysis::identify::Fraction {
+//!     numerator: vec![foadrc::analysis::identify::Term { coefficient: 2.0, exponent: 0.0 }],
+//!     denominator: vec![
+//!         foadrc::analysis::identify::Term { coefficient: 3.0, exponent: 0.8 },
+//!         foadrc::analysis::identify::Term { coefficient: 1.0, exponent: 0.0 },
+//!     ],
+//! }).unwrap();
+//! let y: Vec<f64> = t.iter().map(|&t| truth.at(t)).collect();
+//! let data = Data::Time(TimeData::new(t, vec![1.0; 200], y).unwrap());
+//! let options = Options { model: "k/(T*s^alpha + 1)".into(), offset: false, ..Options::default() };
+//! let fit = identify(&data, &options).unwrap();
+//! let alpha = fit.estimate("alpha").unwrap();
+//! assert!((alpha.value - 0.8).abs() < 1e-6, "{}", alpha.value);
+//! assert!(fit.fit_percent > 99.99);
+//! ```
+
+pub mod data;
+mod fit;
+mod init;
+pub mod model;
+mod profile;
+pub mod response;
+mod stats;
+mod summary;
+
+pub use data::{Data, FrequencyData, TimeData};
+pub use model::{DelayMode, Kind, Model, Parameter, TimePlan, TEMPLATES};
+pub use response::{Fraction, StepResponse, Term};
+pub use stats::Whiteness;
+pub use summary::PlantFlags;
+
+use crate::error::{Error, Result};
+use crate::model::plant::PlantValues;
+use fit::{Local, Map};
+
+/// What to fit and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// A plant expression with named parameters, or a template name ([`TEMPLATES`]).
+    pub model: String,
+    /// The delay: `None` means free for `ffopdt`, absent otherwise.
+    pub delay: Option<DelayMode>,
+    /// Time data: fit the output's initial level (the loop at rest at `t_0` with the input
+    /// `u_0`). Without it the plant starts from zero state with zero input before `t_0`.
+    pub offset: bool,
+    /// Starting values (others are guessed).
+    pub init: PlantValues,
+    /// Parameters held at values.
+    pub fix: PlantValues,
+    /// Bounds `(name, lo, hi)`.
+    pub bounds: Vec<(String, f64, f64)>,
+    /// Local fits run (the first guess and the best screened draws).
+    pub runs: usize,
+    /// Seeded starts screened by one evaluation each.
+    pub draws: usize,
+    /// The seed of the draws.
+    pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            model: "ffopdt".into(),
+            delay: None,
+            offset: true,
+            init: PlantValues::new(),
+            fix: PlantValues::new(),
+            bounds: vec![],
+            runs: 4,
+            draws: 32,
+            seed: 1,
+        }
+    }
+}
+
+/// One parameter's estimate.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Estimate {
+    /// The parameter's name.
+    pub name: String,
+    /// What it is.
+    pub kind: Kind,
+    /// The estimate (or the fixed value).
+    pub value: f64,
+    /// Held at its value (`--fix`).
+    pub fixed: bool,
+    /// Standard error (`None` when fixed, infinite when the data do not determine it).
+    pub standard_error: Option<f64>,
+    /// The 95 % confidence interval.
+    pub interval: (f64, f64),
+    /// `linear` (Jacobian and Student's t), `profile` (profile likelihood), or `fixed`.
+    pub interval_method: &'static str,
+    /// The estimate sits on a bound.
+    pub at_bound: bool,
+}
+
+/// The result of [`identify`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Identification {
+    /// The plant expression fitted.
+    pub model: String,
+    /// `time` or `frequency`.
+    pub data_kind: &'static str,
+    /// Samples (time) or frequencies.
+    pub samples: usize,
+    /// How the initial state was treated (time data).
+    pub initial_state: String,
+    /// Every parameter, in the model's order.
+    pub estimates: Vec<Estimate>,
+    /// The free parameters, the order of [`Identification::correlation`].
+    pub free: Vec<String>,
+    /// Correlations of the free parameters (`NaN` where undetermined).
+    pub correlation: Vec<Vec<f64>>,
+    /// Smallest over largest singular value of the column-scaled Jacobian.
+    pub conditioning: f64,
+    /// Identifiability and fit warnings (each names the parameters).
+    pub warnings: Vec<String>,
+    /// No correlation above 0.99, a full-rank Jacobian and no equally good distinct minimum.
+    pub identifiable: bool,
+    /// Fit % (FOMCON): `100 (1 - |y - y_model| / |y - mean(y)|)` (complex for frequency data).
+    pub fit_percent: f64,
+    /// RMS of the residuals (relative ones for frequency data).
+    pub rms_residual: f64,
+    /// Residual degrees of freedom.
+    pub dof: usize,
+    /// Whiteness of the residuals (time data).
+    pub whiteness: Option<Whiteness>,
+    /// Fit % on the validation data, when given.
+    pub validation_fit_percent: Option<f64>,
+    /// The first guess and how it was found.
+    pub first_guess: String,
+    /// Local fits run, and how many reached the best cost (within 1e-6 relative).
+    pub runs: usize,
+    /// See [`Identification::runs`].
+    pub agreeing_runs: usize,
+    /// Model evaluations in all.
+    pub evaluations: usize,
+    /// How the Jacobians were formed.
+    pub jacobian: &'static str,
+    /// The identified plant as flags for `robust` and `tune`.
+    pub plant: PlantFlags,
+    /// The model's output at the data (time data), for figures.
+    #[serde(skip)]
+    pub model_output: Vec<f64>,
+}
+
+impl Identification {
+    /// The estimate of a named parameter.
+    pub fn estimate(&self, name: &str) -> Option<&Estimate> {
+        self.estimates.iter().find(|e| e.name == name)
+    }
+}
+
+/// The problem a fit solves: residuals of the free parameters.
+struct Objective<'a> {
+    model: &'a Model,
+    data: &'a Data,
+    plan: Option<TimePlan>,
+}
+
+impl Objective<'_> {
+    fn residuals(&self, free: &[f64]) -> Option<Vec<f64>> {
+        let values = self.model.expand(free);
+        match self.data {
+            Data::Time(d) => {
+                let y = self
+                    .model
+                    .time_output(&values, d, self.plan.as_ref()?)
+                    .ok()?;
+                Some(y.iter().zip(&d.y).map(|(m, y)| m - y).collect())
+            }
+            Data::Frequency(d) => {
+                let g = self.model.frequency_output(&values, d).ok()?;
+                let mut r = Vec::with_capacity(2 * g.len());
+                for (m, g) in g.iter().zip(&d.response) {
+                    let e = (m - g) / g.norm();
+                    r.push(e.re);
+                    r.push(e.im);
+                }
+                Some(r)
+            }
+        }
+    }
+
+    fn count(&self) -> usize {
+        match self.data {
+            Data::Time(d) => d.t.len(),
+            Data::Frequency(d) => 2 * d.omega.len(),
+        }
+    }
+}
+
+/// Build the model of `options` for `data`.
+pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
+    let delay = options
+        .delay
+        .unwrap_or(if options.model.trim() == "ffopdt" {
+            DelayMode::Free
+        } else {
+            DelayMode::None
+        });
+    let (offset, max_delay) = match data {
+        Data::Time(d) => (options.offset, 0.5 * d.span()),
+        Data::Frequency(d) => {
+            let w_min = d.omega.iter().cloned().fold(f64::INFINITY, f64::min);
+            (false, std::f64::consts::PI / w_min)
+        }
+    };
+    Model::new(
+        &options.model,
+        delay,
+        offset,
+        &options.fix,
+        &options.bounds,
+        max_delay,
+    )
+}
+
+/// Fit `options.model` to `data`: estimates, standard errors, 95 % intervals, correlations,
+/// identifiability warnings, fit %, residual whiteness, and the plant as `robust`/`tune` flags.
+pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
+    let model = model_for(data, options)?;
+    let free = model.free();
+    let plan = match data {
+        Data::Time(d) => Some(TimePlan::new(&model, d)?),
+        Data::Frequency(_) => None,
+    };
+    let objective = Objective {
+        model: &model,
+        data,
+        plan,
+    };
+    let m = objective.count();
+    if m <= free.len() + 1 {
+        return Err(Error::InvalidParameter {
+            name: "data",
+            value: format!("{m} residuals for {} free parameters", free.len()),
+            expected: "more data points than free parameters + 1",
+        });
+    }
+    for name in options.init.keys() {
+        if options.fix.contains_key(name) {
+            return Err(Error::invalid(
+                "init",
+                name,
+                "a parameter given by --init or --fix, not both",
+            ));
+        }
+        if !model.parameters.iter().any(|p| &p.name == name) {
+            return Err(Error::Parse {
+                name: "init",
+                input: name.clone(),
+                reason: format!(
+                    "the model has no parameter {name:?}; its parameters are {}",
+                    model
+                        .parameters
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        }
+    }
+    let guess = match data {
+        Data::Time(d) => init::time_guess(&model, d, &options.init),
+        Data::Frequency(d) => init::frequency_guess(&model, d, &options.init),
+    };
+    for &i in &free {
+        let p = &model.parameters[i];
+        let v = guess.values[i];
+        if !(v >= p.bounds.0 && v <= p.bounds.1) {
+            return Err(Error::invalid(
+                if options.init.contains_key(&p.name) { "init" } else { "bounds" },
+                format!("{}={} (bounds {}:{})", p.name, crate::format::number(v), p.bounds.0, p.bounds.1),
+                "bounds that contain the start (give --init NAME=VALUE inside them, or widen --bounds)",
+            ));
+        }
+    }
+    let maps: Vec<Map> = free
+        .iter()
+        .map(|&i| Map::new(model.parameters[i].bounds))
+        .collect();
+    let start: Vec<f64> = free.iter().map(|&i| guess.values[i]).collect();
+    let spread: Vec<fit::Spread> = free.iter().map(|&i| guess.spread[i]).collect();
+    let residuals = |p: &[f64]| objective.residuals(p);
+    if residuals(&start).is_none() {
+        return Err(Error::Numerical(format!(
+            "the model cannot be evaluated at the first guess {} (give --init values)",
+            model.describe(&guess.values)
+        )));
+    }
+    let runs = fit::multi_start(
+        &residuals,
+        &maps,
+        &start,
+        &spread,
+        options.draws,
+        options.runs.max(1),
+        options.seed,
+        m,
+    );
+    let best: Local = runs
+        .first()
+        .cloned()
+        .ok_or_else(|| Error::Numerical("no local fit converged (give --init values)".into()))?;
+    let result = summary::summarise(&model, data, &residuals, &best, &runs, &maps, guess.method);
+    result
+}
+
+/// Fit % of an identification's model on other time data (`validate` in the CLI): the model at
+/// the estimates (its offset re-levelled to the new log's least-squares value when the model
+/// has one) against `data`'s output.
+pub fn validation_fit(fit: &Identification, options: &Options, data: &Data) -> Result<f64> {
+    let options = Options {
+        init: PlantValues::new(),
+        bounds: vec![],
+        ..options.clone()
+    };
+    let model = model_for(data, &options)?;
+    let mut values: Vec<f64> = model
+        .parameters
+        .iter()
+        .map(|p| fit.estimate(&p.name).map(|e| e.value).unwrap_or(0.0))
+        .collect();
+    match data {
+        Data::Time(d) => {
+            let plan = TimePlan::new(&model, d)?;
+            if let Some(i) = model.parameters.iter().position(|p| p.kind == Kind::Offset) {
+                values[i] = 0.0;
+                let y = model.time_output(&values, d, &plan)?;
+                values[i] = d.y.iter().zip(&y).map(|(a, b)| a - b).sum::<f64>() / y.len() as f64;
+            }
+            let y = model.time_output(&values, d, &plan)?;
+            Ok(stats::fit_percent(&d.y, &y))
+        }
+        Data::Frequency(d) => {
+            let g = model.frequency_output(&values, d)?;
+            Ok(summary::complex_fit_percent(&d.response, &g))
+        }
+    }
+}

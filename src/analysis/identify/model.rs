@@ -1,0 +1,499 @@
+//! The model a fit moves: a plant expression's named parameters (coefficients and exponents),
+//! an optional input delay and, for time data, the output's initial level; which of them are
+//! free, their bounds, and the model's output on the data.
+
+use super::data::{FrequencyData, TimeData};
+use super::response::{Fraction, StepResponse, Term};
+use crate::error::{Error, Result};
+use crate::model::plant::{PlantTemplate, PlantValues, Power, TemplatePower};
+use num_complex::Complex64 as C;
+
+/// Templates by name.
+pub const TEMPLATES: &[(&str, &str, &str)] = &[
+    (
+        "ffopdt",
+        "k/(T*s^alpha + 1)",
+        "fractional first order plus dead time, k e^(-delay s)/(T s^alpha + 1) (delay free unless --delay says otherwise)",
+    ),
+    (
+        "two-term",
+        "k/(a1*s^alpha + a2*s^beta + 1)",
+        "two fractional terms, k/(a1 s^alpha + a2 s^beta + 1) (b is the controller's gain estimate, so the coefficients are a1, a2)",
+    ),
+];
+
+/// The name of the delay parameter.
+pub const DELAY: &str = "delay";
+/// The name of the output-offset parameter (time data).
+pub const OFFSET: &str = "offset";
+
+/// How the model's input delay is treated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DelayMode {
+    /// No delay.
+    None,
+    /// A known delay (s).
+    Fixed(f64),
+    /// A delay to estimate (the parameter [`DELAY`]).
+    Free,
+}
+
+/// What a parameter is: it sets its default bounds and how it enters the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// A coefficient factor.
+    Coefficient,
+    /// An exponent of `s`.
+    Exponent,
+    /// The input delay.
+    Delay,
+    /// The output's level before the experiment (time data with an offset).
+    Offset,
+}
+
+/// One parameter of the model.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Parameter {
+    /// Its name (`k`, `alpha`, `delay`, `offset`).
+    pub name: String,
+    /// What it is.
+    pub kind: Kind,
+    /// The value it is held at, when fixed.
+    pub fixed: Option<f64>,
+    /// Bounds `[lo, hi]` (infinite for none).
+    pub bounds: (f64, f64),
+}
+
+/// A parametrised model: a plant template with a delay and (time data) an offset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// The plant expression.
+    pub template: PlantTemplate,
+    /// Every parameter: the template's named ones in order, then the delay and the offset.
+    pub parameters: Vec<Parameter>,
+    delay: Option<usize>,
+    fixed_delay: f64,
+    offset: Option<usize>,
+}
+
+/// Default bounds of exponents: `s^0.05` to `s^2.5`.
+pub const EXPONENT_BOUNDS: (f64, f64) = (0.05, 2.5);
+
+impl Model {
+    /// The model of `expression` (a plant expression or a template name): `offset` adds the
+    /// output level (time data at rest but not at zero), `fix` holds parameters, `bounds`
+    /// overrides the defaults (exponents in [`EXPONENT_BOUNDS`], a delay in `[0, max_delay]`,
+    /// coefficients and the offset unbounded).
+    pub fn new(
+        expression: &str,
+        delay: DelayMode,
+        offset: bool,
+        fix: &PlantValues,
+        bounds: &[(String, f64, f64)],
+        max_delay: f64,
+    ) -> Result<Model> {
+        let text = TEMPLATES
+            .iter()
+            .find(|t| t.0 == expression.trim())
+            .map(|t| t.1)
+            .unwrap_or(expression);
+        let template = PlantTemplate::parse(text)?;
+        for term in template.terms() {
+            if let Some(p) = term.parameter {
+                return Err(Error::Parse {
+                    name: "model",
+                    input: template.text.clone(),
+                    reason: format!("a plant to fit has named parameters for its unknowns; {} is the paper's parameter: write a name of your own (e.g. a for a0)", p.name()),
+                });
+            }
+            if term.power == TemplatePower::Fixed(Power::Mu) {
+                return Err(Error::invalid(
+                    "model",
+                    template.text.clone(),
+                    "exponents that are numbers or named parameters (mu is the observer's order; write s^alpha to fit an order)",
+                ));
+            }
+        }
+        let mut parameters: Vec<Parameter> = template
+            .names()
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                let kind = if template.is_exponent(i) {
+                    Kind::Exponent
+                } else {
+                    Kind::Coefficient
+                };
+                Parameter {
+                    name: name.to_string(),
+                    kind,
+                    fixed: None,
+                    bounds: match kind {
+                        Kind::Exponent => EXPONENT_BOUNDS,
+                        _ => (f64::NEG_INFINITY, f64::INFINITY),
+                    },
+                }
+            })
+            .collect();
+        if parameters.iter().any(|p| p.name == OFFSET) {
+            return Err(Error::invalid(
+                "model",
+                template.text.clone(),
+                "parameter names other than offset (the output's initial level is the offset)",
+            ));
+        }
+        let mut fixed_delay = 0.0;
+        let delay_index = match delay {
+            DelayMode::None => None,
+            DelayMode::Fixed(tau) => {
+                if !(tau.is_finite() && tau >= 0.0) {
+                    return Err(Error::invalid(
+                        "delay",
+                        tau,
+                        "fixed:SECONDS with SECONDS >= 0",
+                    ));
+                }
+                fixed_delay = tau;
+                None
+            }
+            DelayMode::Free => {
+                parameters.push(Parameter {
+                    name: DELAY.into(),
+                    kind: Kind::Delay,
+                    fixed: None,
+                    bounds: (0.0, max_delay),
+                });
+                Some(parameters.len() - 1)
+            }
+        };
+        let offset_index = offset.then(|| {
+            parameters.push(Parameter {
+                name: OFFSET.into(),
+                kind: Kind::Offset,
+                fixed: None,
+                bounds: (f64::NEG_INFINITY, f64::INFINITY),
+            });
+            parameters.len() - 1
+        });
+        let mut model = Model {
+            template,
+            parameters,
+            delay: delay_index,
+            fixed_delay,
+            offset: offset_index,
+        };
+        model.restrict(fix, bounds)?;
+        Ok(model)
+    }
+
+    fn index_of(&self, name: &str, flag: &'static str) -> Result<usize> {
+        self.parameters
+            .iter()
+            .position(|p| p.name == name)
+            .ok_or_else(|| Error::Parse {
+                name: flag,
+                input: name.to_string(),
+                reason: format!(
+                    "the model has no parameter {name:?}; its parameters are {}",
+                    self.parameters
+                        .iter()
+                        .map(|p| p.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })
+    }
+
+    fn restrict(&mut self, fix: &PlantValues, bounds: &[(String, f64, f64)]) -> Result<()> {
+        for (name, lo, hi) in bounds {
+            let i = self.index_of(name, "bounds")?;
+            if !(lo < hi) || lo.is_nan() || hi.is_nan() {
+                return Err(Error::invalid(
+                    "bounds",
+                    format!("{name}={lo}:{hi}"),
+                    "NAME=LO:HI with LO < HI",
+                ));
+            }
+            if self.parameters[i].kind == Kind::Exponent && *lo < 0.0 {
+                return Err(Error::invalid(
+                    "bounds",
+                    format!("{name}={lo}:{hi}"),
+                    "exponent bounds >= 0",
+                ));
+            }
+            if self.parameters[i].kind == Kind::Delay && *lo < 0.0 {
+                return Err(Error::invalid(
+                    "bounds",
+                    format!("{name}={lo}:{hi}"),
+                    "delay bounds >= 0",
+                ));
+            }
+            self.parameters[i].bounds = (*lo, *hi);
+        }
+        for (name, &value) in fix {
+            let i = self.index_of(name, "fix")?;
+            let p = &mut self.parameters[i];
+            if !(value.is_finite() && value >= p.bounds.0 && value <= p.bounds.1) {
+                return Err(Error::invalid(
+                    "fix",
+                    format!("{name}={value} (bounds {}:{})", p.bounds.0, p.bounds.1),
+                    "a finite value inside the parameter's bounds",
+                ));
+            }
+            p.fixed = Some(value);
+        }
+        if self.free().is_empty() {
+            return Err(Error::invalid(
+                "fix",
+                self.parameters
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                "at least one free parameter (every parameter is fixed: there is nothing to fit)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Indices of the free parameters.
+    pub fn free(&self) -> Vec<usize> {
+        (0..self.parameters.len())
+            .filter(|&i| self.parameters[i].fixed.is_none())
+            .collect()
+    }
+
+    /// All parameter values from the free ones.
+    pub fn expand(&self, free: &[f64]) -> Vec<f64> {
+        let mut it = free.iter();
+        self.parameters
+            .iter()
+            .map(|p| p.fixed.unwrap_or_else(|| *it.next().unwrap_or(&f64::NAN)))
+            .collect()
+    }
+
+    /// The transfer function at these (all) values, with equal exponents merged.
+    pub fn fraction(&self, values: &[f64]) -> Result<Fraction> {
+        let side = |terms: &[crate::model::plant::TemplateTerm]| -> Result<Vec<Term>> {
+            let mut out: Vec<Term> = vec![];
+            for t in terms {
+                let coefficient = t.factors.iter().fold(t.coefficient, |c, &f| c * values[f]);
+                let exponent = match t.power {
+                    TemplatePower::Fixed(p) => p.value(f64::NAN),
+                    TemplatePower::Named(i) => values[i],
+                };
+                if !(exponent >= 0.0 && coefficient.is_finite()) {
+                    return Err(Error::Numerical(format!(
+                        "the model at {} has a negative exponent or an infinite coefficient",
+                        self.describe(values)
+                    )));
+                }
+                match out.iter_mut().find(|o| o.exponent == exponent) {
+                    Some(o) => o.coefficient += coefficient,
+                    None => out.push(Term {
+                        coefficient,
+                        exponent,
+                    }),
+                }
+            }
+            out.retain(|t| t.coefficient != 0.0);
+            Ok(out)
+        };
+        Ok(Fraction {
+            numerator: side(&self.template.numerator)?,
+            denominator: side(&self.template.denominator)?,
+        })
+    }
+
+    /// The delay at these values.
+    pub fn delay(&self, values: &[f64]) -> f64 {
+        self.delay.map(|i| values[i]).unwrap_or(self.fixed_delay)
+    }
+
+    /// Whether the delay is a parameter.
+    pub fn delay_is_parameter(&self) -> bool {
+        self.delay.is_some()
+    }
+
+    /// The offset at these values (0 without one).
+    pub fn offset(&self, values: &[f64]) -> f64 {
+        self.offset.map(|i| values[i]).unwrap_or(0.0)
+    }
+
+    /// Whether the model has an offset (the loop at rest at `t_0` with input `u_0`).
+    pub fn has_offset(&self) -> bool {
+        self.offset.is_some()
+    }
+
+    /// `name=value, ...` for messages.
+    pub fn describe(&self, values: &[f64]) -> String {
+        self.parameters
+            .iter()
+            .zip(values)
+            .map(|(p, v)| format!("{}={}", p.name, crate::format::number(*v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The model's output at the data's sample times under the measured input (held), exactly
+    /// at the samples: `y_i = offset + sum_j (u_j - u_(j-1)) S(t_i - t_j - delay)`.
+    pub fn time_output(
+        &self,
+        values: &[f64],
+        data: &TimeData,
+        plan: &TimePlan,
+    ) -> Result<Vec<f64>> {
+        let step = StepResponse::new(&self.fraction(values)?)?;
+        let delay = self.delay(values);
+        let offset = self.offset(values);
+        let n = data.t.len();
+        let mut y = vec![offset; n];
+        match plan.uniform {
+            Some(dt) => {
+                let s: Vec<f64> = (0..n).map(|m| step.at(m as f64 * dt - delay)).collect();
+                if plan.changes.len() > DIRECT_CHANGES {
+                    let mut du = vec![0.0; n];
+                    for &(j, d) in &plan.changes {
+                        du[j] = d;
+                    }
+                    for (yi, c) in y.iter_mut().zip(convolve(&du, &s)) {
+                        *yi += c;
+                    }
+                } else {
+                    for &(j, d) in &plan.changes {
+                        for (yi, sv) in y[j..].iter_mut().zip(&s) {
+                            *yi += d * sv;
+                        }
+                    }
+                }
+            }
+            None => {
+                for &(j, d) in &plan.changes {
+                    for i in j..n {
+                        y[i] += d * step.at(data.t[i] - data.t[j] - delay);
+                    }
+                }
+            }
+        }
+        if y.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "the model's output is not finite at {}",
+                self.describe(values)
+            )));
+        }
+        Ok(y)
+    }
+
+    /// `G(j omega) e^{-j omega delay}` at the data's frequencies.
+    pub fn frequency_output(&self, values: &[f64], data: &FrequencyData) -> Result<Vec<C>> {
+        let g = self.fraction(values)?;
+        if g.numerator.is_empty() || g.denominator.is_empty() {
+            return Err(Error::Numerical(format!(
+                "the model at {} has a vanishing side",
+                self.describe(values)
+            )));
+        }
+        let delay = self.delay(values);
+        let mut out = g.at_log_frequencies(data.ln_omega());
+        if delay != 0.0 {
+            for (v, &w) in out.iter_mut().zip(&data.omega) {
+                *v *= C::from_polar(1.0, -w * delay);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// How the model output is formed on time data: the input's changes and the uniform step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimePlan {
+    /// `(row, change of u)`.
+    pub changes: Vec<(usize, f64)>,
+    /// The sample interval, when uniform.
+    pub uniform: Option<f64>,
+}
+
+impl TimePlan {
+    /// The plan of `data` for `model` (its offset decides the input before the log).
+    pub fn new(model: &Model, data: &TimeData) -> Result<TimePlan> {
+        let before = if model.has_offset() { data.u[0] } else { 0.0 };
+        Ok(TimePlan {
+            changes: data.input_changes(before)?,
+            uniform: data.uniform_step(),
+        })
+    }
+}
+
+/// Up to this many input changes the output is summed directly; beyond, by FFT.
+const DIRECT_CHANGES: usize = 48;
+
+/// The first `a.len()` values of the linear convolution `a * b` (FFT, zero-padded).
+fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
+    use rustfft::FftPlanner;
+    let n = a.len();
+    let size = (2 * n).next_power_of_two();
+    let mut planner = FftPlanner::<f64>::new();
+    let forward = planner.plan_fft_forward(size);
+    let inverse = planner.plan_fft_inverse(size);
+    let mut fa: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
+    fa.resize(size, C::new(0.0, 0.0));
+    let mut fb: Vec<C> = b.iter().take(n).map(|&x| C::new(x, 0.0)).collect();
+    fb.resize(size, C::new(0.0, 0.0));
+    forward.process(&mut fa);
+    forward.process(&mut fb);
+    for (x, y) in fa.iter_mut().zip(&fb) {
+        *x *= y;
+    }
+    inverse.process(&mut fa);
+    fa.iter().take(n).map(|z| z.re / size as f64).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_and_direct_sums_agree() {
+        let a: Vec<f64> = (0..300).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+        let b: Vec<f64> = (0..300).map(|i| (i as f64 * 0.05).sin()).collect();
+        let fast = convolve(&a, &b);
+        for i in [0, 1, 57, 299] {
+            let direct: f64 = (0..=i).map(|j| a[j] * b[i - j]).sum();
+            assert!((fast[i] - direct).abs() < 1e-10, "{i}");
+        }
+    }
+
+    #[test]
+    fn template_names_and_kinds() {
+        let m = Model::new(
+            "ffopdt",
+            DelayMode::Free,
+            true,
+            &PlantValues::new(),
+            &[],
+            5.0,
+        )
+        .unwrap();
+        let names: Vec<&str> = m.parameters.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["k", "T", "alpha", "delay", "offset"]);
+        assert_eq!(m.parameters[2].kind, Kind::Exponent);
+        assert_eq!(m.parameters[3].bounds, (0.0, 5.0));
+        let fix = PlantValues::from([("alpha".to_string(), 3.0)]);
+        let e = Model::new("ffopdt", DelayMode::None, false, &fix, &[], 1.0).unwrap_err();
+        assert!(e.to_string().contains("alpha=3"), "{e}");
+        let all = PlantValues::from([("k".to_string(), 1.0)]);
+        let e = Model::new("k/(s+1)", DelayMode::None, false, &all, &[], 1.0).unwrap_err();
+        assert!(e.to_string().contains("nothing to fit"), "{e}");
+        let e = Model::new(
+            "b0/(s^mu+a0)",
+            DelayMode::None,
+            false,
+            &PlantValues::new(),
+            &[],
+            1.0,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("named parameters"), "{e}");
+    }
+}

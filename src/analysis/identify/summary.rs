@@ -1,0 +1,433 @@
+//! From the best local fit to the [`Identification`]: intervals (linear, or profile where the
+//! linearisation is poor), warnings that name parameters, fit figures, and the plant as flags.
+
+use super::fit::{Local, Map, Residuals};
+use super::model::{Kind, Model};
+use super::{profile, stats, Data, Estimate, Identification};
+use crate::error::{Error, Result};
+use num_complex::Complex64 as C;
+
+/// The identified plant as flags for `robust` and `tune`: `--plant`, one `--set` per named
+/// parameter, `--delay`, and the 95 % intervals (rounded outwards) as `--uncertain` ranges.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PlantFlags {
+    /// The plant expression.
+    pub plant: String,
+    /// `NAME=VALUE`, values rounded to the second significant digit of their standard error.
+    pub set: Vec<String>,
+    /// The delay (s), when the model has one.
+    pub delay: Option<String>,
+    /// `NAME=LO:HI`: the 95 % intervals of the free plant parameters, rounded outwards.
+    pub uncertain: Vec<String>,
+    /// The command-line words.
+    pub args: Vec<String>,
+}
+
+/// Complex fit %: `100 (1 - |G - G_model| / |G - mean(G)|)`.
+pub fn complex_fit_percent(data: &[C], model: &[C]) -> f64 {
+    let mean: C = data.iter().sum::<C>() / data.len() as f64;
+    let err: f64 = data
+        .iter()
+        .zip(model)
+        .map(|(a, b)| (a - b).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let spread: f64 = data
+        .iter()
+        .map(|a| (a - mean).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    100.0 * (1.0 - err / spread)
+}
+
+/// The decimal step a value is printed to: the second significant digit of its standard error
+/// (six significant digits of the value when the error is unknown).
+fn step(value: f64, se: Option<f64>) -> f64 {
+    let exponent = match se {
+        Some(s) if s.is_finite() && s > 0.0 => s.log10().floor() - 1.0,
+        _ => (value.abs().max(1e-300)).log10().floor() - 5.0,
+    };
+    10f64.powf(exponent.max(-9.0))
+}
+
+fn decimals(step: f64) -> usize {
+    (-step.log10().round()).max(0.0) as usize
+}
+
+fn rounded(v: f64, step: f64, how: fn(f64) -> f64) -> String {
+    let d = decimals(step);
+    let x = how(v / step) * step;
+    let text = format!("{x:.d$}");
+    if text.starts_with('-') && text.trim_start_matches(['-', '0', '.']).is_empty() {
+        text[1..].to_string()
+    } else {
+        text
+    }
+}
+
+fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
+    let mut set = vec![];
+    let mut uncertain = vec![];
+    let mut delay = None;
+    for e in estimates {
+        if e.kind == Kind::Offset {
+            continue;
+        }
+        let s = step(e.value, e.standard_error);
+        let value = rounded(e.value, s, f64::round);
+        match e.kind {
+            Kind::Delay => delay = Some(value),
+            _ => set.push(format!("{}={value}", e.name)),
+        }
+        if !e.fixed && e.interval.0.is_finite() && e.interval.1.is_finite() {
+            uncertain.push(format!(
+                "{}={}:{}",
+                e.name,
+                rounded(e.interval.0, s, f64::floor),
+                rounded(e.interval.1, s, f64::ceil)
+            ));
+        }
+    }
+    if delay.is_none() && model.delay(&model.expand(&[])) > 0.0 {
+        delay = Some(crate::format::number(model.delay(&model.expand(&[]))));
+    }
+    let mut args = vec!["--plant".to_string(), model.template.text.clone()];
+    for s in &set {
+        args.extend(["--set".to_string(), s.clone()]);
+    }
+    if let Some(d) = &delay {
+        args.extend(["--delay".to_string(), d.clone()]);
+    }
+    for u in &uncertain {
+        args.extend(["--uncertain".to_string(), u.clone()]);
+    }
+    PlantFlags {
+        plant: model.template.text.clone(),
+        set,
+        delay,
+        uncertain,
+        args,
+    }
+}
+
+/// Residual scale of each free parameter for the central differences.
+fn scales(model: &Model, data: &Data, free: &[usize], values: &[f64]) -> Vec<f64> {
+    free.iter()
+        .zip(values)
+        .map(|(&i, v)| match model.parameters[i].kind {
+            Kind::Exponent => v.abs().max(0.01),
+            Kind::Delay => match data {
+                Data::Time(d) => v.abs().max(1e-3 * d.span()),
+                Data::Frequency(_) => v.abs().max(1e-9),
+            },
+            Kind::Offset => match data {
+                Data::Time(d) => {
+                    let hi = d.y.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                    let lo = d.y.iter().cloned().fold(f64::INFINITY, f64::min);
+                    v.abs().max(hi - lo)
+                }
+                Data::Frequency(_) => 1.0,
+            },
+            Kind::Coefficient => v.abs().max(1e-12),
+        })
+        .collect()
+}
+
+/// Warnings: unresolved directions, correlations above the limit, distinct equally good
+/// minima, estimates on bounds.
+fn warnings(
+    names: &[String],
+    u: &stats::Uncertainty,
+    best: &Local,
+    runs: &[Local],
+    at_bound: &[bool],
+    same_plant: &dyn Fn(&[f64], &[f64]) -> bool,
+) -> (Vec<String>, bool) {
+    let mut out = vec![];
+    let mut identifiable = true;
+    for group in &u.unresolved {
+        identifiable = false;
+        let who: Vec<&str> = group.iter().map(|&c| names[c].as_str()).collect();
+        out.push(format!(
+            "not identifiable: the Jacobian is rank-deficient (conditioning {:.1e}); the data fix only a combination of {}: fix {} (--fix {}=VALUE) or change the model",
+            u.conditioning,
+            who.join(", "),
+            if who.len() > 1 { format!("all but one of them, e.g. {}", who[who.len() - 1]) } else { who[0].to_string() },
+            who[who.len() - 1]
+        ));
+    }
+    let n = names.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            let r = u.correlation[(a, b)];
+            if r.abs() > stats::CORRELATION_LIMIT {
+                identifiable = false;
+                out.push(format!(
+                    "not identifiable: {} and {} are correlated at {:.4} (above 0.99): the data do not separate them; fix one (--fix {}=VALUE) or excite the plant more (a richer input, a longer log)",
+                    names[a], names[b], r, names[b]
+                ));
+            }
+        }
+    }
+    // Another run as good (within 1 %) but elsewhere (by more than 3 standard errors).
+    for other in runs.iter().skip(1) {
+        if other.ssr > best.ssr * 1.01 {
+            continue;
+        }
+        let apart: Vec<&str> = (0..n)
+            .filter(|&c| {
+                let se = u.standard_errors[c];
+                let d = (other.values[c] - best.values[c]).abs();
+                if se.is_finite() {
+                    d > 3.0 * se
+                } else {
+                    d > 0.1 * best.values[c].abs()
+                }
+            })
+            .map(|c| names[c].as_str())
+            .collect();
+        if !apart.is_empty() && same_plant(&best.values, &other.values) {
+            out.push(format!(
+                "the same plant is reached with its terms relabelled ({} swap roles): bound the exponents apart (e.g. --bounds {}=LO:HI) to make the labels unique",
+                apart.join(", "),
+                apart.last().unwrap_or(&"")
+            ));
+            break;
+        }
+        if !apart.is_empty() {
+            identifiable = false;
+            out.push(format!(
+                "not identifiable: another start reached the same cost (within 1 %) at different {} ({}): the minimum is not unique",
+                apart.join(", "),
+                (0..n).map(|c| format!("{}={}", names[c], crate::format::number(crate::output::plot::round_significant(other.values[c], 5)))).collect::<Vec<_>>().join(", ")
+            ));
+            break;
+        }
+    }
+    for (c, &hit) in at_bound.iter().enumerate() {
+        if hit {
+            out.push(format!(
+                "{} is at its bound: its interval is cut there; widen --bounds {}=LO:HI or fix it",
+                names[c], names[c]
+            ));
+        }
+    }
+    (out, identifiable)
+}
+
+/// Summarise the best fit.
+pub fn summarise(
+    model: &Model,
+    data: &Data,
+    f: &Residuals,
+    best: &Local,
+    runs: &[Local],
+    maps: &[Map],
+    first_guess: String,
+) -> Result<Identification> {
+    let free = model.free();
+    let names: Vec<String> = free
+        .iter()
+        .map(|&i| model.parameters[i].name.clone())
+        .collect();
+    let bounds: Vec<(f64, f64)> = free.iter().map(|&i| model.parameters[i].bounds).collect();
+    let scales = scales(model, data, &free, &best.values);
+    let j = stats::jacobian(f, &best.values, &scales, &bounds).ok_or_else(|| {
+        Error::Numerical("the model cannot be evaluated next to the optimum".into())
+    })?;
+    let m = j.nrows();
+    let u = stats::uncertainty(&j, best.ssr);
+    let t = stats::t_quantile(u.dof);
+    let excess = best.ssr * t * t / u.dof as f64;
+    // The data's own sum of squares (the residuals' scale).
+    let scale2: f64 = match data {
+        Data::Time(d) => d.y.iter().map(|v| v * v).sum(),
+        Data::Frequency(d) => d.omega.len() as f64,
+    };
+    let mut evaluations: usize =
+        runs.iter().map(|r| r.evaluations).sum::<usize>() + 2 * free.len() + 1;
+    let mut intervals = vec![];
+    let mut methods = vec![];
+    let mut at_bound = vec![];
+    for c in 0..free.len() {
+        let (v, se) = (best.values[c], u.standard_errors[c]);
+        let (lo, hi) = bounds[c];
+        let tol = 1e-6 * (hi - lo).min(v.abs().max(1.0));
+        at_bound.push((v - lo).abs() <= tol || (hi - v).abs() <= tol);
+        let mut interval = ((v - t * se).max(lo), (v + t * se).min(hi));
+        let mut method = "linear";
+        let is_exponent = model.parameters[free[c]].kind == Kind::Exponent;
+        // (An exact fit has nothing to profile: its SSR is rounding.)
+        if is_exponent && se.is_finite() && se > 0.0 && best.ssr > 1e-20 * scale2 {
+            let ends = (v - t * se, v + t * se);
+            let inside = (ends.0.max(lo + tol), ends.1.min(hi - tol));
+            if let Some((left, right)) =
+                profile::linearity(f, maps, &best.values, c, inside, best.ssr, excess, m)
+            {
+                evaluations += 2;
+                let poor = |x: f64, end: f64, limit: f64| {
+                    (end - limit).abs() > tol && (x - 1.0).abs() > 0.2
+                };
+                if poor(left, ends.0, lo) || poor(right, ends.1, hi) {
+                    let a = profile::end(
+                        f,
+                        maps,
+                        &best.values,
+                        c,
+                        v,
+                        inside.0,
+                        lo,
+                        best.ssr,
+                        excess,
+                        m,
+                    )
+                    .unwrap_or(lo);
+                    let b = profile::end(
+                        f,
+                        maps,
+                        &best.values,
+                        c,
+                        v,
+                        inside.1,
+                        hi,
+                        best.ssr,
+                        excess,
+                        m,
+                    )
+                    .unwrap_or(hi);
+                    interval = (a, b);
+                    method = "profile";
+                }
+            }
+        }
+        intervals.push(interval);
+        methods.push(method);
+    }
+    // Two parameter vectors give the same plant when their terms agree up to order.
+    let same_plant = |a: &[f64], b: &[f64]| -> bool {
+        let sorted = |v: &[f64]| -> Option<(Vec<(f64, f64)>, Vec<(f64, f64)>, f64)> {
+            let all = model.expand(v);
+            let g = model.fraction(&all).ok()?;
+            let key = |terms: &[super::Term]| {
+                let mut t: Vec<(f64, f64)> =
+                    terms.iter().map(|t| (t.exponent, t.coefficient)).collect();
+                t.sort_by(|x, y| x.0.total_cmp(&y.0));
+                t
+            };
+            Some((key(&g.numerator), key(&g.denominator), model.delay(&all)))
+        };
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-3 * x.abs().max(y.abs()).max(1e-12);
+        let same = |x: &[(f64, f64)], y: &[(f64, f64)]| {
+            x.len() == y.len()
+                && x.iter()
+                    .zip(y)
+                    .all(|(p, q)| close(p.0, q.0) && close(p.1, q.1))
+        };
+        match (sorted(a), sorted(b)) {
+            (Some(x), Some(y)) => same(&x.0, &y.0) && same(&x.1, &y.1) && close(x.2, y.2),
+            _ => false,
+        }
+    };
+    let (warnings, identifiable) = warnings(&names, &u, best, runs, &at_bound, &same_plant);
+    let all = model.expand(&best.values);
+    let mut estimates = vec![];
+    let mut k = 0;
+    for (i, p) in model.parameters.iter().enumerate() {
+        estimates.push(match p.fixed {
+            Some(v) => Estimate {
+                name: p.name.clone(),
+                kind: p.kind,
+                value: v,
+                fixed: true,
+                standard_error: None,
+                interval: (v, v),
+                interval_method: "fixed",
+                at_bound: false,
+            },
+            None => {
+                let e = Estimate {
+                    name: p.name.clone(),
+                    kind: p.kind,
+                    value: all[i],
+                    fixed: false,
+                    standard_error: Some(u.standard_errors[k]),
+                    interval: intervals[k],
+                    interval_method: methods[k],
+                    at_bound: at_bound[k],
+                };
+                k += 1;
+                e
+            }
+        });
+    }
+    let residuals = f(&best.values)
+        .ok_or_else(|| Error::Numerical("the optimum cannot be evaluated".into()))?;
+    let rms_residual = (best.ssr / residuals.len() as f64).sqrt();
+    let (fit_percent, whiteness, model_output, samples, kind, initial_state) = match data {
+        Data::Time(d) => {
+            let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
+            let state = if model.has_offset() {
+                format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
+            } else {
+                format!(
+                    "zero state and zero input before t = {}",
+                    crate::format::number(d.t[0])
+                )
+            };
+            (
+                stats::fit_percent(&d.y, &y),
+                Some(stats::whiteness(&residuals)),
+                y,
+                d.t.len(),
+                "time",
+                state,
+            )
+        }
+        Data::Frequency(d) => {
+            let g: Vec<C> = residuals
+                .chunks(2)
+                .zip(&d.response)
+                .map(|(r, g)| C::new(r[0], r[1]) * g.norm() + g)
+                .collect();
+            (
+                complex_fit_percent(&d.response, &g),
+                None,
+                vec![],
+                d.omega.len(),
+                "frequency",
+                "not applicable (frequency data)".to_string(),
+            )
+        }
+    };
+    let agreeing_runs = runs
+        .iter()
+        .filter(|r| r.ssr <= best.ssr * (1.0 + 1e-6) + 1e-300)
+        .count();
+    let correlation = (0..free.len())
+        .map(|a| (0..free.len()).map(|b| u.correlation[(a, b)]).collect())
+        .collect();
+    Ok(Identification {
+        model: model.template.text.clone(),
+        data_kind: kind,
+        samples,
+        initial_state,
+        plant: flags(model, &estimates),
+        estimates,
+        free: names,
+        correlation,
+        conditioning: u.conditioning,
+        warnings,
+        identifiable,
+        fit_percent,
+        rms_residual,
+        dof: u.dof,
+        whiteness,
+        validation_fit_percent: None,
+        first_guess,
+        runs: runs.len(),
+        agreeing_runs,
+        evaluations,
+        jacobian: "forward differences in the internal (bound-transformed) parameters for the fit; central differences (step 1e-5 relative) at the optimum for the statistics",
+        model_output,
+    })
+}
