@@ -49,8 +49,10 @@ __all__ = [
     "derive",
     "export",
     "grid",
+    "identify",
     "margins",
     "mse",
+    "plant_kwargs",
     "report",
     "robust",
     "sampled_stability",
@@ -97,7 +99,7 @@ _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay",
             "order", "memory", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
             "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
             "max_noise_gain", "max_cells", "u_max", "u_min", "rate_max", "max_effort",
-            "max_overshoot", "max_undershoot", "reference"}
+            "max_overshoot", "max_undershoot", "reference", "starts", "seed"}
 
 
 def _text(name: str, value: Any) -> str:
@@ -529,6 +531,112 @@ def robust(controller: str = "ifadrc", *,
                                 "min_delay_margin": min_delay_margin,
                                 "max_cells": max_cells, "grow": grow,
                                 **_point(params)})
+
+
+def _named(name: str, value: Any, pairs: bool = False) -> Optional[str]:
+    """``{"k": 1.0, ...}`` (or ``{"alpha": (0.1, 1.9)}`` with ``pairs``) as the CLI's
+    ``k=1.0,...`` text."""
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise TypeError(f"invalid {name}: expected a dict of parameter values, got {type(value).__name__}")
+    items = []
+    for n, v in value.items():
+        if not isinstance(n, str):
+            raise TypeError(f"invalid {name}: names are strings, got {type(n).__name__}")
+        if pairs:
+            if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 2:
+                raise TypeError(f"invalid {name}[{n!r}]: expected a (lo, hi) pair of numbers, got {v!r}")
+            lo, hi = (_bound(f"{name}[{n!r}]", x) for x in v)
+            items.append(f"{n}={lo}:{hi}")
+        else:
+            items.append(f"{n}={_bound(f'{name}[{n!r}]', v)}")
+    return ",".join(items)
+
+
+def _columns(where: str, **arrays: Any) -> List[Tuple[str, np.ndarray]]:
+    out = []
+    n = None
+    for name, value in arrays.items():
+        if value is None:
+            continue
+        if isinstance(value, (str, bytes, bool, np.bool_)) or np.ndim(value) != 1:
+            raise TypeError(f"invalid {where}{name}: expected a 1-D array of numbers")
+        array = np.ascontiguousarray(value, dtype=np.float64)
+        out.append((name, array))
+    return out
+
+
+def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
+             response: Any = None, model: str = "ffopdt", delay: Union[str, float, None] = None,
+             offset: str = "free", init: Optional[Dict[str, float]] = None,
+             fix: Optional[Dict[str, float]] = None,
+             bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+             validate: Optional[Tuple[Any, Any, Any]] = None, starts: Optional[int] = None,
+             seed: Optional[int] = None) -> Dict[str, Any]:
+    """A fractional-order plant and its 95 % intervals from data (``foadrc identify``).
+
+    Time data: arrays ``t, u, y`` (``u`` held between samples). Frequency data: ``omega`` and the
+    complex ``response`` ``G(j omega)``. ``model`` is a plant expression with named parameters
+    (``"k/(T*s^alpha + 1)"``) or a template (``"ffopdt"``, ``"two-term"``); ``delay`` is
+    ``"free"``, ``"none"`` or a fixed number of seconds (default: free for ffopdt); ``offset``
+    ``"free"`` (at rest at ``t[0]``) or ``"zero"``; ``init``, ``fix``: ``{name: value}``;
+    ``bounds``: ``{name: (lo, hi)}``; ``validate``: a second ``(t, u, y)`` log.
+
+    Returns the command's JSON document: ``estimates`` (value, standard error, interval and its
+    method per parameter), ``correlation``, ``warnings``, ``identifiable``, ``fit_percent``,
+    ``whiteness``, ``validation_fit_percent`` and ``plant`` (``args``: the ``--plant``,
+    ``--set``, ``--delay`` and ``--uncertain`` words; ``plant_kwargs(doc)`` gives them as the
+    keyword arguments of ``robust`` and ``tune``)."""
+    if omega is not None or response is not None:
+        if t is not None or u is not None or y is not None:
+            raise TypeError("identify: give t, u, y (time data) or omega, response (frequency data), not both")
+        if omega is None or response is None:
+            raise TypeError("identify: frequency data needs both omega and response")
+        g = np.asarray(response)
+        columns = _columns("", omega=omega, re=np.real(g), im=np.imag(g))
+    else:
+        if t is None or u is None or y is None:
+            raise TypeError("identify: time data needs t, u and y (or give omega and response)")
+        columns = _columns("", t=t, u=u, y=y)
+    other = None
+    if validate is not None:
+        if not isinstance(validate, (tuple, list)) or len(validate) != 3:
+            raise TypeError("invalid validate: expected a (t, u, y) tuple of arrays")
+        other = _columns("validate ", t=validate[0], u=validate[1], y=validate[2])
+    if delay is not None and not isinstance(delay, str):
+        delay = f"fixed:{_bound('delay', delay)}"
+    if not isinstance(model, str):
+        raise TypeError(f"invalid model: expected a plant expression or a template name, got {type(model).__name__}")
+    words = _words("identify", {"model": model, "offset": offset,
+                                "init": _named("init", init), "fix": _named("fix", fix),
+                                "bounds": _named("bounds", bounds, pairs=True),
+                                "starts": starts, "seed": seed})[1:]
+    if delay is not None:
+        words.append(f"--delay={delay}")
+    words.append("--format=json")
+    try:
+        out = _foadrc.identify(columns, other, words)
+    except ValueError as e:
+        message = str(e)
+        if "Usage:" in message or "try '--help'" in message:
+            raise ValueError(_pythonic(message)) from None
+        raise
+    return json.loads(out)
+
+
+def plant_kwargs(identified: Dict[str, Any]) -> Dict[str, Any]:
+    """An ``identify`` document's plant as keyword arguments of ``robust`` and ``tune``:
+    ``plant``, ``params``, ``delay`` and ``uncertain``."""
+    flags = identified["plant"]
+    params = {}
+    for item in flags["set"]:
+        name, value = item.split("=", 1)
+        params[name] = float(value)
+    out: Dict[str, Any] = {"plant": flags["plant"], "params": params, "uncertain": list(flags["uncertain"])}
+    if flags.get("delay") is not None:
+        out["delay"] = float(flags["delay"])
+    return out
 
 
 def report(out: str = "reports", *, analysis: Optional[str] = None, map_points: Optional[int] = None,

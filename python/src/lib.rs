@@ -150,6 +150,48 @@ fn evaluate<'py>(
     Ok(out)
 }
 
+/// Named 1-D float64 columns as the library's table.
+fn table(columns: &[(String, PyReadonlyArray1<'_, f64>)]) -> PyResult<Vec<(String, Vec<f64>)>> {
+    columns
+        .iter()
+        .map(|(name, values)| {
+            if values.ndim() != 1 {
+                return Err(PyValueError::new_err(format!(
+                    "invalid {name}: expected a 1-D array, got {} dimensions",
+                    values.ndim()
+                )));
+            }
+            let data = values.as_slice().map_err(|_| {
+                PyValueError::new_err(format!("invalid {name}: expected a contiguous array"))
+            })?;
+            Ok((name.clone(), data.to_vec()))
+        })
+        .collect()
+}
+
+/// `foadrc identify` on arrays: `columns` are `(name, array)` pairs (`t, u, y`, or `omega` with
+/// `re, im` or `magnitude_db, phase_deg`), `validate` the same for a second log, `words` the
+/// command's flags after `--data`. Returns the command's stdout (its JSON with `--format json`).
+#[pyfunction]
+#[pyo3(signature = (columns, validate, words))]
+fn identify<'py>(
+    py: Python<'py>,
+    columns: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    validate: Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>,
+    words: Vec<String>,
+) -> PyResult<String> {
+    let data = table(&columns)?;
+    let other = validate.as_deref().map(table).transpose()?;
+    py.detach(|| {
+        guarded(|| {
+            use foadrc::analysis::identify::Data;
+            let data = Data::from_columns(data)?;
+            let other = other.map(Data::from_columns).transpose()?;
+            foadrc::cli::identify_document(data, other, words)
+        })
+    })
+}
+
 /// The version of the Rust library this extension was built from.
 #[pyfunction]
 fn library_version() -> &'static str {
@@ -161,6 +203,7 @@ fn library_version() -> &'static str {
 fn _foadrc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(document, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(library_version, m)?)?;
     // The sweep's columns as the engine names them, and how many are computed by default.
     m.add("OUTPUTS", foadrc::sweep::spec::OUTPUTS.to_vec())?;

@@ -10,6 +10,7 @@ mod derive;
 mod export;
 mod figures;
 mod frequency;
+mod identify;
 mod margins;
 mod report;
 mod robust;
@@ -62,6 +63,8 @@ enum Command {
     Simulate(simulate::Args),
     /// Write the discrete controller (observer + law, as `simulate` runs it) as C99 and coefficients.
     Export(export::Args),
+    /// Fit a fractional-order plant to logged t, u, y or frequency data: estimates, 95 % intervals, identifiability, and the --plant/--set/--uncertain flags for robust and tune.
+    Identify(identify::Args),
 }
 
 /// What a command produced: the text for stdout, and pictures to draw after it is written
@@ -157,11 +160,35 @@ where
     execute(cli.command).map(|o| o.text)
 }
 
+/// `identify` on data in memory (the Python package's arrays): `words` are the flags after
+/// `foadrc identify` without `--data`; `validate` replaces `--validate`'s file. Returns stdout.
+pub fn identify_document<I, T>(
+    data: foadrc::analysis::identify::Data,
+    validate: Option<foadrc::analysis::identify::Data>,
+    words: I,
+) -> foadrc::Result<String>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let head = ["foadrc", "identify", "--data", "(arrays)"].map(OsString::from);
+    let words = head.into_iter().chain(words.into_iter().map(Into::into));
+    let cli = Cli::try_parse_from(words)
+        .map_err(|e| foadrc::Error::Usage(e.render().to_string().trim().to_string()))?;
+    match cli.command {
+        Command::Identify(a) => identify::run_with(a, data, validate).map(|o| o.text),
+        _ => Err(foadrc::Error::Usage(
+            "identify: not the identify command".into(),
+        )),
+    }
+}
+
 fn execute(command: Command) -> foadrc::Result<Outcome> {
     let text = match command {
         Command::Bode(a) => return frequency::run_bode(a),
         Command::Mse(a) => return frequency::run_mse(a),
         Command::Simulate(a) => return simulate::run(a),
+        Command::Identify(a) => return identify::run(a),
         Command::Derive(a) => derive::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Margins(a) => margins::run(a),

@@ -159,6 +159,9 @@ pub struct Identification {
     /// The model's output at the data (time data), for figures.
     #[serde(skip)]
     pub model_output: Vec<f64>,
+    /// The model's response at the data's frequencies (frequency data), for figures.
+    #[serde(skip)]
+    pub model_response: Vec<num_complex::Complex64>,
 }
 
 impl Identification {

@@ -13,7 +13,8 @@ use num_complex::Complex64 as C;
 pub struct PlantFlags {
     /// The plant expression.
     pub plant: String,
-    /// `NAME=VALUE`, values rounded to the second significant digit of their standard error.
+    /// `NAME=VALUE`: coefficients rounded to the second significant digit of their standard
+    /// error; exponents the simplest decimal inside their 95 % interval (see the text).
     pub set: Vec<String>,
     /// The delay (s), when the model has one.
     pub delay: Option<String>,
@@ -65,6 +66,21 @@ fn rounded(v: f64, step: f64, how: fn(f64) -> f64) -> String {
     }
 }
 
+/// The decimal with the fewest digits inside `interval` (nearest the estimate among those): an
+/// exponent the commensurate analyses can use (`1.2` is `w = s^(1/5)`; the estimate `1.19802`
+/// would need `s^(1/500)`), and statistically as good as the estimate.
+fn simplest_inside(value: f64, interval: (f64, f64)) -> Option<String> {
+    for d in 0..=4i32 {
+        let scale = 10f64.powi(d);
+        let (lo, hi) = ((interval.0 * scale).ceil(), (interval.1 * scale).floor());
+        if lo <= hi {
+            let k = (value * scale).round().clamp(lo, hi);
+            return Some(format!("{:.*}", d as usize, k / scale));
+        }
+    }
+    None
+}
+
 fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
     let mut set = vec![];
     let mut uncertain = vec![];
@@ -74,12 +90,23 @@ fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
             continue;
         }
         let s = step(e.value, e.standard_error);
-        let value = rounded(e.value, s, f64::round);
+        let value = match e.kind {
+            Kind::Exponent if !e.fixed => simplest_inside(e.value, e.interval)
+                .unwrap_or_else(|| rounded(e.value, s, f64::round)),
+            _ => rounded(e.value, s, f64::round),
+        };
         match e.kind {
             Kind::Delay => delay = Some(value),
             _ => set.push(format!("{}={value}", e.name)),
         }
         if !e.fixed && e.interval.0.is_finite() && e.interval.1.is_finite() {
+            // Exponent ranges outwards to 0.01: every corner of the box is then a hundredth,
+            // commensurate within the default q_max = 100 (tune simulates the corners).
+            let s = if e.kind == Kind::Exponent {
+                s.max(0.01)
+            } else {
+                s
+            };
             uncertain.push(format!(
                 "{}={}:{}",
                 e.name,
@@ -363,42 +390,45 @@ pub fn summarise(
     let residuals = f(&best.values)
         .ok_or_else(|| Error::Numerical("the optimum cannot be evaluated".into()))?;
     let rms_residual = (best.ssr / residuals.len() as f64).sqrt();
-    let (fit_percent, whiteness, model_output, samples, kind, initial_state) = match data {
-        Data::Time(d) => {
-            let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
-            let state = if model.has_offset() {
-                format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
-            } else {
-                format!(
-                    "zero state and zero input before t = {}",
-                    crate::format::number(d.t[0])
+    let (fit_percent, whiteness, model_output, model_response, samples, kind, initial_state) =
+        match data {
+            Data::Time(d) => {
+                let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
+                let state = if model.has_offset() {
+                    format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
+                } else {
+                    format!(
+                        "zero state and zero input before t = {}",
+                        crate::format::number(d.t[0])
+                    )
+                };
+                (
+                    stats::fit_percent(&d.y, &y),
+                    Some(stats::whiteness(&residuals)),
+                    y,
+                    vec![],
+                    d.t.len(),
+                    "time",
+                    state,
                 )
-            };
-            (
-                stats::fit_percent(&d.y, &y),
-                Some(stats::whiteness(&residuals)),
-                y,
-                d.t.len(),
-                "time",
-                state,
-            )
-        }
-        Data::Frequency(d) => {
-            let g: Vec<C> = residuals
-                .chunks(2)
-                .zip(&d.response)
-                .map(|(r, g)| C::new(r[0], r[1]) * g.norm() + g)
-                .collect();
-            (
-                complex_fit_percent(&d.response, &g),
-                None,
-                vec![],
-                d.omega.len(),
-                "frequency",
-                "not applicable (frequency data)".to_string(),
-            )
-        }
-    };
+            }
+            Data::Frequency(d) => {
+                let g: Vec<C> = residuals
+                    .chunks(2)
+                    .zip(&d.response)
+                    .map(|(r, g)| C::new(r[0], r[1]) * g.norm() + g)
+                    .collect();
+                (
+                    complex_fit_percent(&d.response, &g),
+                    None,
+                    vec![],
+                    g.clone(),
+                    d.omega.len(),
+                    "frequency",
+                    "not applicable (frequency data)".to_string(),
+                )
+            }
+        };
     let agreeing_runs = runs
         .iter()
         .filter(|r| r.ssr <= best.ssr * (1.0 + 1e-6) + 1e-300)
@@ -429,5 +459,6 @@ pub fn summarise(
         evaluations,
         jacobian: "forward differences in the internal (bound-transformed) parameters for the fit; central differences (step 1e-5 relative) at the optimum for the statistics",
         model_output,
+        model_response,
     })
 }

@@ -1,5 +1,6 @@
 //! File output shared by every layer (like [`crate::error`]): whole-file writes that readers
-//! never see half done, and the cleanup of what a killed writer left.
+//! never see half done, and the cleanup of what a killed writer left; and the one input format,
+//! named numeric columns from CSV or Parquet ([`table`]).
 //!
 //! Every file foadrc writes goes through a hidden temporary beside its target
 //! (`.NAME.tmpPID`, or `.NAME.tmpPID.EXT` where the writer needs the extension, e.g. an image
@@ -7,6 +8,8 @@
 //! leaves only such a temporary: never a file with the target's name and half its bytes.
 //! [`is_temporary`] recognises them (of any process), and every command that writes into a
 //! directory an earlier run may have written ([`remove_temporaries`]) removes them first.
+
+pub mod table;
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};

@@ -1,0 +1,78 @@
+"""``foadrc.identify`` on numpy arrays: the CLI's document on the same data (a CSV file), the
+identified box certified by ``robust``, frequency data, and bad input named."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import foadrc
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+CLI = pathlib.Path(os.environ.get("FOADRC_BIN", ROOT / "target" / "release" / "foadrc"))
+LOG = ROOT / "examples" / "data" / "thermal_step.csv"
+
+
+def columns():
+    data = np.loadtxt(LOG, delimiter=",", skiprows=2)  # the comment line and the header
+    return data[:, 0], data[:, 1], data[:, 2]
+
+
+def test_arrays_give_the_cli_document_on_the_file():
+    if not CLI.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"the foadrc CLI is missing at {CLI}")
+        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}")
+    t, u, y = columns()
+    doc = foadrc.identify(t, u, y)
+    out = subprocess.run([str(CLI), "identify", "--data", str(LOG), "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout
+    assert doc == json.loads(out)
+
+
+def test_the_thermal_box_holds_the_truth_and_robust_proves_a_design_over_it():
+    t, u, y = columns()
+    doc = foadrc.identify(t, u, y)
+    truth = {"k": 2.5, "T": 120.0, "alpha": 1.2, "delay": 0.8, "offset": 20.0}
+    for e in doc["estimates"]:
+        lo, hi = e["interval"]
+        assert lo <= truth[e["name"]] <= hi, e
+    assert doc["identifiable"] and doc["warnings"] == []
+    assert doc["whiteness"]["white"]
+    kwargs = foadrc.plant_kwargs(doc)
+    assert kwargs["params"]["alpha"] == 1.2  # the simplest exponent in its interval
+    r = foadrc.robust(k=0.039336, omega_o=0.125893, mu=1.2, b=0.0208333, **kwargs)
+    assert r["verdict"] == "robustly stable"
+
+
+def test_frequency_data_and_fixed_parameters():
+    omega = np.logspace(-2, 1, 120)
+    jw = (1j * omega) ** 0.9
+    g = 3.0 / (4.0 * jw + 1.0)
+    doc = foadrc.identify(omega=omega, response=g, model="k/(T*s^alpha + 1)")
+    values = {e["name"]: e["value"] for e in doc["estimates"]}
+    assert abs(values["k"] - 3.0) < 1e-9 and abs(values["alpha"] - 0.9) < 1e-9
+    fixed = foadrc.identify(omega=omega, response=g, model="k/(T*s^alpha + 1)", fix={"alpha": 0.9})
+    alpha = [e for e in fixed["estimates"] if e["name"] == "alpha"][0]
+    assert alpha["fixed"] and alpha["interval_method"] == "fixed"
+
+
+def test_bad_input_is_named():
+    t, u, y = columns()
+    with pytest.raises(ValueError, match="column y has 1499 values"):
+        foadrc.identify(t, u, y[:-1])
+    bad = y.copy()
+    bad[10] = np.nan
+    with pytest.raises(ValueError, match="column y, row 11: NaN"):
+        foadrc.identify(t, u, bad)
+    with pytest.raises(ValueError, match="alpha=1"):
+        foadrc.identify(t, u, y, bounds={"alpha": (1.3, 1.9)}, init={"alpha": 1.0})
+    with pytest.raises(TypeError, match="not both"):
+        foadrc.identify(t, u, y, omega=t, response=y)
+    with pytest.raises(TypeError, match="bounds"):
+        foadrc.identify(t, u, y, bounds={"alpha": 1.0})
+    with pytest.raises(ValueError, match="column u is constant"):
+        foadrc.identify(t, np.ones_like(t), y)
