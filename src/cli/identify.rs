@@ -275,6 +275,7 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
         fit.runs, a.seed, fit.agreeing_runs, fit.evaluations
     );
     let _ = writeln!(out, "first guess: {}", fit.first_guess);
+    let _ = writeln!(out, "jacobians: {}", fit.jacobian);
     let _ = writeln!(
         out,
         "\n{:<10} {:>14} {:>12} {:>30}  interval",
@@ -337,7 +338,7 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
         );
     }
     if fit.free.len() > 1 {
-        let _ = writeln!(out, "\ncorrelation ({})", fit.jacobian);
+        let _ = writeln!(out, "\ncorrelation of the free parameters");
         let _ = write!(out, "{:<10}", "");
         for n in &fit.free {
             let _ = write!(out, " {n:>9}");
@@ -377,7 +378,7 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
     }
     let _ = writeln!(
         out,
-        "\nthe plant for robust and tune (values to the second digit of their standard error, the 95 % box rounded outwards):\n  {}",
+        "\nthe plant for robust and tune (coefficients to the second digit of their standard error, exponents the simplest decimal in their interval; the 95 % box rounded outwards, exponents to 0.01):\n  {}",
         shell_words(&fit.plant.args)
     );
     out
