@@ -15,7 +15,10 @@ use rand_distr::{Distribution, Normal};
 
 fn time_data() -> Data {
     let n = 2000;
-    let g = Plant::parse("2/(3*s^0.8 + 1)").unwrap().with_delay(0.5).unwrap();
+    let g = Plant::parse("2/(3*s^0.8 + 1)")
+        .unwrap()
+        .with_delay(0.5)
+        .unwrap();
     let u = vec![1.0; n];
     let clean = plant_samples(&g, 0.8, &Params::paper(), 20.0, &u).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
@@ -28,7 +31,9 @@ fn time_data() -> Data {
 fn frequency_data() -> Data {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
     let noise = Normal::new(0.0, 0.01).unwrap();
-    let omega: Vec<f64> = (0..200).map(|i| 0.01 * 10f64.powf(3.0 * i as f64 / 199.0)).collect();
+    let omega: Vec<f64> = (0..200)
+        .map(|i| 0.01 * 10f64.powf(3.0 * i as f64 / 199.0))
+        .collect();
     let response = omega
         .iter()
         .map(|&w| {

@@ -17,7 +17,11 @@ fn stdout(o: &Output) -> String {
 }
 
 fn stderr(o: &Output) -> String {
-    assert!(!o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(
+        !o.status.success(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
     String::from_utf8(o.stderr.clone()).unwrap()
 }
 
@@ -32,7 +36,13 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn the_thermal_log_in_text_with_the_flags_for_robust_and_tune() {
     let png = scratch("fit.png");
-    let out = stdout(&foadrc(&["identify", "--data", LOG, "--png", png.to_str().unwrap()]));
+    let out = stdout(&foadrc(&[
+        "identify",
+        "--data",
+        LOG,
+        "--png",
+        png.to_str().unwrap(),
+    ]));
     for needle in [
         "identify k/(T*s^alpha + 1) (template ffopdt): 1500 samples (t, u, y, uniform, T = 0.2 s)",
         "initial state: at rest at t = 0 with u = 0",
@@ -62,11 +72,20 @@ fn json_from_csv_equals_json_from_parquet() {
     writer.write(&batch).unwrap();
     writer.close().unwrap();
     let csv = stdout(&foadrc(&["identify", "--data", LOG, "--format", "json"]));
-    let pq = stdout(&foadrc(&["identify", "--data", path.to_str().unwrap(), "--format", "json"]));
+    let pq = stdout(&foadrc(&[
+        "identify",
+        "--data",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
     assert_eq!(csv, pq);
     let doc: serde_json::Value = serde_json::from_str(&csv).unwrap();
     assert_eq!(doc["identifiable"], true);
-    assert_eq!(doc["free"], serde_json::json!(["k", "T", "alpha", "delay", "offset"]));
+    assert_eq!(
+        doc["free"],
+        serde_json::json!(["k", "T", "alpha", "delay", "offset"])
+    );
 }
 
 #[test]
@@ -79,7 +98,10 @@ fn then_robust_certifies_a_design_over_the_identified_box() {
         "robust --mu 1.2 --k 0.085155 --omega-o 0.063096 --b 0.0208333",
     ]));
     assert!(out.contains("$ foadrc robust --mu 1.2"), "{out}");
-    assert!(out.contains("robustly stable: proven for every point of the box"), "{out}");
+    assert!(
+        out.contains("robustly stable: proven for every point of the box"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -87,7 +109,10 @@ fn refusals_name_the_file_column_or_flag() {
     let bad = scratch("bad.csv");
     std::fs::write(&bad, "t,u,y\n0,1,0\n0.1,1,x\n").unwrap();
     let e = stderr(&foadrc(&["identify", "--data", bad.to_str().unwrap()]));
-    assert!(e.contains("line 3, column y") && e.contains("bad.csv"), "{e}");
+    assert!(
+        e.contains("line 3, column y") && e.contains("bad.csv"),
+        "{e}"
+    );
     std::fs::write(&bad, "time,input,output\n0,1,0\n").unwrap();
     let e = stderr(&foadrc(&["identify", "--data", bad.to_str().unwrap()]));
     assert!(e.contains("columns t, u, y"), "{e}");
@@ -98,7 +123,10 @@ fn refusals_name_the_file_column_or_flag() {
     let e = stderr(&foadrc(&["identify", "--data", LOG, "--bounds", "alpha=2"]));
     assert!(e.contains("NAME=LO:HI"), "{e}");
     let e = stderr(&foadrc(&["identify", "--data", LOG, "--fix", "gain=2"]));
-    assert!(e.contains("no parameter \"gain\"") && e.contains("k, T, alpha, delay, offset"), "{e}");
+    assert!(
+        e.contains("no parameter \"gain\"") && e.contains("k, T, alpha, delay, offset"),
+        "{e}"
+    );
     let e = stderr(&foadrc(&["identify", "--data", LOG, "--then", "simulate"]));
     assert!(e.contains("invalid then"), "{e}");
     let e = stderr(&foadrc(&["identify", "--data", LOG, "--png", "fit.jpg"]));

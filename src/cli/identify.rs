@@ -337,6 +337,13 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
                 .unwrap_or_default()
         );
     }
+    out.push_str(&verdicts(fit));
+    out
+}
+
+/// The correlation matrix, the identifiability verdict with its warnings, and the flags.
+fn verdicts(fit: &Identification) -> String {
+    let mut out = String::new();
     if fit.free.len() > 1 {
         let _ = writeln!(out, "\ncorrelation of the free parameters");
         let _ = write!(out, "{:<10}", "");

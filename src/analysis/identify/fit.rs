@@ -192,6 +192,17 @@ pub enum Spread {
     Uniform(f64, f64),
 }
 
+/// How many starts: seeded draws screened, local runs made, the seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Starts {
+    /// Draws screened by one evaluation each.
+    pub draws: usize,
+    /// Local runs (the guess and the best draws).
+    pub runs: usize,
+    /// The draws' seed.
+    pub seed: u64,
+}
+
 /// Multi-start: `draws` seeded starts around the first guess are screened by one evaluation
 /// each, and Levenberg–Marquardt runs from the guess and the `runs - 1` best draws (in
 /// parallel); every run's result is returned, the best first.
@@ -200,11 +211,10 @@ pub fn multi_start(
     maps: &[Map],
     guess: &[f64],
     spread: &[Spread],
-    draws: usize,
-    runs: usize,
-    seed: u64,
+    starts: Starts,
     m: usize,
 ) -> Vec<Local> {
+    let Starts { draws, runs, seed } = starts;
     use rayon::prelude::*;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let inside = |p: f64, map: Map| match map {

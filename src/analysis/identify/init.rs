@@ -203,9 +203,9 @@ pub fn time_guess(model: &Model, data: &TimeData, init: &PlantValues) -> Guess {
         spread,
         method: format!(
             "time-data heuristics: gain {}, 63 % rise {} s, dead time {} s",
-            crate::format::number(crate::output::plot::round_significant(gain, 4)),
-            crate::format::number(crate::output::plot::round_significant(tau, 4)),
-            crate::format::number(crate::output::plot::round_significant(dead, 4))
+            crate::format::significant(gain, 4),
+            crate::format::significant(tau, 4),
+            crate::format::significant(dead, 4)
         ),
     }
 }

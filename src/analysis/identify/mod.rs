@@ -315,17 +315,18 @@ pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
         &maps,
         &start,
         &spread,
-        options.draws,
-        options.runs.max(1),
-        options.seed,
+        fit::Starts {
+            draws: options.draws,
+            runs: options.runs.max(1),
+            seed: options.seed,
+        },
         m,
     );
     let best: Local = runs
         .first()
         .cloned()
         .ok_or_else(|| Error::Numerical("no local fit converged (give --init values)".into()))?;
-    let result = summary::summarise(&model, data, &residuals, &best, &runs, &maps, guess.method);
-    result
+    summary::summarise(&model, data, &residuals, &best, &runs, &maps, guess.method)
 }
 
 /// Fit % of an identification's model on other time data (`validate` in the CLI): the model at

@@ -208,7 +208,7 @@ impl Model {
     fn restrict(&mut self, fix: &PlantValues, bounds: &[(String, f64, f64)]) -> Result<()> {
         for (name, lo, hi) in bounds {
             let i = self.index_of(name, "bounds")?;
-            if !(lo < hi) || lo.is_nan() || hi.is_nan() {
+            if lo.is_nan() || hi.is_nan() || lo >= hi {
                 return Err(Error::invalid(
                     "bounds",
                     format!("{name}={lo}:{hi}"),
@@ -370,8 +370,8 @@ impl Model {
             }
             None => {
                 for &(j, d) in &plan.changes {
-                    for i in j..n {
-                        y[i] += d * step.at(data.t[i] - data.t[j] - delay);
+                    for (yi, ti) in y[j..].iter_mut().zip(&data.t[j..]) {
+                        *yi += d * step.at(ti - data.t[j] - delay);
                     }
                 }
             }

@@ -5,116 +5,105 @@
 
 use super::fit::{local, Map, Residuals};
 
-/// The profile `SSR` with free parameter `j` held at `value`, the others refitted from `best`.
-pub fn profile_ssr(
-    f: &Residuals,
-    maps: &[Map],
-    best: &[f64],
-    j: usize,
-    value: f64,
-    m: usize,
-) -> Option<f64> {
-    let insert = |q: &[f64]| -> Vec<f64> {
-        let mut p = Vec::with_capacity(best.len());
-        p.extend_from_slice(&q[..j]);
-        p.push(value);
-        p.extend_from_slice(&q[j..]);
-        p
-    };
-    if best.len() == 1 {
-        let r = f(&[value])?;
-        return Some(r.iter().map(|v| v * v).sum());
-    }
-    let g = |q: &[f64]| f(&insert(q));
-    let others: Vec<Map> = maps
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| *i != j)
-        .map(|(_, m)| *m)
-        .collect();
-    let start: Vec<f64> = best
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| *i != j)
-        .map(|(_, v)| *v)
-        .collect();
-    local(&g, &others, &start, m).map(|l| l.ssr)
+/// The optimum a profile starts from.
+pub struct Profile<'a> {
+    /// Residuals of the free parameters.
+    pub f: &'a Residuals<'a>,
+    /// Their bound maps.
+    pub maps: &'a [Map],
+    /// The optimum.
+    pub best: &'a [f64],
+    /// `SSR` there.
+    pub ssr_min: f64,
+    /// The allowed excess `SSR_min t^2 / dof` (the interval's edge).
+    pub excess: f64,
+    /// Residual count.
+    pub m: usize,
 }
 
-/// How far the profile at the linear interval's ends is from the threshold: the excess
-/// `SSR - SSR_min` there over the excess the linear model predicts (`1` when linear).
-pub fn linearity(
-    f: &Residuals,
-    maps: &[Map],
-    best: &[f64],
-    j: usize,
-    ends: (f64, f64),
-    ssr_min: f64,
-    excess: f64,
-    m: usize,
-) -> Option<(f64, f64)> {
-    let at = |v: f64| profile_ssr(f, maps, best, j, v, m).map(|s| (s - ssr_min) / excess);
-    Some((at(ends.0)?, at(ends.1)?))
-}
-
-/// One end of the profile interval: from the estimate `centre` towards `start` (the linear
-/// end) and beyond, up to the bound `limit`; the crossing of `SSR_min + excess` by the Illinois
-/// variant of regula falsi to 1e-3 of the linear half-width. `None` when no crossing exists
-/// before the bound (the interval reaches the bound).
-#[allow(clippy::too_many_arguments)]
-pub fn end(
-    f: &Residuals,
-    maps: &[Map],
-    best: &[f64],
-    j: usize,
-    centre: f64,
-    start: f64,
-    limit: f64,
-    ssr_min: f64,
-    excess: f64,
-    m: usize,
-) -> Option<f64> {
-    let g = |v: f64| profile_ssr(f, maps, best, j, v, m).map(|s| s - ssr_min - excess);
-    let half = (start - centre).abs();
-    let direction = (start - centre).signum();
-    let (mut a, mut ga) = (centre, -excess);
-    let mut b = start;
-    let mut gb = g(b)?;
-    // Walk outwards until the threshold is crossed (or the bound is reached).
-    let mut reach = half;
-    let mut doublings = 0;
-    while gb < 0.0 {
-        doublings += 1;
-        if doublings > 30 {
-            return None;
+impl Profile<'_> {
+    /// The profile `SSR` with free parameter `j` held at `value`, the others refitted.
+    pub fn ssr(&self, j: usize, value: f64) -> Option<f64> {
+        if self.best.len() == 1 {
+            let r = (self.f)(&[value])?;
+            return Some(r.iter().map(|v| v * v).sum());
         }
-        if (b - limit).abs() <= 1e-12 * limit.abs().max(1.0) {
-            return None;
-        }
-        a = b;
-        ga = gb;
-        reach *= 2.0;
-        b = centre + direction * reach;
-        if (b - limit) * direction > 0.0 {
-            b = limit;
-        }
-        gb = g(b)?;
+        let insert = |q: &[f64]| -> Vec<f64> {
+            let mut p = Vec::with_capacity(self.best.len());
+            p.extend_from_slice(&q[..j]);
+            p.push(value);
+            p.extend_from_slice(&q[j..]);
+            p
+        };
+        let g = |q: &[f64]| (self.f)(&insert(q));
+        let without = |v: &[Map]| -> Vec<Map> {
+            v.iter()
+                .enumerate()
+                .filter(|(i, _)| *i != j)
+                .map(|(_, m)| *m)
+                .collect()
+        };
+        let start: Vec<f64> = self
+            .best
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != j)
+            .map(|(_, v)| *v)
+            .collect();
+        local(&g, &without(self.maps), &start, self.m).map(|l| l.ssr)
     }
-    for _ in 0..30 {
-        let c = b - gb * (b - a) / (gb - ga);
-        let gc = g(c)?;
-        if (c - b).abs() < 1e-3 * half || gc.abs() < 1e-6 * excess {
-            return Some(c);
-        }
-        // Illinois: keep the bracket; halve the kept end's value when it stays.
-        if gc * gb < 0.0 {
+
+    /// The excess `SSR - SSR_min` at the two ends of the linear interval of `j`, over the
+    /// excess the linear model predicts there (both `1` when the model is linear).
+    pub fn linearity(&self, j: usize, ends: (f64, f64)) -> Option<(f64, f64)> {
+        let at = |v: f64| self.ssr(j, v).map(|s| (s - self.ssr_min) / self.excess);
+        Some((at(ends.0)?, at(ends.1)?))
+    }
+
+    /// One end of the profile interval of `j`: from the estimate `centre` towards `start` (the
+    /// linear end) and beyond, up to the bound `limit`; the crossing of `SSR_min + excess` by
+    /// the Illinois variant of regula falsi to 1e-3 of the linear half-width. `None` when no
+    /// crossing exists before the bound (the interval reaches the bound).
+    pub fn end(&self, j: usize, centre: f64, start: f64, limit: f64) -> Option<f64> {
+        let g = |v: f64| self.ssr(j, v).map(|s| s - self.ssr_min - self.excess);
+        let half = (start - centre).abs();
+        let direction = (start - centre).signum();
+        let (mut a, mut ga) = (centre, -self.excess);
+        let mut b = start;
+        let mut gb = g(b)?;
+        // Walk outwards until the threshold is crossed (or the bound is reached).
+        let mut reach = half;
+        let mut doublings = 0;
+        while gb < 0.0 {
+            doublings += 1;
+            if doublings > 30 || (b - limit).abs() <= 1e-12 * limit.abs().max(1.0) {
+                return None;
+            }
             a = b;
             ga = gb;
-        } else {
-            ga *= 0.5;
+            reach *= 2.0;
+            b = centre + direction * reach;
+            if (b - limit) * direction > 0.0 {
+                b = limit;
+            }
+            gb = g(b)?;
         }
-        b = c;
-        gb = gc;
+        for _ in 0..30 {
+            let c = b - gb * (b - a) / (gb - ga);
+            let gc = g(c)?;
+            if (c - b).abs() < 1e-3 * half || gc.abs() < 1e-6 * self.excess {
+                return Some(c);
+            }
+            // Illinois: keep the bracket; halve the kept end's value when it stays.
+            if gc * gb < 0.0 {
+                a = b;
+                ga = gb;
+            } else {
+                ga *= 0.5;
+            }
+            b = c;
+            gb = gc;
+        }
+        Some(b)
     }
-    Some(b)
 }

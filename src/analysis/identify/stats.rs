@@ -81,7 +81,7 @@ pub fn uncertainty(j: &DMatrix<f64>, ssr: f64) -> Uncertainty {
     for (k, &sv) in svd.singular_values.iter().enumerate() {
         smallest = smallest.min(sv);
         let row = v_t.row(k);
-        if !(sv > RANK_TOLERANCE * top) {
+        if sv.is_nan() || sv <= RANK_TOLERANCE * top {
             // Every parameter with a visible share of the direction (scaled, so a share is a
             // share of the data's sensitivity, not of the units).
             let peak = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -137,6 +137,9 @@ fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
     }
 }
 
+/// A plant's terms sorted by exponent, `(exponent, coefficient)` per side, and its delay.
+type Shape = (Vec<(f64, f64)>, Vec<(f64, f64)>, f64);
+
 /// Residual scale of each free parameter for the central differences.
 fn scales(model: &Model, data: &Data, free: &[usize], values: &[f64]) -> Vec<f64> {
     free.iter()
@@ -226,7 +229,7 @@ fn warnings(
             out.push(format!(
                 "not identifiable: another start reached the same cost (within 1 %) at different {} ({}): the minimum is not unique",
                 apart.join(", "),
-                (0..n).map(|c| format!("{}={}", names[c], crate::format::number(crate::output::plot::round_significant(other.values[c], 5)))).collect::<Vec<_>>().join(", ")
+                (0..n).map(|c| format!("{}={}", names[c], crate::format::significant(other.values[c], 5))).collect::<Vec<_>>().join(", ")
             ));
             break;
         }
@@ -240,6 +243,139 @@ fn warnings(
         }
     }
     (out, identifiable)
+}
+
+/// Do two parameter vectors give the same plant (terms equal up to order, to 1e-3)?
+fn same_plant(model: &Model, a: &[f64], b: &[f64]) -> bool {
+    let sorted = |v: &[f64]| -> Option<Shape> {
+        let all = model.expand(v);
+        let g = model.fraction(&all).ok()?;
+        let key = |terms: &[super::Term]| {
+            let mut t: Vec<(f64, f64)> =
+                terms.iter().map(|t| (t.exponent, t.coefficient)).collect();
+            t.sort_by(|x, y| x.0.total_cmp(&y.0));
+            t
+        };
+        Some((key(&g.numerator), key(&g.denominator), model.delay(&all)))
+    };
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-3 * x.abs().max(y.abs()).max(1e-12);
+    let same = |x: &[(f64, f64)], y: &[(f64, f64)]| {
+        x.len() == y.len()
+            && x.iter()
+                .zip(y)
+                .all(|(p, q)| close(p.0, q.0) && close(p.1, q.1))
+    };
+    match (sorted(a), sorted(b)) {
+        (Some(x), Some(y)) => same(&x.0, &y.0) && same(&x.1, &y.1) && close(x.2, y.2),
+        _ => false,
+    }
+}
+
+/// Every parameter's estimate: the fixed ones at their values, the free ones with their
+/// standard errors and intervals (in the free order).
+fn estimates(
+    model: &Model,
+    best: &[f64],
+    u: &stats::Uncertainty,
+    intervals: &[Interval],
+) -> Vec<Estimate> {
+    let all = model.expand(best);
+    let mut k = 0;
+    model
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match p.fixed {
+            Some(v) => Estimate {
+                name: p.name.clone(),
+                kind: p.kind,
+                value: v,
+                fixed: true,
+                standard_error: None,
+                interval: (v, v),
+                interval_method: "fixed",
+                at_bound: false,
+            },
+            None => {
+                let e = Estimate {
+                    name: p.name.clone(),
+                    kind: p.kind,
+                    value: all[i],
+                    fixed: false,
+                    standard_error: Some(u.standard_errors[k]),
+                    interval: intervals[k].range,
+                    interval_method: intervals[k].method,
+                    at_bound: intervals[k].at_bound,
+                };
+                k += 1;
+                e
+            }
+        })
+        .collect()
+}
+
+/// The data's own sum of squares (the residuals' scale; relative residuals for frequency data).
+fn data_scale(data: &Data) -> f64 {
+    match data {
+        Data::Time(d) => d.y.iter().map(|v| v * v).sum(),
+        Data::Frequency(d) => d.omega.len() as f64,
+    }
+}
+
+/// One free parameter's interval, how it was found, and whether the estimate is on a bound.
+struct Interval {
+    range: (f64, f64),
+    method: &'static str,
+    at_bound: bool,
+}
+
+/// The intervals of the free parameters (linear; profile for exponents where the linear one is
+/// poor) and the profile's model evaluations.
+fn intervals(
+    model: &Model,
+    data: &Data,
+    profiler: &profile::Profile,
+    u: &stats::Uncertainty,
+    bounds: &[(f64, f64)],
+) -> (Vec<Interval>, usize) {
+    let free = model.free();
+    let t = stats::t_quantile(u.dof);
+    let scale2 = data_scale(data);
+    let mut evaluations = 0;
+    let mut out = vec![];
+    for c in 0..free.len() {
+        let (v, se) = (profiler.best[c], u.standard_errors[c]);
+        let (lo, hi) = bounds[c];
+        let tol = 1e-6 * (hi - lo).min(v.abs().max(1.0));
+        let at_bound = (v - lo).abs() <= tol || (hi - v).abs() <= tol;
+        let mut range = ((v - t * se).max(lo), (v + t * se).min(hi));
+        let mut method = "linear";
+        let is_exponent = model.parameters[free[c]].kind == Kind::Exponent;
+        // (An exact fit has nothing to profile: its SSR is rounding.)
+        if is_exponent && se.is_finite() && se > 0.0 && profiler.ssr_min > 1e-20 * scale2 {
+            let ends = (v - t * se, v + t * se);
+            let inside = (ends.0.max(lo + tol), ends.1.min(hi - tol));
+            if let Some((left, right)) = profiler.linearity(c, inside) {
+                evaluations += 2;
+                // A side counts only where the linear end is inside the bounds (a clipped end
+                // has a smaller excess by construction).
+                let poor_left = ends.0 > lo + tol && (left - 1.0).abs() > 0.2;
+                let poor_right = ends.1 < hi - tol && (right - 1.0).abs() > 0.2;
+                if poor_left || poor_right {
+                    let a = profiler.end(c, v, inside.0, lo).unwrap_or(lo);
+                    let b = profiler.end(c, v, inside.1, hi).unwrap_or(hi);
+                    range = (a, b);
+                    method = "profile";
+                }
+            }
+        }
+        out.push(Interval {
+            range,
+            method,
+            at_bound,
+        });
+    }
+    (out, evaluations)
 }
 
 /// Summarise the best fit.
@@ -265,128 +401,23 @@ pub fn summarise(
     let m = j.nrows();
     let u = stats::uncertainty(&j, best.ssr);
     let t = stats::t_quantile(u.dof);
-    let excess = best.ssr * t * t / u.dof as f64;
-    // The data's own sum of squares (the residuals' scale).
-    let scale2: f64 = match data {
-        Data::Time(d) => d.y.iter().map(|v| v * v).sum(),
-        Data::Frequency(d) => d.omega.len() as f64,
+    let profiler = profile::Profile {
+        f,
+        maps,
+        best: &best.values,
+        ssr_min: best.ssr,
+        excess: best.ssr * t * t / u.dof as f64,
+        m,
     };
-    let mut evaluations: usize =
-        runs.iter().map(|r| r.evaluations).sum::<usize>() + 2 * free.len() + 1;
-    let mut intervals = vec![];
-    let mut methods = vec![];
-    let mut at_bound = vec![];
-    for c in 0..free.len() {
-        let (v, se) = (best.values[c], u.standard_errors[c]);
-        let (lo, hi) = bounds[c];
-        let tol = 1e-6 * (hi - lo).min(v.abs().max(1.0));
-        at_bound.push((v - lo).abs() <= tol || (hi - v).abs() <= tol);
-        let mut interval = ((v - t * se).max(lo), (v + t * se).min(hi));
-        let mut method = "linear";
-        let is_exponent = model.parameters[free[c]].kind == Kind::Exponent;
-        // (An exact fit has nothing to profile: its SSR is rounding.)
-        if is_exponent && se.is_finite() && se > 0.0 && best.ssr > 1e-20 * scale2 {
-            let ends = (v - t * se, v + t * se);
-            let inside = (ends.0.max(lo + tol), ends.1.min(hi - tol));
-            if let Some((left, right)) =
-                profile::linearity(f, maps, &best.values, c, inside, best.ssr, excess, m)
-            {
-                evaluations += 2;
-                let poor = |x: f64, end: f64, limit: f64| {
-                    (end - limit).abs() > tol && (x - 1.0).abs() > 0.2
-                };
-                if poor(left, ends.0, lo) || poor(right, ends.1, hi) {
-                    let a = profile::end(
-                        f,
-                        maps,
-                        &best.values,
-                        c,
-                        v,
-                        inside.0,
-                        lo,
-                        best.ssr,
-                        excess,
-                        m,
-                    )
-                    .unwrap_or(lo);
-                    let b = profile::end(
-                        f,
-                        maps,
-                        &best.values,
-                        c,
-                        v,
-                        inside.1,
-                        hi,
-                        best.ssr,
-                        excess,
-                        m,
-                    )
-                    .unwrap_or(hi);
-                    interval = (a, b);
-                    method = "profile";
-                }
-            }
-        }
-        intervals.push(interval);
-        methods.push(method);
-    }
-    // Two parameter vectors give the same plant when their terms agree up to order.
-    let same_plant = |a: &[f64], b: &[f64]| -> bool {
-        let sorted = |v: &[f64]| -> Option<(Vec<(f64, f64)>, Vec<(f64, f64)>, f64)> {
-            let all = model.expand(v);
-            let g = model.fraction(&all).ok()?;
-            let key = |terms: &[super::Term]| {
-                let mut t: Vec<(f64, f64)> =
-                    terms.iter().map(|t| (t.exponent, t.coefficient)).collect();
-                t.sort_by(|x, y| x.0.total_cmp(&y.0));
-                t
-            };
-            Some((key(&g.numerator), key(&g.denominator), model.delay(&all)))
-        };
-        let close = |x: f64, y: f64| (x - y).abs() <= 1e-3 * x.abs().max(y.abs()).max(1e-12);
-        let same = |x: &[(f64, f64)], y: &[(f64, f64)]| {
-            x.len() == y.len()
-                && x.iter()
-                    .zip(y)
-                    .all(|(p, q)| close(p.0, q.0) && close(p.1, q.1))
-        };
-        match (sorted(a), sorted(b)) {
-            (Some(x), Some(y)) => same(&x.0, &y.0) && same(&x.1, &y.1) && close(x.2, y.2),
-            _ => false,
-        }
-    };
+    let (intervals, profile_evaluations) = intervals(model, data, &profiler, &u, &bounds);
+    let evaluations: usize = runs.iter().map(|r| r.evaluations).sum::<usize>()
+        + 2 * free.len()
+        + 1
+        + profile_evaluations;
+    let at_bound: Vec<bool> = intervals.iter().map(|i| i.at_bound).collect();
+    let same_plant = |a: &[f64], b: &[f64]| same_plant(model, a, b);
     let (warnings, identifiable) = warnings(&names, &u, best, runs, &at_bound, &same_plant);
-    let all = model.expand(&best.values);
-    let mut estimates = vec![];
-    let mut k = 0;
-    for (i, p) in model.parameters.iter().enumerate() {
-        estimates.push(match p.fixed {
-            Some(v) => Estimate {
-                name: p.name.clone(),
-                kind: p.kind,
-                value: v,
-                fixed: true,
-                standard_error: None,
-                interval: (v, v),
-                interval_method: "fixed",
-                at_bound: false,
-            },
-            None => {
-                let e = Estimate {
-                    name: p.name.clone(),
-                    kind: p.kind,
-                    value: all[i],
-                    fixed: false,
-                    standard_error: Some(u.standard_errors[k]),
-                    interval: intervals[k],
-                    interval_method: methods[k],
-                    at_bound: at_bound[k],
-                };
-                k += 1;
-                e
-            }
-        });
-    }
+    let estimates = estimates(model, &best.values, &u, &intervals);
     let residuals = f(&best.values)
         .ok_or_else(|| Error::Numerical("the optimum cannot be evaluated".into()))?;
     let rms_residual = (best.ssr / residuals.len() as f64).sqrt();
@@ -431,7 +462,8 @@ pub fn summarise(
         };
     let agreeing_runs = runs
         .iter()
-        .filter(|r| r.ssr <= best.ssr * (1.0 + 1e-6) + 1e-300)
+        // (Plus rounding's share of the data's scale: an exact fit's SSR is noise.)
+        .filter(|r| r.ssr <= best.ssr * (1.0 + 1e-6) + 1e-20 * data_scale(data))
         .count();
     let correlation = (0..free.len())
         .map(|a| (0..free.len()).map(|b| u.correlation[(a, b)]).collect())
