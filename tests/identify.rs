@@ -133,6 +133,15 @@ fn half_order_step_five_percent_noise_no_delay() {
 }
 
 #[test]
+fn low_order_with_delay_prbs() {
+    let truth = [("k", 1.2), ("T", 0.8), ("alpha", 0.35), ("delay", 0.3)];
+    let u = prbs(1200, 30, 17);
+    let (d, ideal) = log("k/(T*s^alpha + 1)", &truth[..3], 0.3, &u, 20.0, 0.01, 16);
+    let fit = identify(&Data::Time(d), &options("ffopdt", None, false)).unwrap();
+    check(&fit, &truth, ideal);
+}
+
+#[test]
 fn lightly_damped_order_near_two() {
     let truth = [("k", 1.0), ("T", 1.0), ("alpha", 1.9)];
     let (d, ideal) = log("k/(T*s^alpha + 1)", &truth, 0.0, &[1.0; 800], 20.0, 0.01, 4);
@@ -357,6 +366,16 @@ fn bad_data_and_bad_models_are_named() {
     o.fix = PlantValues::from([("k".into(), 1.0), ("T".into(), 1.0)]);
     let e = identify(&d, &o).unwrap_err().to_string();
     assert!(e.contains("nothing to fit"), "{e}");
+    // A plant with no named parameter: only the offset would move.
+    let e = identify(&d, &options("1/(s + 1)", None, true))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nothing to fit"), "{e}");
+    // An improper model has no step response: the first guess's error says so.
+    let e = identify(&d, &options("k*s^2/(s + 1)", None, false))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("proper"), "{e}");
     let mut o = options("k/(T*s^alpha + 1)", None, false);
     o.bounds = vec![("alpha".into(), 1.2, 1.9)];
     o.init = PlantValues::from([("alpha".into(), 0.8)]);

@@ -305,9 +305,16 @@ pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
     let spread: Vec<fit::Spread> = free.iter().map(|&i| guess.spread[i]).collect();
     let residuals = |p: &[f64]| objective.residuals(p);
     if residuals(&start).is_none() {
+        // Say why: the model's own error at the first guess (improper, a multiple pole, ...).
+        let why = match (data, &objective.plan) {
+            (Data::Time(d), Some(plan)) => model.time_output(&guess.values, d, plan).err(),
+            (Data::Frequency(d), _) => model.frequency_output(&guess.values, d).err(),
+            _ => None,
+        };
         return Err(Error::Numerical(format!(
-            "the model cannot be evaluated at the first guess {} (give --init values)",
-            model.describe(&guess.values)
+            "the model cannot be evaluated at the first guess {}{} (give --init values)",
+            model.describe(&guess.values),
+            why.map(|e| format!(": {e}")).unwrap_or_default()
         )));
     }
     let runs = fit::multi_start(

@@ -243,7 +243,11 @@ impl Model {
             }
             p.fixed = Some(value);
         }
-        if self.free().is_empty() {
+        let plant_free = self
+            .parameters
+            .iter()
+            .any(|p| p.fixed.is_none() && p.kind != Kind::Offset);
+        if !plant_free {
             return Err(Error::invalid(
                 "fix",
                 self.parameters
@@ -251,7 +255,7 @@ impl Model {
                     .map(|p| p.name.as_str())
                     .collect::<Vec<_>>()
                     .join(", "),
-                "at least one free parameter (every parameter is fixed: there is nothing to fit)",
+                "at least one free plant parameter (a named coefficient or exponent, or a free delay): with every one fixed or none named there is nothing to fit",
             ));
         }
         Ok(())
