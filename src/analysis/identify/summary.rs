@@ -329,8 +329,8 @@ struct Interval {
     at_bound: bool,
 }
 
-/// The intervals of the free parameters (linear; profile for exponents where the linear one is
-/// poor) and the profile's model evaluations.
+/// The intervals of the free parameters (linear; profile for exponents and the delay where the
+/// linear one is poor) and the profile's model evaluations.
 fn intervals(
     model: &Model,
     data: &Data,
@@ -350,9 +350,11 @@ fn intervals(
         let at_bound = (v - lo).abs() <= tol || (hi - v).abs() <= tol;
         let mut range = ((v - t * se).max(lo), (v + t * se).min(hi));
         let mut method = "linear";
-        let is_exponent = model.parameters[free[c]].kind == Kind::Exponent;
+        // Exponents and the delay enter the model most nonlinearly: their linear intervals are
+        // checked against the profile.
+        let nonlinear = matches!(model.parameters[free[c]].kind, Kind::Exponent | Kind::Delay);
         // (An exact fit has nothing to profile: its SSR is rounding.)
-        if is_exponent && se.is_finite() && se > 0.0 && profiler.ssr_min > 1e-20 * scale2 {
+        if nonlinear && se.is_finite() && se > 0.0 && profiler.ssr_min > 1e-20 * scale2 {
             let ends = (v - t * se, v + t * se);
             let inside = (ends.0.max(lo + tol), ends.1.min(hi - tol));
             if let Some((left, right)) = profiler.linearity(c, inside) {
