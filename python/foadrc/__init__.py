@@ -703,9 +703,10 @@ def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequenc
     if named is not None and not isinstance(named, dict):
         raise TypeError(f"invalid params: expected a dict of plant parameter values, got {type(named).__name__}")
     plant_params: Dict[str, float] = {}
+    # Each array under the engine's name of its parameter: a loop parameter's (k is K) or a named
+    # plant parameter's own. The two namespaces never mix: a plant parameter named k is not the
+    # controller gain k (K), whatever the order of the arguments.
     arrays: List[Tuple[str, np.ndarray]] = []
-    # The engine's name of each parameter: the point's (k is K), or a named plant parameter's own.
-    engine_name = dict(_SWEEPABLE)
     for name, value in (named or {}).items():
         if not isinstance(name, str):
             raise TypeError(f"invalid params: names are strings, got {type(name).__name__}")
@@ -716,14 +717,13 @@ def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequenc
         # The base needs a value of every named parameter; an array's first stands in.
         plant_params[name] = float(np.atleast_1d(values)[0])
         if values.ndim == 1 or outer:
-            engine_name[name] = name
             arrays.append((name, np.atleast_1d(values)))
     for name, value in params.items():
         values = _values(name, value)
         if values.ndim == 0 and not outer:
             base[name] = float(values)
         else:
-            arrays.append((name, np.atleast_1d(values)))
+            arrays.append((_SWEEPABLE[name], np.atleast_1d(values)))
     if outer and arrays:
         mesh = np.meshgrid(*[a for _, a in arrays], indexing="ij")
         arrays = [(name, np.ascontiguousarray(m.ravel())) for (name, _), m in zip(arrays, mesh)]
@@ -750,7 +750,7 @@ def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequenc
     if ranges and outputs is None:
         chosen.append("robust")
     columns = _foadrc.evaluate(
-        controllers, [(engine_name[name], a) for name, a in arrays], chosen, threads,
+        controllers, arrays, chosen, threads,
         float(base["mu"]), float(base["a0"]), float(base["b0"]), None if b is None else float(b),
         float(base["k"]), float(base["omega_o"]), int(base["q_max"]), base["plant"],
         float(base["delay"]), plant_params, ranges)
@@ -828,21 +828,24 @@ def _sampled_grid(controller: Any, threads: Optional[int], kwargs: Dict[str, Any
     import os
 
     controller = _controller(controller)
-    axes = [(n, np.asarray(v, dtype=float)) for n, v in named.items() if np.ndim(v) > 0]
-    axes += [(n, np.asarray(v, dtype=float)) for n, v in kwargs.items()
+    # (is a plant parameter, name, values): a plant parameter named k and the controller gain k
+    # (K) are two axes, never one.
+    axes = [(True, n, np.asarray(v, dtype=float)) for n, v in named.items() if np.ndim(v) > 0]
+    axes += [(False, n, np.asarray(v, dtype=float)) for n, v in kwargs.items()
              if n in _SWEEPABLE and np.ndim(v) > 0]
-    for n, a in axes:
+    for in_plant, n, a in axes:
         if a.ndim != 1:
-            raise ValueError(f"invalid {n}: expected a scalar or a 1-D array")
+            label = f"params[{n!r}]" if in_plant else n
+            raise ValueError(f"invalid {label}: expected a scalar or a 1-D array")
     fixed = {n: v for n, v in kwargs.items() if not (n in _SWEEPABLE and np.ndim(v) > 0)}
     fixed_named = {n: v for n, v in named.items() if np.ndim(v) == 0}
-    points = list(itertools.product(*[a.tolist() for _, a in axes]))
+    points = list(itertools.product(*[a.tolist() for _, _, a in axes]))
 
     def one(values: Tuple[float, ...]) -> Dict[str, Any]:
         point = dict(fixed)
         plant_values = dict(fixed_named)
-        for (n, _), v in zip(axes, values):
-            if n in named:
+        for (in_plant, n, _), v in zip(axes, values):
+            if in_plant:
                 plant_values[n] = v
             else:
                 point[n] = v
@@ -853,8 +856,8 @@ def _sampled_grid(controller: Any, threads: Optional[int], kwargs: Dict[str, Any
     with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
         docs = list(pool.map(one, points))
     out: Dict[str, np.ndarray] = {}
-    for i, (n, _) in enumerate(axes):
-        out[_SWEEPABLE.get(n, n)] = np.array([p[i] for p in points], dtype=float)
+    for i, (in_plant, n, _) in enumerate(axes):
+        out[n if in_plant else _SWEEPABLE[n]] = np.array([p[i] for p in points], dtype=float)
     out["verdict"] = np.array([d["verdict"] for d in docs])
     out["certified"] = np.array([bool(d["certified"]) for d in docs])
     out["unstable_count"] = np.array([math.nan if d["unstable_count"] is None

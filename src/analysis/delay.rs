@@ -24,7 +24,7 @@
 use super::stability::{analyze_with, QuickVerdict, Verdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
-use crate::math::grid::{sign_change, Midpoint};
+use crate::math::grid::{sign_change, threshold, Midpoint, Toward};
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params};
@@ -201,24 +201,20 @@ fn count_on_ray(
             + abs_sum(b, t, Some(0))
             + b.coefficient(0).abs() * tau * t.powi(q as i32)
     };
-    let mut t_lo: f64 = 1.0;
-    while f0.abs() <= 2.0 * near_zero(t_lo) {
-        t_lo *= 0.5;
-        if t_lo < 1e-300 {
-            return Err(("the count could not start near s = 0".into(), 0));
-        }
-    }
-    // Far out: |a_n| t^n >= 2 (rest of a + all of b): f within half of a's leading term.
+    // Both ends to a factor 1 + 1/(4q) in t (e^{1/4} in omega): the conditions are monotone in
+    // t, and a factor 2 in t would be 2^q in omega, where the delay's rotation costs steps.
+    let rel = 0.25 / q as f64;
+    let t_lo = threshold(1.0, Toward::Zero, 1e-300, rel, |t| {
+        f0.abs() > 2.0 * near_zero(t)
+    })
+    .ok_or_else(|| ("the count could not start near s = 0".to_string(), 0))?;
+    // Far out: |a_n| t^n > 2 (rest of a + all of b): f within half of a's leading term. Divided
+    // by t^n both sides are monotone (every other power is lower).
     let lead = a.coefficient(n);
-    let mut t_hi: f64 = t_lo.max(1.0);
-    while lead.abs() * t_hi.powi(n as i32)
-        <= 2.0 * (abs_sum(a, t_hi, Some(n)) + abs_sum(b, t_hi, None))
-    {
-        t_hi *= 2.0;
-        if t_hi > 1e300 {
-            return Err(("the leading term never dominates".into(), 0));
-        }
-    }
+    let t_hi = threshold(t_lo.max(1.0), Toward::Infinity, 1e300, rel, |t| {
+        lead.abs() * t.powi(n as i32) > 2.0 * (abs_sum(a, t, Some(n)) + abs_sum(b, t, None))
+    })
+    .ok_or_else(|| ("the leading term never dominates".to_string(), 0))?;
     let (mut ft, mut et) = f(t_lo);
     let mut total = (ft / f0).arg();
     let mut t = t_lo;

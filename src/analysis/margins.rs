@@ -39,7 +39,7 @@ use super::frequency::{
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
-use crate::math::grid::{log_space, sign_change, Midpoint};
+use crate::math::grid::{log_space, sign_change, threshold, Midpoint, Toward};
 use crate::math::roots::Method;
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params, Plant, TransferFunction};
@@ -227,15 +227,14 @@ impl MarginSolver {
                 delay_margin: (verdict == Verdict::Stable).then_some(pm_positive / c.omega),
             });
         }
-        let phase_crossovers = phase_crossovers(&ray, &mut notes)?;
+        let mut cut = None;
+        let phase_crossovers = phase_crossovers(&ray, &mut notes, &mut cut)?;
         let nearest_pm = gain_crossovers.iter().min_by(|a, b| {
             a.phase_margin_deg
                 .abs()
                 .total_cmp(&b.phase_margin_deg.abs())
         });
-        let nearest_gm = phase_crossovers
-            .iter()
-            .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
+        let nearest_gm = nearest_gain_margin(&phase_crossovers, cut, &mut notes);
         let delay_margin = if verdict == Verdict::Stable {
             gain_crossovers
                 .iter()
@@ -295,6 +294,33 @@ impl MarginSolver {
             phase_crossovers,
             notes,
         })
+    }
+}
+
+/// The phase crossover whose gain margin is nearest to instability (smallest `|GM dB|`). After a
+/// cut scan it is given only when no crossover beyond the cut can be nearer: `|L| <= U < 1` there
+/// means `|GM dB| >= -20 log10 U`; otherwise it is withheld with the reason.
+fn nearest_gain_margin<'a>(
+    crossovers: &'a [PhaseCrossover],
+    cut: Option<ScanCut>,
+    notes: &mut Vec<String>,
+) -> Option<&'a PhaseCrossover> {
+    let nearest = crossovers
+        .iter()
+        .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
+    let Some(cut) = cut else {
+        return nearest;
+    };
+    let beyond_db = -20.0 * cut.gain_beyond.log10();
+    match nearest {
+        Some(c) if cut.gain_beyond < 1.0 && c.gain_margin_db.abs() <= beyond_db => Some(c),
+        _ => {
+            notes.push(format!(
+                "gain margin withheld: the phase-crossover scan stopped at omega = {:.6e} rad/s, and a crossover beyond it could be nearer to instability (|L| <= {:.4e} there)",
+                cut.omega, cut.gain_beyond
+            ));
+            None
+        }
     }
 }
 
@@ -383,6 +409,22 @@ impl<'a> Ray<'a> {
         horner_real(&self.abs1, t) * horner_real(&self.abs0, t)
     }
 
+    /// `(sum |b_j| t^j) / (|a_n| t^n - sum_(k<n) |a_k| t^k)`, an upper bound on `|L|` at `t`
+    /// and (for a strictly proper loop, where it decreases) beyond; infinite where the
+    /// denominator is not positive.
+    fn gain_bound(&self, t: f64) -> f64 {
+        let n0 = self.p0.degree();
+        let lead = self.p0.coefficient(n0).abs();
+        let num = horner_real(&self.abs1, t);
+        let rest = horner_real(&self.abs0[..n0 as usize], t);
+        let den = lead * t.powi(n0 as i32) - rest;
+        if den > 0.0 {
+            num / den
+        } else {
+            f64::INFINITY
+        }
+    }
+
     fn loop_gain(&self, omega: f64) -> C {
         self.loop_gain_at(omega.powf(1.0 / self.q as f64), omega)
     }
@@ -419,7 +461,13 @@ fn cross_product(ray: &Ray) -> Vec<(u32, C, f64)> {
     out.into_iter().map(|(e, (c, m))| (e, c, m)).collect()
 }
 
-fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCrossover>> {
+/// Every phase crossover with `|L| >= MIN_PHASE_CROSSOVER_GAIN`; `cut` says where a delayed
+/// scan stopped early.
+fn phase_crossovers(
+    ray: &Ray,
+    notes: &mut Vec<String>,
+    cut: &mut Option<ScanCut>,
+) -> Result<Vec<PhaseCrossover>> {
     let candidates: Vec<f64> = if ray.tau == 0.0 {
         // Im(P_1 conj P_0) is a real polynomial in t: its positive roots, refined on the direct
         // evaluation (the expanded coefficients cancel at large t).
@@ -436,11 +484,13 @@ fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCross
         }
     } else {
         let (roots, stopped) = delayed_phase_roots(ray)?;
-        if let Some(omega) = stopped {
+        if let Some(c) = stopped {
             notes.push(format!(
-                "phase crossovers listed up to omega = {omega:.6e} rad/s only (with the delay they repeat every 2 pi / tau; the scan stops after {MAX_DELAYED_PHASE_CROSSOVERS} crossovers or {MAX_SCAN_STEPS} steps)"
+                "phase crossovers listed up to omega = {:.6e} rad/s only (with the delay they repeat every 2 pi / tau; the scan stops after {MAX_DELAYED_PHASE_CROSSOVERS} crossovers or {MAX_SCAN_STEPS} steps); beyond it |L| <= {:.4e}",
+                c.omega, c.gain_beyond
             ));
         }
+        *cut = stopped;
         roots
     };
     let mut out: Vec<PhaseCrossover> = candidates
@@ -459,11 +509,22 @@ fn phase_crossovers(ray: &Ray, notes: &mut Vec<String>) -> Result<Vec<PhaseCross
     Ok(out)
 }
 
+/// Where the delayed phase-crossover scan stopped before its end (at its crossover or step
+/// budget).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScanCut {
+    /// The frequency reached (rad/s).
+    omega: f64,
+    /// A bound on `|L(j omega)|` at every higher frequency (`>= 1`: none).
+    gain_beyond: f64,
+}
+
 /// Roots of `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` by a scan that cannot skip one (see the
 /// module documentation; `B(t) = (sum |b_j| t^j)(sum |a_k| t^k)` bounds the change of the product,
-/// `tau (t_2^q - t_1^q) B(t_2)` that of the rotation), from twelve decades of omega below to where
-/// `|L|` stays below [`MIN_PHASE_CROSSOVER_GAIN`].
-fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
+/// `tau (t_2^q - t_1^q) B(t_2)` that of the rotation). The scan runs from where `g`'s lowest term
+/// provably dominates ([`root_free_below`]) to where `|L|` provably stays below
+/// [`MIN_PHASE_CROSSOVER_GAIN`], both ends found to a factor `1 + 1/(4q)` in `t`.
+fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<ScanCut>)> {
     let q = ray.q as i32;
     let tau = ray.tau;
     let g = |t: f64| ray.rotated_cross(t).im;
@@ -472,27 +533,19 @@ fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
     let drift = |t1: f64, t2: f64| -> f64 {
         ray.abs_bound(t2) - ray.abs_bound(t1) + tau * (t2.powi(q) - t1.powi(q)) * ray.abs_bound(t2)
     };
-    // |L| <= sum |b| t^k / (|a_n| t^n - rest of P_0) beyond where that denominator is positive.
-    let lead = ray.p0.coefficient(ray.p0.degree()).abs();
-    let n0 = ray.p0.degree();
-    let upper_l = |t: f64| -> f64 {
-        let num = horner_real(&ray.abs1, t);
-        let rest = horner_real(&ray.abs0[..n0 as usize], t);
-        let den = lead * t.powi(n0 as i32) - rest;
-        if den > 0.0 {
-            num / den
-        } else {
-            f64::INFINITY
-        }
+    let rel = 0.25 / ray.q as f64;
+    // |L| <= sum |b| t^k / (|a_n| t^n - rest of P_0), decreasing in t where that denominator is
+    // positive (every power of both sums is below n: the plant is strictly proper).
+    let upper_l = |t: f64| ray.gain_bound(t);
+    let t_hi = threshold(1.0, Toward::Infinity, 1e150, rel, |t| {
+        upper_l(t) < MIN_PHASE_CROSSOVER_GAIN
+    })
+    .ok_or_else(|| Error::Numerical("the loop gain does not decay".into()))?;
+    let Some(t_lo) = root_free_below(ray, t_hi, kappa) else {
+        return Err(Error::Numerical(
+            "the phase of the loop gain could not be bounded near omega = 0 (its lowest terms cancel within rounding)".into(),
+        ));
     };
-    let mut t_hi: f64 = 1.0;
-    while upper_l(t_hi) >= MIN_PHASE_CROSSOVER_GAIN {
-        t_hi *= 2.0;
-        if t_hi > 1e150 {
-            return Err(Error::Numerical("the loop gain does not decay".into()));
-        }
-    }
-    let t_lo = t_hi * 1e-12f64.powf(1.0 / q as f64);
     let mut roots = Vec::new();
     let (mut t, mut gt) = (t_lo, g(t_lo));
     let mut h: f64 = 0.01;
@@ -500,7 +553,11 @@ fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
     while t < t_hi {
         steps += 1;
         if steps > MAX_SCAN_STEPS || roots.len() >= MAX_DELAYED_PHASE_CROSSOVERS {
-            return Ok((roots, Some(t.powi(q))));
+            let cut = ScanCut {
+                omega: t.powi(q),
+                gain_beyond: upper_l(t),
+            };
+            return Ok((roots, Some(cut)));
         }
         let t2 = (t * (1.0 + h)).min(t_hi);
         let g2 = g(t2);
@@ -537,6 +594,60 @@ fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<f64>)> {
         }
     }
     Ok((roots, None))
+}
+
+/// A `t_lo <= t_start` such that `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` has no root in
+/// `(0, t_lo]`, or `None` when none can be shown.
+///
+/// With `F = P_1 conj P_0 = sum c_k t^k` on the ray and `theta = tau t^q`,
+/// `e^{-j theta} = 1 - j theta + r`, `|r| <= theta^2 / 2`, so
+/// `g = sum_k d_k t^k + R` with `d_k = Im c_k - tau Re c_(k-q)` and
+/// `|R| <= tau^2 t^(2q) / 2 sum |c_k| t^k`. Below `t_lo` the lowest `d_M` outweighs every other
+/// term, `R` and the coefficients' rounding (`kappa` times their magnitudes): divided by `t^M`
+/// the rest is increasing in `t`, so the condition found at `t_lo` holds on all of `(0, t_lo]`.
+/// A lowest term that is nonzero only within rounding, or a remainder as low as `t^M`, gives
+/// `None`: the sign of `g` near 0 is then not known.
+fn root_free_below(ray: &Ray, t_start: f64, kappa: f64) -> Option<f64> {
+    use std::collections::BTreeMap;
+    let q = ray.q;
+    let tau = ray.tau;
+    // Exponent -> (d_k, magnitude of what was summed into it). Quarter turns are exact, so a
+    // part that is zero by structure has magnitude 0.
+    let mut d: BTreeMap<u32, (f64, f64)> = BTreeMap::new();
+    let mut size: BTreeMap<u32, f64> = BTreeMap::new();
+    for ((j, b), mb) in ray.p1.terms().zip(ray.p1.magnitudes()) {
+        for ((k, a), ma) in ray.p0.terms().zip(ray.p0.magnitudes()) {
+            let rot = quarter_turn_polar(j as i64 - k as i64, q);
+            let (v, m) = (b * a, mb * ma);
+            let im = d.entry(j + k).or_insert((0.0, 0.0));
+            im.0 += rot.im * v;
+            im.1 += rot.im.abs() * m;
+            let re = d.entry(j + k + q).or_insert((0.0, 0.0));
+            re.0 -= tau * rot.re * v;
+            re.1 += tau * rot.re.abs() * m;
+            *size.entry(j + k).or_insert(0.0) += m;
+        }
+    }
+    let (&top, &(lead, lead_mag)) = d.iter().find(|(_, (_, m))| *m > 0.0)?;
+    let floor = lead.abs() - 2.0 * kappa * lead_mag;
+    let lowest = *size.keys().next()?;
+    if !(floor > 0.0 && floor.is_finite()) || 2 * q + lowest <= top {
+        return None;
+    }
+    let rest = |t: f64| -> f64 {
+        let terms: f64 = d
+            .range(top + 1..)
+            .map(|(&e, &(v, m))| (v.abs() + 2.0 * kappa * m) * t.powi((e - top) as i32))
+            .sum();
+        let remainder: f64 = size
+            .iter()
+            .map(|(&e, &m)| m * t.powi((2 * q + e - top) as i32))
+            .sum();
+        terms + 0.5 * tau * tau * remainder
+    };
+    threshold(t_start, Toward::Zero, 1e-300, 0.25 / q as f64, |t| {
+        rest(t) < floor
+    })
 }
 
 /// The band of the peak and bandwidth scans: two decades beyond every crossing and the loop's

@@ -3,7 +3,7 @@
 //! [`lin_space`] and [`log_space`] give `n` points from `a` to `b` with both ends exact;
 //! [`bisect`] narrows a bracket around a change of a side function; [`false_position`] finds a
 //! sign change of a continuous function faster (Illinois); [`golden_max`] the peak of a
-//! unimodal one.
+//! unimodal one; [`threshold`] where a monotone condition starts to hold.
 
 /// `n` points equally spaced from `a` to `b` (both ends exact; `n = 1` gives `[a]`).
 pub fn lin_space(a: f64, b: f64, n: usize) -> Vec<f64> {
@@ -110,6 +110,58 @@ pub fn sign_change(f: impl Fn(f64) -> f64, lo: f64, hi: f64, midpoint: Midpoint)
     }
 }
 
+/// Which way [`threshold`] searches from its start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Toward {
+    /// Doubling: the condition, once true, stays true at every larger argument.
+    Infinity,
+    /// Halving: the condition, once true, stays true at every smaller positive argument.
+    Zero,
+}
+
+/// A point where a monotone condition holds, at most a factor `1 + rel` beyond where it starts
+/// to hold (found by doubling or halving from `start > 0`, then geometric bisection). `None` when
+/// it does not hold before `limit` (above `start` for [`Toward::Infinity`], below it for
+/// [`Toward::Zero`]). `start` itself is returned when the condition already holds there.
+///
+/// The bisection is what keeps scans in `t = omega^(1/q)` from overshooting: a factor 2 in `t`
+/// is a factor `2^q` in `omega`.
+pub fn threshold(
+    start: f64,
+    toward: Toward,
+    limit: f64,
+    rel: f64,
+    holds: impl Fn(f64) -> bool,
+) -> Option<f64> {
+    if holds(start) {
+        return Some(start);
+    }
+    let (factor, beyond): (f64, fn(f64, f64) -> bool) = match toward {
+        Toward::Infinity => (2.0, |t, limit| t > limit),
+        Toward::Zero => (0.5, |t, limit| t < limit),
+    };
+    let (mut fails, mut ok) = (start, start * factor);
+    while !holds(ok) {
+        if beyond(ok, limit) || !ok.is_finite() || ok == 0.0 {
+            return None;
+        }
+        fails = ok;
+        ok *= factor;
+    }
+    while (ok / fails).ln().abs() > rel.ln_1p() {
+        let mid = (ok * fails).sqrt();
+        if mid == ok || mid == fails {
+            break;
+        }
+        if holds(mid) {
+            ok = mid;
+        } else {
+            fails = mid;
+        }
+    }
+    Some(ok)
+}
+
 /// Illinois false position on a sign change of `g` in `[lo, hi]`, until the bracket is within
 /// `rtol hi` (at most `max_steps` steps; a step that leaves the bracket bisects). Returns the root
 /// and the number of evaluations after the two ends'.
@@ -212,6 +264,30 @@ mod tests {
         assert_eq!((l[0], l[30], l[60]), (-60.0, 0.0, 60.0));
         assert_eq!(log_space(3.0, 4.0, 1), vec![3.0]);
         assert!(lin_space(0.0, 1.0, 0).is_empty());
+    }
+
+    #[test]
+    fn thresholds_do_not_overshoot() {
+        // x^50 > 1e6 from x = 1.318...: doubling alone would stop at 2 (2^50 ~ 1e15).
+        let up = threshold(1.0, Toward::Infinity, 1e300, 1e-3, |x| x.powi(50) > 1e6).unwrap();
+        assert!(up.powi(50) > 1e6 && (up / 1.001).powi(50) <= 1e6, "{up}");
+        let down = threshold(1.0, Toward::Zero, 1e-300, 1e-3, |x| x.powi(50) < 1e-6).unwrap();
+        assert!(
+            down.powi(50) < 1e-6 && (down * 1.001).powi(50) >= 1e-6,
+            "{down}"
+        );
+        assert_eq!(
+            threshold(3.0, Toward::Infinity, 10.0, 1e-3, |x| x > 2.0),
+            Some(3.0)
+        );
+        assert_eq!(
+            threshold(1.0, Toward::Infinity, 1e10, 1e-3, |_| false),
+            None
+        );
+        assert_eq!(
+            threshold(1.0, Toward::Zero, 1e-10, 1e-3, |x| x.is_nan()),
+            None
+        );
     }
 
     #[test]
