@@ -90,7 +90,8 @@ pub struct Margins {
     pub gain_crossovers: Vec<GainCrossover>,
     /// Every phase crossover with `|L| >= 1e-3` (gain margin up to 60 dB), by frequency.
     pub phase_crossovers: Vec<PhaseCrossover>,
-    /// Gain margin nearest to instability (linear factor, `1/|L|`), `None` without phase crossover.
+    /// Gain margin nearest to instability (linear factor, `1/|L|`), `None` without phase crossover
+    /// or when withheld (see [`Margins::gain_margin_withheld`]).
     pub gm: Option<f64>,
     /// The same in dB.
     pub gain_margin_db: Option<f64>,
@@ -120,6 +121,12 @@ pub struct Margins {
     pub noise_gain_hf: f64,
     /// `|U/Y|` at the Nyquist frequency `pi fs` of a given sampling rate.
     pub noise_gain_nyquist: Option<f64>,
+    /// Why `gm`, `gain_margin_db` and `wpc` are `None` although the loop may have phase
+    /// crossovers: a delayed scan stopped (crossover or step budget) below a frequency where a
+    /// nearer crossover could still be. `None` (and absent from JSON) when the figures are whole.
+    /// A withheld gain margin is unknown, not infinite: limits on it are not met.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain_margin_withheld: Option<String>,
     /// Remarks.
     pub notes: Vec<String>,
 }
@@ -234,7 +241,8 @@ impl MarginSolver {
                 .abs()
                 .total_cmp(&b.phase_margin_deg.abs())
         });
-        let nearest_gm = nearest_gain_margin(&phase_crossovers, cut, &mut notes);
+        let (nearest_gm, gain_margin_withheld) = nearest_gain_margin(&phase_crossovers, cut);
+        notes.extend(gain_margin_withheld.clone());
         let delay_margin = if verdict == Verdict::Stable {
             gain_crossovers
                 .iter()
@@ -292,6 +300,7 @@ impl MarginSolver {
             noise_gain_nyquist,
             gain_crossovers,
             phase_crossovers,
+            gain_margin_withheld,
             notes,
         })
     }
@@ -299,28 +308,27 @@ impl MarginSolver {
 
 /// The phase crossover whose gain margin is nearest to instability (smallest `|GM dB|`). After a
 /// cut scan it is given only when no crossover beyond the cut can be nearer: `|L| <= U < 1` there
-/// means `|GM dB| >= -20 log10 U`; otherwise it is withheld with the reason.
-fn nearest_gain_margin<'a>(
-    crossovers: &'a [PhaseCrossover],
+/// means `|GM dB| >= -20 log10 U`; otherwise it is withheld, with the reason.
+fn nearest_gain_margin(
+    crossovers: &[PhaseCrossover],
     cut: Option<ScanCut>,
-    notes: &mut Vec<String>,
-) -> Option<&'a PhaseCrossover> {
+) -> (Option<&PhaseCrossover>, Option<String>) {
     let nearest = crossovers
         .iter()
         .min_by(|a, b| a.gain_margin_db.abs().total_cmp(&b.gain_margin_db.abs()));
     let Some(cut) = cut else {
-        return nearest;
+        return (nearest, None);
     };
     let beyond_db = -20.0 * cut.gain_beyond.log10();
     match nearest {
-        Some(c) if cut.gain_beyond < 1.0 && c.gain_margin_db.abs() <= beyond_db => Some(c),
-        _ => {
-            notes.push(format!(
+        Some(c) if cut.gain_beyond < 1.0 && c.gain_margin_db.abs() <= beyond_db => (Some(c), None),
+        _ => (
+            None,
+            Some(format!(
                 "gain margin withheld: the phase-crossover scan stopped at omega = {:.6e} rad/s, and a crossover beyond it could be nearer to instability (|L| <= {:.4e} there)",
                 cut.omega, cut.gain_beyond
-            ));
-            None
-        }
+            )),
+        ),
     }
 }
 
@@ -728,4 +736,38 @@ fn bandwidth(gain: impl Fn(f64) -> f64, band: &[f64]) -> Option<f64> {
     (1..band.len())
         .find(|&k| below(band[k]) < 0.0)
         .map(|k| sign_change(below, band[k - 1], band[k], Midpoint::Geometric))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn crossover(omega: f64, gain_margin_db: f64) -> PhaseCrossover {
+        PhaseCrossover {
+            omega,
+            gain_margin_db,
+        }
+    }
+
+    #[test]
+    fn a_cut_scan_gives_its_gain_margin_only_when_nothing_beyond_can_be_nearer() {
+        let found = [crossover(3.9, 23.0), crossover(21.5, 30.4)];
+        let (best, why) = nearest_gain_margin(&found, None);
+        assert_eq!((best.unwrap().omega, why), (3.9, None));
+        // |L| <= 1e-2 beyond the cut: every crossover there has GM >= 40 dB > 23 dB.
+        let cut = |gain_beyond| ScanCut {
+            omega: 1500.0,
+            gain_beyond,
+        };
+        let (best, why) = nearest_gain_margin(&found, Some(cut(1e-2)));
+        assert_eq!((best.unwrap().omega, why), (3.9, None));
+        // |L| <= 0.1 beyond: a crossover at 20 dB could be there.
+        for beyond in [0.1, 1.0, f64::INFINITY] {
+            let (best, why) = nearest_gain_margin(&found, Some(cut(beyond)));
+            assert!(best.is_none());
+            assert!(why.unwrap().contains("withheld"));
+        }
+        let (best, why) = nearest_gain_margin(&[], Some(cut(1e-2)));
+        assert!(best.is_none() && why.is_some());
+    }
 }

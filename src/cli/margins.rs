@@ -111,7 +111,10 @@ fn text(controller: Controller, m: &Margins, tau: f64) -> String {
         "phase margin {} at {}, gain margin {} at {}, delay margin {}{}",
         opt(m.phase_margin_deg, " deg"),
         opt(m.wgc, " rad/s"),
-        opt(m.gain_margin_db, " dB"),
+        match m.gain_margin_withheld {
+            Some(_) => "withheld (see the note)".into(),
+            None => opt(m.gain_margin_db, " dB"),
+        },
         opt(m.wpc, " rad/s"),
         m.delay_margin
             .map(foadrc::format::duration)

@@ -273,13 +273,15 @@ impl Figure {
         matches!(self, Figure::Ms | Figure::Mt | Figure::NoiseGain)
     }
 
-    /// The figure's value in `m` (`inf` for a margin that does not exist on a stable loop).
+    /// The figure's value in `m` (`inf` for a margin that does not exist on a stable loop, NaN
+    /// for a gain margin withheld after a cut scan).
     pub fn value(self, m: &crate::analysis::margins::Margins) -> f64 {
         let inf = f64::INFINITY;
         match self {
             Figure::Ms => m.ms,
             Figure::Mt => m.mt,
             Figure::PhaseMarginDeg => m.phase_margin_deg.unwrap_or(inf),
+            Figure::GainMarginDb if m.gain_margin_withheld.is_some() => f64::NAN,
             Figure::GainMarginDb => m.gain_margin_db.unwrap_or(inf),
             Figure::DelayMargin => m.delay_margin.unwrap_or(inf),
             Figure::NoiseGain => m.noise_gain_hf,

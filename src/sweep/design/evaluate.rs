@@ -200,10 +200,15 @@ impl Context<'_> {
         let m = cache.margins(self.controller, order, b, &params, None)?;
         let mut f = PointFigures::new();
         f.stable = m.verdict == Verdict::Stable;
+        // A withheld gain margin is unknown (NaN: a limit on it is not met), not infinite.
+        let gm = match m.gain_margin_withheld {
+            Some(_) => Some(f64::NAN),
+            None => m.gain_margin_db,
+        };
         f.set_margins(
             f.stable,
             m.ms,
-            [m.phase_margin_deg, m.gain_margin_db, m.delay_margin],
+            [m.phase_margin_deg, gm, m.delay_margin],
             m.noise_gain_hf,
         );
         f.sampled = true;
