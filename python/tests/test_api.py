@@ -517,3 +517,55 @@ def test_grid_with_fs_is_the_certified_sampled_verdict_at_every_point():
         assert g["phase_margin_deg"][i] == v["phase_margin_deg"]
     # The README's old design misses Ms <= 1.6 on the sampled loop; the new one meets it.
     assert g["ms"][2] <= 1.6 < g["ms"][3]
+
+
+# A plant whose gain parameter is named k, as identify's templates name it (issue 40's actuator:
+# 3.2 e^{-0.015 s} / (0.05 s^1.6 + 0.9 s^0.7 + 1)), and the same plant with the parameter renamed.
+_ACTUATOR = {"k": 3.2, "a1": 0.05, "alpha": 1.6, "a2": 0.9, "beta": 0.7}
+_RENAMED = {"gain" if n == "k" else n: v for n, v in _ACTUATOR.items()}
+
+
+def _actuator(name):
+    return f"{name}/(a1*s^alpha + a2*s^beta + 1)"
+
+
+def test_a_plant_parameter_named_k_is_never_the_controller_gain():
+    loop = dict(b=65.71, delay=0.015)
+    # The truth at each point, one call each (the controller gain k, the plant's k in params).
+    truth = [foadrc.sampled_stability("iadrc", fs=500, as_simulated=True, k=k, omega_o=215.443469,
+                                      plant=_actuator("k"), params=_ACTUATOR, **loop)
+             for k in (5.942351, 10.0)]
+    assert truth[0]["verdict"] == "stable"
+    for params, name in ((_ACTUATOR, "k"), (_RENAMED, "gain")):
+        g = foadrc.grid("iadrc", k=[5.942351, 10.0], omega_o=[215.443469], fs=500,
+                        plant=_actuator(name), params=params, **loop)
+        assert list(g["K"]) == [5.942351, 10.0] and name not in g
+        for i, t in enumerate(truth):
+            assert g["verdict"][i] == t["verdict"]
+            assert g["ms"][i] == t["ms"]
+    # The plant's k as an axis beside the controller's: two columns, each where it belongs.
+    g = foadrc.grid("iadrc", k=[5.942351], omega_o=[215.443469], fs=500, plant=_actuator("k"),
+                    params={**_ACTUATOR, "k": [3.2, 3.0]}, **loop)
+    assert list(g["k"]) == [3.2, 3.0] and list(g["K"]) == [5.942351, 5.942351]
+    assert g["ms"][0] == truth[0]["ms"]
+    # The continuous sweep engine, element-wise and outer.
+    for fn in (foadrc.sweep, foadrc.grid):
+        a = fn("iadrc", k=[5.942351, 10.0], omega_o=215.443469, plant=_actuator("k"),
+               params=_ACTUATOR, outputs=["verdict", "margin", "ms"], **loop)
+        b = fn("iadrc", k=[5.942351, 10.0], omega_o=215.443469, plant=_actuator("gain"),
+               params=_RENAMED, outputs=["verdict", "margin", "ms"], **loop)
+        assert list(a["K"]) == [5.942351, 10.0]
+        assert list(a["verdict"]) == list(b["verdict"])
+        for c in ("margin", "ms"):
+            assert np.array_equal(a[c], b[c], equal_nan=True), c
+    # Every point function: the same document whatever the plant's parameter is called.
+    point = dict(k=5.942351, omega_o=215.443469, **loop)
+    for call in (lambda p, n: foadrc.stability("iadrc", plant=_actuator(n), params=p, **point).verdict,
+                 lambda p, n: foadrc.margins("iadrc", plant=_actuator(n), params=p, **point)["ms"],
+                 lambda p, n: foadrc.sampled_stability("iadrc", fs=500, plant=_actuator(n), params=p,
+                                                       **point)["ms"]):
+        assert call(_ACTUATOR, "k") == call(_RENAMED, "gain")
+    # Names the loop owns are refused as plant parameters, naming the parameter.
+    for reserved in ("K", "b", "mu", "omega_o"):
+        with pytest.raises(ValueError, match=reserved):
+            foadrc.sweep("iadrc", k=[1.0], plant=f"{reserved}/(s + 1)", params={reserved: 1.0})

@@ -232,23 +232,29 @@ impl Interval {
     }
 }
 
+/// `[lo, hi]` from outward-rounded bounds; `inf - inf` (NaN) in either makes it the whole line,
+/// never an interval whose comparisons are all false (which would "exclude" 0).
+fn outward(lo: f64, hi: f64) -> Interval {
+    if lo.is_nan() || hi.is_nan() {
+        return Interval::new(f64::NEG_INFINITY, f64::INFINITY);
+    }
+    Interval {
+        lo: down(lo),
+        hi: up(hi),
+    }
+}
+
 impl Add for Interval {
     type Output = Interval;
     fn add(self, o: Interval) -> Interval {
-        Interval {
-            lo: down(self.lo + o.lo),
-            hi: up(self.hi + o.hi),
-        }
+        outward(self.lo + o.lo, self.hi + o.hi)
     }
 }
 
 impl Sub for Interval {
     type Output = Interval;
     fn sub(self, o: Interval) -> Interval {
-        Interval {
-            lo: down(self.lo - o.hi),
-            hi: up(self.hi - o.lo),
-        }
+        outward(self.lo - o.hi, self.hi - o.lo)
     }
 }
 
@@ -321,9 +327,10 @@ impl CInterval {
         }
     }
 
-    /// Does the rectangle exclude 0?
+    /// Does the rectangle exclude 0? Never for a rectangle with a NaN bound (nothing is known).
     pub fn excludes_zero(self) -> bool {
-        !(self.re.contains(0.0) && self.im.contains(0.0))
+        let bounds = [self.re.lo, self.re.hi, self.im.lo, self.im.hi];
+        !bounds.iter().any(|b| b.is_nan()) && !(self.re.contains(0.0) && self.im.contains(0.0))
     }
 
     /// A lower bound of `|z|` over the rectangle.
@@ -380,6 +387,21 @@ impl Mul for CInterval {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unbounded_sums_are_the_whole_line_and_never_exclude_zero() {
+        let big = Interval::new(1.0, f64::INFINITY);
+        let whole = big - big;
+        assert_eq!((whole.lo, whole.hi), (f64::NEG_INFINITY, f64::INFINITY));
+        let neg = Interval::new(f64::NEG_INFINITY, -1.0);
+        assert!((big + neg).contains(0.0));
+        let nan = Interval {
+            lo: f64::NAN,
+            hi: f64::NAN,
+        };
+        assert!(!CInterval::new(nan, Interval::point(1.0)).excludes_zero());
+        assert!(!CInterval::new(Interval::point(1.0), nan).excludes_zero());
+    }
 
     struct Lcg(u64);
     impl Lcg {

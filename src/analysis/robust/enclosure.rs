@@ -481,8 +481,15 @@ impl Compiled {
         if gap <= 0.0 {
             return None;
         }
-        let ratio = up(up(up(n_high * b_high) * pow_hi(rho, -gap)) / down(d_low * a_low));
-        (ratio < 1.0).then_some(ratio)
+        // A lower bound of |D A| that underflowed to 0 (rounded down: negative) bounds nothing:
+        // the ratio would be negative and "accepted". Every bound must be finite and positive.
+        let den = down(d_low * a_low);
+        let num = up(up(n_high * b_high) * pow_hi(rho, -gap));
+        if !(den > 0.0 && num.is_finite() && num >= 0.0) {
+            return None;
+        }
+        let ratio = up(num / den);
+        (ratio >= 0.0 && ratio < 1.0).then_some(ratio)
     }
 }
 
