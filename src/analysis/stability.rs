@@ -139,6 +139,16 @@ pub struct RootAnalysis {
     pub notes: Vec<String>,
 }
 
+impl RootAnalysis {
+    /// Withdraw the verdict: `reason` says why the numbers cannot decide it (the roots stay,
+    /// uncertified, for inspection).
+    pub fn undecided(&mut self, reason: String) {
+        self.verdict = Verdict::Marginal;
+        self.certified = false;
+        self.notes.push(reason);
+    }
+}
+
 /// Everything `foadrc stability` reports: the loop, its order and parameters, and the analysis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StabilityReport {
@@ -519,7 +529,10 @@ pub fn analyze(controller: Controller, order: Order, params: &Params) -> Result<
 pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<StabilityReport> {
     params.validate()?;
     let order = cp.order;
-    let analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?;
+    let mut analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?;
+    if let Some(reason) = cp.precision_loss(params) {
+        analysis.undecided(reason);
+    }
     Ok(StabilityReport {
         controller: cp.controller,
         mu: order.mu,
@@ -703,7 +716,11 @@ impl VerdictSolver {
         let (zero_roots, g) = self.poly.reduce_into(&mut self.reduced);
         let doubtful = end_coefficients_doubtful(&self.poly);
         let set = self.finder.roots(&self.reduced, self.method);
-        let class = classify(set, g, self.charpoly.q, zero_roots, doubtful);
+        let mut class = classify(set, g, self.charpoly.q, zero_roots, doubtful);
+        if self.charpoly.precision_loss(params).is_some() {
+            class.verdict = Verdict::Marginal;
+            class.certified = false;
+        }
         let pole = dominant_pole(set, g, self.charpoly.q);
         Ok(QuickVerdict {
             dominant_pole: pole.map(|s| Pole { re: s.re, im: s.im }),

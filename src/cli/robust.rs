@@ -233,8 +233,13 @@ fn point_text(p: &BoxPoint) -> String {
         .join(", ")
 }
 
+/// Six significant digits; `inf` (an unbounded figure) and `NaN` spelled out, never empty.
 fn short(x: f64) -> String {
-    number(foadrc::output::plot::round_significant(x, 6))
+    if x.is_finite() {
+        number(foadrc::output::plot::round_significant(x, 6))
+    } else {
+        format!("{x}")
+    }
 }
 
 fn ranges_text(lp: &RobustLoop) -> String {
@@ -249,8 +254,16 @@ fn text(lp: &RobustLoop, r: &RobustReport, growth: Option<&Growth>) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} on {}{}, K = {}, omega_o = {} rad/s, over {}:",
+        "{}{} on {}{}, K = {}, omega_o = {} rad/s, over {}:",
         lp.controller.name().to_uppercase(),
+        if lp.order.error > 0.0 {
+            format!(
+                " with mu = {}/{} (typed {}, |mu - p/q| = {:.2e})",
+                lp.order.p, lp.order.q, lp.order.mu, lp.order.error
+            )
+        } else {
+            String::new()
+        },
         lp.plant.text,
         if lp.delay > 0.0 {
             format!(" with delay {} s", number(lp.delay))

@@ -7,7 +7,7 @@ use foadrc::analysis::delay::analyze_delayed;
 use foadrc::analysis::sampled::{Implementation, SampledLoop};
 use foadrc::analysis::simulate::{Disturbance, SimConfig};
 use foadrc::analysis::stability::{self, StabilityReport};
-use foadrc::format::number;
+use foadrc::format::{number, rate};
 use foadrc::math::roots::Method;
 use foadrc::model::Plant;
 use foadrc::output::contract;
@@ -383,7 +383,13 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
         out,
         "{} designed for mu = {} (s^mu = w^{}, w = s^(1/{})), b = {}, K = {}, beta1 = {}, beta2 = {}",
         r.controller.name().to_uppercase(),
-        r.mu, r.p, r.q, p.b, p.k, p.beta1, p.beta2
+        r.mu,
+        r.p,
+        r.q,
+        rate(p.b),
+        rate(p.k),
+        rate(p.beta1),
+        rate(p.beta2)
     );
     let _ = writeln!(
         out,
@@ -472,10 +478,10 @@ fn text(r: &StabilityReport, plant: &Plant) -> String {
             q if q.is_empty() => q,
             q => format!("{q}, "),
         },
-        p.b,
-        p.k,
-        p.beta1,
-        p.beta2
+        rate(p.b),
+        rate(p.k),
+        rate(p.beta1),
+        rate(p.beta2)
     );
     let poly: Vec<String> = r
         .polynomial

@@ -176,6 +176,68 @@ fn evaluate_into(compiled: &[CompiledCoefficient], params: &Params, out: &mut Sp
     }
 }
 
+/// Where evaluating `compiled` at `params` leaves the range of doubles: a product of nonzero
+/// factors that underflows below the smallest normal double (its relative precision is lost) or
+/// overflows, or the top coefficient cancelling to zero within its rounding. `None` when every
+/// coefficient is a faithful double.
+fn range_loss(compiled: &[CompiledCoefficient], params: &Params) -> Option<String> {
+    let v = [
+        params.a0,
+        params.b0,
+        params.b,
+        params.k,
+        params.beta1,
+        params.beta2,
+    ];
+    for cc in compiled {
+        for (c, e) in &cc.monomials {
+            let mut t = *c;
+            let mut exact_zero = *c == 0.0;
+            for (x, &k) in v.iter().zip(e) {
+                for _ in 0..k {
+                    t *= x;
+                    exact_zero |= *x == 0.0;
+                    if !exact_zero && (t.abs() < f64::MIN_POSITIVE || !t.is_finite()) {
+                        let what = if t.is_finite() {
+                            "underflows (a product of the parameters below 2.2e-308 loses its digits)"
+                        } else {
+                            "overflows (a product of the parameters beyond 1.8e308)"
+                        };
+                        return Some(format!(
+                            "the coefficient of w^{} {what}: the polynomial in double precision is not the loop's, so no verdict is certified; rescale the problem (another time or gain unit)",
+                            cc.power
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let top = compiled.last()?;
+    let mut out = SparsePoly::default();
+    evaluate_into(std::slice::from_ref(top), params, &mut out);
+    let mag: f64 = {
+        let mut m = 0.0;
+        for (c, e) in &top.monomials {
+            let mut t = c.abs();
+            for (x, &k) in v.iter().zip(e) {
+                for _ in 0..k {
+                    t *= x.abs();
+                }
+            }
+            m += t;
+        }
+        m
+    };
+    let tol = 8.0 * f64::EPSILON * (top.monomials.len() as f64 + 4.0);
+    let cancelled = out.coefficient(top.power).abs() <= tol * mag && mag > 0.0;
+    cancelled.then(|| {
+        format!(
+            "the coefficient of w^{} (the nominal degree) cancels to zero within its rounding: whether the degree drops is not decided in double precision",
+            top.power
+        )
+    })
+}
+
 /// The closed-loop characteristic polynomial of a controller on a plant, in `w = s^(1/q)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CharPoly {
@@ -354,6 +416,25 @@ impl CharPoly {
     /// Like [`Self::numeric`], reusing the buffers of `out`.
     pub fn numeric_into(&self, params: &Params, out: &mut SparsePoly) {
         evaluate_into(&self.compiled, params, out);
+    }
+
+    /// Why the numeric polynomial at `params` cannot be trusted to decide a verdict (a
+    /// coefficient that under- or overflows double precision, or a nominal leading coefficient
+    /// that cancels within rounding), or `None`. A degree drop or a verdict from such numbers is
+    /// not a property of the loop.
+    ///
+    /// ```
+    /// use foadrc::{CharPoly, Controller, Order, Params};
+    /// let cp = CharPoly::derive(Controller::Iadrc, Order::parse("0.8").unwrap());
+    /// assert!(cp.precision_loss(&Params::paper()).is_none());
+    /// let tiny = Params::with_omega_o(10.0, 1e-200, 1e-200, 150.0, 400.0);
+    /// assert!(cp.precision_loss(&tiny).unwrap().contains("underflows"));
+    /// ```
+    pub fn precision_loss(&self, params: &Params) -> Option<String> {
+        range_loss(&self.compiled, params).or_else(|| {
+            let [free, delayed] = self.split.as_ref()?;
+            range_loss(free, params).or_else(|| range_loss(delayed, params))
+        })
     }
 
     /// The two parts `(P_0, P_1)` of `P_0(w) + e^{-tau s} P_1(w)` at `params`; `None` for a

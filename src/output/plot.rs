@@ -355,7 +355,15 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
         return x;
     }
     let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
-    (x * scale).round() / scale
+    let rounded = (x * scale).round() / scale;
+    if rounded.is_finite() && rounded != 0.0 {
+        rounded
+    } else {
+        // Beyond the scale's range (subnormal or near-overflow x): round the decimal text.
+        format!("{:.*e}", (digits - 1).max(0) as usize, x)
+            .parse()
+            .unwrap_or(x)
+    }
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {

@@ -525,6 +525,18 @@ impl RobustLoop {
             ms: None,
             notes: vec![],
         };
+        if self.order.error > 0.0 {
+            // The observer's order is rounded for the w-route's point verdicts and the
+            // enclosures alike: the claim is about the loop at p/q, and says so in every format.
+            report.notes.push(format!(
+                "every verdict here is for mu = {}/{} = {:.9}, not the typed mu = {} (|mu - p/q| = {:.2e}): a loop this close to a boundary can differ; raise --q-max or give the fraction",
+                self.order.p,
+                self.order.q,
+                self.order.p as f64 / self.order.q as f64,
+                self.order.mu,
+                self.order.error
+            ));
+        }
         if nominal_verdict.verdict != Verdict::Stable || !nominal_verdict.certified {
             if nominal_verdict.verdict == Verdict::Unstable && nominal_verdict.certified {
                 report.verdict = RobustVerdict::NotRobustlyStable;
