@@ -157,9 +157,10 @@ def matrix(be, controller, mu, prm, omega, num, den, tau):
 
 
 class Loop:
-    def __init__(self, controller, mu, alpha, prm, tau):
+    def __init__(self, controller, mu, alpha, prm, tau, plant=None):
+        """`plant`: (numerator terms, denominator terms); default k/(T s^alpha + 1)."""
         self.controller, self.mu = controller, mp.mpf(mu)
-        self.num, self.den = first_order(alpha)
+        self.num, self.den = plant if plant is not None else first_order(alpha)
         self.prm, self.tau = prm, mp.mpf(tau)
 
     def _matrix(self, be, omega):
@@ -236,36 +237,38 @@ def margins(loop):
     return gc, phases, complete
 
 
-def verdict(loop):
-    """Right-half-plane roots of the characteristic function by the argument principle in s."""
+def verdict(loop, be=FAST, w_end=1e7):
+    """Right-half-plane roots of the characteristic function by the argument principle in s
+    (the scan in `be`: doubles, or EXACT for loops whose numbers leave the range of doubles)."""
     f = loop.characteristic
     with mp.workdps(60):
         r1, r2 = mp.mpf(10) ** 5000, mp.mpf(10) ** 10000
         n_s = (mp.log(abs(f(r2))) - mp.log(abs(f(r1)))) / (mp.log(r2) - mp.log(r1))
         lead = f(r2) / jpow(r2, n_s)
     n_s = mp.mpf(n_s)
-    w = 1e-12
-    total = 0.0
+    conv = (lambda x: x) if be.exact else complex
+    w = be.num("1e-12") if be.exact else 1e-12
+    total = 0
     h = 0.01
-    w, fw = float(w), complex(f(w, FAST))
-    lead, n_f = complex(lead), float(n_s)
+    fw = conv(f(w, be))
+    lead, n_f = conv(lead), (n_s if be.exact else float(n_s))
     while True:
         w2 = min(w * (1 + h), w + 2.5 * step_cap(loop))
-        f2 = f(w2, FAST)
-        turn = cmath.phase(f2 / fw)
+        f2 = f(w2, be)
+        turn = float(mp.arg(f2 / fw)) if be.exact else cmath.phase(f2 / fw)
         if abs(turn) > 0.3 and h > 1e-12:
             h /= 2
             continue
         total += turn
         w, fw = w2, f2
         h = min(h * 2, 0.05)
-        asym = lead * FAST.jpow(w, n_f)
+        asym = lead * be.jpow(w, n_f)
         if w > 10 and abs(fw / asym - 1) < 0.2:
             break
-        if w > 1e7:
+        if w > w_end:
             raise RuntimeError("the leading term never dominates")
-    total += cmath.phase(lead * cmath.exp(1j * n_f * cmath.pi / 2) / fw)
-    z = (n_f * cmath.pi - 2 * total) / (2 * cmath.pi)
+    total += float(mp.arg(lead * be.expj(n_f * be.pi / 2) / fw))
+    z = (float(n_f) * cmath.pi - 2 * total) / (2 * cmath.pi)
     if abs(z - round(z)) > 1e-6:
         raise RuntimeError(f"non-integer count {z}")
     return int(round(z))

@@ -587,7 +587,7 @@ impl RobustLoop {
         };
         let Some((omega_max, tail_ratio)) = tail(&compiled, &whole, target) else {
             report.notes.push(
-                "the high-frequency end cannot be closed: a leading coefficient may vanish on the box, two leading exponents may meet, or the loop is not strictly proper"
+                "the high-frequency end cannot be closed: a leading coefficient may vanish on the box, two leading exponents may meet, the loop is not strictly proper, or a bound of the leading terms under- or overflows double precision (parameters near 1e-308 or 1e308: rescale the problem)"
                     .into(),
             );
             return Ok(report);
