@@ -64,6 +64,18 @@ pub struct DelayVerdict {
     pub notes: Vec<String>,
 }
 
+impl DelayVerdict {
+    /// Withdraw the count when `reason` says the numbers cannot decide it (a coefficient out
+    /// of double precision: [`CharPoly::precision_loss`]).
+    pub fn withdraw_if(&mut self, reason: Option<String>) {
+        if let Some(reason) = reason {
+            self.verdict = Verdict::Marginal;
+            self.unstable_count_winding = None;
+            self.notes.push(reason);
+        }
+    }
+}
+
 /// Count the roots of `P_0(w) + e^{-tau w^q} P_1(w)` with `|arg w| < pi/(2q)`.
 ///
 /// ```
@@ -452,7 +464,8 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
         Error::System("analyze_delayed needs a characteristic function with a delay part".into())
     })?;
     let free = analyze_with(cp, params, Method::Companion)?;
-    let v = delay_verdict(&p0, &p1, cp.q, cp.plant.delay)?;
+    let mut v = delay_verdict(&p0, &p1, cp.q, cp.plant.delay)?;
+    v.withdraw_if(cp.precision_loss(params));
     let crossings = delay_crossings(&p0, &p1, cp.q)?;
     let stable_free = free.verdict == Verdict::Stable;
     let critical = critical_delay(&crossings).filter(|_| stable_free);
@@ -516,7 +529,8 @@ impl VerdictSolver {
         let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
             crate::Error::System("the polynomial was derived without a delay part".into())
         })?;
-        let v = delay_verdict(&p0, &p1, cp.q, tau)?;
+        let mut v = delay_verdict(&p0, &p1, cp.q, tau)?;
+        v.withdraw_if(cp.precision_loss(params));
         Ok(QuickVerdict {
             verdict: v.verdict,
             margin: None,

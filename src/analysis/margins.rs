@@ -214,7 +214,12 @@ impl MarginSolver {
         let mut notes = Vec::new();
         let ray = Ray::new(&p0, &p1, q, tau);
         let verdict = if tau > 0.0 {
-            delay_verdict(&p0, &p1, q, tau)?.verdict
+            let mut v = delay_verdict(&p0, &p1, q, tau)?;
+            v.withdraw_if(cp.precision_loss(params));
+            if v.verdict == Verdict::Marginal {
+                notes.extend(v.notes);
+            }
+            v.verdict
         } else {
             // The split polynomial's delay-free form is P_0 + P_1: no second derivation.
             analyze_with(cp, params, Method::Sparse)?.verdict
