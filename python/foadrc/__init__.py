@@ -92,13 +92,13 @@ _SWEEPABLE = {"mu": "mu", "a0": "a0", "b0": "b0", "b": "b", "k": "K", "omega_o":
 _RESERVED = {"s", "mu", "a0", "b0", "b", "K", "beta1", "beta2", "omega_o", "delay"}
 
 # Flags without a value, and flags given once per item of a list.
-_SWITCHES = {"continuous", "as_simulated", "grow", "hold"}
+_SWITCHES = {"continuous", "as_simulated", "grow", "hold", "quiet"}
 _REPEATED = {"uncertain"}
 # Flags that take a number (a string there is a type error; "none" lifts a tune limit).
 _NUMERIC = {"a0", "b0", "b", "k", "omega_o", "beta1", "beta2", "q_max", "delay", "fs", "t_end",
             "order", "memory", "samples", "grid", "box_points", "from", "to", "sampled_margin", "band",
             "map_points", "boundary_samples", "max_ms", "min_phase_margin", "min_delay_margin",
-            "max_noise_gain", "max_cells", "u_max", "u_min", "rate_max", "max_effort",
+            "min_gain_margin", "at_omega_o", "max_noise_gain", "max_cells", "u_max", "u_min", "rate_max", "max_effort",
             "max_overshoot", "max_undershoot", "reference", "starts", "seed"}
 
 
@@ -405,22 +405,23 @@ def _omega(omega: Any) -> Optional[str]:
 
 
 def bode(controller: str = "ifadrc", object: str = "compensated", *, omega: Any = None,
-         **params: Any) -> Dict[str, Any]:
+         png: Optional[str] = None, svg: Optional[str] = None, **params: Any) -> Dict[str, Any]:
     """Frequency response of a derived transfer function (``foadrc bode``): ``omega`` (rad/s),
     ``magnitude_db``, ``phase_deg`` (unwrapped) as numpy arrays. ``omega``: an array, a
-    ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default.
+    ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default. ``png``/``svg``: paths the CLI's
+    figure is also written to.
     """
     doc = _document("bode", {"controller": _controller(controller), "object": object,
-                             **_point(params), "omega": _omega(omega)})
+                             **_point(params), "omega": _omega(omega), "png": png, "svg": svg})
     return _arrays(doc, ("omega", "magnitude_db", "phase_deg"))
 
 
 def mse(controller: str = "ifadrc", *, omega: Any = None, target: Optional[str] = None,
-        **params: Any) -> Dict[str, Any]:
+        png: Optional[str] = None, svg: Optional[str] = None, **params: Any) -> Dict[str, Any]:
     """The mismatch ``Delta = 1 - j w G_o(j w)`` of the compensated object and its MSE
-    ``|Delta|^2`` (``foadrc mse``), arrays as numpy arrays."""
+    ``|Delta|^2`` (``foadrc mse``), arrays as numpy arrays; ``png``/``svg`` as in ``bode``."""
     doc = _document("mse", {"controller": _controller(controller), "target": target,
-                            **_point(params), "omega": _omega(omega)})
+                            **_point(params), "omega": _omega(omega), "png": png, "svg": svg})
     return _arrays(doc, ("omega", "delta_re", "delta_im", "mse", "magnitude_db", "phase_deg"))
 
 
@@ -445,6 +446,7 @@ def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: O
              u_min: Optional[float] = None, rate_max: Optional[float] = None,
              observer_input: Optional[str] = None, load: Optional[str] = None,
              noise: Union[float, Tuple[float, int], str, None] = None,
+             png: Optional[str] = None, svg: Optional[str] = None,
              **params: Any) -> Dict[str, Any]:
     """Step response of the sampled loop (exact plant, discrete controller) or of the continuous
     one (``foadrc simulate``): ``t``, ``y``, ``u`` as numpy arrays and the metrics.
@@ -455,7 +457,7 @@ def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: O
     disturbance at the plant input (``"step:T0:AMP"``, ``"sine:AMP:OMEGA"``, ``"file:PATH"``),
     ``disturbance`` the eq. 2 one; either gives ``rejection`` (IAE, peak deviation, recovery).
     ``noise`` (an SD, or ``(sd, seed)``) is white sensor noise: ``noise["u_rms"]`` beside the
-    sampled loop's prediction ``noise["u_rms_predicted"]``.
+    sampled loop's prediction ``noise["u_rms_predicted"]``. ``png``/``svg`` as in ``bode``.
 
     >>> r = simulate(u_max=15.0, t_end=0.3)
     >>> r["limits"]["fraction"] > 0 and r["metrics"]["overshoot_percent"] < 1
@@ -466,7 +468,7 @@ def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: O
                                  "band": band, "disturbance": disturbance, "reference": reference,
                                  "continuous": continuous, "u_max": u_max, "u_min": u_min,
                                  "rate_max": rate_max, "observer_input": observer_input,
-                                 "load": load, "noise": _noise(noise)})
+                                 "load": load, "noise": _noise(noise), "png": png, "svg": svg})
     return _arrays(doc, ("t", "y", "u", "z1", "z2", "q_hat", "f_true", "y_continuous",
                          "u_computed"))
 
@@ -487,29 +489,36 @@ def tune(controller: str = "ifadrc", *,
          omega_o_range: Union[Tuple[float, float], str, None] = None, max_ms: Union[float, str, None] = None,
          min_phase_margin: Union[float, str, None] = None,
          min_delay_margin: Union[float, str, None] = None,
+         min_gain_margin: Union[float, str, None] = None,
          max_noise_gain: Union[float, str, None] = None, fs: Optional[float] = None,
          t_end: Optional[float] = None, sampled_margin: Optional[float] = None,
          continuous: bool = False, grid: Optional[int] = None, box_points: Optional[int] = None,
          max_effort: Union[float, str, None] = None, max_overshoot: Union[float, str, None] = None,
          max_undershoot: Union[float, str, None] = None, u_max: Optional[float] = None,
          u_min: Optional[float] = None, rate_max: Optional[float] = None,
+         at_omega_o: Optional[float] = None, quiet: bool = False,
          **params: Any) -> Dict[str, Any]:
     """A design one would ship (``foadrc tune``): ``K`` and ``omega_o`` optimising the objective
     (settling, bandwidth, itae, rejection of a unit load step, or the sector margin) over the
     uncertainty box under the limits (Ms, phase margin, delay margin, noise gain; on the sampled
     step ``max_effort`` (peak ``|u|``), ``max_overshoot``, ``max_undershoot`` (percent);
     ``"none"`` lifts one), with every limit's worst value, its slack and the active ones.
-    ``u_max``, ``u_min``, ``rate_max`` put the actuator's limits in every simulated run."""
+    ``u_max``, ``u_min``, ``rate_max`` put the actuator's limits in every simulated run;
+    ``min_gain_margin`` (dB) bounds the gain margin (a withheld one does not meet it);
+    ``at_omega_o``: where the stable K range is reported (default: the best omega_o);
+    ``quiet=True`` silences the progress on stderr (as --quiet)."""
     return _document("tune", {"controller": _controller(controller), "uncertain": _ranges(uncertain) or None,
                               "box_points": box_points, "k_range": k_range,
                               "omega_o_range": omega_o_range, "objective": objective,
                               "max_ms": max_ms, "min_phase_margin": min_phase_margin,
-                              "min_delay_margin": min_delay_margin, "max_noise_gain": max_noise_gain,
+                              "min_delay_margin": min_delay_margin,
+                              "min_gain_margin": min_gain_margin, "max_noise_gain": max_noise_gain,
                               "fs": fs, "t_end": t_end, "sampled_margin": sampled_margin,
                               "continuous": continuous, "grid": grid,
                               "max_effort": max_effort, "max_overshoot": max_overshoot,
                               "max_undershoot": max_undershoot, "u_max": u_max, "u_min": u_min,
-                              "rate_max": rate_max, **_point(params, gains=False)})
+                              "rate_max": rate_max, "at_omega_o": at_omega_o, "quiet": quiet,
+                              **_point(params, gains=False)})
 
 
 def robust(controller: str = "ifadrc", *,
@@ -640,11 +649,11 @@ def plant_kwargs(identified: Dict[str, Any]) -> Dict[str, Any]:
 
 
 def report(out: str = "reports", *, analysis: Optional[str] = None, map_points: Optional[int] = None,
-           boundary_samples: Optional[int] = None) -> str:
+           boundary_samples: Optional[int] = None, quiet: bool = False) -> str:
     """The main job (``foadrc report``): the paper reproduced and audited as a Markdown report
     with figures and datasets in ``out``; returns the command's summary text."""
     return _document("report", {"out": out, "analysis": analysis, "map_points": map_points,
-                                "boundary_samples": boundary_samples}, fmt="")
+                                "boundary_samples": boundary_samples, "quiet": quiet}, fmt="")
 
 
 def _values(name: str, value: Any) -> np.ndarray:

@@ -6,11 +6,13 @@ The CLI is ``target/release/foadrc`` of this repository (built by ``cargo test -
 """
 
 import csv
+import inspect
 import io
 import json
 import math
 import os
 import pathlib
+import re
 import subprocess
 import threading
 
@@ -569,3 +571,37 @@ def test_a_plant_parameter_named_k_is_never_the_controller_gain():
     for reserved in ("K", "b", "mu", "omega_o"):
         with pytest.raises(ValueError, match=reserved):
             foadrc.sweep("iadrc", k=[1.0], plant=f"{reserved}/(s + 1)", params={reserved: 1.0})
+
+
+def _cli_flags(command):
+    """The flags of ``foadrc COMMAND`` as its parser lists them (``--help``)."""
+    with pytest.raises(ValueError) as help_text:
+        foadrc._foadrc.document([command, "--help"])
+    return sorted(set(re.findall(r"^\s+(?:-\w, )?--([a-z0-9-]+)", str(help_text.value), re.M)))
+
+
+def test_every_cli_flag_has_its_keyword():
+    # Each function that runs a command takes every flag of it as a keyword (flag spelling with
+    # _ for -; from_ for --from; params for --set; the point's flags through **params). The
+    # sampled verdict's flags of `stability` are `sampled_stability`'s; --format is the binding's.
+    covered = {}
+    for name, fn in inspect.getmembers(foadrc, inspect.isfunction):
+        source = inspect.getsource(fn)
+        match = re.search(r'_document\("([a-z_]+)"', source)
+        if name.startswith("_") or not match:
+            continue
+        sig = inspect.signature(fn)
+        names = set(sig.parameters)
+        if any(p.kind == p.VAR_KEYWORD for p in sig.parameters.values()):
+            names |= set(foadrc._POINT)
+        covered.setdefault(match.group(1), set()).update(names)
+    assert {"tune", "robust", "margins", "simulate", "stability", "bode", "export"} <= set(covered)
+    for command, names in covered.items():
+        flags = _cli_flags(command)
+        assert flags, command
+        missing = [f for f in flags if f not in ("help", "format", "set")
+                   and f.replace("-", "_") not in names and f.replace("-", "_") + "_" not in names]
+        assert not missing, f"{command}: no keyword for --{', --'.join(missing)}"
+    # The issue's case: tune(min_gain_margin=...) reaches --min-gain-margin.
+    with pytest.raises(ValueError, match="min_gain_margin"):
+        foadrc.tune("ifadrc", min_gain_margin=-1.0, k_range=(1, 2), omega_o_range=(1, 2))

@@ -330,7 +330,8 @@ impl CInterval {
     /// Does the rectangle exclude 0? Never for a rectangle with a NaN bound (nothing is known).
     pub fn excludes_zero(self) -> bool {
         let bounds = [self.re.lo, self.re.hi, self.im.lo, self.im.hi];
-        !bounds.iter().any(|b| b.is_nan()) && !(self.re.contains(0.0) && self.im.contains(0.0))
+        let unknown = bounds.iter().any(|b| b.is_nan());
+        !(unknown || self.re.contains(0.0) && self.im.contains(0.0))
     }
 
     /// A lower bound of `|z|` over the rectangle.

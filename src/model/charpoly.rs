@@ -427,7 +427,8 @@ impl CharPoly {
     /// use foadrc::{CharPoly, Controller, Order, Params};
     /// let cp = CharPoly::derive(Controller::Iadrc, Order::parse("0.8").unwrap());
     /// assert!(cp.precision_loss(&Params::paper()).is_none());
-    /// let tiny = Params::with_omega_o(10.0, 1e-200, 1e-200, 150.0, 400.0);
+    /// // b0 = 1e-310 is subnormal: b0 K beta2 has lost most of its digits.
+    /// let tiny = Params::with_omega_o(10.0, 1e-310, 1.0, 150.0, 400.0);
     /// assert!(cp.precision_loss(&tiny).unwrap().contains("underflows"));
     /// ```
     pub fn precision_loss(&self, params: &Params) -> Option<String> {

@@ -489,7 +489,7 @@ impl Compiled {
             return None;
         }
         let ratio = up(num / den);
-        (ratio >= 0.0 && ratio < 1.0).then_some(ratio)
+        (0.0..1.0).contains(&ratio).then_some(ratio)
     }
 }
 
