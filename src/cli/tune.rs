@@ -442,7 +442,7 @@ fn design_text(d: &Design) -> String {
         point(&d.objective_at),
     );
     s.push_str(
-        "constraint          limit        worst over the box   slack     proof                    where\n",
+        "constraint          limit        worst at box points  slack     proof                    where\n",
     );
     for c in &d.constraints {
         let limit = c
