@@ -25,6 +25,7 @@ use super::stability::{analyze_with, QuickVerdict, Verdict, VerdictSolver};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
 use crate::math::grid::{sign_change, threshold, Midpoint, Toward};
+use crate::math::positive_roots::positive_roots;
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method, RootFinder};
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params};
@@ -280,14 +281,9 @@ fn count_on_ray(
     Ok((rounded as u32, steps))
 }
 
-/// Every crossing frequency of `|P_1(i omega)| = |P_0(i omega)|` and its smallest delay, by
-/// frequency. `P_0`, `P_1` as in [`delay_verdict`].
-pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<DelayCrossing>> {
-    if p1.is_empty() {
-        return Ok(vec![]);
-    }
-    let phi = PI / (2.0 * q as f64);
-    // |P(t e^{i phi})|^2 = sum_jk c_j c_k cos((j - k) phi) t^(j+k).
+/// `|P_0|^2 - |P_1|^2` on the ray `w = t e^{i pi/(2q)}`, a real polynomial in `t`:
+/// `|P(t e^{i phi})|^2 = sum_jk c_j c_k cos((j - k) phi) t^(j+k)`.
+fn crossing_polynomial(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<SparsePoly> {
     let mut h: std::collections::BTreeMap<u32, (f64, f64)> = Default::default();
     for (sign, p) in [(1.0, p0), (-1.0, p1)] {
         for ((j, cj), mj) in p.terms().zip(p.magnitudes()) {
@@ -308,12 +304,28 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
             "|P_0| = |P_1| identically on the imaginary axis".into(),
         ));
     }
-    // log|P_1| - log|P_0| on the ray: its sign changes are the crossings.
-    let dir = C::from_polar(1.0, phi);
-    let gap = |t: f64| -> f64 {
+    Ok(poly)
+}
+
+/// `log|P_1| - log|P_0|` on the ray: the accurate function whose sign changes are the crossings.
+fn crossing_gap<'a>(p0: &'a SparsePoly, p1: &'a SparsePoly, q: u32) -> impl Fn(f64) -> f64 + 'a {
+    let dir = C::from_polar(1.0, PI / (2.0 * q as f64));
+    move |t: f64| -> f64 {
         let v = dir * t;
         p1.eval(v).norm().ln() - p0.eval(v).norm().ln()
-    };
+    }
+}
+
+/// Every crossing frequency of `|P_1(i omega)| = |P_0(i omega)|` and its smallest delay, by
+/// frequency. `P_0`, `P_1` as in [`delay_verdict`].
+pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<DelayCrossing>> {
+    if p1.is_empty() {
+        return Ok(vec![]);
+    }
+    let phi = PI / (2.0 * q as f64);
+    let poly = crossing_polynomial(p0, p1, q)?;
+    let gap = crossing_gap(p0, p1, q);
+    let dir = C::from_polar(1.0, phi);
     let ts = real_positive_roots(&poly, gap);
     let mut out: Vec<DelayCrossing> = ts
         .into_iter()
@@ -335,13 +347,31 @@ pub fn delay_crossings(p0: &SparsePoly, p1: &SparsePoly, q: u32) -> Result<Vec<D
     Ok(out)
 }
 
+/// Above this degree (of the exponent-reduced polynomial) the positive roots come from the
+/// proven scan of [`positive_roots`] (cost by terms, not degree), with the companion route as
+/// its fallback; at or below it from the companion matrix (the paper's loops: unchanged).
+pub const SCAN_DEGREE: u32 = 120;
+
 /// The positive real roots of `poly` in `t` (certified companion roots whose discs meet the real
-/// axis, `t = 0` removed), each refined by [`refine_crossing`] on `value` (an accurate evaluation
-/// of the same function; tangencies, with no sign change, are dropped), without repeats.
+/// axis, `t = 0` removed, or above [`SCAN_DEGREE`] the proven scan), each refined by
+/// [`refine_crossing`] on `value` (an accurate evaluation of the same function; tangencies, with
+/// no sign change, are dropped), without repeats.
 pub(crate) fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64) -> Vec<f64> {
+    let scan = poly.reduce().2.degree() > SCAN_DEGREE;
+    positive_roots_by(poly, value, scan)
+}
+
+/// [`real_positive_roots`] with the route chosen: the proven scan first (`scan`, the companion
+/// route its fallback) or the companion matrix alone.
+fn positive_roots_by(poly: &SparsePoly, value: impl Fn(f64) -> f64, scan: bool) -> Vec<f64> {
     let (_, g, reduced) = poly.reduce();
     if reduced.degree() == 0 {
         return vec![];
+    }
+    if scan {
+        if let Some(ts) = scanned_roots(poly, &value) {
+            return ts;
+        }
     }
     let mut finder = RootFinder::new();
     let set = finder.roots(&reduced, Method::Sparse);
@@ -358,6 +388,19 @@ pub(crate) fn real_positive_roots(poly: &SparsePoly, value: impl Fn(f64) -> f64)
         }
     }
     ts
+}
+
+/// The positive roots of `poly` by the proven scan in `t` (the power of `t` dividing every term
+/// removed; no exponent reduction: `x = t^g` changes nothing in the proof), `None` where the
+/// scan cannot decide.
+fn scanned_roots(poly: &SparsePoly, value: &impl Fn(f64) -> f64) -> Option<Vec<f64>> {
+    let low = poly.low_degree();
+    let shifted = SparsePoly::with_magnitudes(
+        poly.terms()
+            .zip(poly.magnitudes())
+            .map(|((e, c), &m)| (e - low, c, m)),
+    );
+    positive_roots(&shifted, value)
 }
 
 /// Bisection on the sign of `gap` in a bracket grown around `t`; `None` for a tangency (no sign
@@ -548,6 +591,41 @@ impl VerdictSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scan and the companion route find the same crossing frequencies on loops both can
+    /// do (q = 10 ... 100, delayed and not, three controllers): same count, same roots to 1e-12.
+    #[test]
+    fn the_scan_and_the_companion_agree_on_the_crossings() {
+        use crate::model::Plant;
+        let mut compared = 0;
+        for (text, mu) in [
+            ("2/(5*s^0.7 + 1)", "0.9"),
+            ("2/(5*s^0.72 + 1)", "0.9"),
+            ("2/(5*s^0.73 + 1)", "0.8"),
+            ("1/(s^1.5 + 3*s^0.5 + 4)", "0.75"),
+            ("1/(0.01*s^1.8 + s^0.8 + 10)", "0.85"),
+        ] {
+            let plant = Plant::parse(text).unwrap().with_delay(0.1).unwrap();
+            for c in Controller::ALL {
+                let order = crate::math::order::Order::parse(mu).unwrap();
+                let cp = CharPoly::with_plant_split(c, order, &plant, u32::MAX).unwrap();
+                for (k, omega_o) in [(1.0, 0.5), (20.0, 40.0), (150.0, 400.0)] {
+                    let p = Params::with_omega_o(10.0, 1.0, 0.4, k, omega_o);
+                    let (p0, p1) = cp.numeric_parts(&p).unwrap();
+                    let poly = crossing_polynomial(&p0, &p1, cp.q).unwrap();
+                    let gap = crossing_gap(&p0, &p1, cp.q);
+                    let companion = positive_roots_by(&poly, &gap, false);
+                    let scanned = scanned_roots(&poly, &gap).expect("the scan decides");
+                    assert_eq!(companion.len(), scanned.len(), "{c} {text} K = {k}");
+                    for (a, b) in companion.iter().zip(&scanned) {
+                        assert!((a - b).abs() <= 1e-12 * a, "{c} {text} K = {k}: {a} vs {b}");
+                    }
+                    compared += companion.len();
+                }
+            }
+        }
+        assert!(compared >= 40, "{compared}");
+    }
 
     #[test]
     fn first_order_loop_with_delay() {

@@ -361,18 +361,74 @@ fn limits_at_infinity(p0: &SparsePoly, p1: &SparsePoly, tau: f64) -> Result<(f64
     Ok((1.0 / (1.0 + l).abs(), (l / (1.0 + l)).abs()))
 }
 
-/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`: the parts rotated once,
-/// `P(t e^{j phi}) = sum (c_k e^{j k phi}) t^k`, so every evaluation is a real-argument Horner
-/// scheme on dense complex coefficients (and their magnitudes for the bounds).
+/// Up to this degree a part is evaluated on the ray by Horner's scheme on its dense rotated
+/// coefficients (the paper's loops: degree 14); above it term by term (the cost of a loop at
+/// q = 200, degree ~540, is then that of its ten-odd terms).
+const DENSE_DEGREE: u32 = 64;
+
+/// One part `P(t e^{j pi/(2q)}) = sum (c_k e^{j k pi/(2q)}) t^k` on the ray, and its magnitude
+/// sums.
+struct RayPart {
+    /// Dense rotated coefficients and magnitudes by power (degree <= [`DENSE_DEGREE`]).
+    dense: Option<(Vec<C>, Vec<f64>)>,
+    exps: Vec<u32>,
+    rotated: Vec<C>,
+    abs: Vec<f64>,
+}
+
+impl RayPart {
+    fn new(p: &SparsePoly, q: u32) -> RayPart {
+        let exps = p.exponents().to_vec();
+        let rotated: Vec<C> = p
+            .terms()
+            .map(|(e, a)| quarter_turn_polar(e as i64, q) * a)
+            .collect();
+        let abs: Vec<f64> = p.coefficients().iter().map(|a| a.abs()).collect();
+        RayPart {
+            dense: (p.degree() <= DENSE_DEGREE).then(|| rotate(p, q)),
+            exps,
+            rotated,
+            abs,
+        }
+    }
+
+    /// `P` on the ray at `t`.
+    fn value(&self, t: f64) -> C {
+        match &self.dense {
+            Some((c, _)) => horner(c, t),
+            None => self
+                .exps
+                .iter()
+                .zip(&self.rotated)
+                .map(|(&e, &c)| c * t.powi(e as i32))
+                .sum(),
+        }
+    }
+
+    /// `sum |c_k| t^k` over the terms with `k < below`.
+    fn abs_sum(&self, t: f64, below: u32) -> f64 {
+        match &self.dense {
+            Some((_, m)) => horner_real(&m[..(below as usize).min(m.len())], t),
+            None => self
+                .exps
+                .iter()
+                .zip(&self.abs)
+                .filter(|(&e, _)| e < below)
+                .map(|(&e, &a)| a * t.powi(e as i32))
+                .sum(),
+        }
+    }
+}
+
+/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`: each part rotated once
+/// ([`RayPart`]), so every evaluation is a real-argument sum.
 struct Ray<'a> {
     p0: &'a SparsePoly,
     p1: &'a SparsePoly,
     q: u32,
     tau: f64,
-    rotated0: Vec<C>,
-    rotated1: Vec<C>,
-    abs0: Vec<f64>,
-    abs1: Vec<f64>,
+    part0: RayPart,
+    part1: RayPart,
 }
 
 /// `c_k e^{j k pi/(2q)}` by power (dense, ascending), and `|c_k|`.
@@ -396,30 +452,26 @@ fn horner_real(c: &[f64], t: f64) -> f64 {
 
 impl<'a> Ray<'a> {
     fn new(p0: &'a SparsePoly, p1: &'a SparsePoly, q: u32, tau: f64) -> Ray<'a> {
-        let (rotated0, abs0) = rotate(p0, q);
-        let (rotated1, abs1) = rotate(p1, q);
         Ray {
             p0,
             p1,
             q,
             tau,
-            rotated0,
-            rotated1,
-            abs0,
-            abs1,
+            part0: RayPart::new(p0, q),
+            part1: RayPart::new(p1, q),
         }
     }
 
     /// `e^{-j tau t^q} P_1(w) conj(P_0(w))` at `w = t e^{j pi/(2q)}`: the phase of `L`.
     fn rotated_cross(&self, t: f64) -> C {
         C::from_polar(1.0, -self.tau * t.powi(self.q as i32))
-            * horner(&self.rotated1, t)
-            * horner(&self.rotated0, t).conj()
+            * self.part1.value(t)
+            * self.part0.value(t).conj()
     }
 
     /// `(sum |b_j| t^j)(sum |a_k| t^k)`: bounds `|P_1 conj P_0|` and, by differences, its change.
     fn abs_bound(&self, t: f64) -> f64 {
-        horner_real(&self.abs1, t) * horner_real(&self.abs0, t)
+        self.part1.abs_sum(t, u32::MAX) * self.part0.abs_sum(t, u32::MAX)
     }
 
     /// `(sum |b_j| t^j) / (|a_n| t^n - sum_(k<n) |a_k| t^k)`, an upper bound on `|L|` at `t`
@@ -428,8 +480,8 @@ impl<'a> Ray<'a> {
     fn gain_bound(&self, t: f64) -> f64 {
         let n0 = self.p0.degree();
         let lead = self.p0.coefficient(n0).abs();
-        let num = horner_real(&self.abs1, t);
-        let rest = horner_real(&self.abs0[..n0 as usize], t);
+        let num = self.part1.abs_sum(t, u32::MAX);
+        let rest = self.part0.abs_sum(t, n0);
         let den = lead * t.powi(n0 as i32) - rest;
         if den > 0.0 {
             num / den
@@ -444,7 +496,7 @@ impl<'a> Ray<'a> {
 
     /// `L` at `omega = t^q`, both given.
     fn loop_gain_at(&self, t: f64, omega: f64) -> C {
-        let l = horner(&self.rotated1, t) / horner(&self.rotated0, t);
+        let l = self.part1.value(t) / self.part0.value(t);
         if self.tau > 0.0 {
             C::from_polar(1.0, -omega * self.tau) * l
         } else {

@@ -312,7 +312,9 @@ impl<'a> Search<'a> {
         mut ranked: BinaryHeap<Ranked>,
         mut attained: Attained,
     ) {
-        let tail_ms = 1.0 / (1.0 - self.tail_ratio);
+        // |S| <= 1/(1 - ratio) beyond Omega, rounded up.
+        let tail_ms =
+            crate::math::interval::up(1.0 / crate::math::interval::down(1.0 - self.tail_ratio));
         let limit = self.opts.max_ms.unwrap_or(f64::INFINITY);
         loop {
             let top = ranked.peek().map(|r| r.bound).unwrap_or(0.0).max(tail_ms);
@@ -385,7 +387,8 @@ fn track(f: &Compiled, omega: f64, theta: &[f64], best: &mut Attained) {
 
 /// `|D A|_hi / |f|_lo`, rounded up (infinite where `|f|_lo = 0`).
 fn ms_upper(da_hi: f64, f_lo: f64) -> f64 {
-    if f_lo <= 0.0 {
+    // A NaN or non-positive bound bounds nothing (and a NaN would vanish in `max`).
+    if f_lo.is_nan() || f_lo <= 0.0 || da_hi.is_nan() {
         return f64::INFINITY;
     }
     crate::math::interval::up(da_hi / f_lo)
