@@ -494,6 +494,17 @@ pub(crate) fn lcm(a: u64, b: u64) -> u64 {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_power_of_a_name_says_only_s_takes_one() {
+        for (text, hint) in [("1/(x^1.6 + 1)", "x*s^1.6"), ("k/T^2", "T*s^2")] {
+            let e = Plant::parse(text).unwrap_err().to_string();
+            assert!(
+                e.contains("only s takes an exponent") && e.contains(hint),
+                "{e}"
+            );
+        }
+    }
+
     fn r(num: u32, den: u32) -> Power {
         Power::Rational { num, den }
     }

@@ -112,6 +112,38 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// The name just before `pos` (letters, digits, `_`), if the text there ends one.
+    fn name_before(&self) -> Option<&'a str> {
+        let end = self.text[..self.pos].trim_end().len();
+        let start = self.text[..end]
+            .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .map_or(0, |i| i + 1);
+        let name = &self.text[start..end];
+        (!name.is_empty() && name.as_bytes()[0].is_ascii_alphabetic()).then_some(name)
+    }
+
+    /// The error for a `^` that does not follow `s`: the name it follows cannot take a power.
+    fn power_of_a_name(&mut self) -> Option<Error> {
+        if self.peek() != Some(b'^') {
+            return None;
+        }
+        let name = self.name_before().filter(|n| *n != "s")?;
+        let rest = &self.text[self.pos + 1..];
+        let exponent: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == '/')
+            .collect();
+        let exponent = if exponent.is_empty() {
+            "e".into()
+        } else {
+            exponent
+        };
+        let what = format!(
+            "'^' after {name:?}: only s takes an exponent ({name:?} is not s; did you mean {name}*s^{exponent}?)"
+        );
+        Some(self.error(&what))
+    }
+
     fn found(&mut self) -> String {
         match self.peek() {
             None => "end of input".into(),
@@ -135,6 +167,9 @@ impl<'a> Parser<'a> {
             }]
         };
         if self.peek().is_some() {
+            if let Some(e) = self.power_of_a_name() {
+                return Err(e);
+            }
             let what = format!("unexpected {} after the plant", self.found());
             return Err(self.error(&what));
         }
@@ -151,6 +186,9 @@ impl<'a> Parser<'a> {
         if self.eat(b'(') {
             let terms = self.sum()?;
             if !self.eat(b')') {
+                if let Some(e) = self.power_of_a_name() {
+                    return Err(e);
+                }
                 let what = format!("expected ')' or a sign, found {}", self.found());
                 return Err(self.error(&what));
             }
