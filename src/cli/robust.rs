@@ -250,30 +250,35 @@ fn ranges_text(lp: &RobustLoop) -> String {
         .join(", ")
 }
 
-fn text(lp: &RobustLoop, r: &RobustReport, growth: Option<&Growth>) -> String {
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "{}{} on {}{}, K = {}, omega_o = {} rad/s, over {}:",
+/// The first line: the loop, the `mu = p/q` every verdict is for (when the typed one was
+/// rounded), the plant and the box.
+fn header(lp: &RobustLoop) -> String {
+    let rounded = if lp.order.error > 0.0 {
+        format!(
+            " with mu = {}/{} (typed {}, |mu - p/q| = {:.2e})",
+            lp.order.p, lp.order.q, lp.order.mu, lp.order.error
+        )
+    } else {
+        String::new()
+    };
+    let delay = if lp.delay > 0.0 {
+        format!(" with delay {} s", number(lp.delay))
+    } else {
+        String::new()
+    };
+    format!(
+        "{}{rounded} on {}{delay}, K = {}, omega_o = {} rad/s, over {}:",
         lp.controller.name().to_uppercase(),
-        if lp.order.error > 0.0 {
-            format!(
-                " with mu = {}/{} (typed {}, |mu - p/q| = {:.2e})",
-                lp.order.p, lp.order.q, lp.order.mu, lp.order.error
-            )
-        } else {
-            String::new()
-        },
         lp.plant.text,
-        if lp.delay > 0.0 {
-            format!(" with delay {} s", number(lp.delay))
-        } else {
-            String::new()
-        },
         number(lp.params.k),
         number(0.5 * lp.params.beta1),
         ranges_text(lp)
-    );
+    )
+}
+
+fn text(lp: &RobustLoop, r: &RobustReport, growth: Option<&Growth>) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{}", header(lp));
     match r.verdict {
         RobustVerdict::RobustlyStable => {
             let _ = writeln!(
