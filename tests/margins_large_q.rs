@@ -124,3 +124,104 @@ fn the_issue_rows_are_no_longer_optimistic() {
         assert!(m.wpc.unwrap() < 5.0, "{name}");
     }
 }
+
+/// `tune --min-gain-margin` constrains the true gain margin at q = 50: over the box
+/// `K in [0.999, 1.001] x omega_o in [0.4999, 0.5001]` the reference's gain margin runs from
+/// 22.980 to 23.013 dB (a 3 x 3 grid; nearly linear, so a bilinear interpolation is exact to
+/// ~1e-7 dB). A limit of 23 dB picks a design whose reference margin meets it; 23.02 dB is met
+/// nowhere and must be refused (before issue 41 `margins` said 49.7 dB here, so both passed).
+#[test]
+fn tune_min_gain_margin_constrains_the_reference_margin_at_q_50() {
+    let reference: Value =
+        serde_json::from_str(include_str!("reference/delayed_margins_reference.json")).unwrap();
+    let grid: Vec<(f64, f64, f64)> = reference["tune_box"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            (
+                p["K"].as_f64().unwrap(),
+                p["omega_o"].as_f64().unwrap(),
+                number(&p["gain_margin_db"]).unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(grid.len(), 9);
+    // Bilinear interpolation on the 3 x 3 grid (K slowest).
+    let at = |k: f64, w: f64| -> f64 {
+        let (ks, ws) = ([0.999, 1.0, 1.001], [0.4999, 0.5, 0.5001]);
+        let cell = |v: f64, axis: &[f64; 3]| if v <= axis[1] { 0 } else { 1 };
+        let (i, j) = (cell(k, &ks), cell(w, &ws));
+        let (x, y) = (
+            (k - ks[i]) / (ks[i + 1] - ks[i]),
+            (w - ws[j]) / (ws[j + 1] - ws[j]),
+        );
+        let g = |a: usize, b: usize| grid[3 * a + b].2;
+        (1.0 - x) * (1.0 - y) * g(i, j)
+            + x * (1.0 - y) * g(i + 1, j)
+            + (1.0 - x) * y * g(i, j + 1)
+            + x * y * g(i + 1, j + 1)
+    };
+    let tune = |limit: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_foadrc"))
+            .args([
+                "tune",
+                "--controller",
+                "ifadrc",
+                "--mu",
+                "0.9",
+                "--b",
+                "0.4",
+                "--plant",
+                "k/(T*s^0.72 + 1)",
+                "--set",
+                "k=2",
+                "--set",
+                "T=5",
+                "--delay",
+                "0.4",
+                "--q-max",
+                "1000",
+                "--k-range",
+                "0.999:1.001",
+                "--omega-o-range",
+                "0.4999:0.5001",
+                "--grid",
+                "3",
+                "--objective",
+                "bandwidth",
+                "--continuous",
+                "--quiet",
+                "--format",
+                "json",
+                "--min-gain-margin",
+                limit,
+            ])
+            .output()
+            .unwrap()
+    };
+    let out = tune("23");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (k, w) = (doc["K"].as_f64().unwrap(), doc["omega_o"].as_f64().unwrap());
+    let truth = at(k, w);
+    assert!(
+        truth >= 23.0,
+        "K = {k}, omega_o = {w}: reference GM {truth} dB < 23"
+    );
+    let row = doc["constraints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "gain_margin_db")
+        .unwrap();
+    let reported = row["worst"].as_f64().unwrap();
+    assert!((reported - truth).abs() < 1e-5, "{reported} vs {truth}");
+    let refused = tune("23.02");
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("no design"));
+}

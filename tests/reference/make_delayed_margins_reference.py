@@ -300,8 +300,18 @@ def main():
         print(f"{name}: {case['verdict']} ({count}), PM {case['phase_margin_deg']}, GM {case['gain_margin_db']} at {case['wpc']}, "
               f"{len(pc)} phase crossovers", file=sys.stderr)
         out.append(case)
+    # The gain margin over tune's small box around the q50 row (K = 1, omega_o = 0.5): a 3 x 3
+    # grid, for `tune --min-gain-margin` (tests/margins_large_q.rs).
+    box = []
+    for K in (0.999, 1.0, 1.001):
+        for omega_o in (0.4999, 0.5, 0.5001):
+            loop = Loop("ifadrc", "0.9", 0.72, params(0.4, K, omega_o), 0.4)
+            _, pc, _ = margins(loop)
+            gm = min(pc, key=lambda c: abs(c[1]))
+            box.append({"K": K, "omega_o": omega_o, "gain_margin_db": mp.nstr(gm[1], 20)})
+            print(f"tune box K = {K}, omega_o = {omega_o}: GM {box[-1]['gain_margin_db']}", file=sys.stderr)
     json.dump({"generator": "tests/reference/make_delayed_margins_reference.py", "digits": 30,
-               "cases": out}, sys.stdout, indent=1)
+               "cases": out, "tune_box": box}, sys.stdout, indent=1)
     print()
 
 
