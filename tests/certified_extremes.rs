@@ -248,3 +248,27 @@ fn subnormal_and_infinite_values_print() {
     let header = text(&strs(&args));
     assert!(header.contains("b = 1e-301,"), "{header}");
 }
+
+#[test]
+fn the_sampled_verdict_at_a_scale_beyond_doubles_claims_nothing() {
+    // k/(T s^1.05 + 1) (no pole at s = 0, as the sampled verdict needs) at both scales.
+    let run = |k: &str, b: &str| {
+        let mut args = loop_args(k, b, "1");
+        args[9] = "k/(T*s^1.05 + 1)".into();
+        args.insert(0, "stability".into());
+        args.extend(["--fs", "100"].map(String::from));
+        foadrc(&strs(&args))
+    };
+    let ordinary = run("1", "0.1");
+    assert_eq!(ordinary["verdict"], "stable");
+    assert!(ordinary["certified"].as_bool().unwrap() && ordinary["ms"].as_f64().unwrap() > 1.0);
+    let tiny = run("1e-300", "1e-301");
+    assert!(!tiny["certified"].as_bool().unwrap(), "{tiny}");
+    assert_ne!(tiny["verdict"], "stable");
+    assert!(
+        tiny["ms"].is_null(),
+        "Ms of an unknown loop gain: {}",
+        tiny["ms"]
+    );
+    assert!(tiny["notes"].to_string().contains("not a number"));
+}

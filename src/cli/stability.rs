@@ -292,12 +292,20 @@ fn sampled_text(
     };
     let _ = writeln!(
         out,
-        "margins: PM {}, GM {}, delay margin {}, Ms {} at {} rad/s{}",
+        "margins: PM {}, GM {}, delay margin {}, Ms {}{}{}",
         fixed(v.phase_margin_deg, 2, "deg"),
         fixed(v.gain_margin_db, 2, "dB"),
         delay_margin(v.delay_margin, v.delay_margin_samples),
-        foadrc::format::significant(v.ms, 5),
-        foadrc::format::significant(v.omega_ms, 5),
+        if v.ms.is_nan() {
+            "unknown".to_string()
+        } else {
+            foadrc::format::significant(v.ms, 5)
+        },
+        if v.omega_ms.is_nan() {
+            String::new()
+        } else {
+            format!(" at {} rad/s", foadrc::format::significant(v.omega_ms, 5))
+        },
         if stable {
             ""
         } else {

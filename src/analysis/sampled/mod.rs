@@ -288,6 +288,12 @@ impl SampledLoop {
     pub fn verdict(&self) -> SampledVerdict {
         let (pts, complete, mut notes) = self.samples();
         let c = self.count(&pts, complete);
+        if pts.iter().any(|s| s.loop_gain.is_nan()) {
+            notes.push(
+                "the loop gain is not a number at some frequencies (a product of the parameters beyond double precision): nothing here is certified; rescale the problem (another time or gain unit)"
+                    .into(),
+            );
+        }
         if c.ratio <= 1.0 {
             notes.push(format!(
                 "|f| reaches its error bound on the circle (ratio {:.3}): a closed-loop pole within the bound of |z| = 1",
@@ -506,6 +512,11 @@ impl SampledLoop {
                 best = v;
                 at = t;
             }
+        }
+        // No usable sample, or a loop gain that is not a number (parameters beyond double
+        // precision): Ms is unknown (NaN, null in JSON), never the 0 of an empty maximum.
+        if usable.is_empty() || usable.iter().any(|s| s_of(s).is_nan()) {
+            (best, at) = (f64::NAN, f64::NAN);
         }
         scan.ms = best;
         scan.omega_ms = at * fs;
