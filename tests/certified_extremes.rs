@@ -272,3 +272,74 @@ fn the_sampled_verdict_at_a_scale_beyond_doubles_claims_nothing() {
     );
     assert!(tiny["notes"].to_string().contains("not a number"));
 }
+
+/// A conditionally stable loop (stable only for `b0` between ~0.51 and ~19): boxes inside,
+/// across either boundary and across both. A proof must hold at every reference sample of its
+/// box, a counterexample must lie outside the stable window, and the box inside is proven.
+#[test]
+fn conditionally_stable_boxes_are_proven_only_inside_their_window() {
+    let r: Value = serde_json::from_str(include_str!("reference/extreme_reference.json")).unwrap();
+    let samples: Vec<(f64, u64)> = r["conditionally_stable"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["b0"].as_f64().unwrap(),
+                s["unstable_count"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    // The window the samples show: stable from 0.52 to 18, unstable at 0.5 and at 20.
+    let stable_at = |b0: f64| samples.iter().find(|s| s.0 == b0).unwrap().1 == 0;
+    assert!(stable_at(0.52) && stable_at(18.0) && !stable_at(0.5) && !stable_at(20.0));
+    for (lo, hi, nominal) in [
+        (0.6, 10.0, 1.0),
+        (0.45, 1.0, 0.8),
+        (10.0, 30.0, 12.0),
+        (0.3, 30.0, 3.0),
+        (0.52, 18.0, 3.0),
+    ] {
+        let args = [
+            "robust".to_string(),
+            "--controller".into(),
+            "iadrc".into(),
+            "--mu".into(),
+            "0.8".into(),
+            "--k".into(),
+            "150".into(),
+            "--omega-o".into(),
+            "400".into(),
+            "--b".into(),
+            "0.2".into(),
+            "--plant".into(),
+            "b0/(s^1.5 + 3*s^0.5 + 4)".into(),
+            "--b0".into(),
+            nominal.to_string(),
+            "--uncertain".into(),
+            format!("b0={lo}:{hi}"),
+        ];
+        let doc = foadrc(&strs(&args));
+        let label = format!("b0 in [{lo}, {hi}]");
+        let unstable_inside = samples
+            .iter()
+            .any(|&(b0, n)| (lo..=hi).contains(&b0) && n > 0);
+        match doc["verdict"].as_str().unwrap() {
+            "robustly stable" => assert!(!unstable_inside, "{label}: a false proof"),
+            "not robustly stable" => {
+                let b0 = doc["counterexample"]["point"]["b0"].as_f64().unwrap();
+                assert!(
+                    !(0.52..=18.0).contains(&b0),
+                    "{label}: counterexample {b0} is stable"
+                );
+            }
+            other => assert_eq!(other, "undecided", "{label}"),
+        }
+        if (lo, hi) == (0.6, 10.0) {
+            assert_eq!(doc["verdict"], "robustly stable", "{label}");
+        }
+        if unstable_inside {
+            assert_ne!(doc["verdict"], "robustly stable", "{label}");
+        }
+    }
+}

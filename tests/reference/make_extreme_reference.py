@@ -29,14 +29,32 @@ def count(k, b, T):
     return ref.verdict(loop, ref.EXACT, w_end=mp.mpf(10) ** 80)
 
 
+# A conditionally stable loop (README "Margins"): IADRC, mu = 0.8, K = 150, omega_o = 400,
+# b = 0.2 on b0/(s^1.5 + 3 s^0.5 + 4): stable only for b0 between two boundaries.
+B0_VALUES = [0.3, 0.45, 0.5, 0.52, 0.55, 0.6, 1.0, 3.0, 10.0, 15.0, 17.0, 18.0, 20.0, 30.0]
+
+
+def conditional(b0):
+    plant = ([(b0, 0.0)], [(1.0, 1.5), (3.0, 0.5), (4.0, 0.0)])
+    loop = ref.Loop("iadrc", "0.8", None, {"b": 0.2, "K": 150.0, "omega_o": 400.0}, 0.0,
+                    plant=plant)
+    return ref.verdict(loop, ref.EXACT, w_end=mp.mpf(10) ** 12)
+
+
 def main():
+    conditionally = []
+    for b0 in B0_VALUES:
+        n = conditional(b0)
+        conditionally.append({"b0": b0, "unstable_count": n})
+        print(f"conditionally stable loop, b0 = {b0}: {n} right-half-plane roots", file=sys.stderr)
     rows = []
     for name, k, b in SCALES:
         for T in T_VALUES:
             n = count(k, b, T)
             rows.append({"scale": name, "k": k, "b": b, "T": T, "unstable_count": n})
             print(f"{name} T = {T}: {n} right-half-plane roots", file=sys.stderr)
-    json.dump({"generator": "tests/reference/make_extreme_reference.py", "samples": rows},
+    json.dump({"generator": "tests/reference/make_extreme_reference.py", "samples": rows,
+               "conditionally_stable": conditionally},
               sys.stdout, indent=1)
     print()
 
