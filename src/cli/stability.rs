@@ -287,7 +287,7 @@ fn sampled_text(
     let stable = v.verdict == stability::Verdict::Stable;
     let delay_margin = |dm: Option<f64>, samples: Option<f64>| match (dm, samples) {
         (Some(d), Some(n)) => format!("{} ({n:.3} samples)", foadrc::format::duration(d)),
-        _ if !stable => "none (the loop is unstable)".to_string(),
+        _ if !stable => format!("none (the loop is {})", v.verdict),
         _ => "none".to_string(),
     };
     let _ = writeln!(
@@ -307,9 +307,9 @@ fn sampled_text(
             format!(" at {} rad/s", foadrc::format::significant(v.omega_ms, 5))
         },
         if stable {
-            ""
+            String::new()
         } else {
-            " (not a robustness figure: the loop is unstable)"
+            format!(" (not a robustness figure: the loop is {})", v.verdict)
         }
     );
     for g in &v.gain_crossovers {
