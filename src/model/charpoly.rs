@@ -148,15 +148,20 @@ fn compile(terms: &[SymTerm]) -> Vec<CompiledCoefficient> {
         .collect()
 }
 
-fn evaluate_into(compiled: &[CompiledCoefficient], params: &Params, out: &mut SparsePoly) {
-    let v = [
+/// The loop parameters in the order of a [`ParamMonomial`]'s exponents.
+fn monomial_values(params: &Params) -> [f64; 6] {
+    [
         params.a0,
         params.b0,
         params.b,
         params.k,
         params.beta1,
         params.beta2,
-    ];
+    ]
+}
+
+fn evaluate_into(compiled: &[CompiledCoefficient], params: &Params, out: &mut SparsePoly) {
+    let v = monomial_values(params);
     out.clear();
     for cc in compiled {
         let mut sum = 0.0;
@@ -181,14 +186,7 @@ fn evaluate_into(compiled: &[CompiledCoefficient], params: &Params, out: &mut Sp
 /// overflows, or the top coefficient cancelling to zero within its rounding. `None` when every
 /// coefficient is a faithful double.
 fn range_loss(compiled: &[CompiledCoefficient], params: &Params) -> Option<String> {
-    let v = [
-        params.a0,
-        params.b0,
-        params.b,
-        params.k,
-        params.beta1,
-        params.beta2,
-    ];
+    let v = monomial_values(params);
     for cc in compiled {
         for (c, e) in &cc.monomials {
             let mut t = *c;
