@@ -142,7 +142,7 @@ pub fn delay_verdict(p0: &SparsePoly, p1: &SparsePoly, q: u32, tau: f64) -> Resu
     apply_scaling(p1, log2c, norm, &mut b);
     // s = w^q = c^q v^q: the delay in the scaled variable.
     let tau_v = ldexp(tau, log2c.saturating_mul(q as i32));
-    match count_on_ray(&a, &b, q, tau_v) {
+    match count_on_ray(&a, &b, q, tau_v, PI / (2.0 * q as f64)) {
         Ok((count, steps)) => Ok(DelayVerdict {
             verdict: if count == 0 {
                 Verdict::Stable
@@ -180,6 +180,14 @@ fn abs_sum(p: &SparsePoly, t: f64, skip: Option<u32>) -> f64 {
         .sum()
 }
 
+/// `sum |c_k| t^(k - n)` over the terms of `p` below `t^n` (no overflow where `t^n` would).
+fn abs_sum_below(p: &SparsePoly, t: f64, n: u32) -> f64 {
+    p.terms()
+        .filter(|(e, _)| *e < n)
+        .map(|(e, c)| c.abs() * t.powi(e as i32 - n as i32))
+        .sum()
+}
+
 /// `sum |c_k| (t2^k - t1^k)`.
 fn abs_increment(p: &SparsePoly, t1: f64, t2: f64) -> f64 {
     p.terms()
@@ -187,14 +195,32 @@ fn abs_increment(p: &SparsePoly, t1: f64, t2: f64) -> f64 {
         .sum()
 }
 
-/// The count on the scaled quasi-polynomial, or why it could not be decided.
-fn count_on_ray(
+/// The number of roots of the scaled quasi-polynomial `a(w) + e^{-tau w^q} b(w)` with
+/// `|arg w| < phi`, and the steps taken, or why it could not be decided. `phi` is the sector of
+/// the imaginary `s` axis, `pi/(2q)`, unless `tau = 0` (then any sector `0 < phi < pi`: the
+/// route in `s` measures its margin by other sectors, [`super::s_route`]).
+pub(crate) fn count_on_ray(
     a: &SparsePoly,
     b: &SparsePoly,
     q: u32,
     tau: f64,
+    phi: f64,
 ) -> std::result::Result<(u32, usize), (String, usize)> {
-    let phi = PI / (2.0 * q as f64);
+    count_on_ray_probed(a, b, q, tau, phi, &mut |_, _| {})
+}
+
+/// [`count_on_ray`], calling `probe(t, |f(t)| / rounding bound)` at every accepted point: where
+/// that ratio is smallest the ray passes nearest a root.
+pub(crate) fn count_on_ray_probed(
+    a: &SparsePoly,
+    b: &SparsePoly,
+    q: u32,
+    tau: f64,
+    phi: f64,
+    probe: &mut dyn FnMut(f64, f64),
+) -> std::result::Result<(u32, usize), (String, usize)> {
+    debug_assert!(tau == 0.0 || phi == PI / (2.0 * q as f64));
+    debug_assert!(phi > 0.0 && phi < PI);
     let dir = C::from_polar(1.0, phi);
     let n = a.degree();
     let (ka, kb) = (a.rounding_factor(), b.rounding_factor());
@@ -225,7 +251,7 @@ fn count_on_ray(
     // by t^n both sides are monotone (every other power is lower).
     let lead = a.coefficient(n);
     let t_hi = threshold(t_lo.max(1.0), Toward::Infinity, 1e300, rel, |t| {
-        lead.abs() * t.powi(n as i32) > 2.0 * (abs_sum(a, t, Some(n)) + abs_sum(b, t, None))
+        lead.abs() > 2.0 * (abs_sum_below(a, t, n) + abs_sum_below(b, t, n))
     })
     .ok_or_else(|| ("the leading term never dominates".to_string(), 0))?;
     let (mut ft, mut et) = f(t_lo);
@@ -260,6 +286,7 @@ fn count_on_ray(
             t = t2;
             ft = f2;
             et = e2;
+            probe(t, ft.norm() / et);
             h = (h * 2.0).min(1.0);
         } else {
             h *= 0.5;
@@ -441,8 +468,16 @@ pub struct DelayFree {
     pub margin: Option<f64>,
     /// The same in the `s` plane, `q * margin`.
     pub margin_s: Option<f64>,
-    /// Roots inside the sector at `tau = 0` (eigenvalues).
+    /// Roots inside the sector at `tau = 0` (eigenvalues, or the count on the route in `s`).
     pub unstable_count_eig: u32,
+    /// How the delay-free loop was decided: the root finder, or [`Method::ArgumentPrinciple`]
+    /// for the route in `s` (only that one is written in JSON: the others are the default).
+    #[serde(skip_serializing_if = "is_root_finder")]
+    pub method: Method,
+}
+
+fn is_root_finder(m: &Method) -> bool {
+    *m != Method::ArgumentPrinciple
 }
 
 /// Everything `foadrc stability` reports for a loop with an input delay.
@@ -506,7 +541,11 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
     let (p0, p1) = cp.numeric_parts(params).ok_or_else(|| {
         Error::System("analyze_delayed needs a characteristic function with a delay part".into())
     })?;
-    let free = analyze_with(cp, params, Method::Companion)?;
+    let free = analyze_with(
+        cp,
+        params,
+        super::s_route::auto_method(cp, Method::Companion),
+    )?;
     let mut v = delay_verdict(&p0, &p1, cp.q, cp.plant.delay)?;
     v.withdraw_if(cp.precision_loss(params));
     let crossings = delay_crossings(&p0, &p1, cp.q)?;
@@ -553,6 +592,7 @@ pub fn analyze_delayed(cp: &CharPoly, params: &Params) -> Result<DelayReport> {
             margin: free.margin,
             margin_s: free.margin_s,
             unstable_count_eig: free.unstable_count_eig,
+            method: free.method,
         },
         delay_independent: stable_free && crossings.is_empty(),
         critical_delay: critical.map(|c| c.delay),

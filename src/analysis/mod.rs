@@ -17,6 +17,7 @@ pub mod frequency;
 pub mod identify;
 pub mod margins;
 pub mod robust;
+pub mod s_route;
 pub mod sampled;
 pub mod simulate;
 pub mod stability;

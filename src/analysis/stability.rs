@@ -291,7 +291,7 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// Is an end coefficient (constant or leading) zero within its rounding error?
-fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
+pub(crate) fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
     let coefs = p.coefficients();
     let mags = p.magnitudes();
     if coefs.is_empty() {
@@ -525,11 +525,19 @@ pub fn analyze(controller: Controller, order: Order, params: &Params) -> Result<
     )
 }
 
-/// Like [`analyze`] for an already derived polynomial and a chosen root finder.
+/// Like [`analyze`] for an already derived polynomial and a chosen root finder;
+/// [`Method::ArgumentPrinciple`] takes the route in `s` ([`super::s_route`]: no roots, a
+/// certified count and the margin), the others need the roots in `w` to be allowed
+/// ([`CharPoly::w_route_refused`]). [`super::s_route::auto_method`] picks one.
 pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<StabilityReport> {
     params.validate()?;
     let order = cp.order;
-    let mut analysis = analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?;
+    let mut analysis = if method == Method::ArgumentPrinciple {
+        super::s_route::root_analysis(&cp.numeric(params), cp.nominal_degree(), cp.q)?
+    } else {
+        super::s_route::require_w_route(cp)?;
+        analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?
+    };
     if let Some(reason) = cp.precision_loss(params) {
         analysis.undecided(reason);
     }
@@ -689,8 +697,11 @@ impl VerdictSolver {
         Self::shared(std::sync::Arc::new(charpoly), method)
     }
 
-    /// From a polynomial shared between threads (no re-derivation per worker).
+    /// From a polynomial shared between threads (no re-derivation per worker). A loop whose
+    /// roots in `w` are refused or of high degree takes the route in `s`
+    /// ([`super::s_route::auto_method`]) whatever `method` says.
     pub fn shared(charpoly: std::sync::Arc<CharPoly>, method: Method) -> VerdictSolver {
+        let method = super::s_route::auto_method(&charpoly, method);
         VerdictSolver {
             charpoly,
             finder: RootFinder::new(),
@@ -713,6 +724,9 @@ impl VerdictSolver {
                 "the characteristic polynomial vanishes identically at these parameters".into(),
             ));
         }
+        if self.method == Method::ArgumentPrinciple {
+            return self.verdict_in_s(params);
+        }
         let (zero_roots, g) = self.poly.reduce_into(&mut self.reduced);
         let doubtful = end_coefficients_doubtful(&self.poly);
         let set = self.finder.roots(&self.reduced, self.method);
@@ -732,6 +746,27 @@ impl VerdictSolver {
             zero_roots,
             certified: class.certified,
             method: set.method,
+        })
+    }
+
+    /// The route in `s` on the polynomial in `self.poly` (no poles).
+    fn verdict_in_s(&self, params: &Params) -> Result<QuickVerdict> {
+        let a = super::s_route::sector_analysis(&self.poly, self.charpoly.q)?;
+        let undecided = self.charpoly.precision_loss(params).is_some();
+        Ok(QuickVerdict {
+            verdict: if undecided {
+                Verdict::Marginal
+            } else {
+                a.verdict
+            },
+            margin: a.margin,
+            margin_s: a.margin.map(|m| m * self.charpoly.q as f64),
+            unstable_count: a.count.unwrap_or(0),
+            zero_roots: a.zero_roots,
+            certified: a.count.is_some() && !undecided,
+            method: Method::ArgumentPrinciple,
+            dominant_pole: a.dominant_pole().map(|s| Pole { re: s.re, im: s.im }),
+            damping: a.dominant_pole().map(|s| -s.re / s.norm()),
         })
     }
 }

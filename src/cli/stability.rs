@@ -24,6 +24,9 @@ pub enum RootMethod {
     Companion,
     /// Newton-polygon + Newton/Aberth on the sparse polynomial (continuous verdict).
     Sparse,
+    /// The route in s: certified argument-principle counts, no roots (continuous verdict; the
+    /// default above degree 120 in w or beyond --q-max).
+    Argument,
     /// Grünwald–Letnikov (with --fs).
     Gl,
     /// Oustaloup, order N, band (with --fs).
@@ -40,8 +43,9 @@ pub struct Args {
     controller: Controller,
     #[command(flatten)]
     point: PointArgs,
-    /// Continuous verdict: the root finder, companion (faer eigenvalues, the reference, default)
-    /// or sparse (fast path). With --fs: the controller's approximation of s^mu, gl (default),
+    /// Continuous verdict: the root finder, companion (faer eigenvalues, the reference, default
+    /// up to degree 120 in w), sparse (fast path), or argument (the route in s: no roots, cost
+    /// independent of q; the default beyond). With --fs: the controller's approximation of s^mu, gl (default),
     /// oustaloup or cfe, as in `export`.
     #[arg(long, value_enum)]
     method: Option<RootMethod>,
@@ -110,17 +114,19 @@ fn run_document(a: Args) -> Result<String> {
             "{flag} describes the sampled controller: give --fs HZ with it"
         )));
     }
-    let method = match a.method.unwrap_or(RootMethod::Companion) {
-        RootMethod::Companion => Method::Companion,
-        RootMethod::Sparse => Method::Sparse,
-        m => {
+    let cp = a.point.charpoly(a.controller, order)?;
+    let method = match a.method {
+        None => foadrc::analysis::s_route::auto_method(&cp, Method::Companion),
+        Some(RootMethod::Companion) => Method::Companion,
+        Some(RootMethod::Sparse) => Method::Sparse,
+        Some(RootMethod::Argument) => Method::ArgumentPrinciple,
+        Some(m) => {
             return Err(foadrc::Error::Usage(format!(
-                "--method {} is a discretisation of s^mu: give --fs HZ with it (the continuous verdict takes companion or sparse)",
+                "--method {} is a discretisation of s^mu: give --fs HZ with it (the continuous verdict takes companion, sparse or argument)",
                 format!("{m:?}").to_lowercase()
             )))
         }
     };
-    let cp = a.point.charpoly(a.controller, order)?;
     if cp.has_delay() {
         return delayed(&a, &cp, &params, format);
     }
@@ -424,8 +430,13 @@ fn delayed(a: &Args, cp: &CharPoly, params: &Params, format: OutputFormat) -> Re
         .unwrap_or_else(|| "n/a".into());
     let _ = writeln!(
         out,
-        "without the delay: {} (margin {free_margin}; companion roots)",
-        r.delay_free.verdict
+        "without the delay: {} (margin {free_margin}; {})",
+        r.delay_free.verdict,
+        if r.delay_free.method == Method::ArgumentPrinciple {
+            "route in s"
+        } else {
+            "companion roots"
+        }
     );
     match (r.critical_delay, r.critical_omega) {
         (Some(tc), Some(wc)) => {

@@ -20,9 +20,14 @@ use crate::math::wpoly::SparsePoly;
 use std::collections::BTreeMap;
 use std::fmt;
 
-/// Largest degree in `w` a characteristic polynomial may have (companion matrices beyond this
-/// cost seconds per verdict).
+/// Largest degree in `w` on which roots of the polynomial are computed (companion matrices
+/// beyond this cost seconds per verdict); larger polynomials are decided by the route in `s`
+/// ([`crate::analysis::s_route`]).
 pub const MAX_DEGREE: u32 = 1200;
+
+/// Largest `q` of any loop: `w = s^(1/q)` is evaluated in double precision, where `t^k` with
+/// `k ~ 3q` carries a relative rounding error `~ k u` (below `1e-9` up to here).
+pub const MAX_Q: u64 = 1_000_000;
 
 /// Exponents of `a0 b0 b K beta1 beta2` in a coefficient monomial.
 pub type ParamMonomial = [u8; 6];
@@ -259,6 +264,9 @@ pub struct CharPoly {
     split: Option<[Vec<CompiledCoefficient>; 2]>,
     /// The terms of `P_1` (empty for a plant handled exactly).
     delayed: Vec<SymTerm>,
+    /// Why the roots in `w` are not computed for this loop (`q > q_max`, or a degree beyond
+    /// [`MAX_DEGREE`]); `None` when they can be. Such a loop is decided by the route in `s`.
+    pub w_route_refused: Option<String>,
 }
 
 impl CharPoly {
@@ -274,8 +282,10 @@ impl CharPoly {
             .expect("the paper's plant always derives")
     }
 
-    /// Derive for a plant; `q` (the common denominator of `mu` and the plant's exponents) must
-    /// not exceed `q_max`, and the degree must not exceed [`MAX_DEGREE`].
+    /// Derive for a plant. `q` (the common denominator of `mu` and the plant's exponents, used
+    /// exactly as typed) must not exceed [`MAX_Q`]; beyond `q_max` or a degree of [`MAX_DEGREE`]
+    /// the roots in `w` are not computed ([`Self::w_route_refused`] says why) and the loop is
+    /// decided by the route in `s`.
     ///
     /// ```
     /// use foadrc::model::Plant;
@@ -283,7 +293,8 @@ impl CharPoly {
     /// let plant = Plant::parse("1/(s^1.5 + 3*s^0.5 + 4)").unwrap();
     /// let cp = CharPoly::with_plant(Controller::Ifadrc, Order::parse("0.8").unwrap(), &plant, 100).unwrap();
     /// assert_eq!(cp.q, 10); // lcm(5, 2)
-    /// assert!(CharPoly::with_plant(Controller::Ifadrc, Order::parse("0.8").unwrap(), &plant, 5).is_err());
+    /// let beyond = CharPoly::with_plant(Controller::Ifadrc, Order::parse("0.8").unwrap(), &plant, 5).unwrap();
+    /// assert!(beyond.w_route_refused.unwrap().contains("q_max = 5"));
     /// ```
     pub fn with_plant(
         controller: Controller,
@@ -314,16 +325,24 @@ impl CharPoly {
         formal: bool,
     ) -> Result<CharPoly> {
         let q64 = lcm(order.q as u64, plant.common_denominator());
-        if let Some((power, needed)) = plant.exponent_beyond(order.q as u64, q_max as u64) {
+        if let Some((power, needed)) = plant.exponent_beyond(order.q as u64, MAX_Q) {
             return Err(Error::InvalidParameter {
                 name: "plant",
                 value: format!(
-                    "{} (exponent s^{power} with mu ~ {}/{} needs w = s^(1/{needed}), q_max = {q_max})",
+                    "{} (exponent s^{power} with mu ~ {}/{} needs w = s^(1/{needed}))",
                     plant.text, order.p, order.q
                 ),
-                expected: "exponents whose denominators and mu's have a least common multiple q <= q_max (raise --q-max or round the exponent)",
+                expected: "exponents whose denominators and mu's have a least common multiple q <= 1000000 (round the exponent to fewer decimals)",
             });
         }
+        let mut w_route_refused = plant
+            .exponent_beyond(order.q as u64, q_max as u64)
+            .map(|(power, needed)| {
+                format!(
+                    "the roots in w are computed for q <= q_max = {q_max}; the exponent s^{power} with mu ~ {}/{} needs w = s^(1/{needed}) (raise --q-max, or use the route in s)",
+                    order.p, order.q
+                )
+            });
         let q = q64 as u32;
         let mu_power = order.p * (q / order.q);
         let exact = plant.symbolic().filter(|_| plant.delay == 0.0 && !formal);
@@ -365,12 +384,10 @@ impl CharPoly {
             }
         };
         let degree = terms.last().map(|t| t.power).unwrap_or(0);
-        if degree > MAX_DEGREE {
-            return Err(Error::InvalidParameter {
-                name: "plant",
-                value: format!("{} (degree {degree} in w = s^(1/{q}))", plant.text),
-                expected: "a plant whose characteristic polynomial has degree <= 1200 in w (fewer decimals in the exponents)",
-            });
+        if degree > MAX_DEGREE && w_route_refused.is_none() {
+            w_route_refused = Some(format!(
+                "the roots in w are computed for degree <= {MAX_DEGREE}; this loop has degree {degree} in w = s^(1/{q}) (use the route in s)"
+            ));
         }
         let compiled = compile(&terms);
         Ok(CharPoly {
@@ -384,6 +401,7 @@ impl CharPoly {
             compiled,
             split,
             delayed,
+            w_route_refused,
         })
     }
 
@@ -536,8 +554,13 @@ mod tests {
         // D (degree 131) times the IFESO's cofactor s^2 (200): 331.
         assert_eq!(cp.nominal_degree(), 331);
         assert!(cp.terms.iter().all(|t| t.coefficient.exact().is_none()));
-        let e = CharPoly::with_plant(Controller::Ifadrc, order(), &plant, 50).unwrap_err();
-        assert!(e.to_string().contains("(131/100)"), "{e}");
+        assert!(cp.w_route_refused.is_none());
+        let cp = CharPoly::with_plant(Controller::Ifadrc, order(), &plant, 50).unwrap();
+        let reason = cp.w_route_refused.unwrap();
+        assert!(reason.contains("(131/100)"), "{reason}");
+        let beyond = Plant::parse("1/(s^0.1234567 + 1)").unwrap();
+        let e = CharPoly::with_plant(Controller::Ifadrc, order(), &beyond, 100).unwrap_err();
+        assert!(e.to_string().contains("1000000"), "{e}");
     }
 
     #[test]
