@@ -1065,11 +1065,40 @@ fn every_command_takes_a_user_plant_and_a_delay() {
 }
 
 #[test]
+fn exponents_beyond_q_max_take_the_route_in_s_and_the_roots_in_w_are_refused_by_name() {
+    // q = 1000 > q_max = 100: decided without roots in w (the exponent as typed, not rounded).
+    let v = json(&[
+        "stability",
+        "--plant",
+        "1/(s^0.123 + 1)",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["params"]["w_denominator"], 1000, "{v}");
+    assert_eq!(v["method"], "argument-principle", "{v}");
+    assert!(v["verdict"].is_string());
+    assert_eq!(v["unstable_count_winding"], v["unstable_count_eig"]);
+    let out = foadrc(&[
+        "stability",
+        "--plant",
+        "1/(s^0.123 + 1)",
+        "--method",
+        "companion",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("q_max = 100") && err.contains("--method argument"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_plants_are_refused_with_the_column() {
     for (plant, what) in [
         ("1/(s^ + 1)", "column 7"),
         ("1/(s^0.8 + K)", "controller parameter"),
-        ("1/(s^0.123 + 1)", "q_max"),
+        ("1/(s^0.1234567 + 1)", "1000000"),
     ] {
         let out = foadrc(&["stability", "--plant", plant]);
         assert!(!out.status.success());

@@ -21,3 +21,4 @@ pub mod s_route;
 pub mod sampled;
 pub mod simulate;
 pub mod stability;
+pub mod verdict;

@@ -29,9 +29,10 @@
 //! ([`CharPoly::w_route_refused`]: `q > q_max` or degree beyond [`MAX_DEGREE`](crate::model::charpoly::MAX_DEGREE)) or the nominal
 //! degree exceeds [`AUTO_DEGREE`], and when [`Method::ArgumentPrinciple`] is asked for.
 
-use super::delay::count_on_ray_probed;
-use super::stability::{end_coefficients_doubtful, Pole, RootAnalysis, Term, Verdict};
+use super::verdict::Verdict;
 use crate::error::{Error, Result};
+use crate::math::ray_count::count_on_ray_probed;
+use crate::math::roots::scale_polynomial;
 use crate::math::roots::{apply_scaling, ldexp, scaling_of, Method};
 use crate::math::wpoly::SparsePoly;
 use crate::model::CharPoly;
@@ -399,57 +400,6 @@ fn newton_root(p: &SparsePoly, t: f64, q: u32, angle: f64) -> Option<SheetPole> 
     None
 }
 
-/// The route in `s` as a [`RootAnalysis`] (no roots in `w`; the poles on the principal sheet
-/// when Newton found them all; the count twice, as the eigenvalue and winding fields).
-pub fn root_analysis(poly: &SparsePoly, nominal_degree: u32, q: u32) -> Result<RootAnalysis> {
-    let a = sector_analysis(poly, q)?;
-    let degree = poly.degree();
-    let degree_drop = nominal_degree.saturating_sub(degree);
-    let mut notes = Vec::new();
-    if degree_drop > 0 {
-        notes.push(format!(
-            "degree drop: the coefficient of w^{nominal_degree} vanishes, degree {degree} instead of \
-             {nominal_degree} ({degree_drop} roots at infinity)"
-        ));
-    }
-    notes.extend(a.notes);
-    notes.push(format!("{S_ROUTE}; {} steps", a.steps));
-    let theta = PI / (2.0 * q as f64);
-    Ok(RootAnalysis {
-        polynomial: poly
-            .terms()
-            .rev()
-            .map(|(power, coefficient)| Term { power, coefficient })
-            .collect(),
-        nominal_degree,
-        degree,
-        degree_drop,
-        exponent_gcd: poly.exponent_gcd(),
-        roots: vec![],
-        threshold: theta,
-        margin: a.margin,
-        margin_s: a.margin.map(|m| m * q as f64),
-        verdict: a.verdict,
-        certified: a.count.is_some(),
-        zero_roots: a.zero_roots,
-        unstable_count_eig: a.count.unwrap_or(0),
-        unstable_count_winding: a.count,
-        poles_s: a
-            .poles
-            .iter()
-            .flat_map(|s| {
-                let conj = (s.im != 0.0).then(|| Pole {
-                    re: s.re,
-                    im: -s.im,
-                });
-                std::iter::once(Pole { re: s.re, im: s.im }).chain(conj)
-            })
-            .collect(),
-        method: Method::ArgumentPrinciple,
-        notes,
-    })
-}
-
 /// Refuse the w-route on `cp` when its roots are not computed, naming why.
 pub fn require_w_route(cp: &CharPoly) -> Result<()> {
     match &cp.w_route_refused {
@@ -458,4 +408,111 @@ pub fn require_w_route(cp: &CharPoly) -> Result<()> {
         ))),
         None => Ok(()),
     }
+}
+
+/// Is an end coefficient (constant or leading) zero within its rounding error?
+pub(crate) fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
+    let coefs = p.coefficients();
+    let mags = p.magnitudes();
+    if coefs.is_empty() {
+        return true;
+    }
+    let tol = 8.0 * f64::EPSILON * (p.len() as f64 + 4.0);
+    let last = coefs.len() - 1;
+    coefs[0].abs() <= tol * mags[0] || coefs[last].abs() <= tol * mags[last]
+}
+
+/// Count the roots of `p` (nonzero constant term) with `|arg x| < phi` by the argument principle.
+///
+/// Along the ray `x = t e^{i phi}` the step from `t1` to `t2` is accepted only when
+/// `sum |a_k| (t2^k - t1^k)` plus rounding is below `|P(t1)|`, which keeps `P` in a disc that
+/// excludes 0 (so the argument change is the principal one). Ends are closed analytically where
+/// one term dominates all others. Returns `None` when a root lies on the ray within rounding,
+/// or the count is not an integer (which would be a bug) or the step budget runs out.
+pub(crate) fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
+    if p.low_degree() != 0 || !(phi > 0.0 && phi < PI) {
+        return None;
+    }
+    let (_, sp) = scale_polynomial(p);
+    let n = sp.degree();
+    if n == 0 {
+        return Some(0);
+    }
+    let coefs = sp.coefficients().to_vec();
+    let exps = sp.exponents().to_vec();
+    let kappa = sp.rounding_factor();
+    let dir = C::from_polar(1.0, phi);
+    let eval = |t: f64| -> (C, f64) {
+        let ev = sp.evaluate(dir * t);
+        (ev.value, kappa * ev.abs_sum)
+    };
+    // |sum_{k} a_k t^k| bounds for the ends.
+    let sum_abs = |t: f64, skip: usize| -> f64 {
+        exps.iter()
+            .zip(&coefs)
+            .enumerate()
+            .filter(|(i, _)| *i != skip)
+            .map(|(_, (&e, c))| c.abs() * t.powi(e as i32))
+            .sum()
+    };
+    let last = exps.len() - 1;
+    let mut t_lo: f64 = 1.0;
+    while coefs[0].abs() <= 2.0 * sum_abs(t_lo, 0) {
+        t_lo *= 0.5;
+        if t_lo < 1e-300 {
+            return None;
+        }
+    }
+    let mut t_hi: f64 = 1.0;
+    while coefs[last].abs() * t_hi.powi(n as i32) <= 2.0 * sum_abs(t_hi, last) {
+        t_hi *= 2.0;
+        if t_hi > 1e300 {
+            return None;
+        }
+    }
+    let (p_lo, _) = eval(t_lo);
+    // From 0 to t_lo: P stays within |a_0|/2 of a_0.
+    let mut total = (p_lo / coefs[0]).arg();
+    let lipschitz = |t1: f64, t2: f64| -> f64 {
+        exps.iter()
+            .zip(&coefs)
+            .map(|(&e, c)| c.abs() * (t2.powi(e as i32) - t1.powi(e as i32)))
+            .sum()
+    };
+    let mut t = t_lo;
+    let (mut pt, mut et) = (p_lo, 0.0);
+    let mut h: f64 = 0.05;
+    let mut steps = 0usize;
+    while t < t_hi {
+        steps += 1;
+        if steps > 2_000_000 {
+            return None;
+        }
+        if pt.norm() <= et {
+            return None; // a root on the ray, within rounding
+        }
+        let t2 = (t * (1.0 + h)).min(t_hi);
+        let (p2, e2) = eval(t2);
+        if lipschitz(t, t2) + et + e2 < pt.norm() {
+            total += (p2 / pt).arg();
+            t = t2;
+            pt = p2;
+            et = e2;
+            h = (h * 2.0).min(1.0);
+        } else {
+            h *= 0.5;
+            if h < 1e-14 {
+                return None;
+            }
+        }
+    }
+    // From t_hi to infinity: P stays within half of its leading term, whose argument is fixed.
+    let lead = C::from_polar(1.0, n as f64 * phi) * coefs[last];
+    total += (lead / pt).arg();
+    let count = (n as f64 * phi - total) / PI;
+    let rounded = count.round();
+    if (count - rounded).abs() > 1e-6 || rounded < 0.0 {
+        return None;
+    }
+    Some(rounded as u32)
 }

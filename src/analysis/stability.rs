@@ -16,9 +16,10 @@
 //! principle on its boundary (`winding_count`); the rays `arg w = +-pi/(2q)` are the imaginary
 //! `s` axis. Disagreement is reported in `notes`, not hidden.
 
+use super::s_route::{end_coefficients_doubtful, winding_count};
 use crate::error::Result;
 use crate::math::order::Order;
-use crate::math::roots::{scale_polynomial, Method, RootFinder, RootSet};
+use crate::math::roots::{Method, RootFinder, RootSet};
 use crate::math::wpoly::SparsePoly;
 use crate::model::Controller;
 use crate::model::{CharPoly, Params};
@@ -28,27 +29,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 type C = Complex64;
 
-/// The stability verdict.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// Every root certified outside the sector.
-    Stable,
-    /// Some root certified inside the sector.
-    Unstable,
-    /// A root at `w = 0`, or a root that cannot be separated from the sector boundary.
-    Marginal,
-}
-
-impl std::fmt::Display for Verdict {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Verdict::Stable => "stable",
-            Verdict::Unstable => "unstable",
-            Verdict::Marginal => "marginal",
-        })
-    }
-}
+pub use super::verdict::Verdict;
 
 /// One root in `w`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -290,113 +271,6 @@ fn wrap(a: f64) -> f64 {
     a
 }
 
-/// Is an end coefficient (constant or leading) zero within its rounding error?
-pub(crate) fn end_coefficients_doubtful(p: &SparsePoly) -> bool {
-    let coefs = p.coefficients();
-    let mags = p.magnitudes();
-    if coefs.is_empty() {
-        return true;
-    }
-    let tol = 8.0 * f64::EPSILON * (p.len() as f64 + 4.0);
-    let last = coefs.len() - 1;
-    coefs[0].abs() <= tol * mags[0] || coefs[last].abs() <= tol * mags[last]
-}
-
-/// Count the roots of `p` (nonzero constant term) with `|arg x| < phi` by the argument principle.
-///
-/// Along the ray `x = t e^{i phi}` the step from `t1` to `t2` is accepted only when
-/// `sum |a_k| (t2^k - t1^k)` plus rounding is below `|P(t1)|`, which keeps `P` in a disc that
-/// excludes 0 (so the argument change is the principal one). Ends are closed analytically where
-/// one term dominates all others. Returns `None` when a root lies on the ray within rounding,
-/// or the count is not an integer (which would be a bug) or the step budget runs out.
-pub(crate) fn winding_count(p: &SparsePoly, phi: f64) -> Option<u32> {
-    if p.low_degree() != 0 || !(phi > 0.0 && phi < PI) {
-        return None;
-    }
-    let (_, sp) = scale_polynomial(p);
-    let n = sp.degree();
-    if n == 0 {
-        return Some(0);
-    }
-    let coefs = sp.coefficients().to_vec();
-    let exps = sp.exponents().to_vec();
-    let kappa = sp.rounding_factor();
-    let dir = C::from_polar(1.0, phi);
-    let eval = |t: f64| -> (C, f64) {
-        let ev = sp.evaluate(dir * t);
-        (ev.value, kappa * ev.abs_sum)
-    };
-    // |sum_{k} a_k t^k| bounds for the ends.
-    let sum_abs = |t: f64, skip: usize| -> f64 {
-        exps.iter()
-            .zip(&coefs)
-            .enumerate()
-            .filter(|(i, _)| *i != skip)
-            .map(|(_, (&e, c))| c.abs() * t.powi(e as i32))
-            .sum()
-    };
-    let last = exps.len() - 1;
-    let mut t_lo: f64 = 1.0;
-    while coefs[0].abs() <= 2.0 * sum_abs(t_lo, 0) {
-        t_lo *= 0.5;
-        if t_lo < 1e-300 {
-            return None;
-        }
-    }
-    let mut t_hi: f64 = 1.0;
-    while coefs[last].abs() * t_hi.powi(n as i32) <= 2.0 * sum_abs(t_hi, last) {
-        t_hi *= 2.0;
-        if t_hi > 1e300 {
-            return None;
-        }
-    }
-    let (p_lo, _) = eval(t_lo);
-    // From 0 to t_lo: P stays within |a_0|/2 of a_0.
-    let mut total = (p_lo / coefs[0]).arg();
-    let lipschitz = |t1: f64, t2: f64| -> f64 {
-        exps.iter()
-            .zip(&coefs)
-            .map(|(&e, c)| c.abs() * (t2.powi(e as i32) - t1.powi(e as i32)))
-            .sum()
-    };
-    let mut t = t_lo;
-    let (mut pt, mut et) = (p_lo, 0.0);
-    let mut h: f64 = 0.05;
-    let mut steps = 0usize;
-    while t < t_hi {
-        steps += 1;
-        if steps > 2_000_000 {
-            return None;
-        }
-        if pt.norm() <= et {
-            return None; // a root on the ray, within rounding
-        }
-        let t2 = (t * (1.0 + h)).min(t_hi);
-        let (p2, e2) = eval(t2);
-        if lipschitz(t, t2) + et + e2 < pt.norm() {
-            total += (p2 / pt).arg();
-            t = t2;
-            pt = p2;
-            et = e2;
-            h = (h * 2.0).min(1.0);
-        } else {
-            h *= 0.5;
-            if h < 1e-14 {
-                return None;
-            }
-        }
-    }
-    // From t_hi to infinity: P stays within half of its leading term, whose argument is fixed.
-    let lead = C::from_polar(1.0, n as f64 * phi) * coefs[last];
-    total += (lead / pt).arg();
-    let count = (n as f64 * phi - total) / PI;
-    let rounded = count.round();
-    if (count - rounded).abs() > 1e-6 || rounded < 0.0 {
-        return None;
-    }
-    Some(rounded as u32)
-}
-
 /// The pole `s = w^q` of the root `w = modulus e^{i a}` if it lies on the principal sheet
 /// (`|arg w| < pi/q`).
 fn sheet_pole(modulus: f64, a: f64, q: u32) -> Option<C> {
@@ -533,7 +407,7 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
     params.validate()?;
     let order = cp.order;
     let mut analysis = if method == Method::ArgumentPrinciple {
-        super::s_route::root_analysis(&cp.numeric(params), cp.nominal_degree(), cp.q)?
+        root_analysis_in_s(&cp.numeric(params), cp.nominal_degree(), cp.q)?
     } else {
         super::s_route::require_w_route(cp)?;
         analyze_polynomial(&cp.numeric(params), cp.nominal_degree(), cp.q, method)?
@@ -549,6 +423,57 @@ pub fn analyze_with(cp: &CharPoly, params: &Params, method: Method) -> Result<St
         mu_error: order.error,
         params: *params,
         analysis,
+    })
+}
+
+/// The route in `s` as a [`RootAnalysis`] (no roots in `w`; the poles on the principal sheet
+/// when Newton found them all; the count twice, as the eigenvalue and winding fields).
+fn root_analysis_in_s(poly: &SparsePoly, nominal_degree: u32, q: u32) -> Result<RootAnalysis> {
+    let a = super::s_route::sector_analysis(poly, q)?;
+    let degree = poly.degree();
+    let degree_drop = nominal_degree.saturating_sub(degree);
+    let mut notes = Vec::new();
+    if degree_drop > 0 {
+        notes.push(format!(
+            "degree drop: the coefficient of w^{nominal_degree} vanishes, degree {degree} instead of \
+             {nominal_degree} ({degree_drop} roots at infinity)"
+        ));
+    }
+    notes.extend(a.notes);
+    notes.push(format!("{}; {} steps", super::s_route::S_ROUTE, a.steps));
+    let theta = PI / (2.0 * q as f64);
+    Ok(RootAnalysis {
+        polynomial: poly
+            .terms()
+            .rev()
+            .map(|(power, coefficient)| Term { power, coefficient })
+            .collect(),
+        nominal_degree,
+        degree,
+        degree_drop,
+        exponent_gcd: poly.exponent_gcd(),
+        roots: vec![],
+        threshold: theta,
+        margin: a.margin,
+        margin_s: a.margin.map(|m| m * q as f64),
+        verdict: a.verdict,
+        certified: a.count.is_some(),
+        zero_roots: a.zero_roots,
+        unstable_count_eig: a.count.unwrap_or(0),
+        unstable_count_winding: a.count,
+        poles_s: a
+            .poles
+            .iter()
+            .flat_map(|s| {
+                let conj = (s.im != 0.0).then(|| Pole {
+                    re: s.re,
+                    im: -s.im,
+                });
+                std::iter::once(Pole { re: s.re, im: s.im }).chain(conj)
+            })
+            .collect(),
+        method: Method::ArgumentPrinciple,
+        notes,
     })
 }
 

@@ -18,6 +18,7 @@ pub mod laplace;
 pub(crate) mod memo;
 pub mod order;
 pub mod positive_roots;
+pub mod ray_count;
 mod root_starts;
 pub mod roots;
 pub mod symbolic;
