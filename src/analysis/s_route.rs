@@ -329,7 +329,11 @@ struct SheetPole {
 fn sheet_poles(p: &SparsePoly, q: u32, starts: &[f64], on_sheet: u32) -> Option<Vec<SheetPole>> {
     let sheet = PI / q as f64;
     let mut found: Vec<SheetPole> = Vec::new();
-    for &t in starts {
+    // The nearest passes first, then a grid of moduli: the scaling puts the roots' geometric
+    // mean modulus near 1, so |s| in 1e-3 ... 1e3 (scaled) holds the poles of a loop whose
+    // time scales span six decades.
+    let grid = (-6..=6).map(|k| 10f64.powf(0.5 * k as f64 / q as f64));
+    for t in starts.iter().copied().chain(grid) {
         for k in 0..=START_ANGLES {
             let angle = k as f64 * PI / START_ANGLES as f64;
             let Some(pole) = newton_root(p, t, q, angle.min(PI * (1.0 - 1e-6))) else {

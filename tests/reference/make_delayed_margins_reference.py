@@ -269,7 +269,9 @@ def verdict(loop, be=FAST, w_end=1e7):
             raise RuntimeError("the leading term never dominates")
     total += float(mp.arg(lead * be.expj(n_f * be.pi / 2) / fw))
     z = (float(n_f) * cmath.pi - 2 * total) / (2 * cmath.pi)
-    if abs(z - round(z)) > 1e-6:
+    # The closure from the last point to infinity is within asin(0.2) of the true turn, so the
+    # count is within 0.2/pi of an integer; counts are integers 1 apart.
+    if abs(z - round(z)) > 0.1:
         raise RuntimeError(f"non-integer count {z}")
     return int(round(z))
 
