@@ -311,11 +311,13 @@ class Stability:
                 f"roots={len(self.roots)})")
 
 
-def stability(controller: str = "ifadrc", *, method: str = "companion", **params: Any) -> Stability:
+def stability(controller: str = "ifadrc", *, method: Optional[str] = None, **params: Any) -> Stability:
     """Certified roots of the characteristic polynomial, Matignon's verdict ``|arg w| > pi/(2q)``
     and its margin in radians, poles in ``s``; with ``delay > 0`` the argument-principle verdict
-    and the critical delay. ``method``: ``"companion"`` (faer eigenvalues, the reference) or
-    ``"sparse"`` (the sweeps' fast path). Keywords: ``mu, a0, b0, b, k, omega_o, beta1, beta2,
+    and the critical delay. ``method``: ``None`` (automatic: companion up to degree 120 in ``w``,
+    the route in ``s`` beyond), ``"companion"`` (faer eigenvalues, the reference), ``"sparse"``
+    (the sweeps' fast path) or ``"argument"`` (the route in ``s``: certified counts, no roots in
+    ``w``, cost independent of ``q``). Keywords: ``mu, a0, b0, b, k, omega_o, beta1, beta2,
     q_max, plant, delay``.
 
     >>> s = stability("ifadrc", k=150, omega_o=400)

@@ -41,9 +41,11 @@ use std::f64::consts::PI;
 
 type C = Complex64;
 
-/// Above this nominal degree in `w` the route in `s` is taken by default (the crossover measured
-/// in `benches/route.rs`: at degree 120 the sparse root finder and the certified count cost about
-/// the same; the companion matrix costs 3-10x more).
+/// Above this nominal degree in `w` the route in `s` is taken by default. Measured in
+/// `benches/route.rs` (2-core machine, verdict with margin and poles): the route in `s` costs
+/// 114-150 us at every q from 10 to 1000; the sparse root finder 22 us at degree 27 (q = 10),
+/// 116 us at degree 137 (q = 50), 292 us at degree 273 (q = 100); the companion matrix 0.33 ms,
+/// 19 ms, 111 ms. The two fast ones cross near degree 130.
 pub const AUTO_DEGREE: u32 = 120;
 
 /// The margin is located to this many radians in `s` (`margin_s`), i.e. `MARGIN_TOLERANCE / q`

@@ -622,6 +622,14 @@ impl VerdictSolver {
         Self::shared(std::sync::Arc::new(charpoly), method)
     }
 
+    /// With exactly `method`, not the automatic rule (for benchmarks and cross-checks; the
+    /// roots in `w` must be allowed, [`CharPoly::w_route_refused`]).
+    pub fn forced(charpoly: CharPoly, method: Method) -> VerdictSolver {
+        let mut solver = Self::with_method(charpoly, method);
+        solver.method = method;
+        solver
+    }
+
     /// From a polynomial shared between threads (no re-derivation per worker). A loop whose
     /// roots in `w` are refused or of high degree takes the route in `s`
     /// ([`super::s_route::auto_method`]) whatever `method` says.
