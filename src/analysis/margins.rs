@@ -13,10 +13,8 @@
 //! companion roots and refined by bisection ([`super::delay::delay_crossings`]). Phase crossovers
 //! (`L` real and negative) without delay are the positive roots of `Im(P_1 conj P_0)`, a real
 //! polynomial in `t`, found the same way; with a delay, `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` is
-//! scanned: a step is root-free when the change bound `B(t_2) - B(t_1) + tau (t_2^q - t_1^q) B(t_2)`
-//! (`B = (sum |b_j| t^j)(sum |a_k| t^k)`) stays below `|g(t_1)|`, and holds exactly one root when `g`
-//! changes sign and the phase of `e^{-j tau omega} P_1 conj P_0` provably turns by less than `pi`
-//! (roots are `pi` apart in it); other steps are halved. Each root is bisected to rounding.
+//! scanned by certified steps ([`super::phase_scan`]: monotone phase, Taylor model, Lipschitz
+//! bounds), each root refined to rounding.
 //! Phase crossovers where `|L| < 1e-3` (gain margins above 60 dB) are not listed: with a delay
 //! they repeat every `2 pi / tau` rad/s for ever.
 //!
@@ -36,10 +34,11 @@ use super::delay::{delay_crossings, delay_verdict, real_positive_roots};
 use super::frequency::{
     characteristic_frequencies, transfer_function, transfer_function_on, CompiledTf, Object,
 };
+use super::phase_scan::{delayed_phase_roots, Ray, ScanCut};
 use super::stability::{analyze_with, Verdict};
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
-use crate::math::grid::{log_space, sign_change, threshold, Midpoint, Toward};
+use crate::math::grid::{log_space, sign_change, Midpoint};
 use crate::math::roots::Method;
 use crate::math::wpoly::SparsePoly;
 use crate::model::{CharPoly, Controller, Params, Plant, TransferFunction};
@@ -49,14 +48,9 @@ use std::f64::consts::PI;
 
 type C = Complex64;
 
-/// Phase crossovers with `|L|` below this are not listed (gain margin above 60 dB; with a delay
-/// they repeat every `2 pi / tau` rad/s up to infinity).
-pub const MIN_PHASE_CROSSOVER_GAIN: f64 = 1e-3;
-/// With a delay, phase crossovers repeat every `2 pi / tau` rad/s: the scan stops after this many
-/// (or [`MAX_SCAN_STEPS`] steps) and says where.
-pub const MAX_DELAYED_PHASE_CROSSOVERS: usize = 200;
-/// Step budget of the delayed phase-crossover scan.
-pub const MAX_SCAN_STEPS: usize = 2_000_000;
+pub use super::phase_scan::{
+    MAX_DELAYED_PHASE_CROSSOVERS, MAX_SCAN_STEPS, MIN_PHASE_CROSSOVER_GAIN,
+};
 /// Grid density of the peak scan (points per decade).
 pub const PEAK_POINTS_PER_DECADE: usize = 100;
 
@@ -361,150 +355,6 @@ fn limits_at_infinity(p0: &SparsePoly, p1: &SparsePoly, tau: f64) -> Result<(f64
     Ok((1.0 / (1.0 + l).abs(), (l / (1.0 + l)).abs()))
 }
 
-/// Up to this degree a part is evaluated on the ray by Horner's scheme on its dense rotated
-/// coefficients (the paper's loops: degree 14); above it term by term (the cost of a loop at
-/// q = 200, degree ~540, is then that of its ten-odd terms).
-const DENSE_DEGREE: u32 = 64;
-
-/// One part `P(t e^{j pi/(2q)}) = sum (c_k e^{j k pi/(2q)}) t^k` on the ray, and its magnitude
-/// sums.
-struct RayPart {
-    /// Dense rotated coefficients and magnitudes by power (degree <= [`DENSE_DEGREE`]).
-    dense: Option<(Vec<C>, Vec<f64>)>,
-    exps: Vec<u32>,
-    rotated: Vec<C>,
-    abs: Vec<f64>,
-}
-
-impl RayPart {
-    fn new(p: &SparsePoly, q: u32) -> RayPart {
-        let exps = p.exponents().to_vec();
-        let rotated: Vec<C> = p
-            .terms()
-            .map(|(e, a)| quarter_turn_polar(e as i64, q) * a)
-            .collect();
-        let abs: Vec<f64> = p.coefficients().iter().map(|a| a.abs()).collect();
-        RayPart {
-            dense: (p.degree() <= DENSE_DEGREE).then(|| rotate(p, q)),
-            exps,
-            rotated,
-            abs,
-        }
-    }
-
-    /// `P` on the ray at `t`.
-    fn value(&self, t: f64) -> C {
-        match &self.dense {
-            Some((c, _)) => horner(c, t),
-            None => self
-                .exps
-                .iter()
-                .zip(&self.rotated)
-                .map(|(&e, &c)| c * t.powi(e as i32))
-                .sum(),
-        }
-    }
-
-    /// `sum |c_k| t^k` over the terms with `k < below`.
-    fn abs_sum(&self, t: f64, below: u32) -> f64 {
-        match &self.dense {
-            Some((_, m)) => horner_real(&m[..(below as usize).min(m.len())], t),
-            None => self
-                .exps
-                .iter()
-                .zip(&self.abs)
-                .filter(|(&e, _)| e < below)
-                .map(|(&e, &a)| a * t.powi(e as i32))
-                .sum(),
-        }
-    }
-}
-
-/// `L(j omega)` and friends on the ray `w = omega^(1/q) e^{j pi/(2q)}`: each part rotated once
-/// ([`RayPart`]), so every evaluation is a real-argument sum.
-struct Ray<'a> {
-    p0: &'a SparsePoly,
-    p1: &'a SparsePoly,
-    q: u32,
-    tau: f64,
-    part0: RayPart,
-    part1: RayPart,
-}
-
-/// `c_k e^{j k pi/(2q)}` by power (dense, ascending), and `|c_k|`.
-fn rotate(p: &SparsePoly, q: u32) -> (Vec<C>, Vec<f64>) {
-    let mut c = vec![C::new(0.0, 0.0); p.degree() as usize + 1];
-    let mut m = vec![0.0; c.len()];
-    for (e, a) in p.terms() {
-        c[e as usize] = quarter_turn_polar(e as i64, q) * a;
-        m[e as usize] = a.abs();
-    }
-    (c, m)
-}
-
-fn horner(c: &[C], t: f64) -> C {
-    c.iter().rev().fold(C::new(0.0, 0.0), |v, &a| v * t + a)
-}
-
-fn horner_real(c: &[f64], t: f64) -> f64 {
-    c.iter().rev().fold(0.0, |v, &a| v * t + a)
-}
-
-impl<'a> Ray<'a> {
-    fn new(p0: &'a SparsePoly, p1: &'a SparsePoly, q: u32, tau: f64) -> Ray<'a> {
-        Ray {
-            p0,
-            p1,
-            q,
-            tau,
-            part0: RayPart::new(p0, q),
-            part1: RayPart::new(p1, q),
-        }
-    }
-
-    /// `e^{-j tau t^q} P_1(w) conj(P_0(w))` at `w = t e^{j pi/(2q)}`: the phase of `L`.
-    fn rotated_cross(&self, t: f64) -> C {
-        C::from_polar(1.0, -self.tau * t.powi(self.q as i32))
-            * self.part1.value(t)
-            * self.part0.value(t).conj()
-    }
-
-    /// `(sum |b_j| t^j)(sum |a_k| t^k)`: bounds `|P_1 conj P_0|` and, by differences, its change.
-    fn abs_bound(&self, t: f64) -> f64 {
-        self.part1.abs_sum(t, u32::MAX) * self.part0.abs_sum(t, u32::MAX)
-    }
-
-    /// `(sum |b_j| t^j) / (|a_n| t^n - sum_(k<n) |a_k| t^k)`, an upper bound on `|L|` at `t`
-    /// and (for a strictly proper loop, where it decreases) beyond; infinite where the
-    /// denominator is not positive.
-    fn gain_bound(&self, t: f64) -> f64 {
-        let n0 = self.p0.degree();
-        let lead = self.p0.coefficient(n0).abs();
-        let num = self.part1.abs_sum(t, u32::MAX);
-        let rest = self.part0.abs_sum(t, n0);
-        let den = lead * t.powi(n0 as i32) - rest;
-        if den > 0.0 {
-            num / den
-        } else {
-            f64::INFINITY
-        }
-    }
-
-    fn loop_gain(&self, omega: f64) -> C {
-        self.loop_gain_at(omega.powf(1.0 / self.q as f64), omega)
-    }
-
-    /// `L` at `omega = t^q`, both given.
-    fn loop_gain_at(&self, t: f64, omega: f64) -> C {
-        let l = self.part1.value(t) / self.part0.value(t);
-        if self.tau > 0.0 {
-            C::from_polar(1.0, -omega * self.tau) * l
-        } else {
-            l
-        }
-    }
-}
-
 fn wrap_deg(a: f64) -> f64 {
     let mut a = a.rem_euclid(360.0);
     if a > 180.0 {
@@ -572,147 +422,6 @@ fn phase_crossovers(
     out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
     out.dedup_by(|a, b| (a.omega - b.omega).abs() <= 1e-9 * b.omega);
     Ok(out)
-}
-
-/// Where the delayed phase-crossover scan stopped before its end (at its crossover or step
-/// budget).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct ScanCut {
-    /// The frequency reached (rad/s).
-    omega: f64,
-    /// A bound on `|L(j omega)|` at every higher frequency (`>= 1`: none).
-    gain_beyond: f64,
-}
-
-/// Roots of `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` by a scan that cannot skip one (see the
-/// module documentation; `B(t) = (sum |b_j| t^j)(sum |a_k| t^k)` bounds the change of the product,
-/// `tau (t_2^q - t_1^q) B(t_2)` that of the rotation). The scan runs from where `g`'s lowest term
-/// provably dominates ([`root_free_below`]) to where `|L|` provably stays below
-/// [`MIN_PHASE_CROSSOVER_GAIN`], both ends found to a factor `1 + 1/(4q)` in `t`.
-fn delayed_phase_roots(ray: &Ray) -> Result<(Vec<f64>, Option<ScanCut>)> {
-    let q = ray.q as i32;
-    let tau = ray.tau;
-    let g = |t: f64| ray.rotated_cross(t).im;
-    let terms = (ray.p0.len() + ray.p1.len()) as f64;
-    let kappa = ray.p0.rounding_factor() + ray.p1.rounding_factor() + 8.0 * terms * f64::EPSILON;
-    let drift = |t1: f64, t2: f64| -> f64 {
-        ray.abs_bound(t2) - ray.abs_bound(t1) + tau * (t2.powi(q) - t1.powi(q)) * ray.abs_bound(t2)
-    };
-    let rel = 0.25 / ray.q as f64;
-    // |L| <= sum |b| t^k / (|a_n| t^n - rest of P_0), decreasing in t where that denominator is
-    // positive (every power of both sums is below n: the plant is strictly proper).
-    let upper_l = |t: f64| ray.gain_bound(t);
-    let t_hi = threshold(1.0, Toward::Infinity, 1e150, rel, |t| {
-        upper_l(t) < MIN_PHASE_CROSSOVER_GAIN
-    })
-    .ok_or_else(|| Error::Numerical("the loop gain does not decay".into()))?;
-    let Some(t_lo) = root_free_below(ray, t_hi, kappa) else {
-        return Err(Error::Numerical(
-            "the phase of the loop gain could not be bounded near omega = 0 (its lowest terms cancel within rounding)".into(),
-        ));
-    };
-    let mut roots = Vec::new();
-    let (mut t, mut gt) = (t_lo, g(t_lo));
-    let mut h: f64 = 0.01;
-    let mut steps = 0usize;
-    while t < t_hi {
-        steps += 1;
-        if steps > MAX_SCAN_STEPS || roots.len() >= MAX_DELAYED_PHASE_CROSSOVERS {
-            let cut = ScanCut {
-                omega: t.powi(q),
-                gain_beyond: upper_l(t),
-            };
-            return Ok((roots, Some(cut)));
-        }
-        let t2 = (t * (1.0 + h)).min(t_hi);
-        let g2 = g(t2);
-        if g2 != 0.0 && gt != 0.0 && g2.signum() != gt.signum() {
-            // An odd number of roots: exactly one when the phase of e^{-j tau omega} P_1 conj P_0
-            // turns by less than pi on the step (consecutive roots are pi apart in it).
-            let f1 = ray.rotated_cross(t).norm();
-            let df = ray.abs_bound(t2) - ray.abs_bound(t);
-            let turn = if f1 > 2.0 * df {
-                std::f64::consts::FRAC_PI_2 * df / (f1 - df) + tau * (t2.powi(q) - t.powi(q))
-            } else {
-                f64::INFINITY
-            };
-            if turn < PI || h < 1e-13 {
-                roots.push(sign_change(g, t, t2, Midpoint::Geometric));
-                t = t2;
-                gt = g2;
-                h = (h * 2.0).min(0.05);
-            } else {
-                h *= 0.5;
-            }
-        } else if drift(t, t2) + kappa * (ray.abs_bound(t) + ray.abs_bound(t2)) < gt.abs() {
-            t = t2;
-            gt = g2;
-            h = (h * 2.0).min(0.05);
-        } else {
-            h *= 0.5;
-            if h < 1e-13 {
-                // |g| at rounding level without a sign change: a tangency; step over it.
-                t = t2;
-                gt = g2;
-                h = 1e-6;
-            }
-        }
-    }
-    Ok((roots, None))
-}
-
-/// A `t_lo <= t_start` such that `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` has no root in
-/// `(0, t_lo]`, or `None` when none can be shown.
-///
-/// With `F = P_1 conj P_0 = sum c_k t^k` on the ray and `theta = tau t^q`,
-/// `e^{-j theta} = 1 - j theta + r`, `|r| <= theta^2 / 2`, so
-/// `g = sum_k d_k t^k + R` with `d_k = Im c_k - tau Re c_(k-q)` and
-/// `|R| <= tau^2 t^(2q) / 2 sum |c_k| t^k`. Below `t_lo` the lowest `d_M` outweighs every other
-/// term, `R` and the coefficients' rounding (`kappa` times their magnitudes): divided by `t^M`
-/// the rest is increasing in `t`, so the condition found at `t_lo` holds on all of `(0, t_lo]`.
-/// A lowest term that is nonzero only within rounding, or a remainder as low as `t^M`, gives
-/// `None`: the sign of `g` near 0 is then not known.
-fn root_free_below(ray: &Ray, t_start: f64, kappa: f64) -> Option<f64> {
-    use std::collections::BTreeMap;
-    let q = ray.q;
-    let tau = ray.tau;
-    // Exponent -> (d_k, magnitude of what was summed into it). Quarter turns are exact, so a
-    // part that is zero by structure has magnitude 0.
-    let mut d: BTreeMap<u32, (f64, f64)> = BTreeMap::new();
-    let mut size: BTreeMap<u32, f64> = BTreeMap::new();
-    for ((j, b), mb) in ray.p1.terms().zip(ray.p1.magnitudes()) {
-        for ((k, a), ma) in ray.p0.terms().zip(ray.p0.magnitudes()) {
-            let rot = quarter_turn_polar(j as i64 - k as i64, q);
-            let (v, m) = (b * a, mb * ma);
-            let im = d.entry(j + k).or_insert((0.0, 0.0));
-            im.0 += rot.im * v;
-            im.1 += rot.im.abs() * m;
-            let re = d.entry(j + k + q).or_insert((0.0, 0.0));
-            re.0 -= tau * rot.re * v;
-            re.1 += tau * rot.re.abs() * m;
-            *size.entry(j + k).or_insert(0.0) += m;
-        }
-    }
-    let (&top, &(lead, lead_mag)) = d.iter().find(|(_, (_, m))| *m > 0.0)?;
-    let floor = lead.abs() - 2.0 * kappa * lead_mag;
-    let lowest = *size.keys().next()?;
-    if !(floor > 0.0 && floor.is_finite()) || 2 * q + lowest <= top {
-        return None;
-    }
-    let rest = |t: f64| -> f64 {
-        let terms: f64 = d
-            .range(top + 1..)
-            .map(|(&e, &(v, m))| (v.abs() + 2.0 * kappa * m) * t.powi((e - top) as i32))
-            .sum();
-        let remainder: f64 = size
-            .iter()
-            .map(|(&e, &m)| m * t.powi((2 * q + e - top) as i32))
-            .sum();
-        terms + 0.5 * tau * tau * remainder
-    };
-    threshold(t_start, Toward::Zero, 1e-300, 0.25 / q as f64, |t| {
-        rest(t) < floor
-    })
 }
 
 /// The band of the peak and bandwidth scans: two decades beyond every crossing and the loop's
