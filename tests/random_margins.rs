@@ -81,6 +81,43 @@ fn check(case: &Value, label: &str, stats: &mut Stats) {
         let gm = number(&want["gain_margin_db"]).unwrap();
         close(label, "gm", got.gain_margin_db, gm);
     }
+    // The scan skips none: as many crossovers as the reference's dense grid where both lists
+    // are whole; below foadrc's cut (after 200 roots of Im L, both signs of Re L) the same ones,
+    // matched by frequency to 1e-8 (the reference's list: doubles, 10 digits).
+    let count = case["phase_crossover_count"].as_u64().unwrap() as usize;
+    let omegas: Vec<f64> = case["phase_crossover_omegas"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let cut = m.notes.iter().any(|s| s.contains("listed up to"));
+    if case["phase_crossovers_complete"] == true && !cut {
+        assert_eq!(m.phase_crossovers.len(), count, "{label}: phase crossovers");
+        stats.whole_lists += 1;
+    }
+    // Up to the lower of the two lists' last frequencies, the same crossovers.
+    let last = m.phase_crossovers.last().map_or(0.0, |c| c.omega);
+    let reach = omegas.last().map_or(0.0, |&w| w).min(last) * (1.0 + 1e-9);
+    let theirs: Vec<f64> = omegas.into_iter().filter(|&w| w <= reach).collect();
+    let ours: Vec<f64> = m
+        .phase_crossovers
+        .iter()
+        .map(|c| c.omega)
+        .filter(|&w| w <= reach)
+        .collect();
+    assert_eq!(
+        ours.len(),
+        theirs.len(),
+        "{label}: crossovers up to {reach}"
+    );
+    for (got, want) in ours.iter().zip(&theirs) {
+        assert!(
+            (got - want).abs() <= 1e-8 * want,
+            "{label}: {got} vs {want}"
+        );
+    }
+    stats.matched_crossovers += ours.len();
     match (m.gain_margin_db, number(&case["gain_margin_db"])) {
         (Some(gm), Some(want)) => {
             close(label, "GM", gm, want);
@@ -131,6 +168,8 @@ fn check(case: &Value, label: &str, stats: &mut Stats) {
 
 #[derive(Default)]
 struct Stats {
+    whole_lists: usize,
+    matched_crossovers: usize,
     gain_margins: usize,
     withheld: usize,
     delay_margins: usize,
@@ -155,9 +194,11 @@ fn random_delayed_loops_match_the_reference_in_s() {
     // gain and delay margins compared on most loops.
     let (lo, hi) = (stats.q.iter().min().unwrap(), stats.q.iter().max().unwrap());
     println!(
-        "{} loops, q {lo}..{hi} ({} at q >= 100), {} summary gain margins, {} withheld, {} delay margins",
+        "{} loops, q {lo}..{hi} ({} at q >= 100), {} whole phase-crossover lists, {} crossovers matched, {} summary gain margins, {} withheld, {} delay margins",
         cases.len(),
         stats.q.iter().filter(|&&q| q >= 100).count(),
+        stats.whole_lists,
+        stats.matched_crossovers,
         stats.gain_margins,
         stats.withheld,
         stats.delay_margins

@@ -8,7 +8,8 @@ For each loop: the unstable-root count; every gain crossover (|L| = 1) refined a
 its phase margin; the phase crossovers (Im L = 0, Re L < 0, |L| >= 1e-3) found on the reference's
 dense grid (at most 300), refined in doubles by Illinois false position; the first three and the
 one nearest to instability (smallest |GM dB|, with every crossover within 1e-6 dB of it) refined
-again at 30 digits; the delay margin of a stable loop.
+again at 30 digits; the first 120 crossover frequencies in doubles; the delay margin of a
+stable loop.
 
 Run: python3 tests/reference/make_random_margins_reference.py > tests/reference/random_margins_reference.json
 (two processes; about ten minutes here).
@@ -31,6 +32,9 @@ SEED = 38
 # dominates; a loop whose gain decays too slowly for that below W_END rad/s is skipped (said so
 # on stderr and counted in the output).
 W_END = 3e4
+# The first this many phase crossovers' frequencies (doubles, 10 digits) are listed, to check
+# that foadrc's scan, cut after 200 roots of Im L (both signs of Re L), skips none below its cut.
+LISTED = 120
 
 
 def draw(rng):
@@ -127,6 +131,7 @@ def one(args):
         "gain_crossovers": [{"omega": s(c["omega"]), "phase_margin_deg": s(c["pm"])} for c in gc],
         "phase_crossovers_complete": complete,
         "phase_crossover_count": len(phases),
+        "phase_crossover_omegas": [float(f"{p[0]:.10g}") for p in phases[:LISTED]],
         "phase_crossovers": [{"index": j, "omega": s(w), "gain_margin_db": s(g)}
                              for j, (w, g) in sorted(exact.items())],
         "phase_margin_deg": s(pm["pm"]) if pm else None,
