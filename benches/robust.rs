@@ -1,8 +1,11 @@
 //! Robust stability over boxes (`foadrc::analysis::robust`), one core: the paper's loops over
 //! `b0 in [0.5, 2] x a0 in [-20, 20]` (goal: the IFADRC in <= 20 ms), a three-parameter box with
-//! an uncertain plant order (goal <= 200 ms), the Ms bound over the box, and `--grow`.
+//! an uncertain plant order (goal <= 200 ms), the Ms bound over the box, and `--grow`. And the
+//! rows of issue 37: `k/(T s^alpha + 1)` (k = 2, T = 5) with `alpha` at q = 10, 100, 1000,
+//! IFADRC `K = 1`, `omega_o = 0.5`, `b = 0.4`, over `k in [1.6, 2.4] x alpha +- 0.01`, with and
+//! without 0.4 s of delay (goal <= 50 ms).
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use foadrc::analysis::robust::{Range, RobustLoop, RobustOptions};
+use foadrc::analysis::robust::{Range, RobustLoop, RobustOptions, RobustVerdict};
 use foadrc::model::plant::{PlantTemplate, PlantValues};
 use foadrc::{Controller, Order, Params};
 
@@ -27,8 +30,42 @@ fn paper(
     }
 }
 
+fn issue_rows(c: &mut Criterion, opts: &RobustOptions) {
+    for (alpha, mu, q) in [(0.7, "1", 10), (0.73, "0.9", 100), (0.731, "0.9", 1000)] {
+        for delay in [0.0, 0.4] {
+            let l = RobustLoop {
+                controller: Controller::Ifadrc,
+                order: Order::parse(mu).unwrap(),
+                params: Params::with_omega_o(10.0, 1.0, 0.4, 1.0, 0.5),
+                plant: PlantTemplate::parse("k/(T*s^alpha + 1)").unwrap(),
+                values: [("k", 2.0), ("T", 5.0), ("alpha", alpha)]
+                    .iter()
+                    .map(|(n, v)| (n.to_string(), *v))
+                    .collect::<PlantValues>(),
+                delay,
+                ranges: vec![
+                    Range::parse("k=1.6:2.4").unwrap(),
+                    Range::parse(&format!("alpha={}:{}", alpha - 0.01, alpha + 0.01)).unwrap(),
+                ],
+                q_max: 100,
+            };
+            let proof = l.prove(opts).unwrap();
+            assert_eq!(
+                proof.verdict,
+                RobustVerdict::RobustlyStable,
+                "q = {q}, delay {delay}: {:?}",
+                proof.notes
+            );
+            c.bench_function(&format!("robust/issue37/q{q}/delay{delay}"), |b| {
+                b.iter(|| black_box(&l).prove(opts).unwrap())
+            });
+        }
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let opts = RobustOptions::default();
+    issue_rows(c, &opts);
     for controller in Controller::ALL {
         let l = paper(
             controller,

@@ -1,4 +1,5 @@
-//! Verdicts and margins of random delayed loops at q = 10 ... 1000 (issue 37) against a 30-digit
+//! Verdicts and margins of random loops at q = 10 ... 1000 (issue 37; 229 delayed, 40 without
+//! delay, whose crossings take the other path, polynomial roots in `t`) against a 30-digit
 //! reference computed in `s` with the typed exponents
 //! (`tests/reference/make_random_margins_reference.py`: the controller's block equations solved
 //! at each `j omega`, the verdict by the argument principle on the interconnection determinant;
@@ -177,11 +178,20 @@ struct Stats {
 }
 
 #[test]
-fn random_delayed_loops_match_the_reference_in_s() {
+fn random_loops_match_the_reference_in_s() {
     let reference: Value =
         serde_json::from_str(include_str!("reference/random_margins_reference.json")).unwrap();
     let cases = reference["cases"].as_array().unwrap();
-    assert!(cases.len() >= 200, "{} loops", cases.len());
+    let delayed = cases
+        .iter()
+        .filter(|c| c["delay"].as_f64() > Some(0.0))
+        .count();
+    assert!(delayed >= 200, "{delayed} delayed loops");
+    assert!(
+        cases.len() - delayed >= 30,
+        "{} delay-free",
+        cases.len() - delayed
+    );
     let mut stats = Stats::default();
     for (i, case) in cases.iter().enumerate() {
         let label = format!(

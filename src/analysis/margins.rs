@@ -215,8 +215,10 @@ impl MarginSolver {
             }
             v.verdict
         } else {
-            // The split polynomial's delay-free form is P_0 + P_1: no second derivation.
-            analyze_with(cp, params, Method::Sparse)?.verdict
+            // The split polynomial's delay-free form is P_0 + P_1: no second derivation; the
+            // route in s where the roots in w are refused or of high degree.
+            let method = super::s_route::auto_method(cp, Method::Sparse);
+            analyze_with(cp, params, method)?.verdict
         };
         // Gain crossovers: |L| = 1 (the delay only rotates L).
         let mut gain_crossovers = Vec::new();

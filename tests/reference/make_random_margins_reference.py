@@ -1,5 +1,5 @@
-"""Reference for tests/random_margins.rs: verdicts and margins of seeded random delayed loops
-k e^{-tau s}/(T s^alpha + 1) under IADRC, FADRC and IFADRC, with exponents at hundredths and
+"""Reference for tests/random_margins.rs: verdicts and margins of seeded random loops
+k e^{-tau s}/(T s^alpha + 1) (230 delayed, then 40 without delay) under IADRC, FADRC and IFADRC, with exponents at hundredths and
 thousandths (q = 10 ... 1000), computed in `s` with the exponents as typed
 (`make_delayed_margins_reference.py`: the controller's block equations solved at each `j omega`,
 the verdict by the argument principle on the interconnection determinant), no polynomial in `w`.
@@ -28,6 +28,8 @@ import make_delayed_margins_reference as ref  # noqa: E402
 
 N_LOOPS = 230
 SEED = 38
+# And this many delay-free loops (the margins' other path: polynomial crossings in t).
+N_FREE = 40
 # The reference's verdict steps along j omega until the characteristic function's leading term
 # dominates; a loop whose gain decays too slowly for that below W_END rad/s is skipped (said so
 # on stderr and counted in the output).
@@ -37,7 +39,7 @@ W_END = 3e4
 LISTED = 120
 
 
-def draw(rng):
+def draw(rng, delayed=True):
     alpha = rng.choice([round(rng.uniform(0.3, 1.6), 2), round(rng.uniform(0.3, 1.6), 3)])
     mu = rng.choice(["0.5", "0.6", "0.7", "0.8", "0.9", "1"])
     controller = rng.choice(["iadrc", "fadrc", "ifadrc"])
@@ -45,7 +47,7 @@ def draw(rng):
     b = round(k / T * rng.uniform(0.7, 1.4), 4)
     omega_o = round(10 ** rng.uniform(-0.5, 1.0), 3)
     K = round(omega_o * rng.uniform(0.05, 1.0), 3)
-    tau = round(rng.uniform(0.02, 1.5), 3)
+    tau = round(rng.uniform(0.02, 1.5), 3) if delayed else 0.0
     return controller, mu, alpha, k, T, b, K, omega_o, tau
 
 
@@ -146,6 +148,7 @@ def one(args):
 def main():
     rng = random.Random(SEED)
     loops = [(i, draw(rng)) for i in range(N_LOOPS)]
+    loops += [(N_LOOPS + i, draw(rng, delayed=False)) for i in range(N_FREE)]
     out, skipped = [], 0
     with multiprocessing.Pool(2) as pool:
         for i, case, text in pool.imap(one, loops):
@@ -155,7 +158,7 @@ def main():
             else:
                 out.append(case)
     json.dump({"generator": "tests/reference/make_random_margins_reference.py", "seed": SEED,
-               "digits": 30, "drawn": N_LOOPS, "skipped": skipped, "cases": out},
+               "digits": 30, "drawn": N_LOOPS + N_FREE, "skipped": skipped, "cases": out},
               sys.stdout, indent=1)
     print()
 

@@ -50,10 +50,13 @@ pub fn plant_time_scale(plant: &Plant, mu: f64, a0: f64, b0: f64) -> Option<f64>
     tau.is_finite().then_some(tau)
 }
 
-/// The horizon for the step of `cfg` (its `t_end` ignored), see the module documentation.
-pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
+/// The horizon's start for the step of `cfg` (its `t_end` ignored) and how it was derived,
+/// before any simulation: ten time constants of the slowest closed-loop pole (the verdict's
+/// dominant pole, by the route in `s` when `q` is large), else of the plant, plus the delay
+/// (the module documentation). [`default_horizon`] then checks it by simulating.
+pub fn horizon_start(cfg: &SimConfig) -> Horizon {
     let delay = cfg.plant.delay;
-    let (mut t_end, mut reason) = match slowest_pole_decay(cfg) {
+    let (t_end, mut reason) = match slowest_pole_decay(cfg) {
         Some(sigma) => (
             10.0 / sigma + delay,
             format!(
@@ -75,6 +78,15 @@ pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
     if delay > 0.0 {
         reason.push_str(", plus the delay");
     }
+    Horizon { t_end, reason }
+}
+
+/// The horizon for the step of `cfg` (its `t_end` ignored), see the module documentation.
+pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
+    let Horizon {
+        mut t_end,
+        mut reason,
+    } = horizon_start(cfg);
     let cap = MAX_DEFAULT_SAMPLES / cfg.fs;
     t_end = round_up(t_end).min(cap).max(2.0 / cfg.fs);
     for doubling in 0..=MAX_DOUBLINGS {

@@ -28,7 +28,7 @@ pub use continuous::{
     continuous_response, continuous_response_on, continuous_step, ContinuousResult,
 };
 pub use disturbance::{Disturbance, Noise};
-pub use horizon::{default_horizon, plant_time_scale, Horizon};
+pub use horizon::{default_horizon, horizon_start, plant_time_scale, Horizon};
 pub use limits::{run_behaves, sampled_behaves, sampled_omega_o_limit, SampledLimit};
 pub use metrics::{metrics, rejection, undershoot_percent, Metrics, Rejection};
 pub use plant::plant_step;
