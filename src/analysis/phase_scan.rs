@@ -23,6 +23,7 @@
 use crate::error::{Error, Result};
 use crate::math::branch::quarter_turn_polar;
 use crate::math::grid::{false_position, threshold, Toward};
+use crate::math::ray_poly::RayPoly;
 use crate::math::wpoly::SparsePoly;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -58,56 +59,26 @@ struct Jet {
 struct RayPart {
     /// Dense rotated coefficients and magnitudes by power (degree <= [`DENSE_DEGREE`]).
     dense: Option<(Vec<C>, Vec<f64>)>,
-    exps: Vec<u32>,
-    rotated: Vec<C>,
-    abs: Vec<f64>,
-    /// A bound on the relative rounding of the powers `t^k` (in units of the absolute sum):
-    /// they are formed incrementally, `t^(k_i) = t^(k_(i-1)) t^(k_i - k_(i-1))`, each `powi` of
-    /// a gap `g` costing at most `2 ceil(log2 (g + 1))` roundings, and the errors add along the
-    /// chain; Horner's rule (dense parts' values) costs two roundings per power.
+    ray: RayPoly,
+    /// A bound on the relative rounding of the values and sums (in units of the absolute sum):
+    /// the incremental powers' ([`RayPoly::rounding`]; the scan's jets use them whatever the
+    /// part's form) or Horner's rule's, two roundings per power.
     power_rounding: f64,
 }
 
 impl RayPart {
     fn new(p: &SparsePoly, q: u32) -> RayPart {
-        let exps = p.exponents().to_vec();
-        let rotated: Vec<C> = p
-            .terms()
-            .map(|(e, a)| quarter_turn_polar(e as i64, q) * a)
-            .collect();
-        let abs: Vec<f64> = p.coefficients().iter().map(|a| a.abs()).collect();
+        let ray = RayPoly::new(p, q);
         let dense = (p.degree() <= DENSE_DEGREE).then(|| rotate(p, q));
-        // The scan's jets form the powers by the chain whatever the part's form.
-        let mut last = 0;
-        let mut chain = 0.0;
-        for &e in &exps {
-            chain += 2.0 * f64::from(e - last + 1).log2().ceil() + 1.0;
-            last = e;
-        }
         let horner = if dense.is_some() {
-            2.0 * f64::from(p.degree() + 1)
+            2.0 * f64::from(p.degree() + 1) * f64::EPSILON
         } else {
             0.0
         };
-        let roundings = (chain + exps.len() as f64).max(horner);
         RayPart {
             dense,
-            exps,
-            rotated,
-            abs,
-            power_rounding: roundings * f64::EPSILON,
-        }
-    }
-
-    /// `t^k` for every exponent of the part, ascending (incremental: see
-    /// [`RayPart::power_rounding`]), each passed to `term` with its index.
-    fn powers(&self, t: f64, mut term: impl FnMut(usize, f64)) {
-        let mut power = 1.0;
-        let mut last = 0;
-        for (i, &e) in self.exps.iter().enumerate() {
-            power *= t.powi((e - last) as i32);
-            last = e;
-            term(i, power);
+            power_rounding: ray.rounding().max(horner),
+            ray,
         }
     }
 
@@ -115,11 +86,7 @@ impl RayPart {
     fn value(&self, t: f64) -> C {
         match &self.dense {
             Some((c, _)) => horner(c, t),
-            None => {
-                let mut sum = C::new(0.0, 0.0);
-                self.powers(t, |i, power| sum += self.rotated[i] * power);
-                sum
-            }
+            None => self.ray.value_abs(t).0,
         }
     }
 
@@ -128,10 +95,11 @@ impl RayPart {
         match &self.dense {
             Some((_, m)) => horner_real(&m[..(below as usize).min(m.len())], t),
             None => {
+                let (exps, abs) = (self.ray.exponents(), self.ray.magnitudes());
                 let mut sum = 0.0;
-                self.powers(t, |i, power| {
-                    if self.exps[i] < below {
-                        sum += self.abs[i] * power
+                self.ray.powers(t, |i, power| {
+                    if exps[i] < below {
+                        sum += abs[i] * power
                     }
                 });
                 sum
@@ -143,11 +111,16 @@ impl RayPart {
     /// derivatives (which bound `|P|`, `|P'|`, `|P''|`), in one pass over the terms.
     fn jet(&self, t: f64) -> Jet {
         let mut jet = Jet::default();
-        self.powers(t, |i, power| {
-            let (k, a) = (f64::from(self.exps[i]), self.abs[i]);
+        let (exps, rotated, abs) = (
+            self.ray.exponents(),
+            self.ray.rotated(),
+            self.ray.magnitudes(),
+        );
+        self.ray.powers(t, |i, power| {
+            let (k, a) = (f64::from(exps[i]), abs[i]);
             let (per_t, per_t2) = (power / t, power / (t * t));
-            jet.value += self.rotated[i] * power;
-            jet.slope += self.rotated[i] * (k * per_t);
+            jet.value += rotated[i] * power;
+            jet.slope += rotated[i] * (k * per_t);
             jet.abs += a * power;
             jet.abs1 += a * k * per_t;
             jet.abs2 += a * k * (k - 1.0) * per_t2;
@@ -158,9 +131,10 @@ impl RayPart {
     /// `sum |c_k| t^(k - n)` over the terms with `k < below`: [`RayPart::abs_sum`] divided by
     /// `t^n` without forming `t^n`.
     fn abs_sum_scaled(&self, t: f64, below: u32, n: u32) -> f64 {
-        self.exps
+        self.ray
+            .exponents()
             .iter()
-            .zip(&self.abs)
+            .zip(self.ray.magnitudes())
             .filter(|(&e, _)| e < below)
             .map(|(&e, &a)| a * t.powi(e as i32 - n as i32))
             .sum()

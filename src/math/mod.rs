@@ -1,7 +1,7 @@
 //! Math core (layer 1): nothing here knows about controllers or the paper.
 //!
 //! Exact orders ([`order`]), exact multivariate polynomials ([`symbolic`]), sparse polynomials in
-//! `w` ([`wpoly`]), certified roots ([`roots`]), positive real roots by a proven scan at any degree ([`positive_roots`]), the principal branch ([`branch`]), grids and
+//! `w` ([`wpoly`]) and on the ray of `j omega` ([`ray_poly`]), certified roots ([`roots`]), positive real roots by a proven scan at any degree ([`positive_roots`]), the principal branch ([`branch`]), grids and
 //! bisection ([`grid`]), interval arithmetic with outward rounding ([`interval`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
 //! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
 //! ([`laplace`]); a small memo of values shared between computations (`memo`).
@@ -19,6 +19,7 @@ pub(crate) mod memo;
 pub mod order;
 pub mod positive_roots;
 pub mod ray_count;
+pub mod ray_poly;
 mod root_starts;
 pub mod roots;
 pub mod symbolic;

@@ -31,6 +31,7 @@
 use crate::analysis::stability;
 use crate::error::{Error, Result};
 use crate::math::order::{Order, DEFAULT_Q_MAX};
+use crate::math::ray_poly::RayPoly;
 use crate::math::roots::Method;
 use crate::math::zeta::hurwitz_zeta;
 use crate::model::{Params, Plant};
@@ -61,9 +62,9 @@ pub struct ZohValue {
 /// The held plant of one loop at one sampling rate (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct ZohPlant {
-    /// `N(w)`, `D(w)` at the plant parameters, `w = s^(1/q)`.
-    num: crate::SparsePoly,
-    den: crate::SparsePoly,
+    /// `N(w)`, `D(w)` at the plant parameters, `w = s^(1/q)`, on the ray of `s = j omega`.
+    num: RayPoly,
+    den: RayPoly,
     q: u32,
     dt: f64,
     /// Whole samples of the delay.
@@ -264,8 +265,8 @@ impl ZohPlant {
             .map(|(m, v)| (1.0 + (r as f64 + m as f64) / qf, *v))
             .collect();
         Ok(ZohPlant {
-            num,
-            den,
+            num: RayPoly::new(&num, q),
+            den: RayPoly::new(&den, q),
             q,
             dt,
             delay_samples,
@@ -330,31 +331,47 @@ impl ZohPlant {
         }
         let dt = self.dt;
         let (d, f) = (self.delay_samples, self.delay_fraction);
-        // G(j omega) = N(w)/D(w) on the ray w = |omega|^(1/q) e^{+-j pi/(2q)} (principal branch).
-        let ray = C::from_polar(1.0, FRAC_PI_2 / self.q as f64);
+        // G(j omega) = N(w)/D(w) on the ray w = |omega|^(1/q) e^{j pi/(2q)} (principal
+        // branch), its conjugate for omega < 0 (real coefficients), and a bound on its relative
+        // rounding: each part's (RayPoly::rounding and the rotated coefficients' few ulps, in
+        // units of its absolute sum) over its modulus, and a few ulps for the quotient.
+        let inv_q = 1.0 / self.q as f64;
+        let (kn, kd) = (
+            self.num.rounding() + 8.0 * f64::EPSILON,
+            self.den.rounding() + 8.0 * f64::EPSILON,
+        );
         let g = |omega: f64| {
-            let w =
-                omega.abs().powf(1.0 / self.q as f64) * if omega >= 0.0 { ray } else { ray.conj() };
-            self.num.eval(w) / self.den.eval(w)
+            let t = omega.abs().powf(inv_q);
+            let ((n, an), (d, ad)) = (self.num.value_abs(t), self.den.value_abs(t));
+            let v = n / d;
+            let rel = kn * an / n.norm() + kd * ad / d.norm() + 8.0 * f64::EPSILON;
+            (if omega >= 0.0 { v } else { v.conj() }, rel)
         };
-        // Delay phase of alias k: -theta (d + f) - 2 pi k f, reduced exactly in k f.
+        // Delay phase of alias k: -theta (d + f) - 2 pi k f, reduced exactly in k f (x - floor x
+        // is exact).
         let delay = |k: i64| {
             if d == 0.0 && f == 0.0 {
                 return C::new(1.0, 0.0);
             }
-            let kf = (k as f64 * f).rem_euclid(1.0);
-            C::from_polar(1.0, -theta * (d + f) - TAU * kf)
+            let x = k as f64 * f;
+            C::from_polar(1.0, -theta * (d + f) - TAU * (x - x.floor()))
         };
         let mut sum = C::new(0.0, 0.0);
-        let mut magnitude = 0.0;
+        let (mut rounding, mut magnitude) = (0.0, 0.0);
         let kmax = self.aliases as i64;
         for k in -kmax..=kmax {
             let omega = (theta + TAU * k as f64) / dt;
-            let term = g(omega) * delay(k) / C::new(0.0, omega);
-            magnitude += term.norm();
+            let (gk, rel) = g(omega);
+            let term = gk * delay(k) / C::new(0.0, omega);
+            // |re| + |im| >= |term|: a bound without hypot's cost.
+            let size = term.re.abs() + term.im.abs();
+            rounding += size * rel;
+            magnitude += size;
             sum += term;
         }
-        let mut bound = self.remainder_tail + 8.0 * f64::EPSILON * magnitude;
+        // The recursive sum of n terms is off by at most (n - 1) u sum |term| (to first order).
+        rounding += (2 * kmax + 2) as f64 * f64::EPSILON * magnitude;
+        let mut bound = self.remainder_tail + rounding;
         // (the product with the hold factor below adds a few ulps of the value)
         let (a_pos, a_neg) = (
             kmax as f64 + 1.0 + theta / TAU,
