@@ -2,7 +2,7 @@
 //!
 //! Exact orders ([`order`]), exact multivariate polynomials ([`symbolic`]), sparse polynomials in
 //! `w` ([`wpoly`]) and on the ray of `j omega` ([`ray_poly`]), certified roots ([`roots`]), positive real roots by a proven scan at any degree ([`positive_roots`]), the principal branch ([`branch`]), grids and
-//! bisection ([`grid`]), interval arithmetic with outward rounding ([`interval`]), the Hurwitz zeta function ([`zeta`]) and the numerics the time domain needs: online convolution
+//! bisection ([`grid`]), interval arithmetic with outward rounding ([`interval`]), the Hurwitz zeta function ([`zeta`]) and the Lerch sum ([`lerch`]) and the numerics the time domain needs: online convolution
 //! ([`convolution`]), fractional-operator approximations ([`fractional`]) and Laplace inversion
 //! ([`laplace`]); a small memo of values shared between computations (`memo`).
 //!
@@ -15,6 +15,7 @@ pub mod fractional;
 pub mod grid;
 pub mod interval;
 pub mod laplace;
+pub mod lerch;
 pub(crate) mod memo;
 pub mod order;
 pub mod positive_roots;

@@ -18,8 +18,9 @@
 //!   Hurwitz zeta value ([`crate::math::zeta`], with its bound): `sum_(k>K) (j omega_k)^-beta =
 //!   e^{-j pi beta/2} (2 pi/T)^-beta zeta(beta, K + 1 + theta/(2 pi))` and the mirror image for
 //!   `k < -K`. With a delay of a whole number `d` of samples the tail only gains the factor
-//!   `e^{-j theta d}`; with a fractional part `f`, the terms carry `e^{-j 2 pi k f}` and the tail
-//!   is bounded (Abel summation: at most the first term over `|sin(pi f)|`) instead of summed.
+//!   `e^{-j theta d}`; with a fractional part `f`, the terms carry `e^{-j 2 pi k f}` and each
+//!   tail is a Lerch sum ([`crate::math::lerch`], summation by parts, with its bound), `K`
+//!   raised until `(K + 1) 2 sin(pi f) >= 80` (at most 2048).
 //! - The remainder: `R_M = w^-(r+M) E(1/w)/D~(1/w)` exactly, with `E` the polynomial left by the
 //!   series division, so `|F_rem(j omega)| <= C omega^-gamma` for `omega >= omega_min`,
 //!   `gamma = 1 + (r+M)/q`, and its tail is bounded by the first term plus the integral.
@@ -30,6 +31,7 @@
 
 use crate::analysis::stability;
 use crate::error::{Error, Result};
+use crate::math::lerch::lerch_phi;
 use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::math::ray_poly::RayPoly;
 use crate::math::roots::Method;
@@ -45,8 +47,13 @@ const MAX_SERIES: usize = 400;
 const MIN_ALIASES: usize = 10;
 /// Most direct aliases on each side.
 const MAX_ALIASES: usize = 1 << 16;
-/// Direct aliases on each side when the delay has a fractional part (the tail is only bounded).
+/// Most direct aliases on each side when the delay has a fractional part `f`: the tail's Lerch
+/// sums ([`lerch_phi`]) gain `(beta + i)/(a |1 - z|)` per order, `|1 - z| = 2 sin(pi f)`, so
+/// the aliases are raised until `a |1 - z| >= LERCH_REACH`, at most to this many.
 const FRACTIONAL_DELAY_ALIASES: usize = 2048;
+/// `a |1 - z|` the first tail term must reach (see [`FRACTIONAL_DELAY_ALIASES`]): 20 orders
+/// then gain about `1e-15` for `beta ~ 2`.
+const LERCH_REACH: f64 = 80.0;
 
 /// `P(e^{j theta})` with its bound, and the factor that removes the unstable poles.
 #[derive(Debug, Clone, Copy)]
@@ -241,7 +248,8 @@ impl ZohPlant {
         }
         let (delay_samples, delay_fraction) = split_delay(plant.delay * fs);
         if delay_fraction > 0.0 {
-            aliases = aliases.max(FRACTIONAL_DELAY_ALIASES);
+            let reach = LERCH_REACH / (2.0 * (PI * delay_fraction).sin());
+            aliases = aliases.max((reach.ceil() as usize).min(FRACTIONAL_DELAY_ALIASES));
         }
         let (s_max, w_min) = (sigma(aliases), omega_min(aliases));
         let qf = q as f64;
@@ -387,8 +395,18 @@ impl ZohPlant {
                 sum += delay(0) * base * (C::from_polar(zp, -turn) + C::from_polar(zn, turn));
                 bound += base.abs() * (ep + en);
             } else {
-                let abel = (PI * f).sin().abs();
-                bound += base.abs() * (a_pos.powf(-beta) + a_neg.powf(-beta)) / abel;
+                // sum_(k > K) e^{-j 2 pi k f} (k + theta/2pi)^-beta = z^(K+1) Phi(f, beta, a_pos),
+                // and for k < -K the conjugate phase: z^-(K+1) conj Phi(f, beta, a_neg); the
+                // delay's theta part as in the direct sum (delay(+-(K+1)) carries both).
+                // (0 < f < 1, beta > 1, a > 1/2: always defined; an undefined one would leave
+                // the value uncertified, never wrong.)
+                let undefined = (C::new(0.0, 0.0), f64::INFINITY);
+                let (pp, ep) = lerch_phi(f, beta, a_pos).unwrap_or(undefined);
+                let (pn, en) = lerch_phi(f, beta, a_neg).unwrap_or(undefined);
+                let turn = C::from_polar(1.0, -FRAC_PI_2 * beta);
+                let tail = delay(kmax + 1) * turn * pp + delay(-kmax - 1) * turn.conj() * pn.conj();
+                sum += base * tail;
+                bound += base.abs() * (ep + en + 16.0 * f64::EPSILON * (pp.norm() + pn.norm()));
             }
         }
         // (1 - e^{-j theta}) / T = 2 j sin(theta/2) e^{-j theta/2} / T.
@@ -488,6 +506,46 @@ mod tests {
     }
 
     #[test]
+    fn a_fractional_delay_shifts_the_mittag_leffler_kernel() {
+        // The paper's plant delayed by 2.3 samples: h_m = b0 [S(mT - tau) - S((m-1)T - tau)]
+        // (S = 0 before 0), against the response with its Lerch tails transformed back.
+        use crate::analysis::simulate::plant_step;
+        let fs = 8000.0;
+        let dt = 1.0 / fs;
+        let tau = 2.3 * dt;
+        let plant = Plant::paper().with_delay(tau).unwrap();
+        let z = ZohPlant::new(&plant, 0.8, &paper(10.0), fs).unwrap();
+        // 2 sin(0.3 pi) = 1.618: K = ceil(80/1.618) = 50 aliases, not 2048.
+        assert_eq!(z.aliases(), 50);
+        let step = |t: f64| {
+            if t <= 0.0 {
+                0.0
+            } else {
+                plant_step(0.8, 10.0, t).unwrap()
+            }
+        };
+        let h = |i: usize| step(i as f64 * dt - tau) - step((i as f64 - 1.0) * dt - tau);
+        let n = 1 << 16;
+        for m in [1usize, 2, 3, 4, 7, 40, 300] {
+            let folded: f64 = (1..=200).map(|j| h(m + j * n)).sum();
+            let back = kernel_from_response(&z, n, m);
+            assert!(
+                (back - h(m) - folded).abs() < 1e-10,
+                "m {m}: {back} vs {} + {folded}",
+                h(m)
+            );
+        }
+        for theta in [1e-3, 0.5, 3.0] {
+            let r = z.response(theta);
+            assert!(
+                r.bound < 1e-12 * r.value.norm(),
+                "theta {theta}: {:e}",
+                r.bound
+            );
+        }
+    }
+
+    #[test]
     fn first_order_plant_has_the_textbook_zoh_transfer() {
         // 1/(s + 2) held: (1 - e^{-2T}) / (2 (z - e^{-2T})); mu-free plant, K from the bound.
         let g = Plant::parse("1/(s + 2)").unwrap();
@@ -511,11 +569,12 @@ mod tests {
 
     #[test]
     fn delays_shift_the_kernel() {
-        // 1/(s + 2) with a delay of 2.5 samples: y_n = sum h_i u_(n-i) with the modified
-        // z-transform; the response must equal the textbook one within its (Abel) bound.
+        // 1/(s + 2) with a delay of 2, 2.5 and 2.97 samples: y_n = sum h_i u_(n-i) with the
+        // modified z-transform; the response must equal the textbook one within its bound, and
+        // the bound be tight (the Lerch tails: 1e-12 where the plain Abel bound gave 1e-5).
         let fs = 100.0;
         let dt = 1.0 / fs;
-        for (tau, tol) in [(2.0 * dt, 1e-12), (2.5 * dt, 1e-5)] {
+        for (tau, tol) in [(2.0 * dt, 1e-12), (2.5 * dt, 1e-12), (2.97 * dt, 1e-12)] {
             let g = Plant::parse("1/(s + 2)").unwrap().with_delay(tau).unwrap();
             let z = ZohPlant::new(&g, 0.8, &paper(10.0), fs).unwrap();
             let e = (-2.0 * dt).exp();
