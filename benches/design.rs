@@ -1,6 +1,9 @@
 //! `tune` on the thermal process of issue 27 (`2.5/(120 s^1.2 + 15 s^0.6 + 1)`, 0.8 s delay,
 //! 20 Hz, `b0 in [2, 3]`, `b` +-30 %, `--max-effort 10`, 270 s horizon, 9 box points): the whole
-//! certified design, as `foadrc tune` runs it (goal <= 10 s on 2 cores).
+//! certified design, as `foadrc tune` runs it (goal <= 10 s on 2 cores); and the box that
+//! `identify` returns for the README's thermal log (issue 37: `k/(T s^alpha + 1)`, four uncertain
+//! ranges at the default 3 points, 81 box points; goal <= 30 s). The memos of kernels and held
+//! plants are warm after the first iteration: the whole cold command is timed in the README.
 use criterion::{criterion_group, criterion_main, Criterion};
 use foadrc::sweep::design::{DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{certified_design, Base, UncertaintyBox};
@@ -38,6 +41,29 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("thermal_box_9_points_20hz", |bench| {
         bench.iter(|| certified_design(Controller::Ifadrc, &base, &uncertainty, &spec).unwrap())
+    });
+    let identified = Base {
+        mu: 1.2,
+        b: Some(0.0208333),
+        delay: 0.94,
+        plant: Some("k/(T*s^alpha + 1)".into()),
+        plant_params: [("k", 2.5014), ("T", 118.7), ("alpha", 1.2)]
+            .map(|(n, v)| (n.to_string(), v))
+            .into(),
+        ..Base::default()
+    };
+    let ranges = [
+        "k=2.4944:2.5085",
+        "T=116.5:120.9",
+        "alpha=1.19:1.21",
+        "delay=0.63:1.24",
+    ]
+    .map(String::from);
+    let identified_box = UncertaintyBox::parse(&ranges, 3).unwrap();
+    g.bench_function("thermal_identified_box_81_points_20hz", |bench| {
+        bench.iter(|| {
+            certified_design(Controller::Ifadrc, &identified, &identified_box, &spec).unwrap()
+        })
     });
     g.finish();
 }

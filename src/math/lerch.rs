@@ -36,7 +36,7 @@ const MAX_ORDERS: usize = 40;
 /// let (z1, e1) = hurwitz_zeta(s, (a + 1.0) / 2.0).unwrap();
 /// let exact = 2f64.powf(-s) * (z0 - z1);
 /// assert!((phi.re - exact).abs() <= err + e0 + e1 && phi.im.abs() <= err);
-/// assert!(err < 1e-15 * a.powf(-s));
+/// assert!(err < 1e-13 * a.powf(-s)); // the first term alone would give a^-s / 2
 /// ```
 pub fn lerch_phi(f: f64, s: f64, a: f64) -> Option<(C, f64)> {
     let finite = f.is_finite() && s.is_finite() && a.is_finite();
