@@ -57,6 +57,103 @@ pub fn invert(f: impl Fn(C) -> C, t: f64, n: usize) -> f64 {
 /// Nodes on the parabola after pole removal (error ~ e^{-1.0 N} for a cut on the negative axis).
 pub const NODES: usize = 48;
 
+/// The parabola with `n` nodes in units of `n/t`: at time `t` the nodes are `s_k = (n/t)
+/// sigma_k`, so `e^{s_k t} = e^{n sigma_k}` and `ds_k = (n/t) delta_k` do not depend on `t`. A
+/// transform made of powers `c s^beta` then costs one real power per term and time
+/// (`s^beta = (n/t)^beta sigma_k^beta` on the principal branch, `n/t > 0`) instead of a complex
+/// power and exponential per node ([`invert_smooth_scaled`]).
+#[derive(Debug, Clone)]
+pub struct Contour {
+    sigma: Vec<C>,
+    /// `e^{n sigma_k} delta_k`.
+    weight: Vec<C>,
+}
+
+impl Contour {
+    /// The contour of `n` nodes.
+    pub fn new(n: usize) -> Contour {
+        let h = 2.0 * std::f64::consts::PI / n as f64;
+        let nf = n as f64;
+        let (sigma, weight) = (0..n)
+            .map(|k| {
+                let theta = -std::f64::consts::PI + (k as f64 + 0.5) * h;
+                let sigma = C::new(A - B * theta * theta, D * theta);
+                let delta = C::new(-2.0 * B * theta, D);
+                (sigma, (sigma * nf).exp() * delta)
+            })
+            .unzip();
+        Contour { sigma, weight }
+    }
+
+    /// `sigma_k`, the nodes at `n/t = 1`.
+    pub fn nodes(&self) -> &[C] {
+        &self.sigma
+    }
+
+    /// `f(t)` from the values `F(s_k)` at the nodes of time `t` (in node order).
+    fn invert(&self, t: f64, values: &[C]) -> f64 {
+        let n = self.sigma.len() as f64;
+        let h = 2.0 * std::f64::consts::PI / n;
+        let sum: C = self.weight.iter().zip(values).map(|(w, v)| w * v).sum();
+        // (1 / 2 pi i) h (n/t) sum
+        (sum * (h * n / t) / C::new(0.0, 2.0 * std::f64::consts::PI)).re
+    }
+}
+
+/// [`invert_smooth`] for a transform evaluated at every node of a time at once:
+/// `at_nodes(scale, out)` writes `F(scale sigma_k)` into `out[k]` ([`Contour::nodes`],
+/// [`NODES`] of them, `scale = NODES/t`); `f` evaluates `F` anywhere (the residue circles).
+/// The same quadrature as [`invert_smooth`]; the values differ from it by rounding only.
+pub fn invert_smooth_scaled(
+    f: impl Fn(C) -> C,
+    mut at_nodes: impl FnMut(f64, &mut [C]),
+    poles: &[C],
+    times: &[f64],
+) -> Result<(Vec<C>, Vec<f64>)> {
+    let residues = residues(&f, poles)?;
+    let contour = Contour::new(NODES);
+    let mut values = vec![C::new(0.0, 0.0); NODES];
+    let out = times
+        .iter()
+        .map(|&t| {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(Error::invalid("t", t, "times > 0"));
+            }
+            let scale = NODES as f64 / t;
+            at_nodes(scale, &mut values);
+            for (v, sigma) in values.iter_mut().zip(contour.nodes()) {
+                let s = sigma * scale;
+                for (&p, &r) in poles.iter().zip(&residues) {
+                    *v -= r / (s - p);
+                }
+            }
+            Ok(contour.invert(t, &values))
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    Ok((residues, out))
+}
+
+/// The residues of `f` at `poles` (simple, separated from each other and the cut).
+fn residues(f: &impl Fn(C) -> C, poles: &[C]) -> Result<Vec<C>> {
+    let mut residues = Vec::with_capacity(poles.len());
+    for (i, &p) in poles.iter().enumerate() {
+        let mut gap = if p.re < 0.0 { p.im.abs() } else { p.norm() };
+        for (j, &q) in poles.iter().enumerate() {
+            if i != j {
+                gap = gap.min((p - q).norm());
+            }
+        }
+        let separated = gap > 1e-9 * p.norm().max(1.0); // false for NaN too
+        if !separated {
+            return Err(Error::Numerical(format!(
+                "Laplace inversion: pole {p} too close to another pole or to the branch cut"
+            )));
+        }
+        residues.push(residue(f, p, 0.25 * gap));
+    }
+    Ok(residues)
+}
+
 /// Residue of `f` at the simple pole `p`, by the trapezoidal rule on the circle `|s - p| = rho`.
 pub fn residue(f: &impl Fn(C) -> C, p: C, rho: f64) -> C {
     let m = 64;
@@ -90,22 +187,7 @@ pub fn invert_with_poles(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Resu
 /// `F - sum R_p / (s - p)` at `times` (so `f(t) = smooth(t) + sum R_p e^{p t}`). Keeping the two
 /// apart lets a caller handle growing modes `e^{p t}` exactly (e.g. by a recursion).
 pub fn invert_smooth(f: impl Fn(C) -> C, poles: &[C], times: &[f64]) -> Result<(Vec<C>, Vec<f64>)> {
-    let mut residues = Vec::with_capacity(poles.len());
-    for (i, &p) in poles.iter().enumerate() {
-        let mut gap = if p.re < 0.0 { p.im.abs() } else { p.norm() };
-        for (j, &q) in poles.iter().enumerate() {
-            if i != j {
-                gap = gap.min((p - q).norm());
-            }
-        }
-        let separated = gap > 1e-9 * p.norm().max(1.0); // false for NaN too
-        if !separated {
-            return Err(Error::Numerical(format!(
-                "Laplace inversion: pole {p} too close to another pole or to the branch cut"
-            )));
-        }
-        residues.push(residue(&f, p, 0.25 * gap));
-    }
+    let residues = residues(&f, poles)?;
     let smooth = |s: C| {
         let mut v = f(s);
         for (&p, &r) in poles.iter().zip(&residues) {
@@ -164,6 +246,46 @@ mod tests {
             assert!((v - exact).abs() < 1e-11, "t {t}: {v} vs {exact}");
         }
         assert!(invert_with_poles(|s| s.inv(), &[], &[0.0]).is_err());
+    }
+
+    #[test]
+    fn the_scaled_contour_gives_the_closed_forms() {
+        // 1/(s ((s + 1)^2 + 100)) with its poles removed, and 1/(s (s^0.5 + 1)) with the cut,
+        // both evaluated node by node from sigma_k and n/t as a power-sum transform would.
+        let poles = [C::new(-1.0, 10.0), C::new(-1.0, -10.0)];
+        let oscillator = |s: C| (s * ((s + 1.0) * (s + 1.0) + 100.0)).inv();
+        let nodes = Contour::new(NODES).nodes().to_vec();
+        let ts = [0.01, 0.5, 1.0, 5.0, 20.0];
+        let at = |f: fn(C) -> C| {
+            let nodes = nodes.clone();
+            move |scale: f64, out: &mut [C]| {
+                for (v, z) in out.iter_mut().zip(&nodes) {
+                    *v = f(z * scale);
+                }
+            }
+        };
+        let (res, v) = invert_smooth_scaled(oscillator, at(oscillator), &poles, &ts).unwrap();
+        for (t, v) in ts.iter().zip(v) {
+            let modes: f64 = poles
+                .iter()
+                .zip(&res)
+                .map(|(p, r)| (r * (p * t).exp()).re)
+                .sum();
+            // e^{-t} (-cos 10t - sin(10 t)/10) / 101 + 1/101.
+            let exact = (1.0 - (-t).exp() * ((10.0 * t).cos() + (10.0 * t).sin() / 10.0)) / 101.0;
+            assert!(
+                (v + modes - exact).abs() < 1e-13,
+                "t {t}: {} vs {exact}",
+                v + modes
+            );
+        }
+        let cut = |s: C| (s * (s.sqrt() + 1.0)).inv();
+        let (_, v) = invert_smooth_scaled(cut, at(cut), &[], &[0.1, 1.0, 4.0]).unwrap();
+        for (t, v) in [0.1f64, 1.0, 4.0].iter().zip(v) {
+            let exact = 1.0 - t.exp() * libm::erfc(t.sqrt());
+            assert!((v - exact).abs() < 1e-11, "t {t}: {v} vs {exact}");
+        }
+        assert!(invert_smooth_scaled(cut, at(cut), &[], &[-1.0]).is_err());
     }
 
     #[test]

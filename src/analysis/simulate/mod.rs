@@ -41,7 +41,7 @@ use crate::math::memo::Memo;
 use crate::math::order::{Order, DEFAULT_Q_MAX};
 use crate::model::{Actuator, CharPoly, Controller, LimitActivity, ObserverInput, Params, Plant};
 use laws::{DiscreteLaw, LawOutput};
-use plant::{GeneralKernel, PlantKernel};
+use plant::{GeneralKernel, PlantKernel, PowerRatio};
 use serde::Serialize;
 
 /// A run has diverged once `|y| > DIVERGENCE_BOUND (|v| + max |w|)` (or, with neither a
@@ -484,11 +484,9 @@ impl SampledPlant {
         }
         let mut disturbance_response = vec![0.0; n];
         if cfg.disturbance != Disturbance::None {
-            let one_over_d = |s| {
-                let (_, d) = plant.eval(s, mu, a0, b0);
-                d.inv()
-            };
-            let mut wk = GeneralKernel::new(one_over_d, &poles, 0.0, dt, n)?;
+            let [_, den] = plant.power_terms(mu, a0, b0);
+            let one_over_d = PowerRatio::new([vec![(1.0, 0.0)], den]);
+            let mut wk = GeneralKernel::new(&one_over_d, &poles, 0.0, dt, n)?;
             let h = std::mem::take(&mut wk.h);
             run_online(n, &[h], |k, past, x| {
                 disturbance_response[k] = past[0] + wk.mode_output(k);
@@ -576,9 +574,9 @@ fn general_kernel(
     };
     let free = plant.clone().with_delay(0.0)?;
     let (a0, b0) = (p.a0, p.b0);
-    let transfer = |s| free.response(s, mu, a0, b0);
+    let transfer = PowerRatio::new(free.power_terms(mu, a0, b0));
     Ok((
-        GeneralKernel::new(transfer, &poles, plant.delay, dt, n)?,
+        GeneralKernel::new(&transfer, &poles, plant.delay, dt, n)?,
         poles,
     ))
 }

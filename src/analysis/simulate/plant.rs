@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::math::branch::principal_pow;
-use crate::math::laplace::invert_smooth;
+use crate::math::laplace::{invert_smooth, invert_smooth_scaled, Contour, NODES};
 use mittagleffler::MittagLeffler;
 use num_complex::Complex64 as C;
 
@@ -117,11 +117,67 @@ pub(super) struct GeneralKernel {
 /// Poles closer than this (relative) to the negative real axis are left inside the contour.
 const CUT_TOLERANCE: f64 = 1e-9;
 
+/// A transform `N(s)/D(s)` with `N`, `D` sums of terms `c s^beta` ([`Plant::power_terms`]):
+/// evaluated anywhere on the principal branch, or at every node of the inversion contour of
+/// one time with one real power per term ([`invert_smooth_scaled`]).
+///
+/// [`Plant::power_terms`]: crate::model::Plant::power_terms
+#[derive(Debug, Clone)]
+pub(super) struct PowerRatio {
+    num: Vec<(f64, f64)>,
+    den: Vec<(f64, f64)>,
+}
+
+impl PowerRatio {
+    /// `[N, D]` as `(c, beta)` terms.
+    pub(super) fn new([num, den]: [Vec<(f64, f64)>; 2]) -> PowerRatio {
+        PowerRatio { num, den }
+    }
+
+    fn side(terms: &[(f64, f64)], s: C) -> C {
+        terms
+            .iter()
+            .map(|&(c, beta)| {
+                if beta == 0.0 {
+                    C::new(c, 0.0)
+                } else {
+                    c * principal_pow(s, beta)
+                }
+            })
+            .sum()
+    }
+
+    /// `N(s)/D(s)`.
+    pub(super) fn eval(&self, s: C) -> C {
+        Self::side(&self.num, s) / Self::side(&self.den, s)
+    }
+
+    /// `sigma_k^beta` for every term and node, numerator terms first.
+    fn node_powers(&self, nodes: &[C]) -> Vec<Vec<C>> {
+        self.num
+            .iter()
+            .chain(&self.den)
+            .map(|&(_, beta)| {
+                nodes
+                    .iter()
+                    .map(|&z| {
+                        if beta == 0.0 {
+                            C::new(1.0, 0.0)
+                        } else {
+                            principal_pow(z, beta)
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+}
+
 impl GeneralKernel {
-    /// The kernel of `numerator / denominator` (closures giving `N(s)`, `D(s)` on the principal
-    /// branch) with denominator poles `poles` on the principal sheet, delay `tau`.
+    /// The kernel of `transfer` with denominator poles `poles` on the principal sheet, delay
+    /// `tau`.
     pub(super) fn new(
-        transfer: impl Fn(C) -> C,
+        transfer: &PowerRatio,
         poles: &[C],
         tau: f64,
         dt: f64,
@@ -135,13 +191,31 @@ impl GeneralKernel {
             .copied()
             .filter(|p| p.norm() > 0.0 && !(p.re < 0.0 && p.im.abs() <= CUT_TOLERANCE * p.norm()))
             .collect();
-        let step = |s: C| transfer(s) / s;
+        let step = |s: C| transfer.eval(s) / s;
+        // On the contour of each time: s^beta = scale^beta sigma_k^beta (scale > 0).
+        let nodes = Contour::new(NODES).nodes().to_vec();
+        let powers = transfer.node_powers(&nodes);
+        let split = transfer.num.len();
+        let mut scaled = vec![C::new(0.0, 0.0); powers.len()];
+        let at_nodes = |scale: f64, out: &mut [C]| {
+            let terms = transfer.num.iter().chain(&transfer.den);
+            for (factor, &(c, beta)) in scaled.iter_mut().zip(terms) {
+                *factor = C::new(if beta == 0.0 { c } else { c * scale.powf(beta) }, 0.0);
+            }
+            for (k, v) in out.iter_mut().enumerate() {
+                let side = |range: std::ops::Range<usize>| -> C {
+                    range.map(|i| scaled[i] * powers[i][k]).sum()
+                };
+                let (num, den) = (side(0..split), side(split..powers.len()));
+                *v = num / den / (nodes[k] * scale);
+            }
+        };
         // Sample times t_m = m T - tau > 0 for m >= lag: theta + (m - lag) T.
         let times: Vec<f64> = (lag..n).map(|m| theta + (m - lag) as f64 * dt).collect();
         let (residues, rest) = if times.is_empty() {
             (vec![C::new(0.0, 0.0); removed.len()], vec![])
         } else {
-            invert_smooth(step, &removed, &times)?
+            invert_smooth_scaled(step, at_nodes, &removed, &times)?
         };
         let mut modes = Vec::new();
         let mut value = vec![0.0; n]; // S(m T - tau) without the growing modes

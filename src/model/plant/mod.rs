@@ -451,6 +451,21 @@ impl Plant {
         (side(&self.numerator) * delay, side(&self.denominator))
     }
 
+    /// `N(s)` and `D(s)` without the delay as sums of `(c, beta)`, the terms `c s^beta` at
+    /// these parameters (`beta = 0` for a constant), as [`Self::eval`] evaluates them.
+    pub fn power_terms(&self, mu: f64, a0: f64, b0: f64) -> [Vec<(f64, f64)>; 2] {
+        let side = |terms: &[PlantTerm]| {
+            terms
+                .iter()
+                .map(|t| match t.power {
+                    Power::Rational { num: 0, .. } => (t.value(a0, b0), 0.0),
+                    p => (t.value(a0, b0), p.value(mu)),
+                })
+                .collect()
+        };
+        [side(&self.numerator), side(&self.denominator)]
+    }
+
     /// The frequency response `G(s) = N(s) e^{-s tau} / D(s)`.
     pub fn response(&self, s: Complex64, mu: f64, a0: f64, b0: f64) -> Complex64 {
         let (n, d) = self.eval(s, mu, a0, b0);
