@@ -1378,3 +1378,120 @@ fn robust_proves_refutes_and_grows() {
         assert!(err.contains(what), "{args:?}: {err}");
     }
 }
+
+/// Issue 40 item 14: an improper plant has no default `b`; a user plant's echo holds no
+/// unused `a0`, `b0`; a horizon clamped to two samples says so instead of naming the pole.
+#[test]
+fn messages_say_what_was_done() {
+    let out = foadrc(&["stability", "--plant", "(s^2+1)/(s+1)"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(
+        err.contains("plant") && err.contains("proper plant") && err.contains("--b"),
+        "{err}"
+    );
+    // With --b given the improper plant is analysed.
+    assert!(
+        foadrc(&["stability", "--plant", "(s^2+1)/(s+1)", "--b", "1"])
+            .status
+            .success()
+    );
+    let user = json(&[
+        "simulate",
+        "--plant",
+        "1/(s^0.5+1)",
+        "--t-end",
+        "0.01",
+        "--format",
+        "json",
+    ]);
+    let params = user["params"].as_object().unwrap();
+    assert!(
+        !params.contains_key("a0") && !params.contains_key("b0"),
+        "{params:?}"
+    );
+    assert!(params.contains_key("b") && params.contains_key("plant"));
+    let with_b0 = json(&[
+        "simulate",
+        "--plant",
+        "b0/(s^0.5+1)",
+        "--t-end",
+        "0.01",
+        "--format",
+        "json",
+    ]);
+    let params = with_b0["params"].as_object().unwrap();
+    assert!(
+        params.contains_key("b0") && !params.contains_key("a0"),
+        "{params:?}"
+    );
+    let paper = json(&["simulate", "--t-end", "0.01", "--format", "json"]);
+    assert!(paper["params"]["a0"].is_number() && paper["params"]["b0"].is_number());
+    let slow = json(&[
+        "simulate",
+        "--plant",
+        "1/(s^0.5+1)",
+        "--fs",
+        "0.002",
+        "--format",
+        "json",
+    ]);
+    let notes = slow["notes"].to_string();
+    assert!(
+        notes.contains("t_end defaulted to 1e3 s: two sampling periods at fs = 0.002 Hz"),
+        "{notes}"
+    );
+}
+
+/// Issue 40 item 6: `tune` ends with the line that carries the whole design (controller, mu,
+/// b, K, omega_o at full precision, fs, actuator); `margins` with it reproduces the tune's own
+/// figures at the nominal point of a box that is a single point.
+#[test]
+fn tune_prints_the_whole_design_as_flags() {
+    let out = foadrc(&[
+        "tune",
+        "--uncertain",
+        "b0=1:1",
+        "--grid",
+        "6",
+        "--k-range",
+        "10:1000",
+        "--omega-o-range",
+        "10:10000",
+        "--b",
+        "1.1",
+        "--u-max",
+        "500",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{text}");
+    let line = text
+        .lines()
+        .find_map(|l| l.strip_prefix("design: "))
+        .unwrap_or_else(|| panic!("no design line: {text}"));
+    let flags: Vec<&str> = line.split_whitespace().collect();
+    let value = |flag: &str| {
+        let i = flags
+            .iter()
+            .position(|f| *f == flag)
+            .unwrap_or_else(|| panic!("{flag}: {line}"));
+        flags[i + 1]
+    };
+    assert_eq!(value("--controller"), "ifadrc");
+    assert_eq!(value("--b"), "1.1");
+    assert_eq!(value("--fs"), "8000");
+    assert_eq!(value("--u-max"), "500");
+    let k: f64 = value("--k").parse().unwrap();
+    let head = text.lines().next().unwrap();
+    assert!(head.contains(&format!("K = {k:.6}")), "{head} vs {k}");
+    // The flags run as they are, and the loop they describe is the tune's (b echoed as given).
+    let mut args = vec!["margins", "--format", "json"];
+    args.extend(
+        flags
+            .iter()
+            .filter(|f| !f.starts_with("--u-") && **f != "500"),
+    );
+    let m = json(&args);
+    assert_eq!(m["params"]["b"].as_f64(), Some(1.1));
+    assert_eq!(m["params"]["K"].as_f64(), Some(k));
+}

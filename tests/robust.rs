@@ -395,6 +395,55 @@ fn the_ms_bound_brackets_the_margins_figure() {
     }
 }
 
+/// The attained Ms is a value at a point of the box, so it is at least the largest point `Ms`
+/// of the box's corners (where `|S|` peaks when it is monotone in the parameters) even when the
+/// refinement stops at a small budget: compared with `margins` at every corner (certified
+/// roots of `|S|' = 0`, another code path).
+#[test]
+fn the_attained_ms_reaches_every_corner() {
+    for (c, budget) in [
+        (Controller::Iadrc, 60),
+        (Controller::Ifadrc, 60),
+        (Controller::Fadrc, 400),
+    ] {
+        let params = Params::with_omega_o(10.0, 1.0, 1.0, 150.0, 400.0);
+        let l = lp(
+            c,
+            "b0/(s^mu + a0)",
+            &[],
+            params,
+            0.0,
+            &["b0=0.5:2", "a0=-20:20"],
+        );
+        let r = l
+            .prove(&RobustOptions {
+                max_ms: Some(100.0),
+                max_cells: budget,
+                ..RobustOptions::default()
+            })
+            .unwrap();
+        assert_eq!(
+            r.verdict,
+            RobustVerdict::RobustlyStable,
+            "{c:?}: {:?}",
+            r.notes
+        );
+        let ms = r.ms.unwrap();
+        let plant = foadrc::model::Plant::paper();
+        for (b0, a0) in [(0.5, -20.0), (0.5, 20.0), (2.0, -20.0), (2.0, 20.0)] {
+            let at = Params::with_omega_o(a0, b0, 1.0, 150.0, 400.0);
+            let m = margins(c, Order::parse("0.8").unwrap(), &at, &plant, None).unwrap();
+            assert!(
+                m.ms <= ms.attained * (1.0 + 1e-6) && ms.attained <= ms.upper,
+                "{c:?} corner b0 {b0} a0 {a0}: margins Ms {} > attained {} (upper {})",
+                m.ms,
+                ms.attained,
+                ms.upper
+            );
+        }
+    }
+}
+
 #[test]
 fn bad_ranges_are_named() {
     for (text, what) in [

@@ -149,6 +149,13 @@ impl PointArgs {
         let plant = self.plant()?;
         let (a0, b0) = (self.a0.unwrap_or(PAPER.a0), self.b0.unwrap_or(PAPER.b0));
         let (gain, relative) = plant.high_frequency_gain(order.value(), a0, b0);
+        if relative < 0.0 {
+            return Err(foadrc::Error::invalid(
+                "plant",
+                &plant,
+                "a proper plant for the default b (N of order at most D's: an improper plant has no high-frequency gain); give --b to use it anyway",
+            ));
+        }
         Ok((
             gain,
             format!(
@@ -207,6 +214,7 @@ impl PointArgs {
     ) -> Result<serde_json::Value> {
         let mut echo =
             foadrc::output::contract::loop_params(controller, order, self.q_max(), params, extra);
+        foadrc::output::contract::drop_unused_plant_values(&mut echo, &self.plant()?);
         let defaulted = self.defaulted()?;
         if let (false, serde_json::Value::Object(m)) = (defaulted.is_empty(), &mut echo) {
             m.insert("defaulted".into(), serde_json::json!(defaulted));

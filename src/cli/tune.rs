@@ -274,8 +274,47 @@ fn run_design(
                 payload,
             ))
         }
-        _ => Ok(design_text(&d)),
+        _ => {
+            let mut text = design_text(&d);
+            text.push_str(&design_flags(
+                &d,
+                &base,
+                sampling.map(|s| s.fs),
+                &a.actuator,
+            ));
+            Ok(text)
+        }
     }
+}
+
+/// The line that carries the whole design to `simulate`, `margins`, `stability` and `export`:
+/// controller, `mu`, `b`, `K`, `omega_o` (full precision: the printed six decimals would be
+/// another design), the rate and the actuator's limits; `mu` and `b` the nominal ones (an
+/// uncertain `b` is the estimate's spread, the design keeps its nominal value). The plant flags
+/// are the user's own.
+fn design_flags(d: &Design, base: &Base, fs: Option<f64>, actuator: &ActuatorArgs) -> String {
+    let mut s = format!(
+        "design: --controller {} --mu {} --b {} --k {} --omega-o {}",
+        d.controller.name(),
+        base.mu,
+        base.b_value(),
+        d.k,
+        d.omega_o
+    );
+    if let Some(fs) = fs {
+        s.push_str(&format!(" --fs {fs}"));
+    }
+    for (flag, value) in [
+        ("--u-max", actuator.u_max),
+        ("--u-min", actuator.u_min),
+        ("--rate-max", actuator.rate_max),
+    ] {
+        if let Some(v) = value {
+            s.push_str(&format!(" {flag} {v}"));
+        }
+    }
+    s.push('\n');
+    s
 }
 
 /// The horizon of the sampled runs: `--t-end`, the paper's 0.1 s for its plant, or (a user

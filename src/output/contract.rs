@@ -67,6 +67,19 @@ pub fn plant_fields_with_q(plant: &Plant, q: u32) -> Vec<(&'static str, Value)> 
     out
 }
 
+/// Drop `a0` and `b0` from an echo whose plant does not contain them (a user plant with its
+/// own named parameters: its `a0 = 10`, `b0 = 1` would be the paper's values, unused).
+pub fn drop_unused_plant_values(echo: &mut Value, plant: &Plant) {
+    use crate::model::plant::PlantParameter;
+    if let Value::Object(m) = echo {
+        for (key, p) in [("a0", PlantParameter::A0), ("b0", PlantParameter::B0)] {
+            if !plant.is_paper() && !plant.uses(p) {
+                m.remove(key);
+            }
+        }
+    }
+}
+
 /// The `params` echo of a sweep's base point (sweeps, boundaries, tuning).
 pub fn base_params(
     controller: Controller,
@@ -75,8 +88,11 @@ pub fn base_params(
 ) -> crate::error::Result<Value> {
     let (order, params) = base.resolve()?;
     let mut extra = extra.to_vec();
-    extra.extend(plant_fields(&base.plant()?));
-    Ok(loop_params(controller, &order, base.q_max, &params, &extra))
+    let plant = base.plant()?;
+    extra.extend(plant_fields(&plant));
+    let mut echo = loop_params(controller, &order, base.q_max, &params, &extra);
+    drop_unused_plant_values(&mut echo, &plant);
+    Ok(echo)
 }
 
 /// `mu` as given, `p`, `q`, `|mu - p/q|` and the bound `q_max`.

@@ -316,6 +316,7 @@ impl<'a> Search<'a> {
         let tail_ms =
             crate::math::interval::up(1.0 / crate::math::interval::down(1.0 - self.tail_ratio));
         let limit = self.opts.max_ms.unwrap_or(f64::INFINITY);
+        self.track_corners(&mut attained);
         loop {
             let top = ranked.peek().map(|r| r.bound).unwrap_or(0.0).max(tail_ms);
             let tight = top <= attained.0 * (1.0 + self.opts.ms_tolerance);
@@ -377,6 +378,67 @@ impl<'a> Search<'a> {
 type Attained = (f64, f64, Vec<f64>);
 
 /// Keep the largest `|S|` at a point in `best`.
+impl Search<'_> {
+    /// `|S|` at the box's corners, where a monotone `|S|` peaks and cell centres never reach:
+    /// at each, 33 frequencies over 8 octaves around the largest value attained so far, then
+    /// golden section on the best bracket (in `ln omega`) to its local maximum. Only raises the
+    /// attained value (a lower bound of `Ms`); the certified upper bound is the cells'.
+    fn track_corners(&self, attained: &mut Attained) {
+        let d = self.whole.len();
+        if d == 0 || d > MAX_CORNER_DIMS {
+            return;
+        }
+        let centre = attained.1.max(1e-9).min(self.omega_max);
+        for mask in 0..1usize << d {
+            let theta: Vec<f64> = (0..d)
+                .map(|i| match mask >> i & 1 {
+                    0 => self.whole[i].lo,
+                    _ => self.whole[i].hi,
+                })
+                .collect();
+            let at = |ln_omega: f64| {
+                let (fv, da) = self.f.point(ln_omega.exp(), &theta);
+                let s = da.norm() / fv.norm();
+                if s.is_finite() {
+                    s
+                } else {
+                    0.0
+                }
+            };
+            let step = std::f64::consts::LN_2 / 4.0;
+            let base = centre.ln();
+            let (best_k, _) = (-16i32..=16)
+                .map(|k| (k, at(base + step * f64::from(k))))
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |b, (k, v)| if v > b.1 { (k, v) } else { b },
+                );
+            let (mut lo, mut hi) = (
+                base + step * f64::from(best_k - 1),
+                base + step * f64::from(best_k + 1),
+            );
+            let ratio = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..40 {
+                let (x1, x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+                if at(x1) >= at(x2) {
+                    hi = x2;
+                } else {
+                    lo = x1;
+                }
+            }
+            for ln_omega in [base + step * f64::from(best_k), 0.5 * (lo + hi)] {
+                let omega = ln_omega.exp();
+                if omega <= self.omega_max {
+                    track(self.f, omega, &theta, attained);
+                }
+            }
+        }
+    }
+}
+
+/// Most uncertain parameters whose corners [`Search::track_corners`] visits (`2^8` corners).
+const MAX_CORNER_DIMS: usize = 8;
+
 fn track(f: &Compiled, omega: f64, theta: &[f64], best: &mut Attained) {
     let (fv, da) = f.point(omega, theta);
     let s = da.norm() / fv.norm();

@@ -88,7 +88,21 @@ pub fn default_horizon(cfg: &SimConfig) -> Result<Horizon> {
         mut reason,
     } = horizon_start(cfg);
     let cap = MAX_DEFAULT_SAMPLES / cfg.fs;
-    t_end = round_up(t_end).min(cap).max(2.0 / cfg.fs);
+    let derived = round_up(t_end);
+    t_end = derived.min(cap).max(2.0 / cfg.fs);
+    if t_end > derived {
+        reason = format!(
+            "two sampling periods at fs = {} Hz (longer than the {} of {reason})",
+            crate::format::rate(cfg.fs),
+            crate::format::duration(derived)
+        );
+    } else if t_end < derived {
+        reason = format!(
+            "{} samples at most (shorter than the {} of {reason})",
+            crate::format::number(MAX_DEFAULT_SAMPLES),
+            crate::format::duration(derived)
+        );
+    }
     for doubling in 0..=MAX_DOUBLINGS {
         let run = simulate(&SimConfig {
             t_end,

@@ -313,6 +313,11 @@ impl Plant {
         self.terms().any(|t| t.power == Power::Mu)
     }
 
+    /// Does the plant contain the parameter `a0` or `b0` (`p`)?
+    pub fn uses(&self, p: PlantParameter) -> bool {
+        self.terms().any(|t| t.parameter == Some(p))
+    }
+
     fn terms(&self) -> impl Iterator<Item = &PlantTerm> {
         self.numerator.iter().chain(&self.denominator)
     }
