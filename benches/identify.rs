@@ -52,11 +52,13 @@ fn bench(c: &mut Criterion) {
     let frequency = frequency_data();
     let fixed_delay = Options {
         offset: false,
+        initial_state_from_data: false,
         fix: PlantValues::from([("delay".to_string(), 0.5)]),
         ..Options::default()
     };
     let free_delay = Options {
         offset: false,
+        initial_state_from_data: false,
         ..Options::default()
     };
     let mut g = c.benchmark_group("identify");

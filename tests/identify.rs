@@ -3,7 +3,8 @@
 //! the fit's Talbot evaluation at real exponents), with seeded Gaussian noise.
 
 use foadrc::analysis::identify::{
-    identify, validation_fit, Data, DelayMode, FrequencyData, Identification, Options, TimeData,
+    identify, validation, validation_fit, Data, DelayMode, FrequencyData, Identification, Options,
+    TimeData,
 };
 use foadrc::analysis::simulate::plant_samples;
 use foadrc::model::plant::PlantValues;
@@ -309,6 +310,74 @@ fn a_two_term_fit_of_a_one_term_plant_is_flagged() {
     );
 }
 
+/// Issue 38 item 1, issue 40 item 10: a PRBS log from zero state with the input applied at
+/// `t = 0` (its first row `u = 1`), fitted with the default options: the data choose the zero
+/// state (held to the at-rest hypothesis, the fit is poor) and every truth is inside its
+/// interval. Each validation log is taken with its own initial state: one at an operating
+/// point (at rest, its own level 22) and the zero-state log itself.
+#[test]
+fn the_initial_state_is_the_datas() {
+    let truth = [("k", 2.0), ("T", 3.0), ("alpha", 0.8)];
+    let u = prbs(800, 20, 11);
+    assert_eq!(u[0], 1.0);
+    let (d, ideal) = log("k/(T*s^alpha + 1)", &truth, 0.0, &u, 10.0, 0.01, 5);
+    let auto = options("ffopdt", Some(DelayMode::None), true);
+    let fit = identify(&Data::Time(d.clone()), &auto).unwrap();
+    assert!(
+        fit.initial_state.starts_with("zero state")
+            && fit.initial_state.contains("chosen by the data"),
+        "{}",
+        fit.initial_state
+    );
+    check(&fit, &truth, ideal);
+    let held = Options {
+        initial_state_from_data: false,
+        ..auto.clone()
+    };
+    let rest = identify(&Data::Time(d.clone()), &held).unwrap();
+    assert!(
+        rest.fit_percent < fit.fit_percent - 5.0,
+        "at rest {} vs {}",
+        rest.fit_percent,
+        fit.fit_percent
+    );
+    let mut operating = vec![1.0; 100];
+    operating.extend(vec![2.0; 500]);
+    let step: Vec<f64> = operating.iter().map(|v| v - 1.0).collect();
+    let (base, _) = log("k/(T*s^alpha + 1)", &truth, 0.0, &step, 10.0, 0.01, 6);
+    let y = base.y.iter().map(|v| v + 22.0).collect();
+    let other = Data::Time(TimeData::new(base.t, operating, y).unwrap());
+    let (v, state) = validation(&fit, &auto, &other).unwrap();
+    assert!(v > 90.0 && state.starts_with("at rest"), "{v} {state}");
+    let level: f64 = state.rsplit(' ').next().unwrap().parse().unwrap();
+    assert!((level - 22.0).abs() < 0.01, "{state}"); // the log's own level, to the noise
+    let (v, state) = validation(&fit, &auto, &Data::Time(d)).unwrap();
+    assert!(v > 95.0 && state.starts_with("zero state"), "{v} {state}");
+}
+
+#[test]
+fn a_fixed_delay_longer_than_the_log_is_refused() {
+    let (d, _) = log(
+        "k/(T*s^alpha + 1)",
+        &[("k", 2.0), ("T", 3.0), ("alpha", 0.8)],
+        0.0,
+        &[1.0; 40],
+        10.0,
+        0.01,
+        3,
+    );
+    let e = identify(
+        &Data::Time(d),
+        &options("ffopdt", Some(DelayMode::Fixed(15.0)), false),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("delay") && e.contains("15 s") && e.contains("spans"),
+        "{e}"
+    );
+}
+
 #[test]
 fn validation_on_a_second_log() {
     let truth = [("k", 2.0), ("T", 3.0), ("alpha", 0.8)];
@@ -357,11 +426,29 @@ fn bad_data_and_bad_models_are_named() {
     assert!(err(TimeData::new(t.clone(), u[..49].to_vec(), y.clone()))
         .contains("column u has 49 values"));
     let d = Data::Time(TimeData::new(t.clone(), u.clone(), y.clone()).unwrap());
-    // A constant input with an offset model: at rest before and after, nothing excited.
-    let e = identify(&d, &options("ffopdt", None, true))
-        .unwrap_err()
-        .to_string();
+    // A constant input with an offset model held to it: at rest before and after, nothing
+    // excited.
+    let at_rest = Options {
+        initial_state_from_data: false,
+        ..options("ffopdt", None, true)
+    };
+    let e = identify(&d, &at_rest).unwrap_err().to_string();
     assert!(e.contains("column u is constant"), "{e}");
+    // The initial state chosen by the data: the same log is the step from zero state it is
+    // (y = 1 - e^-t: k = T = alpha = 1), and the output says why.
+    let fit = identify(&d, &options("ffopdt", None, true)).unwrap();
+    assert!(
+        fit.initial_state.starts_with("zero state")
+            && fit.initial_state.contains("column u is constant"),
+        "{}",
+        fit.initial_state
+    );
+    for name in ["k", "T", "alpha"] {
+        assert!(
+            (fit.estimate(name).unwrap().value - 1.0).abs() < 1e-9,
+            "{name}"
+        );
+    }
     let mut o = options("k/(T*s + 1)", None, false);
     o.fix = PlantValues::from([("k".into(), 1.0), ("T".into(), 1.0)]);
     let e = identify(&d, &o).unwrap_err().to_string();

@@ -580,7 +580,7 @@ def _columns(where: str, **arrays: Any) -> List[Tuple[str, np.ndarray]]:
 
 def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
              response: Any = None, model: str = "ffopdt", delay: Union[str, float, None] = None,
-             offset: str = "free", init: Optional[Dict[str, float]] = None,
+             offset: str = "auto", init: Optional[Dict[str, float]] = None,
              fix: Optional[Dict[str, float]] = None,
              bounds: Optional[Dict[str, Tuple[float, float]]] = None,
              validate: Optional[Tuple[Any, Any, Any]] = None, starts: Optional[int] = None,
@@ -591,12 +591,15 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
     complex ``response`` ``G(j omega)``. ``model`` is a plant expression with named parameters
     (``"k/(T*s^alpha + 1)"``) or a template (``"ffopdt"``, ``"two-term"``); ``delay`` is
     ``"free"``, ``"none"`` or a fixed number of seconds (default: free for ffopdt); ``offset``
-    ``"free"`` (at rest at ``t[0]``) or ``"zero"``; ``init``, ``fix``: ``{name: value}``;
+    ``"auto"`` (the initial state chosen by the data: when ``u[0] != 0`` both are fitted and the
+    better by AIC kept, ``initial_state`` says which), ``"free"`` (at rest at ``t[0]``) or
+    ``"zero"`` (zero state); ``init``, ``fix``: ``{name: value}``;
     ``bounds``: ``{name: (lo, hi)}``; ``validate``: a second ``(t, u, y)`` log.
 
     Returns the command's JSON document: ``estimates`` (value, standard error, interval and its
     method per parameter), ``correlation``, ``warnings``, ``identifiable``, ``fit_percent``,
-    ``whiteness``, ``validation_fit_percent`` and ``plant`` (``args``: the ``--plant``,
+    ``whiteness``, ``validation_fit_percent`` (with ``validation_initial_state``, the
+    validation log's own) and ``plant`` (``args``: the ``--plant``,
     ``--set``, ``--delay`` and ``--uncertain`` words; ``plant_kwargs(doc)`` gives them as the
     keyword arguments of ``robust`` and ``tune``)."""
     if omega is not None or response is not None:

@@ -5,7 +5,7 @@
 use super::args::{to_json, OutputFormat, PictureArgs, TEXT_JSON};
 use super::Outcome;
 use foadrc::analysis::identify::{
-    identify, validation_fit, Data, DelayMode, Identification, Options, TEMPLATES,
+    identify, validation, Data, DelayMode, Identification, Options, TEMPLATES,
 };
 use foadrc::format::number;
 use foadrc::io::table::read_columns;
@@ -30,9 +30,11 @@ pub struct Args {
     /// [default: free for ffopdt, none otherwise].
     #[arg(long)]
     delay: Option<String>,
-    /// Time data: free (the loop at rest at t_0 with input u_0, its output level the
-    /// parameter `offset`) or zero (zero state and zero input before t_0).
-    #[arg(long, default_value = "free")]
+    /// Time data: auto (chosen by the data: when the first input is not 0 both of the others
+    /// are fitted and the better by AIC kept, the output says which), free (the loop at rest
+    /// at t_0 with input u_0, its output level the parameter `offset`) or zero (zero state and
+    /// zero input before t_0).
+    #[arg(long, default_value = "auto")]
     offset: String,
     /// Starting values NAME=VALUE (comma-separated or repeated; others are guessed).
     #[arg(long, allow_hyphen_values = true)]
@@ -152,10 +154,11 @@ pub fn read_data(path: &Path) -> Result<Data> {
 }
 
 fn options(a: &Args) -> Result<Options> {
-    let offset = match a.offset.trim() {
-        "free" => true,
-        "zero" => false,
-        other => return Err(Error::invalid("offset", other, "free or zero")),
+    let (offset, initial_state_from_data) = match a.offset.trim() {
+        "auto" => (true, true),
+        "free" => (true, false),
+        "zero" => (false, false),
+        other => return Err(Error::invalid("offset", other, "auto, free or zero")),
     };
     if a.starts == 0 {
         return Err(Error::invalid("starts", 0, "at least 1 local fit"));
@@ -164,6 +167,7 @@ fn options(a: &Args) -> Result<Options> {
         model: a.model.clone(),
         delay: delay_mode(a.delay.as_deref())?,
         offset,
+        initial_state_from_data,
         init: values("init", &a.init)?,
         fix: values("fix", &a.fix)?,
         bounds: bounds(&a.bounds)?,
@@ -190,7 +194,9 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
     let options = options(&a)?;
     let mut fit = identify(&data, &options)?;
     if let Some(other) = &validate {
-        fit.validation_fit_percent = Some(validation_fit(&fit, &options, other)?);
+        let (percent, state) = validation(&fit, &options, other)?;
+        fit.validation_fit_percent = Some(percent);
+        fit.validation_initial_state = Some(state);
     }
     let mut out = match format {
         OutputFormat::Json => to_json(&fit)?,
@@ -329,12 +335,13 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
     if let Some(v) = fit.validation_fit_percent {
         let _ = writeln!(
             out,
-            "validation: fit {} % on {}",
+            "validation: fit {} % on {} ({})",
             number(round_significant(v, 5)),
             a.validate
                 .as_ref()
                 .map(|p| p.display().to_string())
-                .unwrap_or_default()
+                .unwrap_or_default(),
+            fit.validation_initial_state.as_deref().unwrap_or("")
         );
     }
     out.push_str(&verdicts(fit));

@@ -60,6 +60,10 @@ pub struct Options {
     /// Time data: fit the output's initial level (the loop at rest at `t_0` with the input
     /// `u_0`). Without it the plant starts from zero state with zero input before `t_0`.
     pub offset: bool,
+    /// Time data whose first input is not 0: fit the other initial state too (zero state, or
+    /// at rest at `u_0`) and keep the better by AIC, saying so ([`identify`]); `offset` is then
+    /// only the first hypothesis.
+    pub initial_state_from_data: bool,
     /// Starting values (others are guessed).
     pub init: PlantValues,
     /// Parameters held at values.
@@ -80,6 +84,7 @@ impl Default for Options {
             model: "ffopdt".into(),
             delay: None,
             offset: true,
+            initial_state_from_data: true,
             init: PlantValues::new(),
             fix: PlantValues::new(),
             bounds: vec![],
@@ -144,6 +149,8 @@ pub struct Identification {
     pub whiteness: Option<Whiteness>,
     /// Fit % on the validation data, when given.
     pub validation_fit_percent: Option<f64>,
+    /// The validation data's own initial state (chosen by that data, see [`validation`]).
+    pub validation_initial_state: Option<String>,
     /// The first guess and how it was found.
     pub first_guess: String,
     /// Local fits run, and how many reached the best cost (within 1e-6 relative).
@@ -219,6 +226,19 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
         } else {
             DelayMode::None
         });
+    if let (Some(DelayMode::Fixed(tau)), Data::Time(d)) = (options.delay, data) {
+        if tau >= d.span() {
+            return Err(Error::InvalidParameter {
+                name: "delay",
+                value: format!(
+                    "{} s (the log spans {} s)",
+                    crate::format::number(tau),
+                    crate::format::number(d.span())
+                ),
+                expected: "a fixed delay shorter than the log (the output must see the input)",
+            });
+        }
+    }
     let (offset, max_delay) = match data {
         Data::Time(d) => (options.offset, 0.5 * d.span()),
         Data::Frequency(d) => {
@@ -238,7 +258,72 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
 
 /// Fit `options.model` to `data`: estimates, standard errors, 95 % intervals, correlations,
 /// identifiability warnings, fit %, residual whiteness, and the plant as `robust`/`tune` flags.
+///
+/// The initial state of time data is the data's: when the first input is not 0 (a log that
+/// starts with the input applied, or at an operating point) and
+/// [`Options::initial_state_from_data`] is set, both hypotheses are fitted — zero state and
+/// zero input before `t_0`, and at rest at `t_0` with the input `u_0` and an output level
+/// (`offset`) — and the one with the smaller AIC (`n ln(SSR/n) + 2 k`) is kept; its
+/// `initial_state` says which and by how much. (With `u_0 = 0` the two coincide but for the
+/// level, which the at-rest hypothesis fits.)
 pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
+    let other = match data {
+        Data::Time(d) if options.initial_state_from_data && d.u[0] != 0.0 => Some(Options {
+            offset: !options.offset,
+            initial_state_from_data: false,
+            ..options.clone()
+        }),
+        _ => None,
+    };
+    let first = identify_one(data, options);
+    let Some(other) = other else {
+        return first;
+    };
+    let second = identify_one(data, &other);
+    let aic = |f: &Identification| {
+        let n = f.samples as f64;
+        n * (f.rms_residual * f.rms_residual)
+            .max(f64::MIN_POSITIVE)
+            .ln()
+            + 2.0 * f.free.len() as f64
+    };
+    let (mut kept, dropped) = match (first, second) {
+        (Ok(a), Ok(b)) => {
+            if aic(&b) < aic(&a) {
+                (b, Ok(a))
+            } else {
+                (a, Ok(b))
+            }
+        }
+        (Ok(a), Err(e)) | (Err(e), Ok(a)) => (a, Err(e)),
+        (Err(e), Err(_)) => return Err(e),
+    };
+    match dropped {
+        Ok(d) => kept.initial_state.push_str(&format!(
+            "; chosen by the data (the first input is {}, not 0): AIC {:.1} against {:.1} for {} (fit {:.2} % against {:.2} %)",
+            crate::format::number(kept_first_input(data)),
+            aic(&kept),
+            aic(&d),
+            d.initial_state,
+            kept.fit_percent,
+            d.fit_percent
+        )),
+        Err(e) => kept.initial_state.push_str(&format!(
+            "; the other initial state could not be fitted ({e})"
+        )),
+    }
+    Ok(kept)
+}
+
+fn kept_first_input(data: &Data) -> f64 {
+    match data {
+        Data::Time(d) => d.u[0],
+        Data::Frequency(_) => 0.0,
+    }
+}
+
+/// [`identify`] with the initial state of `options` as given.
+fn identify_one(data: &Data, options: &Options) -> Result<Identification> {
     let model = model_for(data, options)?;
     let free = model.free();
     let plan = match data {
@@ -336,35 +421,86 @@ pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
     summary::summarise(&model, data, &residuals, &best, &runs, &maps, guess.method)
 }
 
-/// Fit % of an identification's model on other time data (`validate` in the CLI): the model at
-/// the estimates (its offset re-levelled to the new log's least-squares value when the model
-/// has one) against `data`'s output.
+/// Fit % of an identification's model on other time data (`validate` in the CLI): see
+/// [`validation`].
 pub fn validation_fit(fit: &Identification, options: &Options, data: &Data) -> Result<f64> {
-    let options = Options {
-        init: PlantValues::new(),
-        bounds: vec![],
-        ..options.clone()
+    validation(fit, options, data).map(|(fit, _)| fit)
+}
+
+/// Fit % of an identification's model on other data, and the initial state it was taken with.
+/// The initial state is the validation log's own, not the fit's: at rest at its `t_0` with its
+/// `u_0` and its own least-squares output level, or (when its first input is not 0) zero state
+/// and zero input before `t_0`, whichever fits that log better (the plant's parameters are
+/// the estimates in both).
+pub fn validation(fit: &Identification, options: &Options, data: &Data) -> Result<(f64, String)> {
+    let d = match data {
+        Data::Time(d) => d,
+        Data::Frequency(f) => {
+            let options = Options {
+                init: PlantValues::new(),
+                bounds: vec![],
+                ..options.clone()
+            };
+            let model = model_for(data, &options)?;
+            let g = model.frequency_output(&estimates_for(fit, &model), f)?;
+            let percent = summary::complex_fit_percent(&f.response, &g);
+            return Ok((percent, "not applicable (frequency data)".into()));
+        }
     };
-    let model = model_for(data, &options)?;
-    let mut values: Vec<f64> = model
+    let mut hypotheses = vec![true];
+    if d.u[0] != 0.0 {
+        hypotheses.push(false);
+    }
+    let mut best: Option<(f64, String)> = None;
+    for at_rest in hypotheses {
+        let options = Options {
+            init: PlantValues::new(),
+            bounds: vec![],
+            offset: at_rest,
+            ..options.clone()
+        };
+        let model = model_for(data, &options)?;
+        let mut values = estimates_for(fit, &model);
+        let plan = TimePlan::new(&model, d)?;
+        if let Some(i) = model.parameters.iter().position(|p| p.kind == Kind::Offset) {
+            values[i] = 0.0;
+            let y = model.time_output(&values, d, &plan)?;
+            values[i] = d.y.iter().zip(&y).map(|(a, b)| a - b).sum::<f64>() / y.len() as f64;
+        }
+        let y = model.time_output(&values, d, &plan)?;
+        let percent = stats::fit_percent(&d.y, &y);
+        let state = if at_rest {
+            format!(
+                "at rest at t = {} with u = {}, its own output level {}",
+                crate::format::number(d.t[0]),
+                crate::format::number(d.u[0]),
+                crate::format::significant(
+                    model
+                        .parameters
+                        .iter()
+                        .position(|p| p.kind == Kind::Offset)
+                        .map_or(0.0, |i| values[i]),
+                    6
+                )
+            )
+        } else {
+            format!(
+                "zero state and zero input before t = {}",
+                crate::format::number(d.t[0])
+            )
+        };
+        if best.as_ref().is_none_or(|(b, _)| percent > *b) {
+            best = Some((percent, state));
+        }
+    }
+    best.ok_or_else(|| Error::Numerical("no initial state to validate with".into()))
+}
+
+/// The estimates of `fit` in `model`'s parameter order (0 for a parameter it does not have).
+fn estimates_for(fit: &Identification, model: &Model) -> Vec<f64> {
+    model
         .parameters
         .iter()
         .map(|p| fit.estimate(&p.name).map(|e| e.value).unwrap_or(0.0))
-        .collect();
-    match data {
-        Data::Time(d) => {
-            let plan = TimePlan::new(&model, d)?;
-            if let Some(i) = model.parameters.iter().position(|p| p.kind == Kind::Offset) {
-                values[i] = 0.0;
-                let y = model.time_output(&values, d, &plan)?;
-                values[i] = d.y.iter().zip(&y).map(|(a, b)| a - b).sum::<f64>() / y.len() as f64;
-            }
-            let y = model.time_output(&values, d, &plan)?;
-            Ok(stats::fit_percent(&d.y, &y))
-        }
-        Data::Frequency(d) => {
-            let g = model.frequency_output(&values, d)?;
-            Ok(summary::complex_fit_percent(&d.response, &g))
-        }
-    }
+        .collect()
 }

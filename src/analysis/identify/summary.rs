@@ -487,6 +487,7 @@ pub fn summarise(
         dof: u.dof,
         whiteness,
         validation_fit_percent: None,
+        validation_initial_state: None,
         first_guess,
         runs: runs.len(),
         agreeing_runs,
