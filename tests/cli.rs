@@ -618,6 +618,19 @@ fn every_json_output_follows_the_contract() {
         "beta1",
         "beta2",
     ];
+    // A user plant without a0, b0 echoes neither (they would be the paper's unused values).
+    let user_keys: Vec<&str> = loop_keys
+        .iter()
+        .copied()
+        .filter(|k| *k != "a0" && *k != "b0")
+        .collect();
+    for args in [
+        ["margins", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
+        ["stability", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
+    ] {
+        let v = json(&[&args[..], &["--format", "json"]].concat());
+        assert!(v["params"].get("a0").is_none() && v["params"].get("b0").is_none());
+    }
     let commands: Vec<(Vec<&str>, Vec<&str>)> = vec![
         (
             vec!["derive", "--controller", "fadrc"],
@@ -627,11 +640,11 @@ fn every_json_output_follows_the_contract() {
         (vec!["margins", "--fs", "8000"], loop_keys.to_vec()),
         (
             vec!["margins", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
-            loop_keys.to_vec(),
+            user_keys.clone(),
         ),
         (
             vec!["stability", "--plant", "1/(s^0.9 + 10)", "--delay", "1e-4"],
-            loop_keys.to_vec(),
+            user_keys.clone(),
         ),
         (vec!["bode", "--omega", "1,10"], loop_keys.to_vec()),
         (vec!["mse", "--omega", "1,10"], loop_keys.to_vec()),

@@ -74,5 +74,9 @@ def test_bad_input_is_named():
         foadrc.identify(t, u, y, omega=t, response=y)
     with pytest.raises(TypeError, match="bounds"):
         foadrc.identify(t, u, y, bounds={"alpha": 1.0})
+    # A constant input excites nothing at rest; (with offset "auto" a constant nonzero input
+    # is a step from zero state, which the data may choose instead).
     with pytest.raises(ValueError, match="column u is constant"):
-        foadrc.identify(t, np.ones_like(t), y)
+        foadrc.identify(t, np.ones_like(t), y, offset="free")
+    with pytest.raises(ValueError, match="column u is constant"):
+        foadrc.identify(t, np.zeros_like(t), y)

@@ -414,11 +414,48 @@ fn identify_one(data: &Data, options: &Options) -> Result<Identification> {
         },
         m,
     );
-    let best: Local = runs
-        .first()
-        .cloned()
-        .ok_or_else(|| Error::Numerical("no local fit converged (give --init values)".into()))?;
-    summary::summarise(&model, data, &residuals, &best, &runs, &maps, guess.method)
+    if runs.is_empty() {
+        return Err(Error::Numerical(
+            "no local fit converged (give --init values)".into(),
+        ));
+    }
+    summarise_best(&model, data, &residuals, &runs, &maps, &guess.method)
+}
+
+/// The best local fit whose statistics can be formed: one that ended where the model cannot be
+/// evaluated next to it (a degenerate point, e.g. two equal exponents) gives way to the next,
+/// and the result says so.
+fn summarise_best(
+    model: &Model,
+    data: &Data,
+    residuals: &fit::Residuals,
+    runs: &[Local],
+    maps: &[Map],
+    method: &str,
+) -> Result<Identification> {
+    let mut skipped: Vec<(f64, String)> = Vec::new();
+    for best in runs {
+        match summary::summarise(model, data, residuals, best, runs, maps, method.to_string()) {
+            Ok(mut fit) => {
+                if let Some((ssr, why)) = skipped.first() {
+                    fit.warnings.push(format!(
+                        "{} better local fit(s) (the best at {}: residual sum of squares {} against {}) could not be summarised ({why}): the best that could is reported; --init or --bounds away from that point may do better",
+                        skipped.len(),
+                        model.describe(&model.expand(&runs[0].values)),
+                        crate::format::significant(*ssr, 6),
+                        crate::format::significant(best.ssr, 6),
+                    ));
+                }
+                return Ok(fit);
+            }
+            Err(e) => skipped.push((best.ssr, e.to_string())),
+        }
+    }
+    let (_, why) = skipped.swap_remove(0);
+    Err(Error::Numerical(format!(
+        "no local fit of the {} runs could be summarised: {why} (give --init or --bounds)",
+        runs.len()
+    )))
 }
 
 /// Fit % of an identification's model on other time data (`validate` in the CLI): see
