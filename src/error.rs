@@ -39,6 +39,10 @@ pub enum Error {
     /// A numerical procedure could not deliver a trustworthy answer.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A search found nothing that meets the requirements (not a numerical failure: the
+    /// problem as posed has no solution in the range searched); says which requirement stops it.
+    #[error("infeasible: {0}")]
+    Infeasible(String),
     /// Command-line words that do not form a command (clap's message, as the CLI prints it).
     #[error("{0}")]
     Usage(String),

@@ -323,7 +323,20 @@ fn sampled_objectives_and_bad_limits() {
         ..sp.clone()
     };
     let e = design(Controller::Iadrc, &Base::default(), &nominal, &impossible).unwrap_err();
-    assert!(e.to_string().contains("meets every limit"), "{e}");
+    // Infeasible, not a numerical failure, and the limit that stops the designs named.
+    assert!(matches!(e, foadrc::Error::Infeasible(_)), "{e:?}");
+    // (Each design is reported by the first limit it misses in the order they are checked;
+    // the counts add up to the grid.)
+    let text = e.to_string();
+    let total = sp.grid * sp.grid;
+    let counted: usize = text
+        .split(" of ")
+        .filter_map(|part| part.rsplit('(').next()?.parse::<usize>().ok())
+        .sum();
+    assert!(
+        text.contains("meets every limit") && text.contains("noise_gain (") && counted == total,
+        "{e}"
+    );
 }
 
 #[test]
@@ -586,6 +599,42 @@ fn max_effort_binds_the_peak_control_of_the_sampled_step() {
         d.objective_value > free.objective_value,
         "the limit costs speed"
     );
+    // Issue 40 item 5: an actuator that clips at the effort limit meets it by saturating;
+    // the runs at the clip are the limit reached (active, said), the peak |u| of the run is
+    // the clip (simulate), and an actuator far above the peak leaves the limit a constraint.
+    for (clip, saturates) in [(60.0, true), (1e6, false)] {
+        let clipped = DesignSpec {
+            sampling: sp.sampling.map(|s| Sampling {
+                actuator: foadrc::model::Actuator::new(Some(clip), None, None).unwrap(),
+                ..s
+            }),
+            limits: Limits {
+                max_effort: Some(clip),
+                ..Limits::engineering(Some(8000.0))
+            },
+            ..sp.clone()
+        };
+        let c = design(Controller::Ifadrc, &Base::default(), &uncertainty, &clipped).unwrap();
+        let note = c.notes.iter().find(|n| n.contains("met by clipping"));
+        assert!(note.is_some(), "{:?}", c.notes);
+        assert_eq!(
+            note.unwrap().contains("the runs saturate"),
+            saturates,
+            "{note:?}"
+        );
+        assert_eq!(c.active.iter().any(|a| a == "effort"), saturates);
+        if saturates {
+            let at = &c
+                .constraints
+                .iter()
+                .find(|x| x.name == "effort")
+                .unwrap()
+                .at;
+            let run = simulate(&sim_config(&c, at, &clipped)).unwrap();
+            let peak = run.u.iter().fold(0.0f64, |m, u| m.max(u.abs()));
+            assert_eq!(peak, clip);
+        }
+    }
     // Limits measured on the step need the sampled loop.
     let continuous = DesignSpec {
         sampling: None,

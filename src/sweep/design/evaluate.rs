@@ -36,7 +36,7 @@ pub(super) struct PointFigures {
     sampled: bool,
     pub(super) objective: f64,
     /// Peak `|u|`, overshoot and undershoot (percent) of the sampled step.
-    effort: f64,
+    pub(super) effort: f64,
     overshoot: f64,
     undershoot: f64,
     /// Unit load step: peak deviation and recovery time (rejection objective).

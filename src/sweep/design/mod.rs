@@ -371,16 +371,12 @@ pub fn design_with(
         })
         .collect::<Result<_>>()?;
     let mut evaluations = results.len() as u64;
+    let stops = first_violations(&results);
     let mut best = results
         .into_iter()
         .filter(|e| e.feasible)
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
-        .ok_or_else(|| {
-            Error::Numerical(format!(
-                "no design on the {0} x {0} grid of K in [{1}, {2}], omega_o in [{3}, {4}] meets every limit over the box: widen the ranges or relax the limits",
-                spec.grid, spec.k_range.0, spec.k_range.1, spec.omega_o_range.0, spec.omega_o_range.1
-            ))
-        })?;
+        .ok_or_else(|| infeasible(spec, &stops))?;
     let mut cache = SolverCache::default();
     evaluations += refine(&ctx, &mut best, &mut cache, progress)?;
     progress(Stage::Neighbours);
@@ -419,8 +415,11 @@ pub fn design_with(
             ));
         }
     }
+    effort_clip(spec, &full, &mut active, &mut notes);
     if active.is_empty() {
-        notes.push("no limit is active: the design is a local optimum of the objective".into());
+        notes.push(
+            "no limit is active: no design 1 % away in K or omega_o is both feasible and better (a local optimum of the grid and compass search, not a proven global one)".into(),
+        );
     }
     if spec.sampling.is_some_and(|s| !s.actuator.is_none()) {
         notes.push(
@@ -442,6 +441,70 @@ pub fn design_with(
         evaluations,
         notes,
     })
+}
+
+/// How many grid designs miss each limit first (an evaluation stops at its first violation),
+/// most first, and the grid's size.
+fn first_violations(results: &[Evaluation]) -> (Vec<(&'static str, usize)>, usize) {
+    let mut stops: Vec<(&'static str, usize)> = Vec::new();
+    for name in results.iter().filter_map(|e| e.violated.first()) {
+        match stops.iter_mut().find(|(n, _)| n == name) {
+            Some((_, c)) => *c += 1,
+            None => stops.push((name, 1)),
+        }
+    }
+    stops.sort_by_key(|s| std::cmp::Reverse(s.1));
+    (stops, results.len())
+}
+
+/// No feasible design on the grid: infeasible (not a numerical failure), with the limits that
+/// stop the designs.
+fn infeasible(spec: &DesignSpec, (stops, total): &(Vec<(&'static str, usize)>, usize)) -> Error {
+    Error::Infeasible(format!(
+        "no design on the {0} x {0} grid of K in [{1}, {2}], omega_o in [{3}, {4}] meets every limit over the box; the first limit each design misses: {5}: widen the ranges or relax that limit",
+        spec.grid, spec.k_range.0, spec.k_range.1, spec.omega_o_range.0, spec.omega_o_range.1,
+        stops
+            .iter()
+            .map(|(n, c)| format!("{n} ({c} of {total})"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
+/// An actuator that clips `|u|` at or below `--max-effort` makes the limit one that every run
+/// meets by saturating: say so, and a run at the clip is the limit reached (active).
+fn effort_clip(
+    spec: &DesignSpec,
+    full: &Evaluation,
+    active: &mut Vec<String>,
+    notes: &mut Vec<String>,
+) {
+    if let (Some(limit), Some(s)) = (spec.limits.max_effort, spec.sampling) {
+        let reach = s.actuator.u_max.abs().max(s.actuator.u_min.abs());
+        if reach.is_finite() && reach <= limit {
+            let worst = full
+                .points
+                .iter()
+                .map(|(_, f)| f.effort)
+                .fold(0.0f64, f64::max);
+            let saturated = worst >= reach * (1.0 - 1e-9);
+            notes.push(format!(
+                "the actuator keeps |u| <= {} (u in [{}, {}]), so the effort limit {} is met by clipping whatever the design{}",
+                crate::format::number(reach),
+                crate::format::number(s.actuator.u_min),
+                crate::format::number(s.actuator.u_max),
+                crate::format::number(limit),
+                if saturated {
+                    ": the runs saturate (the effort is the actuator's limit, reported as active); without the actuator the same limit is a constraint on the design"
+                } else {
+                    ": the runs stay inside it"
+                }
+            ));
+            if saturated {
+                push_unique(active, "effort");
+            }
+        }
+    }
 }
 
 /// Check the search's ranges, grid, limits and sampling against the box (before any work).
