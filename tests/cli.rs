@@ -1508,3 +1508,86 @@ fn tune_prints_the_whole_design_as_flags() {
     assert_eq!(m["params"]["b"].as_f64(), Some(1.1));
     assert_eq!(m["params"]["K"].as_f64(), Some(k));
 }
+
+/// Issue 40 item 13: `bode --fs`. The held plant of `1/(s + 2)` against the textbook
+/// zero-order-hold transfer `(1 - e^{-2T}) / (2 (z - e^{-2T}))` (a closed form), and the sampled
+/// loop gain at frequencies far below Nyquist against the continuous `L = G H` from `bode`'s
+/// plant and controller objects (another code path: the continuous block equations).
+#[test]
+fn bode_on_the_sampled_loop() {
+    let held = json(&[
+        "bode",
+        "--fs",
+        "100",
+        "--object",
+        "plant",
+        "--plant",
+        "1/(s+2)",
+        "--b",
+        "1",
+        "--omega",
+        "0.5,3,40,300",
+        "--format",
+        "json",
+    ]);
+    let column = |v: &Value, k: &str| -> Vec<f64> {
+        v[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (omega, re, im) = (
+        column(&held, "omega"),
+        column(&held, "re"),
+        column(&held, "im"),
+    );
+    let t = 0.01f64;
+    let e = (-2.0 * t).exp();
+    for i in 0..omega.len() {
+        let z = num_complex::Complex64::from_polar(1.0, omega[i] * t);
+        let exact = (1.0 - e) / (2.0 * (z - e));
+        let got = num_complex::Complex64::new(re[i], im[i]);
+        assert!(
+            (got - exact).norm() < 1e-12 * exact.norm(),
+            "omega {}: {got} vs {exact}",
+            omega[i]
+        );
+    }
+    let sampled = json(&[
+        "bode", "--fs", "8000", "--object", "loop", "--omega", "1,10", "--format", "json",
+    ]);
+    let g = json(&[
+        "bode", "--object", "plant", "--omega", "1,10", "--format", "json",
+    ]);
+    let c = json(&[
+        "bode",
+        "--object",
+        "controller",
+        "--omega",
+        "1,10",
+        "--format",
+        "json",
+    ]);
+    for i in 0..2 {
+        let db = column(&g, "magnitude_db")[i] + column(&c, "magnitude_db")[i];
+        let phase = column(&g, "phase_deg")[i] + column(&c, "phase_deg")[i] + 180.0;
+        let (sdb, sphase) = (
+            column(&sampled, "magnitude_db")[i],
+            column(&sampled, "phase_deg")[i],
+        );
+        // omega T <= 1.25e-3: the hold and the discretisation move the loop by well under 1 %.
+        assert!((db - sdb).abs() < 0.05, "omega {i}: {db} dB vs {sdb}");
+        let dphase = (phase - sphase).rem_euclid(360.0);
+        assert!(
+            dphase.min(360.0 - dphase) < 1.0,
+            "omega {i}: {phase} vs {sphase}"
+        );
+    }
+    let out = foadrc(&[
+        "bode", "--fs", "100", "--object", "loop", "--omega", "1,1000",
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("(0, pi fs]"));
+    let out = foadrc(&["bode", "--fs", "100", "--object", "compensated"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("loop or plant with --fs"));
+}

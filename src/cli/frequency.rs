@@ -26,6 +26,12 @@ pub struct BodeArgs {
     point: PointArgs,
     #[command(flatten)]
     grid: GridArgs,
+    /// The sampled loop at this rate (Hz), as `simulate` runs it (zero-order hold, the
+    /// controller's GL recursion): `--object loop` is L(e^{j omega T}) broken at the plant
+    /// input (the loop the certified sampled margins of `stability --fs` read), `--object
+    /// plant` the held plant P(e^{j omega T}); frequencies up to the Nyquist pi fs.
+    #[arg(long)]
+    fs: Option<f64>,
     /// Output format: text, json (an object of arrays) or csv.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     format: OutputFormat,
@@ -65,10 +71,24 @@ pub struct MseArgs {
 /// Run `bode`.
 pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
     a.pictures.check()?;
-    let object: Object = a.object.parse()?;
+    let object = if a.fs.is_some() {
+        Object::Plant
+    } else {
+        a.object.parse()?
+    };
     let (order, params) = a.point.resolve()?;
     let omega = a.grid.points(&params, order.mu)?;
     let plant = a.point.plant()?;
+    if let Some(fs) = a.fs {
+        let mut omega = omega;
+        if a.grid.omega.is_none() {
+            // The default grid up to the Nyquist frequency, which closes it.
+            let nyquist = std::f64::consts::PI * fs;
+            omega.retain(|w| *w < nyquist);
+            omega.push(nyquist);
+        }
+        return sampled_bode(&a, fs, order, params, plant, omega);
+    }
     let r = frequency::response_on(a.controller, object, order.mu, &params, &plant, &omega)?;
     let title = format!(
         "{} {}, mu = {}{}",
@@ -110,6 +130,135 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         &[&r.omega, &r.magnitude_db, &r.phase_deg],
     )?;
     Ok(super::Outcome::with_figure(text, a.pictures, figure))
+}
+
+/// `bode --fs`: the sampled loop gain or the held plant on the unit circle.
+fn sampled_bode(
+    a: &BodeArgs,
+    fs: f64,
+    order: foadrc::Order,
+    params: foadrc::Params,
+    plant: Plant,
+    omega: Vec<f64>,
+) -> Result<super::Outcome> {
+    use foadrc::analysis::sampled::{Implementation, SampledLoop};
+    use foadrc::analysis::simulate::{Disturbance, SimConfig};
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(Error::invalid("fs", fs, "a sampling rate > 0 (Hz)"));
+    }
+    let loop_gain = match a.object.as_str() {
+        "loop" => true,
+        "plant" => false,
+        _ => return Err(Error::invalid(
+            "object",
+            &a.object,
+            "loop or plant with --fs (the sampled loop gain at the plant input, or the held plant)",
+        )),
+    };
+    let nyquist = std::f64::consts::PI * fs;
+    if let Some(w) = omega.iter().find(|w| !(**w > 0.0 && **w <= nyquist)) {
+        return Err(Error::invalid(
+            "omega",
+            w,
+            "frequencies in (0, pi fs] with --fs (the sampled response repeats beyond the Nyquist frequency); give --omega",
+        ));
+    }
+    let cfg = SimConfig {
+        controller: a.controller,
+        mu: order.mu,
+        params,
+        fs,
+        t_end: 1.0,
+        method: foadrc::math::fractional::FracMethod::Gl,
+        reference: 1.0,
+        disturbance: Disturbance::None,
+        plant: plant.clone(),
+        actuator: foadrc::model::Actuator::NONE,
+        observer_input: Default::default(),
+        load: Disturbance::None,
+        noise: None,
+    };
+    let sampled = SampledLoop::new(&cfg, Implementation::Simulated)?;
+    let values: Vec<num_complex::Complex64> = omega
+        .iter()
+        .map(|w| {
+            let theta = w / fs;
+            if loop_gain {
+                sampled.loop_gain(theta)
+            } else {
+                sampled.plant().response(theta).value
+            }
+        })
+        .collect();
+    let magnitude_db: Vec<f64> = values.iter().map(|v| 20.0 * v.norm().log10()).collect();
+    // The phase unwrapped from its principal value at the lowest frequency.
+    let mut phase_deg: Vec<f64> = Vec::with_capacity(values.len());
+    for v in &values {
+        let p = v.arg().to_degrees();
+        let unwrapped = match phase_deg.last() {
+            Some(&last) => p + 360.0 * ((last - p) / 360.0).round(),
+            None => p,
+        };
+        phase_deg.push(unwrapped);
+    }
+    let what = if loop_gain {
+        "sampled loop gain L(e^{j omega T}) at the plant input"
+    } else {
+        "held plant P(e^{j omega T})"
+    };
+    let figure = Figure {
+        panels: vec![
+            Panel {
+                title: format!(
+                    "{} {what}, mu = {}, fs = {} Hz{}",
+                    a.controller.name().to_uppercase(),
+                    order.mu,
+                    foadrc::format::rate(fs),
+                    on_plant(&plant)
+                ),
+                x_label: "omega (rad/s)".into(),
+                y_label: "magnitude (dB)".into(),
+                log_x: true,
+                series: vec![Series::new("", omega.clone(), magnitude_db.clone())],
+                ..Panel::default()
+            },
+            Panel {
+                x_label: "omega (rad/s)".into(),
+                y_label: "phase (deg)".into(),
+                log_x: true,
+                series: vec![Series::new("", omega.clone(), phase_deg.clone())],
+                ..Panel::default()
+            },
+        ],
+        width: 1000,
+        height: 900,
+    };
+    let echo = a.point.echo(
+        a.controller,
+        &order,
+        &params,
+        &with_plant(
+            vec![
+                ("object", json!(a.object)),
+                ("fs", json!(fs)),
+                ("implementation", json!(Implementation::Simulated)),
+            ],
+            &plant,
+        ),
+    )?;
+    let real: Vec<f64> = values.iter().map(|v| v.re).collect();
+    let imag: Vec<f64> = values.iter().map(|v| v.im).collect();
+    let text = columns(
+        a.format,
+        echo,
+        &["omega", "magnitude_db", "phase_deg", "re", "im"],
+        &[&omega, &magnitude_db, &phase_deg, &real, &imag],
+    )?;
+    Ok(super::Outcome::with_figure(
+        text,
+        a.pictures.clone(),
+        figure,
+    ))
 }
 
 /// `", plant ..."` for a user plant, nothing for the paper's.
