@@ -9,6 +9,25 @@ use num_complex::Complex64;
 
 type C = Complex64;
 
+/// Run the `foadrc` binary with `args`.
+pub fn foadrc(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(args)
+        .output()
+        .expect("run foadrc")
+}
+
+/// Run `foadrc` with `args` (which must succeed) and parse its standard output as JSON.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let out = foadrc(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
 /// The closed loop written out by hand from the paper (not from the library's equations).
 /// Unknowns: y, u, u0, z1, z2 [, q_hat]; inputs v, w. Returns (M, B_v, B_w) with M x = B_v v + B_w w.
 pub fn hand_matrix(
