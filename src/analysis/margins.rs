@@ -13,7 +13,7 @@
 //! companion roots and refined by bisection ([`super::delay::delay_crossings`]). Phase crossovers
 //! (`L` real and negative) without delay are the positive roots of `Im(P_1 conj P_0)`, a real
 //! polynomial in `t`, found the same way; with a delay, `g(t) = Im(e^{-j tau t^q} P_1 conj P_0)` is
-//! scanned by certified steps ([`super::phase_scan`]: monotone phase, Taylor model, Lipschitz
+//! scanned by certified steps (`analysis::phase_scan`: monotone phase, Taylor model, Lipschitz
 //! bounds), each root refined to rounding.
 //! Phase crossovers where `|L| < 1e-3` (gain margins above 60 dB) are not listed: with a delay
 //! they repeat every `2 pi / tau` rad/s for ever.
