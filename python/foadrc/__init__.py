@@ -407,15 +407,20 @@ def _omega(omega: Any) -> Optional[str]:
 
 
 def bode(controller: str = "ifadrc", object: str = "compensated", *, omega: Any = None,
-         png: Optional[str] = None, svg: Optional[str] = None, **params: Any) -> Dict[str, Any]:
+         fs: Optional[float] = None, png: Optional[str] = None, svg: Optional[str] = None,
+         **params: Any) -> Dict[str, Any]:
     """Frequency response of a derived transfer function (``foadrc bode``): ``omega`` (rad/s),
     ``magnitude_db``, ``phase_deg`` (unwrapped) as numpy arrays. ``omega``: an array, a
-    ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default. ``png``/``svg``: paths the CLI's
-    figure is also written to.
+    ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default. ``fs``: the sampled loop at that
+    rate, ``object`` ``"loop"`` (the loop gain at the plant input) or ``"plant"`` (the held
+    plant), with ``re`` and ``im`` too, frequencies up to ``pi fs``. ``png``/``svg``: paths the
+    CLI's figure is also written to.
     """
     doc = _document("bode", {"controller": _controller(controller), "object": object,
-                             **_point(params), "omega": _omega(omega), "png": png, "svg": svg})
-    return _arrays(doc, ("omega", "magnitude_db", "phase_deg"))
+                             **_point(params), "omega": _omega(omega), "fs": fs,
+                             "png": png, "svg": svg})
+    keys = ("omega", "magnitude_db", "phase_deg") + (("re", "im") if fs is not None else ())
+    return _arrays(doc, keys)
 
 
 def mse(controller: str = "ifadrc", *, omega: Any = None, target: Optional[str] = None,

@@ -96,6 +96,23 @@ def test_derive_bode_mse_simulate_boundary_tune_match_the_cli():
     assert t == cli("tune", "--controller=ifadrc", "--objective=margin", "--grid=8")
 
 
+def test_bode_on_the_sampled_loop():
+    # The held plant of 1/(s + 2) at 100 Hz against the textbook zero-order-hold transfer
+    # (1 - e^{-2T}) / (2 (z - e^{-2T})), a closed form, and the CLI's document.
+    omega = np.array([0.5, 3.0, 40.0, 300.0])
+    held = foadrc.bode("ifadrc", "plant", omega=omega, fs=100.0, plant="1/(s+2)", b=1.0)
+    t, e = 0.01, math.exp(-0.02)
+    z = np.exp(1j * omega * t)
+    exact = (1 - e) / (2 * (z - e))
+    got = held["re"] + 1j * held["im"]
+    assert np.all(np.abs(got - exact) < 1e-12 * np.abs(exact))
+    flags = "--omega=" + ",".join(repr(float(w)) for w in omega)
+    assert plain(held) == cli("bode", "--controller=ifadrc", "--object=plant", "--fs=100.0",
+                              "--plant=1/(s+2)", "--b=1.0", flags)
+    with pytest.raises(ValueError, match="loop or plant"):
+        foadrc.bode("ifadrc", "compensated", fs=100.0)
+
+
 def cli_table(*words):
     text = cli("sweep", *words, "--quiet", fmt="csv")
     return list(csv.DictReader(io.StringIO(text)))
