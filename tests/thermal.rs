@@ -9,26 +9,10 @@ use foadrc::math::fractional::FracMethod;
 use foadrc::model::Plant;
 use foadrc::{Controller, Params};
 use serde_json::Value;
-use std::process::Command;
+mod common;
+use common::{foadrc, json};
 
 const THERMAL: &str = "b0/(120*s^1.2 + 15*s^0.6 + 1)";
-
-fn foadrc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_foadrc"))
-        .args(args)
-        .output()
-        .expect("run foadrc")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = foadrc(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
 
 /// `command` on the thermal loop at 20 Hz (plant, `b0`, observer order, delay, rate), then `rest`.
 fn on_thermal<'a>(command: &'a str, rest: &[&'a str]) -> Vec<&'a str> {

@@ -30,7 +30,7 @@ pub struct BodeArgs {
     /// controller's GL recursion): `--object loop` is L(e^{j omega T}) broken at the plant
     /// input (the loop the certified sampled margins of `stability --fs` read), `--object
     /// plant` the held plant P(e^{j omega T}); frequencies up to the Nyquist pi fs.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     fs: Option<f64>,
     /// Output format: text, json (an object of arrays) or csv.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
@@ -71,11 +71,6 @@ pub struct MseArgs {
 /// Run `bode`.
 pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
     a.pictures.check()?;
-    let object = if a.fs.is_some() {
-        Object::Plant
-    } else {
-        a.object.parse()?
-    };
     let (order, params) = a.point.resolve()?;
     let omega = a.grid.points(&params, order.mu)?;
     let plant = a.point.plant()?;
@@ -89,6 +84,7 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         }
         return sampled_bode(&a, fs, order, params, plant, omega);
     }
+    let object: Object = a.object.parse()?;
     let r = frequency::response_on(a.controller, object, order.mu, &params, &plant, &omega)?;
     let title = format!(
         "{} {}, mu = {}{}",
@@ -97,26 +93,7 @@ pub fn run_bode(a: BodeArgs) -> Result<super::Outcome> {
         order.mu,
         on_plant(&plant)
     );
-    let mag = Panel {
-        title,
-        x_label: "omega (rad/s)".into(),
-        y_label: "magnitude (dB)".into(),
-        log_x: true,
-        series: vec![Series::new("", omega.clone(), r.magnitude_db.clone())],
-        ..Panel::default()
-    };
-    let phase = Panel {
-        x_label: "omega (rad/s)".into(),
-        y_label: "phase (deg)".into(),
-        log_x: true,
-        series: vec![Series::new("", omega.clone(), r.phase_deg.clone())],
-        ..Panel::default()
-    };
-    let figure = Figure {
-        panels: vec![mag, phase],
-        width: 1000,
-        height: 900,
-    };
+    let figure = bode_figure(title, &omega, &r.magnitude_db, &r.phase_deg);
     let echo = a.point.echo(
         a.controller,
         &order,
@@ -191,48 +168,20 @@ fn sampled_bode(
         })
         .collect();
     let magnitude_db: Vec<f64> = values.iter().map(|v| 20.0 * v.norm().log10()).collect();
-    // The phase unwrapped from its principal value at the lowest frequency.
-    let mut phase_deg: Vec<f64> = Vec::with_capacity(values.len());
-    for v in &values {
-        let p = v.arg().to_degrees();
-        let unwrapped = match phase_deg.last() {
-            Some(&last) => p + 360.0 * ((last - p) / 360.0).round(),
-            None => p,
-        };
-        phase_deg.push(unwrapped);
-    }
+    let phase_deg = frequency::unwrap_degrees(values.iter().map(|v| v.arg().to_degrees()));
     let what = if loop_gain {
         "sampled loop gain L(e^{j omega T}) at the plant input"
     } else {
         "held plant P(e^{j omega T})"
     };
-    let figure = Figure {
-        panels: vec![
-            Panel {
-                title: format!(
-                    "{} {what}, mu = {}, fs = {} Hz{}",
-                    a.controller.name().to_uppercase(),
-                    order.mu,
-                    foadrc::format::rate(fs),
-                    on_plant(&plant)
-                ),
-                x_label: "omega (rad/s)".into(),
-                y_label: "magnitude (dB)".into(),
-                log_x: true,
-                series: vec![Series::new("", omega.clone(), magnitude_db.clone())],
-                ..Panel::default()
-            },
-            Panel {
-                x_label: "omega (rad/s)".into(),
-                y_label: "phase (deg)".into(),
-                log_x: true,
-                series: vec![Series::new("", omega.clone(), phase_deg.clone())],
-                ..Panel::default()
-            },
-        ],
-        width: 1000,
-        height: 900,
-    };
+    let title = format!(
+        "{} {what}, mu = {}, fs = {} Hz{}",
+        a.controller.name().to_uppercase(),
+        order.mu,
+        foadrc::format::rate(fs),
+        on_plant(&plant)
+    );
+    let figure = bode_figure(title, &omega, &magnitude_db, &phase_deg);
     let echo = a.point.echo(
         a.controller,
         &order,
@@ -259,6 +208,26 @@ fn sampled_bode(
         a.pictures.clone(),
         figure,
     ))
+}
+
+/// The two panels of a Bode plot: magnitude (dB) and phase (deg) over a log frequency axis.
+fn bode_figure(title: String, omega: &[f64], magnitude_db: &[f64], phase_deg: &[f64]) -> Figure {
+    let panel = |title: String, y_label: &str, y: &[f64]| Panel {
+        title,
+        x_label: "omega (rad/s)".into(),
+        y_label: y_label.into(),
+        log_x: true,
+        series: vec![Series::new("", omega.to_vec(), y.to_vec())],
+        ..Panel::default()
+    };
+    Figure {
+        panels: vec![
+            panel(title, "magnitude (dB)", magnitude_db),
+            panel(String::new(), "phase (deg)", phase_deg),
+        ],
+        width: 1000,
+        height: 900,
+    }
 }
 
 /// `", plant ..."` for a user plant, nothing for the paper's.
