@@ -473,3 +473,71 @@ fn bad_data_and_bad_models_are_named() {
     let e = identify(&d, &o).unwrap_err().to_string();
     assert!(e.contains("tau") && e.contains("k, T"), "{e}");
 }
+
+/// Issue 40 item 9: the issue's viscoelastic actuator (`3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7
+/// + 1)`, a 3 s step log at 500 Hz, 1 % noise) logged in seconds and in milliseconds. The fits
+/// are the same plant (`a_ms = a_s 1000^exponent`, the delay times 1000), and so are the
+/// correlations, the conditioning and the verdict: in the data's own unit the millisecond log
+/// had a1 and alpha correlated at 0.996 ("identifiable: NO") against -0.37 in seconds.
+#[test]
+fn identifiability_does_not_depend_on_the_time_unit() {
+    let truth = [
+        ("k", 3.2),
+        ("a1", 0.05),
+        ("alpha", 1.6),
+        ("a2", 0.9),
+        ("beta", 0.7),
+    ];
+    let (seconds, _) = log(
+        "k/(a1*s^alpha + a2*s^beta + 1)",
+        &truth,
+        0.015,
+        &[1.0; 1500],
+        500.0,
+        0.01,
+        1,
+    );
+    let t_ms = seconds.t.iter().map(|t| 1000.0 * t).collect();
+    let millis = TimeData::new(t_ms, seconds.u.clone(), seconds.y.clone()).unwrap();
+    let o = options("two-term", Some(DelayMode::Free), false);
+    let s = identify(&Data::Time(seconds), &o).unwrap();
+    let ms = identify(&Data::Time(millis), &o).unwrap();
+    assert_eq!(
+        s.identifiable, ms.identifiable,
+        "{:?} / {:?}",
+        s.warnings, ms.warnings
+    );
+    assert!((s.fit_percent - ms.fit_percent).abs() < 1e-6);
+    let value = |f: &Identification, n: &str| f.estimate(n).unwrap().value;
+    for (coefficient, exponent) in [("a1", "alpha"), ("a2", "beta")] {
+        let e = value(&s, exponent);
+        assert!(
+            (e - value(&ms, exponent)).abs() < 1e-4,
+            "{:?}\n{:?}",
+            s.estimates,
+            ms.estimates
+        );
+        let expected = value(&s, coefficient) * 1000f64.powf(e);
+        assert!((value(&ms, coefficient) / expected - 1.0).abs() < 1e-3);
+    }
+    assert!((value(&ms, "delay") / (1000.0 * value(&s, "delay")) - 1.0).abs() < 1e-3);
+    let tau = (
+        s.correlation_time_unit.unwrap(),
+        ms.correlation_time_unit.unwrap(),
+    );
+    assert!((tau.1 / (1000.0 * tau.0) - 1.0).abs() < 1e-3, "{tau:?}");
+    for (a, b) in s
+        .correlation
+        .iter()
+        .flatten()
+        .zip(ms.correlation.iter().flatten())
+    {
+        assert!(
+            (a - b).abs() < 1e-3,
+            "{:?}\n{:?}",
+            s.correlation,
+            ms.correlation
+        );
+    }
+    assert!((s.conditioning / ms.conditioning - 1.0).abs() < 1e-3);
+}

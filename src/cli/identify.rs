@@ -352,7 +352,18 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
 fn verdicts(fit: &Identification) -> String {
     let mut out = String::new();
     if fit.free.len() > 1 {
-        let _ = writeln!(out, "\ncorrelation of the free parameters");
+        match fit.correlation_time_unit {
+            Some(tau) => {
+                let _ = writeln!(
+                    out,
+                    "\ncorrelation of the free parameters (time in units of {} s, the unit that separates them best: the verdict is the same in every unit the log is written in)",
+                    number(round_significant(tau, 3))
+                );
+            }
+            None => {
+                let _ = writeln!(out, "\ncorrelation of the free parameters");
+            }
+        }
         let _ = write!(out, "{:<10}", "");
         for n in &fit.free {
             let _ = write!(out, " {n:>9}");

@@ -39,6 +39,7 @@ mod profile;
 pub mod response;
 mod stats;
 mod summary;
+mod units;
 
 pub use data::{Data, FrequencyData, TimeData};
 pub use model::{DelayMode, Kind, Model, Parameter, TimePlan, TEMPLATES};
@@ -133,7 +134,12 @@ pub struct Identification {
     pub free: Vec<String>,
     /// Correlations of the free parameters (`NaN` where undetermined).
     pub correlation: Vec<Vec<f64>>,
-    /// Smallest over largest singular value of the column-scaled Jacobian.
+    /// The time unit (in the data's) the correlations and the conditioning are taken in: the
+    /// one that separates the parameters best, so that identifiability does not depend on the
+    /// unit the log is written in (`None` when no correlation depends on the unit; see
+    /// `units`).
+    pub correlation_time_unit: Option<f64>,
+    /// Smallest over largest singular value of the column-scaled Jacobian (in that unit).
     pub conditioning: f64,
     /// Identifiability and fit warnings (each names the parameters).
     pub warnings: Vec<String>,
@@ -402,16 +408,17 @@ fn identify_one(data: &Data, options: &Options) -> Result<Identification> {
             why.map(|e| format!(": {e}")).unwrap_or_default()
         )));
     }
-    let runs = fit::multi_start(
-        &residuals,
-        &maps,
-        &start,
-        &spread,
-        fit::Starts {
-            draws: options.draws,
-            runs: options.runs.max(1),
-            seed: options.seed,
-        },
+    let starts = fit::Starts {
+        draws: options.draws,
+        runs: options.runs.max(1),
+        seed: options.seed,
+    };
+    let runs = local_fits(
+        &model,
+        data,
+        &objective,
+        (&maps, &start, &spread),
+        starts,
         m,
     );
     if runs.is_empty() {
@@ -420,6 +427,58 @@ fn identify_one(data: &Data, options: &Options) -> Result<Identification> {
         ));
     }
     summarise_best(&model, data, &residuals, &runs, &maps, &guess.method)
+}
+
+/// The seeded multi-start, run with time in units of the data's own time scale where the model
+/// allows it ([`units::UnitFree`]: the same path in every unit the log is written in); the
+/// results in the data's parameters, the best first.
+fn local_fits(
+    model: &Model,
+    data: &Data,
+    objective: &Objective,
+    (maps, start, spread): (&[Map], &[f64], &[fit::Spread]),
+    starts: fit::Starts,
+    m: usize,
+) -> Vec<Local> {
+    let residuals = |p: &[f64]| objective.residuals(p);
+    let Some(unit) = units::UnitFree::new(model, units::time_scale(data)) else {
+        return fit::multi_start(&residuals, maps, start, spread, starts, m);
+    };
+    let Some(start_u) = unit.from_data(model, start) else {
+        return fit::multi_start(&residuals, maps, start, spread, starts, m);
+    };
+    let free = model.free();
+    let maps_u: Vec<Map> = free
+        .iter()
+        .enumerate()
+        .map(|(at, &i)| {
+            let (lo, hi) = model.parameters[i].bounds;
+            Map::new((unit.bound(at, lo), unit.bound(at, hi)))
+        })
+        .collect();
+    let spread_u: Vec<fit::Spread> = spread
+        .iter()
+        .enumerate()
+        .map(|(at, s)| match *s {
+            fit::Spread::Decades(c, d) if start[at] != 0.0 => {
+                fit::Spread::Decades(c * start_u[at] / start[at], d)
+            }
+            fit::Spread::Uniform(lo, hi) => {
+                fit::Spread::Uniform(unit.bound(at, lo), unit.bound(at, hi))
+            }
+            other => other,
+        })
+        .collect();
+    let in_unit = |q: &[f64]| objective.residuals(&unit.to_data(model, q)?);
+    let mut runs: Vec<Local> = fit::multi_start(&in_unit, &maps_u, &start_u, &spread_u, starts, m)
+        .into_iter()
+        .filter_map(|mut r| {
+            r.values = unit.to_data(model, &r.values)?;
+            Some(r)
+        })
+        .collect();
+    runs.sort_by(|a, b| a.ssr.total_cmp(&b.ssr));
+    runs
 }
 
 /// The best local fit whose statistics can be formed: one that ended where the model cannot be

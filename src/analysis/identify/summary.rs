@@ -401,7 +401,9 @@ pub fn summarise(
         Error::Numerical("the model cannot be evaluated next to the optimum".into())
     })?;
     let m = j.nrows();
-    let u = stats::uncertainty(&j, best.ssr);
+    let mut u = stats::uncertainty(&j, best.ssr);
+    let all = model.expand(&best.values);
+    let correlation_time_unit = super::units::unit_free(&mut u, &j, best.ssr, model, &all, data);
     let t = stats::t_quantile(u.dof);
     let profiler = profile::Profile {
         f,
@@ -479,6 +481,7 @@ pub fn summarise(
         estimates,
         free: names,
         correlation,
+        correlation_time_unit,
         conditioning: u.conditioning,
         warnings,
         identifiable,
