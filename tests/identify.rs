@@ -3,8 +3,8 @@
 //! the fit's Talbot evaluation at real exponents), with seeded Gaussian noise.
 
 use foadrc::analysis::identify::{
-    identify, validation, validation_fit, Data, DelayMode, FrequencyData, Identification, Options,
-    TimeData,
+    identify, validation, validation_fit, Data, DelayMode, FrequencyData, Identification, Kind,
+    Options, TimeData,
 };
 use foadrc::analysis::simulate::plant_samples;
 use foadrc::model::plant::PlantValues;
@@ -540,4 +540,48 @@ fn identifiability_does_not_depend_on_the_time_unit() {
         );
     }
     assert!((s.conditioning / ms.conditioning - 1.0).abs() < 1e-3);
+}
+
+/// Issue 38 item 2: a poorly excited 30-sample log (a third of the plant's time constant). The
+/// coefficients' intervals keep their sign (linear in ln |theta|: a zero gain or leading
+/// coefficient is not a plant), and the box, far too wide to design on, is withheld from the
+/// flags with the reason; the well-excited log of the same plant keeps its box.
+#[test]
+fn a_poorly_excited_log_gives_no_box_through_zero() {
+    let truth = [("k", 2.0), ("T", 3.0), ("alpha", 0.8)];
+    let (short, _) = log("k/(T*s^alpha + 1)", &truth, 0.0, &[1.0; 30], 100.0, 0.05, 4);
+    let o = options("ffopdt", Some(DelayMode::None), false);
+    let fit = identify(&Data::Time(short), &o).unwrap();
+    for e in fit.estimates.iter().filter(|e| e.kind == Kind::Coefficient) {
+        assert!(
+            e.interval.0 * e.value > 0.0 || e.interval.0 == 0.0,
+            "{} = {} in {:?}",
+            e.name,
+            e.value,
+            e.interval
+        );
+        assert!(e.interval.0 <= e.value && e.value <= e.interval.1);
+        assert_eq!(e.interval_method, "log");
+    }
+    let why = fit
+        .plant
+        .box_withheld
+        .as_deref()
+        .unwrap_or_else(|| panic!("{:?}", fit.estimates));
+    assert!(
+        why.contains("too wide") && why.contains("richer input"),
+        "{why}"
+    );
+    assert!(fit.plant.uncertain.is_empty());
+    assert!(!fit.plant.args.iter().any(|a| a == "--uncertain"));
+    assert!(!fit.identifiable);
+    assert!(fit.warnings.iter().any(|w| w.contains("too wide")));
+    let (long, _) = log("k/(T*s^alpha + 1)", &truth, 0.0, &[1.0; 600], 20.0, 0.01, 4);
+    let fit = identify(&Data::Time(long), &o).unwrap();
+    assert!(
+        fit.plant.box_withheld.is_none(),
+        "{:?}",
+        fit.plant.box_withheld
+    );
+    assert_eq!(fit.plant.uncertain.len(), 3);
 }

@@ -132,3 +132,54 @@ fn refusals_name_the_file_column_or_flag() {
     let e = stderr(&foadrc(&["identify", "--data", LOG, "--png", "fit.jpg"]));
     assert!(e.contains("png"), "{e}");
 }
+
+/// Issue 38 item 2: the first 30 rows of the thermal log after its step (6 s of a 119 s time
+/// constant) fix no box to design on: the flags carry none, the output says why, and `--then`
+/// is refused with that reason instead of designing for a box through (or near) zero.
+#[test]
+fn a_box_too_wide_to_design_on_is_not_passed_on() {
+    let text = std::fs::read_to_string(LOG).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap();
+    // The step is at t = 10 s (row 51): keep 30 rows from there, time from 0.
+    let rows: Vec<String> = lines
+        .skip(50)
+        .take(30)
+        .map(|l| {
+            let mut cols: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            cols[0] -= 10.0;
+            cols[2] -= 20.0;
+            cols.iter()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    let short = scratch("short.csv");
+    std::fs::write(&short, format!("{header}\n{}\n", rows.join("\n"))).unwrap();
+    let args = [
+        "identify",
+        "--data",
+        short.to_str().unwrap(),
+        "--delay",
+        "none",
+        "--offset",
+        "zero",
+    ];
+    let out = stdout(&foadrc(&args));
+    assert!(
+        out.contains("identifiable: NO") && out.contains("too wide to design on"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("--uncertain k=") && !out.contains("--set k=0 "),
+        "{out}"
+    );
+    let mut then = args.to_vec();
+    then.extend(["--then", "tune --fs 20"]);
+    let err = stderr(&foadrc(&then));
+    assert!(
+        err.contains("is not run") && err.contains("too wide"),
+        "{err}"
+    );
+}

@@ -203,6 +203,11 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
         _ => text(&fit, &a, &data),
     };
     if let Some(then) = &a.then {
+        if let Some(why) = &fit.plant.box_withheld {
+            return Err(Error::Infeasible(format!(
+                "--then {then:?} is not run: {why}"
+            )));
+        }
         let words = then_words(then, &fit.plant.args)?;
         if format == OutputFormat::Text {
             let _ = writeln!(out, "\n$ foadrc {}", shell_words(&words));
@@ -245,6 +250,9 @@ fn shell_words(words: &[String]) -> String {
 }
 
 fn short(v: f64) -> String {
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.into();
+    }
     number(round_significant(v, 6))
 }
 
@@ -401,9 +409,14 @@ fn verdicts(fit: &Identification) -> String {
             let _ = writeln!(out, "warning: {w}");
         }
     }
+    let the_box = if fit.plant.box_withheld.is_some() {
+        "no box: it is too wide to design on (see the warning)"
+    } else {
+        "the 95 % box rounded outwards, exponents to 0.01"
+    };
     let _ = writeln!(
         out,
-        "\nthe plant for robust and tune (coefficients to the second digit of their standard error, exponents the simplest decimal in their interval; the 95 % box rounded outwards, exponents to 0.01):\n  {}",
+        "\nthe plant for robust and tune (coefficients to the second digit of their standard error, exponents the simplest decimal in their interval; {the_box}):\n  {}",
         shell_words(&fit.plant.args)
     );
     out

@@ -18,8 +18,11 @@ pub struct PlantFlags {
     pub set: Vec<String>,
     /// The delay (s), when the model has one.
     pub delay: Option<String>,
-    /// `NAME=LO:HI`: the 95 % intervals of the free plant parameters, rounded outwards.
+    /// `NAME=LO:HI`: the 95 % intervals of the free plant parameters, rounded outwards (empty
+    /// when the box is withheld).
     pub uncertain: Vec<String>,
+    /// Why the 95 % box is not passed on (too wide to design on), when it is not.
+    pub box_withheld: Option<String>,
     /// The command-line words.
     pub args: Vec<String>,
 }
@@ -41,12 +44,14 @@ pub fn complex_fit_percent(data: &[C], model: &[C]) -> f64 {
     100.0 * (1.0 - err / spread)
 }
 
-/// The decimal step a value is printed to: the second significant digit of its standard error
-/// (six significant digits of the value when the error is unknown).
+/// The decimal step a value is printed to: the second significant digit of its standard error,
+/// but never coarser than the value's own second digit (a standard error above the value would
+/// round it to 0); six significant digits of the value when the error is unknown.
 fn step(value: f64, se: Option<f64>) -> f64 {
+    let own = (value.abs().max(1e-300)).log10().floor();
     let exponent = match se {
-        Some(s) if s.is_finite() && s > 0.0 => s.log10().floor() - 1.0,
-        _ => (value.abs().max(1e-300)).log10().floor() - 5.0,
+        Some(s) if s.is_finite() && s > 0.0 => (s.log10().floor() - 1.0).min(own - 1.0),
+        _ => own - 5.0,
     };
     10f64.powf(exponent.max(-9.0))
 }
@@ -118,6 +123,10 @@ fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
     if delay.is_none() && model.delay(&model.expand(&[])) > 0.0 {
         delay = Some(crate::format::number(model.delay(&model.expand(&[]))));
     }
+    let box_withheld = too_wide(estimates);
+    if box_withheld.is_some() {
+        uncertain.clear();
+    }
     let mut args = vec!["--plant".to_string(), model.template.text.clone()];
     for s in &set {
         args.extend(["--set".to_string(), s.clone()]);
@@ -133,8 +142,55 @@ fn flags(model: &Model, estimates: &[Estimate]) -> PlantFlags {
         set,
         delay,
         uncertain,
+        box_withheld,
         args,
     }
+}
+
+/// A coefficient's 95 % interval spanning more than this factor makes the box too wide to
+/// design on.
+pub const WIDEST_COEFFICIENT_FACTOR: f64 = 10.0;
+/// An exponent's 95 % interval wider than this makes the box too wide to design on.
+pub const WIDEST_EXPONENT_RANGE: f64 = 0.5;
+
+/// Why the 95 % box is too wide to design on (a coefficient known only within more than a
+/// decade, an exponent within more than 0.5, or an interval without an end), if it is.
+fn too_wide(estimates: &[Estimate]) -> Option<String> {
+    let mut wide = vec![];
+    for e in estimates.iter().filter(|e| !e.fixed) {
+        let (lo, hi) = e.interval;
+        let text = |what: String| format!("{} {what}", e.name);
+        match e.kind {
+            Kind::Coefficient => {
+                let factor = hi / lo;
+                if !(lo.is_finite() && hi.is_finite() && lo * hi > 0.0) {
+                    wide.push(text("is not bounded by the data".into()));
+                } else if factor.abs() > WIDEST_COEFFICIENT_FACTOR
+                    || factor < 1.0 / WIDEST_COEFFICIENT_FACTOR
+                {
+                    let factor = factor.abs().max(1.0 / factor.abs());
+                    wide.push(text(format!(
+                        "is known only within a factor of {} ([{}, {}])",
+                        crate::format::significant(factor, 3),
+                        crate::format::significant(lo, 4),
+                        crate::format::significant(hi, 4)
+                    )));
+                }
+            }
+            Kind::Exponent if !(hi - lo <= WIDEST_EXPONENT_RANGE) => wide.push(text(format!(
+                "is known only within [{}, {}] (wider than {WIDEST_EXPONENT_RANGE})",
+                crate::format::significant(lo, 4),
+                crate::format::significant(hi, 4)
+            ))),
+            _ => {}
+        }
+    }
+    (!wide.is_empty()).then(|| {
+        format!(
+            "the 95 % box is too wide to design on: {}; it is not passed on as --uncertain ranges (a design over it would be for no plant in particular): a longer log, a richer input (a PRBS over the plant's bandwidth) or --fix of what is known narrows it",
+            wide.join(", ")
+        )
+    })
 }
 
 /// A plant's terms sorted by exponent, `(exponent, coefficient)` per side, and its delay.
@@ -348,8 +404,17 @@ fn intervals(
         let (lo, hi) = bounds[c];
         let tol = 1e-6 * (hi - lo).min(v.abs().max(1.0));
         let at_bound = (v - lo).abs() <= tol || (hi - v).abs() <= tol;
-        let mut range = ((v - t * se).max(lo), (v + t * se).min(hi));
-        let mut method = "linear";
+        let coefficient = model.parameters[free[c]].kind == Kind::Coefficient;
+        let (mut range, mut method) = if coefficient && v != 0.0 {
+            // A coefficient keeps its sign (a zero gain or leading coefficient is not a
+            // plant): the interval is linear in ln |theta| (the delta method's se / |theta|),
+            // so it never reaches zero; the linear one to first order in se / |theta|.
+            let spread = (t * se / v.abs()).exp();
+            let (a, b) = (v / spread, v * spread);
+            ((a.min(b).max(lo), a.max(b).min(hi)), "log")
+        } else {
+            (((v - t * se).max(lo), (v + t * se).min(hi)), "linear")
+        };
         // Exponents and the delay enter the model most nonlinearly: their linear intervals are
         // checked against the profile.
         let nonlinear = matches!(model.parameters[free[c]].kind, Kind::Exponent | Kind::Delay);
@@ -422,6 +487,12 @@ pub fn summarise(
     let same_plant = |a: &[f64], b: &[f64]| same_plant(model, a, b);
     let (warnings, identifiable) = warnings(&names, &u, best, runs, &at_bound, &same_plant);
     let estimates = estimates(model, &best.values, &u, &intervals);
+    let plant = flags(model, &estimates);
+    let (mut warnings, mut identifiable) = (warnings, identifiable);
+    if let Some(why) = &plant.box_withheld {
+        identifiable = false;
+        warnings.push(format!("not identifiable: {why}"));
+    }
     let residuals = f(&best.values)
         .ok_or_else(|| Error::Numerical("the optimum cannot be evaluated".into()))?;
     let rms_residual = (best.ssr / residuals.len() as f64).sqrt();
@@ -477,7 +548,7 @@ pub fn summarise(
         data_kind: kind,
         samples,
         initial_state,
-        plant: flags(model, &estimates),
+        plant,
         estimates,
         free: names,
         correlation,
