@@ -183,3 +183,31 @@ fn a_box_too_wide_to_design_on_is_not_passed_on() {
         "{err}"
     );
 }
+
+/// Issue 38's smaller items: a constant input is refused naming the file (it is found only when
+/// the fit plans its model), and `--offset` on frequency data is refused instead of ignored.
+#[test]
+fn refusals_found_late_still_name_the_file_and_the_flag() {
+    let constant = scratch("constant.csv");
+    let rows: Vec<String> = (0..20)
+        .map(|i| format!("{i},1,{}", 0.05 * i as f64))
+        .collect();
+    std::fs::write(&constant, format!("t,u,y\n{}\n", rows.join("\n"))).unwrap();
+    let path = constant.to_str().unwrap();
+    let err = stderr(&foadrc(&["identify", "--data", path, "--offset", "free"]));
+    assert!(
+        err.contains("column u is constant") && err.contains(path),
+        "{err}"
+    );
+    let response = scratch("response.csv");
+    let rows: Vec<String> = (1..=20)
+        .map(|i| format!("{i},{},{}", 1.0 / i as f64, -0.5 / i as f64))
+        .collect();
+    std::fs::write(&response, format!("omega,re,im\n{}\n", rows.join("\n"))).unwrap();
+    let path = response.to_str().unwrap();
+    let err = stderr(&foadrc(&["identify", "--data", path, "--offset", "zero"]));
+    assert!(
+        err.contains("offset") && err.contains("frequency data"),
+        "{err}"
+    );
+}

@@ -192,9 +192,17 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
         then_words(then, &[])?;
     }
     let options = options(&a)?;
-    let mut fit = identify(&data, &options)?;
+    if matches!(data, Data::Frequency(_)) && a.offset.trim() != "auto" {
+        return Err(Error::invalid(
+            "offset",
+            a.offset.trim(),
+            "auto (the default) for frequency data: a frequency response has no initial state",
+        ));
+    }
+    let mut fit = identify(&data, &options).map_err(in_file(Some(&a.data)))?;
     if let Some(other) = &validate {
-        let (percent, state) = validation(&fit, &options, other)?;
+        let (percent, state) =
+            validation(&fit, &options, other).map_err(in_file(a.validate.as_deref()))?;
         fit.validation_fit_percent = Some(percent);
         fit.validation_initial_state = Some(state);
     }
@@ -216,6 +224,26 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
     }
     let figure = figure(&fit, &data);
     Ok(Outcome::with_figure(out, a.pictures, figure))
+}
+
+/// A refusal of the data that names the file it came from (a constant input is found only
+/// when the fit plans its model evaluations).
+fn in_file(path: Option<&Path>) -> impl Fn(Error) -> Error + '_ {
+    move |e: Error| match (e, path) {
+        (
+            Error::InvalidParameter {
+                name: "data",
+                value,
+                expected,
+            },
+            Some(path),
+        ) if !value.contains(&path.display().to_string()) => Error::InvalidParameter {
+            name: "data",
+            value: format!("{value} in {}", path.display()),
+            expected,
+        },
+        (e, _) => e,
+    }
 }
 
 /// The words of `--then`: `robust` or `tune`, its flags, then the identified plant's.

@@ -223,6 +223,7 @@ fn scales(model: &Model, data: &Data, free: &[usize], values: &[f64]) -> Vec<f64
 /// minima, estimates on bounds.
 fn warnings(
     names: &[String],
+    exponents: &[Option<(f64, f64)>],
     u: &stats::Uncertainty,
     best: &Local,
     runs: &[Local],
@@ -274,9 +275,9 @@ fn warnings(
             .collect();
         if !apart.is_empty() && same_plant(&best.values, &other.values) {
             out.push(format!(
-                "the same plant is reached with its terms relabelled ({} swap roles): bound the exponents apart (e.g. --bounds {}=LO:HI) to make the labels unique",
+                "the same plant is reached with its terms relabelled ({} swap roles): bound the exponents apart{} to make the labels unique",
                 apart.join(", "),
-                apart.last().unwrap_or(&"")
+                exponents_apart(names, exponents, &best.values)
             ));
             break;
         }
@@ -299,6 +300,29 @@ fn warnings(
         }
     }
     (out, identifiable)
+}
+
+/// The `--bounds` that keep the two lowest free exponents in their estimated order, split
+/// halfway between the estimates (` (--bounds alpha=0.05:1.2 --bounds beta=1.2:2.5)`).
+fn exponents_apart(names: &[String], exponents: &[Option<(f64, f64)>], best: &[f64]) -> String {
+    let mut found: Vec<(f64, &str, (f64, f64))> = exponents
+        .iter()
+        .enumerate()
+        .filter_map(|(c, b)| b.map(|b| (best[c], names[c].as_str(), b)))
+        .collect();
+    found.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let [low, high, ..] = found.as_slice() else {
+        return String::new();
+    };
+    let mid = crate::format::significant(0.5 * (low.0 + high.0), 2);
+    let n = crate::format::number;
+    format!(
+        " (--bounds {}={}:{mid} --bounds {}={mid}:{})",
+        low.1,
+        n(low.2 .0),
+        high.1,
+        n(high.2 .1)
+    )
 }
 
 /// Do two parameter vectors give the same plant (terms equal up to order, to 1e-3)?
@@ -485,7 +509,15 @@ pub fn summarise(
         + profile_evaluations;
     let at_bound: Vec<bool> = intervals.iter().map(|i| i.at_bound).collect();
     let same_plant = |a: &[f64], b: &[f64]| same_plant(model, a, b);
-    let (warnings, identifiable) = warnings(&names, &u, best, runs, &at_bound, &same_plant);
+    let exponents: Vec<Option<(f64, f64)>> = free
+        .iter()
+        .map(|&i| {
+            let p = &model.parameters[i];
+            (p.kind == Kind::Exponent).then_some(p.bounds)
+        })
+        .collect();
+    let (warnings, identifiable) =
+        warnings(&names, &exponents, &u, best, runs, &at_bound, &same_plant);
     let estimates = estimates(model, &best.values, &u, &intervals);
     let plant = flags(model, &estimates);
     let (mut warnings, mut identifiable) = (warnings, identifiable);
@@ -570,4 +602,20 @@ pub fn summarise(
         model_output,
         model_response,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The relabelling hint bounds the two exponents apart, never a coefficient.
+    #[test]
+    fn the_relabelling_hint_names_exponents() {
+        let names: Vec<String> = ["k", "a1", "alpha", "a2", "beta"].map(String::from).into();
+        let e = Some(super::super::model::EXPONENT_BOUNDS);
+        let exponents = [None, None, e, None, e];
+        let hint = exponents_apart(&names, &exponents, &[3.2, 0.9, 0.71, 0.038, 1.65]);
+        assert_eq!(hint, " (--bounds alpha=0.05:1.2 --bounds beta=1.2:2.5)");
+        assert_eq!(exponents_apart(&names[..2], &[None, e], &[1.0, 0.5]), "");
+    }
 }
