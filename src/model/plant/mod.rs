@@ -11,13 +11,20 @@
 //! Grammar (spaces are ignored, `*` may be omitted between factors):
 //!
 //! ```text
-//! plant    := side [ '/' side ]
-//! side     := '(' sum ')' | term
-//! sum      := [sign] term { sign term }
+//! plant    := product [ '/' group ]
+//! product  := group { ['*'] group }
+//! group    := '(' sum ')' [ '^' digits ] | term
+//! sum      := [sign] product { sign product }
 //! term     := factor { ['*'] factor }
 //! factor   := number | 'a0' | 'b0' | name | 's' [ '^' exponent ]
 //! exponent := digits ['.' digits] [ '/' digits ] | '(' exponent ')' | 'mu' | name
 //! ```
+//!
+//! A product of factors (`k*(a*s^0.5 + 1)/((T1*s^0.7 + 1)*(T2*s + 1))`, `1/(s + 1)^3`) is
+//! multiplied out exactly: exponents add as rationals and named factors collect (`T1*T2`); the
+//! text is kept as written. A product that would add `mu` or a named exponent to another
+//! power of `s` is refused (no single exponent stands for `s^(alpha + 1)`). After `/` the whole
+//! denominator is one group: `1/((s + 1)*(s + 2))`, never `1/(s + 1)*(s + 2)`.
 //!
 //! The parser is total: any input gives a plant or an [`Error::Parse`] naming the column and what
 //! was expected; input length, term count and exponent size are bounded, so no input can make it

@@ -155,9 +155,9 @@ impl<'a> Parser<'a> {
         if self.peek().is_none() {
             return Err(self.error("empty plant"));
         }
-        let numerator = self.side()?;
+        let numerator = self.product()?;
         let denominator = if self.eat(b'/') {
-            self.side()?
+            self.group()?
         } else {
             vec![TemplateTerm {
                 coefficient: 1.0,
@@ -170,7 +170,13 @@ impl<'a> Parser<'a> {
             if let Some(e) = self.power_of_a_name() {
                 return Err(e);
             }
-            let what = format!("unexpected {} after the plant", self.found());
+            let hint = match self.peek() {
+                Some(b'*' | b'/' | b'(') => {
+                    " (after '/' the whole denominator goes in parentheses: 1/((s + 1)*(s + 2)))"
+                }
+                _ => "",
+            };
+            let what = format!("unexpected {} after the plant{hint}", self.found());
             return Err(self.error(&what));
         }
         if numerator.is_empty() {
@@ -182,24 +188,120 @@ impl<'a> Parser<'a> {
         Ok((numerator, denominator))
     }
 
-    fn side(&mut self) -> Result<Vec<TemplateTerm>> {
-        if self.eat(b'(') {
-            let terms = self.sum()?;
-            if !self.eat(b')') {
-                if let Some(e) = self.power_of_a_name() {
-                    return Err(e);
-                }
-                let what = format!("expected ')' or a sign, found {}", self.found());
-                return Err(self.error(&what));
-            }
-            Ok(terms)
-        } else {
-            let mut terms = Vec::new();
-            let start = self.pos;
+    /// `'(' sum ')' ['^' digits] | term`: a parenthesised sum (to a whole power) or one term.
+    fn group(&mut self) -> Result<Vec<TemplateTerm>> {
+        self.skip_spaces();
+        let start = self.pos;
+        if !self.eat(b'(') {
             let t = self.term(1.0)?;
+            let mut terms = Vec::new();
             push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
-            Ok(terms)
+            return Ok(terms);
         }
+        let terms = self.sum()?;
+        if !self.eat(b')') {
+            if let Some(e) = self.power_of_a_name() {
+                return Err(e);
+            }
+            let what = format!("expected ')' or a sign, found {}", self.found());
+            return Err(self.error(&what));
+        }
+        if !self.eat(b'^') {
+            return Ok(terms);
+        }
+        let at = {
+            self.skip_spaces();
+            self.pos
+        };
+        let (num, den) = self.exact_decimal(at)?;
+        if den != 1 || num == 0 || num > MAX_GROUP_POWER as u64 {
+            let what = format!(
+                "a parenthesised sum takes a whole power from 1 to {MAX_GROUP_POWER} ((s + 1)^2); a fractional power of a sum is not a sum of powers of s"
+            );
+            return Err(self.error_at(at, &what));
+        }
+        let mut out = terms.clone();
+        for _ in 1..num {
+            out = self.multiply(&out, &terms, start)?;
+        }
+        Ok(out)
+    }
+
+    /// `group { ['*'] group }`, expanded: a product of factors is multiplied out exactly
+    /// (exponents add as rationals, named factors collect).
+    fn product(&mut self) -> Result<Vec<TemplateTerm>> {
+        self.skip_spaces();
+        let start = self.pos;
+        let mut terms = self.group()?;
+        loop {
+            let mark = self.pos;
+            let starred = self.eat(b'*');
+            match self.peek() {
+                Some(c) if c == b'(' || c == b'.' || c == b'_' || c.is_ascii_alphanumeric() => {
+                    let next = self.group()?;
+                    terms = self.multiply(&terms, &next, start)?;
+                }
+                _ if starred => {
+                    let what = format!(
+                        "expected a number, a0, b0, a named parameter, s or '(', found {}",
+                        self.found()
+                    );
+                    return Err(self.error(&what));
+                }
+                _ => {
+                    self.pos = mark;
+                    return Ok(terms);
+                }
+            }
+        }
+    }
+
+    /// The expanded product of two sums of terms.
+    fn multiply(
+        &self,
+        a: &[TemplateTerm],
+        b: &[TemplateTerm],
+        start: usize,
+    ) -> Result<Vec<TemplateTerm>> {
+        let mut out = Vec::new();
+        for x in a {
+            for y in b {
+                let coefficient = x.coefficient * y.coefficient;
+                if !coefficient.is_finite() {
+                    return Err(self.error_at(
+                        start,
+                        "a coefficient of the expanded product overflows a double",
+                    ));
+                }
+                let parameter = match (x.parameter, y.parameter) {
+                    (Some(_), Some(_)) => return Err(self.error_at(
+                        start,
+                        "the expanded product has a term with two of a0, b0 (at most one per term)",
+                    )),
+                    (p, None) | (None, p) => p,
+                };
+                let mut factors: Vec<usize> = x.factors.iter().chain(&y.factors).copied().collect();
+                if factors.len() > MAX_NAMED_FACTORS {
+                    return Err(self.error_at(
+                        start,
+                        "too many named factors in one term of the expanded product",
+                    ));
+                }
+                factors.sort_unstable();
+                let power =
+                    add_powers(x.power, y.power).map_err(|why| self.error_at(start, &why))?;
+                let t = TemplateTerm {
+                    coefficient,
+                    parameter,
+                    factors,
+                    power,
+                };
+                push_term(&mut out, t, || {
+                    self.error_at(start, "too many terms in the expanded product")
+                })?;
+            }
+        }
+        Ok(out)
     }
 
     fn sum(&mut self) -> Result<Vec<TemplateTerm>> {
@@ -212,8 +314,10 @@ impl<'a> Parser<'a> {
         };
         loop {
             let start = self.pos;
-            let t = self.term(sign)?;
-            push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            for mut t in self.product()? {
+                t.coefficient *= sign;
+                push_term(&mut terms, t, || self.error_at(start, "too many terms"))?;
+            }
             sign = if self.eat(b'+') {
                 1.0
             } else if self.eat(b'-') {
@@ -234,6 +338,9 @@ impl<'a> Parser<'a> {
         let mut power = None;
         let mut count = 0;
         loop {
+            if count > 0 && self.parenthesis_follows() {
+                break;
+            }
             let starred = count > 0 && self.eat(b'*');
             let start = {
                 self.skip_spaces();
@@ -310,6 +417,15 @@ impl<'a> Parser<'a> {
             factors,
             power: power.unwrap_or(TemplatePower::Fixed(Power::Rational { num: 0, den: 1 })),
         })
+    }
+
+    /// Does `(` or `* (` follow (a factor the product takes, not the term)?
+    fn parenthesis_follows(&mut self) -> bool {
+        let mark = self.pos;
+        self.eat(b'*');
+        let found = self.peek() == Some(b'(');
+        self.pos = mark;
+        found
     }
 
     /// Is the identifier at the cursor longer than `name` (so `s` is not the Laplace variable)?
@@ -463,3 +579,38 @@ impl<'a> Parser<'a> {
 
 /// Most named factors in one term (`k*T*T`).
 const MAX_NAMED_FACTORS: usize = 8;
+/// Largest whole power of a parenthesised sum (`(s + 1)^4`).
+const MAX_GROUP_POWER: u32 = 8;
+
+/// The exponent of a product of two terms: exact rationals add; `mu` or a named exponent
+/// times `s^0`; anything else (`s^alpha * s`) has no single exponent to stand for it.
+fn add_powers(a: TemplatePower, b: TemplatePower) -> std::result::Result<TemplatePower, String> {
+    let zero = TemplatePower::Fixed(Power::Rational { num: 0, den: 1 });
+    match (a, b) {
+        (x, y) if y == zero => Ok(x),
+        (x, y) if x == zero => Ok(y),
+        (
+            TemplatePower::Fixed(Power::Rational { num: n1, den: d1 }),
+            TemplatePower::Fixed(Power::Rational { num: n2, den: d2 }),
+        ) => {
+            let (num, den) = (
+                n1 as u64 * d2 as u64 + n2 as u64 * d1 as u64,
+                d1 as u64 * d2 as u64,
+            );
+            let g = gcd(num, den);
+            let (num, den) = (num / g, den / g);
+            if num > MAX_EXPONENT as u64 * den {
+                return Err(format!(
+                    "an exponent of the expanded product is above the largest accepted, {MAX_EXPONENT}"
+                ));
+            }
+            let den = u32::try_from(den)
+                .map_err(|_| "an exponent of the expanded product is too finely resolved".to_string())?;
+            Ok(TemplatePower::Fixed(Power::Rational {
+                num: num as u32,
+                den,
+            }))
+        }
+        _ => Err("the expanded product multiplies s^mu or a named exponent (s^alpha) by another power of s, which no single exponent stands for: write that product expanded, or with the powers as numbers".into()),
+    }
+}

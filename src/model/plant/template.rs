@@ -291,6 +291,7 @@ pub fn parse_values(items: &[String]) -> Result<PlantValues> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_complex::Complex64 as C64;
 
     fn values(items: &[(&str, f64)]) -> PlantValues {
         items.iter().map(|(n, v)| (n.to_string(), *v)).collect()
@@ -368,5 +369,78 @@ mod tests {
             assert!(e.contains("set"), "{bad}: {e}");
         }
         assert!(parse_values(&["k=1".into(), "k=2".into()]).is_err());
+    }
+
+    /// Issue 38: a plant written as a product of factors is expanded exactly (exponents add as
+    /// rationals, named factors collect) and keeps the user's text; its response equals the
+    /// product of the factors' responses computed directly with complex powers.
+    #[test]
+    fn a_product_of_factors_is_expanded_exactly() {
+        let text = "k*(a*s^0.5 + 1)/((T1*s^0.7 + 1)*(T2*s + 1))";
+        let v = values(&[("k", 2.0), ("a", 0.3), ("T1", 4.0), ("T2", 0.5)]);
+        let g = PlantTemplate::parse(text).unwrap().instantiate(&v).unwrap();
+        assert_eq!(g.text, text);
+        let expanded = Plant::parse("(0.6*s^0.5 + 2)/(2*s^1.7 + 4*s^0.7 + 0.5*s + 1)").unwrap();
+        let key = |p: &Plant| {
+            let mut d: Vec<_> = p
+                .denominator
+                .iter()
+                .map(|t| (t.power.value(0.0), t.coefficient))
+                .collect();
+            d.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut n: Vec<_> = p
+                .numerator
+                .iter()
+                .map(|t| (t.power.value(0.0), t.coefficient))
+                .collect();
+            n.sort_by(|a, b| a.0.total_cmp(&b.0));
+            (n, d)
+        };
+        assert_eq!(key(&g), key(&expanded));
+        assert_eq!(g.common_denominator(), 10); // 1.7 = 17/10 exactly
+        for s in [
+            C64::new(0.3, 2.0),
+            C64::new(-1.0, 0.5),
+            C64::new(5.0, -40.0),
+        ] {
+            let direct =
+                2.0 * (0.3 * s.powf(0.5) + 1.0) / ((4.0 * s.powf(0.7) + 1.0) * (0.5 * s + 1.0));
+            let ours = g.response(s, 0.8, 0.0, 0.0);
+            assert!(
+                (ours - direct).norm() <= 1e-14 * direct.norm(),
+                "{s}: {ours} vs {direct}"
+            );
+        }
+        // Whole powers of a sum, and products with mu and named exponents times a constant.
+        let cube = Plant::parse("1/(s + 1)^3").unwrap();
+        let cubed = Plant::parse("1/(s^3 + 3*s^2 + 3*s + 1)").unwrap();
+        assert_eq!(key(&cube), key(&cubed));
+        let t = PlantTemplate::parse("k*(s^alpha + 2)/((s^mu + a0)*3)").unwrap();
+        assert_eq!(t.names(), ["k", "alpha"]);
+        assert!(t.is_exponent(1));
+    }
+
+    #[test]
+    fn products_that_cannot_be_expanded_say_why() {
+        for (text, what) in [
+            ("1/((T*s^alpha + 1)*(s + 1))", "write that product expanded"),
+            ("1/((s^mu + 1)*(s + 1))", "no single exponent"),
+            (
+                "1/(s + 1)*(s + 2)",
+                "the whole denominator goes in parentheses",
+            ),
+            (
+                "1/(s + 1)/(s + 2)",
+                "the whole denominator goes in parentheses",
+            ),
+            ("1/(s + 1)^0.5", "whole power"),
+            ("1/(s + 1)^9", "whole power"),
+            ("1/((a0*s + 1)*(b0*s + 1))", "two of a0, b0"),
+            ("1/(s^15 + 1)^2", "largest accepted"),
+            ("2*(s + 1)*", "found end of input"),
+        ] {
+            let e = PlantTemplate::parse(text).unwrap_err().to_string();
+            assert!(e.contains(what), "{text}: {e}");
+        }
     }
 }
