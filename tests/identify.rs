@@ -146,7 +146,11 @@ fn low_order_with_delay_prbs() {
 fn lightly_damped_order_near_two() {
     let truth = [("k", 1.0), ("T", 1.0), ("alpha", 1.9)];
     let (d, ideal) = log("k/(T*s^alpha + 1)", &truth, 0.0, &[1.0; 800], 20.0, 0.01, 4);
-    let fit = identify(&Data::Time(d), &options("k/(T*s^alpha + 1)", None, false)).unwrap();
+    let fit = identify(
+        &Data::Time(d),
+        &options("k/(T*s^alpha + 1)", Some(DelayMode::None), false),
+    )
+    .unwrap();
     check(&fit, &truth, ideal);
 }
 
@@ -170,7 +174,7 @@ fn two_term_five_parameters_prbs() {
         5,
     );
     // The template is symmetric under (a1, alpha) <-> (a2, beta): bounds make the labels unique.
-    let mut o = options("two-term", None, false);
+    let mut o = options("two-term", Some(DelayMode::None), false);
     o.bounds = vec![("alpha".into(), 1.0, 2.5), ("beta".into(), 0.05, 1.0)];
     let fit = identify(&Data::Time(d), &o).unwrap();
     check(&fit, &truth, ideal);
@@ -180,7 +184,11 @@ fn two_term_five_parameters_prbs() {
 fn one_parameter_gain() {
     let truth = [("k", 3.0)];
     let (d, ideal) = log("k/(2*s^0.7 + 1)", &truth, 0.0, &[1.0; 300], 10.0, 0.01, 6);
-    let fit = identify(&Data::Time(d), &options("k/(2*s^0.7 + 1)", None, false)).unwrap();
+    let fit = identify(
+        &Data::Time(d),
+        &options("k/(2*s^0.7 + 1)", Some(DelayMode::None), false),
+    )
+    .unwrap();
     check(&fit, &truth, ideal);
     assert_eq!(fit.free, ["k"]);
 }
@@ -190,7 +198,11 @@ fn integer_order_two_parameters_prbs_five_percent() {
     let truth = [("k", 4.0), ("T", 0.5)];
     let u = prbs(1000, 10, 13);
     let (d, ideal) = log("k/(T*s + 1)", &truth, 0.0, &u, 20.0, 0.05, 7);
-    let fit = identify(&Data::Time(d), &options("k/(T*s + 1)", None, false)).unwrap();
+    let fit = identify(
+        &Data::Time(d),
+        &options("k/(T*s + 1)", Some(DelayMode::None), false),
+    )
+    .unwrap();
     check(&fit, &truth, ideal);
 }
 
@@ -267,7 +279,11 @@ fn interval_coverage_over_200_replicas() {
         let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
         let y = clean.iter().map(|v| v + normal.sample(&mut rng)).collect();
         let d = TimeData::new(t.clone(), u.clone(), y).unwrap();
-        let fit = identify(&Data::Time(d), &options("k/(T*s^alpha + 1)", None, false)).unwrap();
+        let fit = identify(
+            &Data::Time(d),
+            &options("k/(T*s^alpha + 1)", Some(DelayMode::None), false),
+        )
+        .unwrap();
         for (c, (name, value)) in truth.iter().enumerate() {
             let e = fit.estimate(name).unwrap();
             if e.interval.0 <= *value && *value <= e.interval.1 {
@@ -287,7 +303,11 @@ fn a_duplicated_term_is_not_identifiable_and_named() {
     let (d, _) = log("1/(2*s^0.8 + 1)", &[], 0.0, &[1.0; 400], 10.0, 0.01, 10);
     let fit = identify(
         &Data::Time(d),
-        &options("k/(a1*s^alpha + a2*s^alpha + 1)", None, false),
+        &options(
+            "k/(a1*s^alpha + a2*s^alpha + 1)",
+            Some(DelayMode::None),
+            false,
+        ),
     )
     .unwrap();
     assert!(!fit.identifiable);
@@ -301,7 +321,11 @@ fn a_duplicated_term_is_not_identifiable_and_named() {
 #[test]
 fn a_two_term_fit_of_a_one_term_plant_is_flagged() {
     let (d, _) = log("1/(2*s^0.8 + 1)", &[], 0.0, &[1.0; 400], 10.0, 0.01, 12);
-    let fit = identify(&Data::Time(d), &options("two-term", None, false)).unwrap();
+    let fit = identify(
+        &Data::Time(d),
+        &options("two-term", Some(DelayMode::None), false),
+    )
+    .unwrap();
     assert!(!fit.identifiable, "{:?}", fit.estimates);
     assert!(
         fit.warnings.iter().any(|w| w.contains("not identifiable")),
@@ -449,7 +473,7 @@ fn bad_data_and_bad_models_are_named() {
             "{name}"
         );
     }
-    let mut o = options("k/(T*s + 1)", None, false);
+    let mut o = options("k/(T*s + 1)", Some(DelayMode::None), false);
     o.fix = PlantValues::from([("k".into(), 1.0), ("T".into(), 1.0)]);
     let e = identify(&d, &o).unwrap_err().to_string();
     assert!(e.contains("nothing to fit"), "{e}");
@@ -463,12 +487,12 @@ fn bad_data_and_bad_models_are_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("proper"), "{e}");
-    let mut o = options("k/(T*s^alpha + 1)", None, false);
+    let mut o = options("k/(T*s^alpha + 1)", Some(DelayMode::None), false);
     o.bounds = vec![("alpha".into(), 1.2, 1.9)];
     o.init = PlantValues::from([("alpha".into(), 0.8)]);
     let e = identify(&d, &o).unwrap_err().to_string();
     assert!(e.contains("alpha=0.8") && e.contains("bounds"), "{e}");
-    let mut o = options("k/(T*s + 1)", None, false);
+    let mut o = options("k/(T*s + 1)", Some(DelayMode::None), false);
     o.init = PlantValues::from([("tau".into(), 0.8)]);
     let e = identify(&d, &o).unwrap_err().to_string();
     assert!(e.contains("tau") && e.contains("k, T"), "{e}");
@@ -584,4 +608,51 @@ fn a_poorly_excited_log_gives_no_box_through_zero() {
         fit.plant.box_withheld
     );
     assert_eq!(fit.plant.uncertain.len(), 3);
+}
+
+/// Issue 40 item 7: one delay default for every template, chosen by the data. The issue's
+/// two-term step log of `3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7 + 1)` gets a free delay (with
+/// none, the truth fell outside the intervals) and every truth inside its interval; a plant
+/// without delay gets none.
+#[test]
+fn the_delay_is_chosen_by_the_data_for_every_template() {
+    let truth = [
+        ("k", 3.2),
+        ("a1", 0.05),
+        ("alpha", 1.6),
+        ("a2", 0.9),
+        ("beta", 0.7),
+    ];
+    let (d, ideal) = log(
+        "k/(a1*s^alpha + a2*s^beta + 1)",
+        &truth,
+        0.015,
+        &[1.0; 1500],
+        500.0,
+        0.01,
+        1,
+    );
+    // (Bounds make the symmetric template's labels unique, as in the five-parameter test.)
+    let mut o = options("two-term", None, false);
+    o.bounds = vec![("alpha".into(), 1.0, 2.5), ("beta".into(), 0.05, 1.0)];
+    let fit = identify(&Data::Time(d), &o).unwrap();
+    let choice = fit.delay_choice.as_deref().unwrap();
+    assert!(choice.starts_with("free, chosen by the data"), "{choice}");
+    let mut with_delay = truth.to_vec();
+    with_delay.push(("delay", 0.015));
+    check(&fit, &with_delay, ideal);
+    let (d, ideal) = log(
+        "k/(T*s^alpha + 1)",
+        &[("k", 0.7), ("T", 2.0), ("alpha", 0.5)],
+        0.0,
+        &[1.0; 500],
+        10.0,
+        0.02,
+        3,
+    );
+    let fit = identify(&Data::Time(d), &options("ffopdt", None, false)).unwrap();
+    let choice = fit.delay_choice.as_deref().unwrap();
+    assert!(choice.starts_with("none, chosen by the data"), "{choice}");
+    assert!(fit.estimate("delay").is_none());
+    check(&fit, &[("k", 0.7), ("T", 2.0), ("alpha", 0.5)], ideal);
 }

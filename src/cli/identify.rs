@@ -26,8 +26,9 @@ pub struct Args {
     /// template: ffopdt = k e^(-delay s)/(T s^alpha + 1), two-term = k/(a1 s^alpha + a2 s^beta + 1).
     #[arg(long, default_value = "ffopdt")]
     model: String,
-    /// The input delay: free (estimated, the parameter `delay`), fixed:SECONDS, or none
-    /// [default: free for ffopdt, none otherwise].
+    /// The input delay: auto (fitted free and without, the smaller BIC kept; the output says
+    /// which and by how much), free (estimated, the parameter `delay`), fixed:SECONDS, or none
+    /// [default: auto, for every model].
     #[arg(long)]
     delay: Option<String>,
     /// Time data: auto (chosen by the data: when the first input is not 0 both of the others
@@ -124,6 +125,7 @@ fn delay_mode(text: Option<&str>) -> Result<Option<DelayMode>> {
             .map(|v| Some(DelayMode::Fixed(v)))
     };
     match t {
+        "auto" => Ok(None),
         "free" => Ok(Some(DelayMode::Free)),
         "none" => Ok(Some(DelayMode::None)),
         _ => t
@@ -131,7 +133,11 @@ fn delay_mode(text: Option<&str>) -> Result<Option<DelayMode>> {
             .and_then(fixed)
             .or_else(|| fixed(t))
             .ok_or_else(|| {
-                Error::invalid("delay", t, "free, none, or fixed:SECONDS with SECONDS >= 0")
+                Error::invalid(
+                    "delay",
+                    t,
+                    "auto, free, none, or fixed:SECONDS with SECONDS >= 0",
+                )
             }),
     }
 }
@@ -310,6 +316,9 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
     );
     if fit.data_kind == "time" {
         let _ = writeln!(out, "initial state: {}", fit.initial_state);
+    }
+    if let Some(choice) = &fit.delay_choice {
+        let _ = writeln!(out, "delay: {choice}");
     }
     let _ = writeln!(
         out,

@@ -56,7 +56,8 @@ use fit::{Local, Map};
 pub struct Options {
     /// A plant expression with named parameters, or a template name ([`TEMPLATES`]).
     pub model: String,
-    /// The delay: `None` means free for `ffopdt`, absent otherwise.
+    /// The delay: `None` lets the data choose for every model (fitted free and without a
+    /// delay, the smaller BIC kept; see [`Identification::delay_choice`]).
     pub delay: Option<DelayMode>,
     /// Time data: fit the output's initial level (the loop at rest at `t_0` with the input
     /// `u_0`). Without it the plant starts from zero state with zero input before `t_0`.
@@ -128,6 +129,9 @@ pub struct Identification {
     pub samples: usize,
     /// How the initial state was treated (time data).
     pub initial_state: String,
+    /// How the delay was chosen when no delay mode was given: fitted free and without, the
+    /// smaller BIC kept (`None` when the mode was given).
+    pub delay_choice: Option<String>,
     /// Every parameter, in the model's order.
     pub estimates: Vec<Estimate>,
     /// The free parameters, the order of [`Identification::correlation`].
@@ -225,13 +229,9 @@ impl Objective<'_> {
 
 /// Build the model of `options` for `data`.
 pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
-    let delay = options
-        .delay
-        .unwrap_or(if options.model.trim() == "ffopdt" {
-            DelayMode::Free
-        } else {
-            DelayMode::None
-        });
+    // (No delay mode given: `identify` fits both; a model built for other uses has the delay
+    // as a parameter, which a fit without one leaves at 0.)
+    let delay = options.delay.unwrap_or(DelayMode::Free);
     if let (Some(DelayMode::Fixed(tau)), Data::Time(d)) = (options.delay, data) {
         if tau >= d.span() {
             return Err(Error::InvalidParameter {
@@ -273,6 +273,87 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
 /// `initial_state` says which and by how much. (With `u_0 = 0` the two coincide but for the
 /// level, which the at-rest hypothesis fits.)
 pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
+    let names_delay = options.fix.contains_key(model::DELAY)
+        || options.init.contains_key(model::DELAY)
+        || options.bounds.iter().any(|b| b.0 == model::DELAY);
+    if options.delay.is_some() || names_delay {
+        let free = Options {
+            delay: options.delay.or(Some(DelayMode::Free)),
+            ..options.clone()
+        };
+        return identify_state(data, &free);
+    }
+    let with = |delay| Options {
+        delay: Some(delay),
+        ..options.clone()
+    };
+    let free = identify_state(data, &with(DelayMode::Free));
+    let none = identify_state(data, &with(DelayMode::None));
+    // Bad input is the user's to hear, not a hypothesis that failed to fit.
+    if let Err(e @ (Error::InvalidParameter { .. } | Error::Parse { .. })) = none {
+        return Err(e);
+    }
+    let (mut kept, dropped) = better(free, none, bic)?;
+    let has_delay = kept.free.iter().any(|n| n == model::DELAY);
+    kept.delay_choice =
+        Some(match dropped {
+            Ok(d) => {
+                format!(
+            "{}, chosen by the data: BIC {:.1} against {:.1} {} (fit {:.2} % against {:.2} %)",
+            if has_delay { "free" } else { "none" },
+            bic(&kept),
+            bic(&d),
+            if has_delay { "without a delay" } else { "with a free delay" },
+            kept.fit_percent,
+            d.fit_percent
+        )
+            }
+            Err(e) => format!(
+                "{} (the other hypothesis could not be fitted: {e})",
+                if has_delay { "free" } else { "none" }
+            ),
+        });
+    Ok(kept)
+}
+
+/// Akaike's information criterion of a least-squares fit, `n ln(SSR/n) + 2 k`.
+fn aic(f: &Identification) -> f64 {
+    let n = f.samples as f64;
+    n * (f.rms_residual * f.rms_residual)
+        .max(f64::MIN_POSITIVE)
+        .ln()
+        + 2.0 * f.free.len() as f64
+}
+
+/// Schwarz's Bayesian criterion, `n ln(SSR/n) + k ln n`: for nested models (a delay or none)
+/// it keeps the smaller one unless the data need the larger (AIC keeps a spurious delay about
+/// one time in six).
+fn bic(f: &Identification) -> f64 {
+    let n = f.samples as f64;
+    aic(f) + f.free.len() as f64 * (n.ln() - 2.0)
+}
+
+/// The better of two fits by `criterion` (the first on a tie), and the other (or why it failed).
+fn better(
+    first: Result<Identification>,
+    second: Result<Identification>,
+    criterion: fn(&Identification) -> f64,
+) -> Result<(Identification, Result<Identification>)> {
+    Ok(match (first, second) {
+        (Ok(a), Ok(b)) => {
+            if criterion(&b) < criterion(&a) {
+                (b, Ok(a))
+            } else {
+                (a, Ok(b))
+            }
+        }
+        (Ok(a), Err(e)) | (Err(e), Ok(a)) => (a, Err(e)),
+        (Err(e), Err(_)) => return Err(e),
+    })
+}
+
+/// [`identify`] with the delay mode given: the initial state chosen by the data (see there).
+fn identify_state(data: &Data, options: &Options) -> Result<Identification> {
     let other = match data {
         Data::Time(d) if options.initial_state_from_data && d.u[0] != 0.0 => Some(Options {
             offset: !options.offset,
@@ -286,24 +367,7 @@ pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
         return first;
     };
     let second = identify_one(data, &other);
-    let aic = |f: &Identification| {
-        let n = f.samples as f64;
-        n * (f.rms_residual * f.rms_residual)
-            .max(f64::MIN_POSITIVE)
-            .ln()
-            + 2.0 * f.free.len() as f64
-    };
-    let (mut kept, dropped) = match (first, second) {
-        (Ok(a), Ok(b)) => {
-            if aic(&b) < aic(&a) {
-                (b, Ok(a))
-            } else {
-                (a, Ok(b))
-            }
-        }
-        (Ok(a), Err(e)) | (Err(e), Ok(a)) => (a, Err(e)),
-        (Err(e), Err(_)) => return Err(e),
-    };
+    let (mut kept, dropped) = better(first, second, aic)?;
     match dropped {
         Ok(d) => kept.initial_state.push_str(&format!(
             "; chosen by the data (the first input is {}, not 0): AIC {:.1} against {:.1} for {} (fit {:.2} % against {:.2} %)",

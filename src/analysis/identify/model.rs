@@ -13,7 +13,7 @@ pub const TEMPLATES: &[(&str, &str, &str)] = &[
     (
         "ffopdt",
         "k/(T*s^alpha + 1)",
-        "fractional first order plus dead time, k e^(-delay s)/(T s^alpha + 1) (delay free unless --delay says otherwise)",
+        "fractional first order plus dead time, k e^(-delay s)/(T s^alpha + 1) (the delay chosen by the data unless --delay says otherwise)",
     ),
     (
         "two-term",

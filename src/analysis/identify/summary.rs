@@ -580,6 +580,7 @@ pub fn summarise(
         data_kind: kind,
         samples,
         initial_state,
+        delay_choice: None,
         plant,
         estimates,
         free: names,
