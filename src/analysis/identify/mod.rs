@@ -289,9 +289,12 @@ pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
     };
     let free = identify_state(data, &with(DelayMode::Free));
     let none = identify_state(data, &with(DelayMode::None));
-    // Bad input is the user's to hear, not a hypothesis that failed to fit.
-    if let Err(e @ (Error::InvalidParameter { .. } | Error::Parse { .. })) = none {
-        return Err(e);
+    // Bad input is the user's to hear, not a hypothesis that failed to fit (the free
+    // hypothesis's words first: it names every parameter, the delay too).
+    for result in [&free, &none] {
+        if let Err(e @ (Error::InvalidParameter { .. } | Error::Parse { .. })) = result {
+            return Err(e.clone());
+        }
     }
     let (mut kept, dropped) = better(free, none, bic)?;
     let has_delay = kept.free.iter().any(|n| n == model::DELAY);
