@@ -695,3 +695,62 @@ fn the_rejection_objective_on_the_furnace_at_its_own_rate() {
     assert!(r.peak_deviation < 1e-3, "{r:?}");
     assert!(r.recovery_time.is_some_and(|t| t < 30.0), "{r:?}");
 }
+
+/// Issue 40 item 2: the search on a coarse 6 x 6 grid reaches the optimum that a dense 30 x 30
+/// grid (with its own local search) finds, within 0.5 %; on the two boxed loops the axis
+/// compass alone (the search before, still the first of `search`'s ends) stopped on the Ms
+/// boundary 18 % and 55 % above it. Deterministic: the same inputs, the same design to the bit.
+#[test]
+fn the_search_finds_what_a_dense_grid_finds() {
+    let boxed = UncertaintyBox {
+        ranges: vec![(Param::B0, 0.7, 1.4)],
+        points: 2,
+        extra_points: vec![],
+    };
+    let nominal = UncertaintyBox {
+        ranges: vec![],
+        points: 2,
+        extra_points: vec![],
+    };
+    let limits = Limits {
+        max_ms: Some(1.6),
+        min_phase_margin: Some(45.0),
+        min_delay_margin: Some(1.0 / 8000.0),
+        max_overshoot: Some(5.0),
+        ..Limits::default()
+    };
+    for (controller, ub, objective) in [
+        (Controller::Iadrc, &boxed, Objective::Settling),
+        (Controller::Fadrc, &boxed, Objective::Settling),
+        (Controller::Iadrc, &nominal, Objective::Settling),
+        (Controller::Iadrc, &nominal, Objective::Itae),
+    ] {
+        let sp = |grid| sampled_spec(objective, limits, grid);
+        let coarse = design(controller, &Base::default(), ub, &sp(6)).unwrap();
+        let dense = design(controller, &Base::default(), ub, &sp(30)).unwrap();
+        assert!(
+            coarse.objective_value <= dense.objective_value * 1.005,
+            "{controller:?} {objective:?}: {} against the dense grid's {}; {}",
+            coarse.objective_value,
+            dense.objective_value,
+            coarse.search
+        );
+        let ends: Vec<f64> = coarse
+            .search
+            .split("ended at ")
+            .nth(1)
+            .unwrap()
+            .split(" (")
+            .next()
+            .unwrap()
+            .split(", ")
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert!(ends.iter().all(|&e| e >= coarse.objective_value * (1.0 - 1e-5)));
+        if std::ptr::eq(ub, &boxed) {
+            assert!(ends[0] > 1.15 * coarse.objective_value, "{}", coarse.search);
+        }
+        let again = design(controller, &Base::default(), ub, &sp(6)).unwrap();
+        assert_eq!((again.k, again.omega_o), (coarse.k, coarse.omega_o));
+    }
+}

@@ -519,6 +519,7 @@ fn design_text(d: &Design) -> String {
     for n in &d.notes {
         s.push_str(&format!("note: {n}\n"));
     }
+    s.push_str(&format!("search: {}\n", d.search));
     s.push_str(&format!("({} designs evaluated)\n", d.evaluations));
     s
 }

@@ -113,7 +113,7 @@ impl Bound {
         inclusive: false,
     };
 
-    fn exceeded(self, objective: f64) -> bool {
+    pub(super) fn exceeded(self, objective: f64) -> bool {
         objective > self.cost || (self.inclusive && objective == self.cost)
     }
 }
