@@ -746,7 +746,9 @@ fn the_search_finds_what_a_dense_grid_finds() {
             .split(", ")
             .map(|v| v.parse().unwrap())
             .collect();
-        assert!(ends.iter().all(|&e| e >= coarse.objective_value * (1.0 - 1e-5)));
+        assert!(ends
+            .iter()
+            .all(|&e| e >= coarse.objective_value * (1.0 - 1e-5)));
         if std::ptr::eq(ub, &boxed) {
             assert!(ends[0] > 1.15 * coarse.objective_value, "{}", coarse.search);
         }

@@ -498,11 +498,12 @@ fn bad_data_and_bad_models_are_named() {
     assert!(e.contains("tau") && e.contains("k, T"), "{e}");
 }
 
-/// Issue 40 item 9: the issue's viscoelastic actuator (`3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7
-/// + 1)`, a 3 s step log at 500 Hz, 1 % noise) logged in seconds and in milliseconds. The fits
+/// Issue 40 item 9: the issue's viscoelastic actuator
+/// (`3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7 + 1)`, a 3 s step log at 500 Hz, 1 % noise) logged
+/// in seconds and in milliseconds. The fits
 /// are the same plant (`a_ms = a_s 1000^exponent`, the delay times 1000), and so are the
 /// correlations, the conditioning and the verdict: in the data's own unit the millisecond log
-/// had a1 and alpha correlated at 0.996 ("identifiable: NO") against -0.37 in seconds.
+/// had a1 and alpha correlated at 0.996 ("identifiable: NO") against -0.74 in seconds.
 #[test]
 fn identifiability_does_not_depend_on_the_time_unit() {
     let truth = [

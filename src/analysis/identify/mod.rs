@@ -511,7 +511,7 @@ fn local_fits(
     let Some(unit) = units::UnitFree::new(model, units::time_scale(data)) else {
         return fit::multi_start(&residuals, maps, start, spread, starts, m);
     };
-    let Some(start_u) = unit.from_data(model, start) else {
+    let Some(start_u) = unit.in_fit_units(model, start) else {
         return fit::multi_start(&residuals, maps, start, spread, starts, m);
     };
     let free = model.free();

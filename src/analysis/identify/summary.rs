@@ -177,11 +177,13 @@ fn too_wide(estimates: &[Estimate]) -> Option<String> {
                     )));
                 }
             }
-            Kind::Exponent if !(hi - lo <= WIDEST_EXPONENT_RANGE) => wide.push(text(format!(
-                "is known only within [{}, {}] (wider than {WIDEST_EXPONENT_RANGE})",
-                crate::format::significant(lo, 4),
-                crate::format::significant(hi, 4)
-            ))),
+            Kind::Exponent if (hi - lo).is_nan() || hi - lo > WIDEST_EXPONENT_RANGE => {
+                wide.push(text(format!(
+                    "is known only within [{}, {}] (wider than {WIDEST_EXPONENT_RANGE})",
+                    crate::format::significant(lo, 4),
+                    crate::format::significant(hi, 4)
+                )))
+            }
             _ => {}
         }
     }

@@ -217,7 +217,7 @@ impl UnitFree {
     }
 
     /// The fit's free parameters from the data's.
-    pub fn from_data(&self, model: &Model, p: &[f64]) -> Option<Vec<f64>> {
+    pub fn in_fit_units(&self, model: &Model, p: &[f64]) -> Option<Vec<f64>> {
         self.map(model, p, false)
     }
 
