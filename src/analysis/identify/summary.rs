@@ -471,6 +471,59 @@ fn intervals(
     (out, evaluations)
 }
 
+/// What the fit's residuals say about the data: fit %, whiteness (time data), the model's
+/// output or response, the number of samples, the data's kind and its initial state.
+type Figures = (
+    f64,
+    Option<stats::Whiteness>,
+    Vec<f64>,
+    Vec<C>,
+    usize,
+    &'static str,
+    String,
+);
+
+fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
+    match data {
+        Data::Time(d) => {
+            let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
+            let state = if model.has_offset() {
+                format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
+            } else {
+                format!(
+                    "zero state and zero input before t = {}",
+                    crate::format::number(d.t[0])
+                )
+            };
+            (
+                stats::fit_percent(&d.y, &y),
+                Some(stats::whiteness(&residuals)),
+                y,
+                vec![],
+                d.t.len(),
+                "time",
+                state,
+            )
+        }
+        Data::Frequency(d) => {
+            let g: Vec<C> = residuals
+                .chunks(2)
+                .zip(&d.response)
+                .map(|(r, g)| C::new(r[0], r[1]) * g.norm() + g)
+                .collect();
+            (
+                complex_fit_percent(&d.response, &g),
+                None,
+                vec![],
+                g.clone(),
+                d.omega.len(),
+                "frequency",
+                "not applicable (frequency data)".to_string(),
+            )
+        }
+    }
+}
+
 /// Summarise the best fit.
 pub fn summarise(
     model: &Model,
@@ -531,44 +584,7 @@ pub fn summarise(
         .ok_or_else(|| Error::Numerical("the optimum cannot be evaluated".into()))?;
     let rms_residual = (best.ssr / residuals.len() as f64).sqrt();
     let (fit_percent, whiteness, model_output, model_response, samples, kind, initial_state) =
-        match data {
-            Data::Time(d) => {
-                let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
-                let state = if model.has_offset() {
-                    format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
-                } else {
-                    format!(
-                        "zero state and zero input before t = {}",
-                        crate::format::number(d.t[0])
-                    )
-                };
-                (
-                    stats::fit_percent(&d.y, &y),
-                    Some(stats::whiteness(&residuals)),
-                    y,
-                    vec![],
-                    d.t.len(),
-                    "time",
-                    state,
-                )
-            }
-            Data::Frequency(d) => {
-                let g: Vec<C> = residuals
-                    .chunks(2)
-                    .zip(&d.response)
-                    .map(|(r, g)| C::new(r[0], r[1]) * g.norm() + g)
-                    .collect();
-                (
-                    complex_fit_percent(&d.response, &g),
-                    None,
-                    vec![],
-                    g.clone(),
-                    d.omega.len(),
-                    "frequency",
-                    "not applicable (frequency data)".to_string(),
-                )
-            }
-        };
+        fit_figures(model, data, &residuals);
     let agreeing_runs = runs
         .iter()
         // (Plus rounding's share of the data's scale: an exact fit's SSR is noise.)

@@ -57,6 +57,17 @@ impl PlantTemplate {
             (_, e) => e,
         });
         let (numerator, denominator, names) = parsed?;
+        // `exp(-0.8*s)` also reads as a product with a parameter named exp: still a delay.
+        if let Some(tau) = delay_written_in(text) {
+            return Err(Error::Parse {
+                name: "plant",
+                input: text.to_string(),
+                reason: format!(
+                    "it holds a delay (exp(-tau s)); a delay is not part of the expression: write the rational part in --plant and give the delay with --delay{} (Python: delay=)",
+                    tau.map(|t| format!(" {t}")).unwrap_or_else(|| " SECONDS".into())
+                ),
+            });
+        }
         Ok(PlantTemplate {
             text: text.trim().to_string(),
             numerator,

@@ -386,31 +386,8 @@ pub fn design_with(
     else {
         return Err(infeasible(spec, &stops));
     };
-    let (results, more) = near_best(&ctx, results, grid_best)?;
+    let (best, more, search) = multi_start(&ctx, results, grid_best, progress)?;
     evaluations += more;
-    let starts = starts(&results, spec.grid);
-    // From the grid's best: the axis compass and the one with diagonals too; from the other
-    // starts, the one with diagonals.
-    let runs: Vec<(&Evaluation, bool)> = std::iter::once((&starts[0], false))
-        .chain(starts.iter().map(|s| (s, true)))
-        .collect();
-    let searched: Vec<(Evaluation, u64)> = runs
-        .par_iter()
-        .map(|&(start, diagonals)| {
-            let mut best = start.clone();
-            let mut cache = SolverCache::default();
-            let n = refine(&ctx, &mut best, diagonals, &mut cache, progress)?;
-            Ok((best, n))
-        })
-        .collect::<Result<_>>()?;
-    evaluations += searched.iter().map(|(_, n)| n).sum::<u64>();
-    let ends: Vec<f64> = searched.iter().map(|(e, _)| e.cost).collect();
-    let best = searched
-        .into_iter()
-        .map(|(e, _)| e)
-        .min_by(|a, b| a.cost.total_cmp(&b.cost))
-        .expect("at least one start");
-    let search = search_note(spec, &ends, best.cost);
     let mut cache = SolverCache::default();
     progress(Stage::Neighbours);
     // The design over the whole box, and its neighbours 1 % away for the active constraints.
@@ -479,6 +456,42 @@ pub fn design_with(
 
 /// Most compass searches (from the grid's best separated feasible designs).
 const MAX_STARTS: usize = 3;
+
+/// The compass searches from the grid's starts (see the module documentation): the best end,
+/// the designs evaluated, and the search in words.
+fn multi_start(
+    ctx: &Context<'_>,
+    results: Vec<Evaluation>,
+    grid_best: f64,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<(Evaluation, u64, String)> {
+    let spec = ctx.spec;
+    let (results, mut evaluations) = near_best(ctx, results, grid_best)?;
+    let starts = starts(&results, spec.grid);
+    // From the grid's best: the axis compass and the one with diagonals too; from the other
+    // starts, the one with diagonals.
+    let runs: Vec<(&Evaluation, bool)> = std::iter::once((&starts[0], false))
+        .chain(starts.iter().map(|s| (s, true)))
+        .collect();
+    let searched: Vec<(Evaluation, u64)> = runs
+        .par_iter()
+        .map(|&(start, diagonals)| {
+            let mut best = start.clone();
+            let mut cache = SolverCache::default();
+            let n = refine(ctx, &mut best, diagonals, &mut cache, progress)?;
+            Ok((best, n))
+        })
+        .collect::<Result<_>>()?;
+    evaluations += searched.iter().map(|(_, n)| n).sum::<u64>();
+    let ends: Vec<f64> = searched.iter().map(|(e, _)| e.cost).collect();
+    let best = searched
+        .into_iter()
+        .map(|(e, _)| e)
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .expect("at least one start");
+    let search = search_note(spec, &ends, best.cost);
+    Ok((best, evaluations, search))
+}
 
 /// How far from the grid's best a design may be and still start a compass search (a fraction
 /// of the best cost's magnitude).
