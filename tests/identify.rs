@@ -657,3 +657,49 @@ fn the_delay_is_chosen_by_the_data_for_every_template() {
     assert!(fit.estimate("delay").is_none());
     check(&fit, &[("k", 0.7), ("T", 2.0), ("alpha", 0.5)], ideal);
 }
+
+/// Issue 38 item 3: `--model auto` on logs of three different structures (seeded PRBS, 0.2 %
+/// noise) keeps the true structure on each, with the table of every candidate ranked by BIC;
+/// structures closer than 2 in BIC would be named as indistinguishable.
+#[test]
+fn the_structure_is_chosen_by_the_data() {
+    use foadrc::analysis::identify::structure::CANDIDATES;
+    let cases: [(&str, &[(&str, f64)], &str); 3] = [
+        (
+            "k/(T*s^alpha + 1)",
+            &[("k", 2.0), ("T", 3.0), ("alpha", 0.8)],
+            "ffopdt",
+        ),
+        (
+            "k/(a1*s^alpha + a2*s^beta + 1)",
+            &[
+                ("k", 1.0),
+                ("a1", 0.8),
+                ("alpha", 1.6),
+                ("a2", 2.0),
+                ("beta", 0.6),
+            ],
+            "two-term",
+        ),
+        (
+            "k*(c*s^gamma + 1)/(T*s^alpha + 1)",
+            &[
+                ("k", 1.5),
+                ("c", 2.0),
+                ("gamma", 0.5),
+                ("T", 4.0),
+                ("alpha", 1.2),
+            ],
+            "ffopdt-zero",
+        ),
+    ];
+    for (plant, truth, name) in cases {
+        let (d, _) = log(plant, truth, 0.0, &prbs(300, 10, 21), 10.0, 0.002, 22);
+        let o = options("auto", Some(DelayMode::None), false);
+        let fit = identify(&Data::Time(d), &o).unwrap();
+        let choice = fit.structure.as_ref().unwrap();
+        assert_eq!(choice.candidates.len(), CANDIDATES.len());
+        assert_eq!(choice.chosen, name, "{plant}: {choice:#?}");
+        assert!(choice.candidates.windows(2).all(|w| w[0].bic <= w[1].bic));
+    }
+}

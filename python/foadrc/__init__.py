@@ -594,7 +594,8 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
 
     Time data: arrays ``t, u, y`` (``u`` held between samples). Frequency data: ``omega`` and the
     complex ``response`` ``G(j omega)``. ``model`` is a plant expression with named parameters
-    (``"k/(T*s^alpha + 1)"``) or a template (``"ffopdt"``, ``"two-term"``); ``delay`` is
+    (``"k/(T*s^alpha + 1)"``), a template (``"ffopdt"``, ``"two-term"``) or ``"auto"`` (four
+    structures fitted and ranked by BIC: ``doc["structure"]``); ``delay`` is
     ``"auto"`` (fitted free and without, the smaller BIC kept: ``doc["delay_choice"]`` says
     which), ``"free"``, ``"none"`` or a fixed number of seconds (default: auto, for every model); ``offset``
     ``"auto"`` (the initial state chosen by the data: when ``u[0] != 0`` both are fitted and the

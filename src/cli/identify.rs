@@ -5,7 +5,7 @@
 use super::args::{to_json, OutputFormat, PictureArgs, TEXT_JSON};
 use super::Outcome;
 use foadrc::analysis::identify::{
-    identify, validation, Data, DelayMode, Identification, Options, TEMPLATES,
+    identify, structure, validation, Data, DelayMode, Identification, Options, TEMPLATES,
 };
 use foadrc::format::number;
 use foadrc::io::table::read_columns;
@@ -22,8 +22,10 @@ pub struct Args {
     /// samples), or omega, magnitude_db, phase_deg, or omega, re, im (a frequency response).
     #[arg(long)]
     data: PathBuf,
-    /// The model: a plant expression with named parameters ("k/(T*s^alpha + 1)"), or a
-    /// template: ffopdt = k e^(-delay s)/(T s^alpha + 1), two-term = k/(a1 s^alpha + a2 s^beta + 1).
+    /// The model: a plant expression with named parameters ("k/(T*s^alpha + 1)"), a
+    /// template: ffopdt = k e^(-delay s)/(T s^alpha + 1), two-term = k/(a1 s^alpha + a2 s^beta + 1),
+    /// or auto: one- and two-term denominators with and without a numerator term, each fitted
+    /// (its delay chosen too), ranked by BIC, the simplest of the indistinguishable best kept.
     #[arg(long, default_value = "ffopdt")]
     model: String,
     /// The input delay: auto (fitted free and without, the smaller BIC kept; the output says
@@ -205,10 +207,19 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
             "auto (the default) for frequency data: a frequency response has no initial state",
         ));
     }
-    let mut fit = identify(&data, &options).map_err(in_file(Some(&a.data)))?;
+    let mut fit = if options.model.trim() == "auto" {
+        structure::choose(&data, &options, validate.as_ref())
+    } else {
+        identify(&data, &options)
+    }
+    .map_err(in_file(Some(&a.data)))?;
     if let Some(other) = &validate {
+        let chosen = Options {
+            model: fit.model.clone(),
+            ..options.clone()
+        };
         let (percent, state) =
-            validation(&fit, &options, other).map_err(in_file(a.validate.as_deref()))?;
+            validation(&fit, &chosen, other).map_err(in_file(a.validate.as_deref()))?;
         fit.validation_fit_percent = Some(percent);
         fit.validation_initial_state = Some(state);
     }
@@ -314,6 +325,9 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
             Data::Frequency(_) => "omega, G(j omega)".into(),
         }
     );
+    if let Some(choice) = &fit.structure {
+        out.push_str(&structure_table(choice));
+    }
     if fit.data_kind == "time" {
         let _ = writeln!(out, "initial state: {}", fit.initial_state);
     }
@@ -390,6 +404,35 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
         );
     }
     out.push_str(&verdicts(fit));
+    out
+}
+
+/// The structures of `--model auto`, ranked, and the one kept.
+fn structure_table(choice: &structure::StructureChoice) -> String {
+    let mut out = String::from(
+        "structures (--model auto), best BIC first:\n  structure        delay  parameters      fit %        BIC    dBIC  identifiable  validation %\n",
+    );
+    for c in &choice.candidates {
+        if let Some(e) = &c.error {
+            let _ = writeln!(out, "  {:<16} not fitted: {e}", c.name);
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "  {:<16} {:<6} {:>10} {:>10.3} {:>10.1} {:>7.1}  {:<12}  {}",
+            c.name,
+            if c.delay { "free" } else { "none" },
+            c.parameters,
+            c.fit_percent,
+            c.bic,
+            c.delta_bic,
+            if c.identifiable { "yes" } else { "NO" },
+            c.validation_fit_percent
+                .map(|v| format!("{v:.3}"))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    let _ = writeln!(out, "kept: {} ({})", choice.chosen, choice.reason);
     out
 }
 

@@ -38,6 +38,7 @@ pub mod model;
 mod profile;
 pub mod response;
 mod stats;
+pub mod structure;
 mod summary;
 mod units;
 
@@ -54,7 +55,8 @@ use fit::{Local, Map};
 /// What to fit and how.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
-    /// A plant expression with named parameters, or a template name ([`TEMPLATES`]).
+    /// A plant expression with named parameters, a template name ([`TEMPLATES`]), or `auto`:
+    /// the structure chosen by the data ([`structure`]).
     pub model: String,
     /// The delay: `None` lets the data choose for every model (fitted free and without a
     /// delay, the smaller BIC kept; see [`Identification::delay_choice`]).
@@ -136,6 +138,9 @@ pub struct Identification {
     pub estimates: Vec<Estimate>,
     /// The free parameters, the order of [`Identification::correlation`].
     pub free: Vec<String>,
+    /// With `--model auto`: the structures fitted, ranked, and why this one was kept.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub structure: Option<structure::StructureChoice>,
     /// Correlations of the free parameters (`NaN` where undetermined).
     pub correlation: Vec<Vec<f64>>,
     /// The time unit (in the data's) the correlations and the conditioning are taken in: the
@@ -273,6 +278,9 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
 /// `initial_state` says which and by how much. (With `u_0 = 0` the two coincide but for the
 /// level, which the at-rest hypothesis fits.)
 pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
+    if options.model.trim() == "auto" {
+        return structure::choose(data, options, None);
+    }
     let names_delay = options.fix.contains_key(model::DELAY)
         || options.init.contains_key(model::DELAY)
         || options.bounds.iter().any(|b| b.0 == model::DELAY);

@@ -604,6 +604,7 @@ pub fn summarise(
         free: names,
         correlation,
         correlation_time_unit,
+        structure: None,
         conditioning: u.conditioning,
         warnings,
         identifiable,
