@@ -664,7 +664,8 @@ fn the_delay_is_chosen_by_the_data_for_every_template() {
 #[test]
 fn the_structure_is_chosen_by_the_data() {
     use foadrc::analysis::identify::structure::CANDIDATES;
-    let cases: [(&str, &[(&str, f64)], &str); 3] = [
+    type Case<'a> = (&'a str, &'a [(&'a str, f64)], &'a str);
+    let cases: [Case; 3] = [
         (
             "k/(T*s^alpha + 1)",
             &[("k", 2.0), ("T", 3.0), ("alpha", 0.8)],

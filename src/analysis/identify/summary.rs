@@ -497,7 +497,7 @@ fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
             };
             (
                 stats::fit_percent(&d.y, &y),
-                Some(stats::whiteness(&residuals)),
+                Some(stats::whiteness(residuals)),
                 y,
                 vec![],
                 d.t.len(),
