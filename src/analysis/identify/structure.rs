@@ -62,34 +62,14 @@ pub struct StructureChoice {
     pub reason: String,
 }
 
-/// Fit every candidate structure to `data` (with `options` but for the model) and keep the one
-/// the module documentation describes; `validate` adds each candidate's validation fit %.
-pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result<Identification> {
-    // The simplest structure decides the delay (free or none, by BIC, unless given); the
-    // richer ones, which contain it, are fitted with that decision (a delay the simplest
-    // model needs, they need too).
-    let with = |i: usize, delay| Options {
-        model: CANDIDATES[i].1.to_string(),
-        delay,
-        ..options.clone()
-    };
-    let first = identify(data, &with(0, options.delay));
-    let delay = match (&first, options.delay) {
-        (_, Some(d)) => Some(d),
-        (Ok(f), None) => Some(if f.free.iter().any(|n| n == super::model::DELAY) {
-            DelayMode::Free
-        } else {
-            DelayMode::None
-        }),
-        (Err(_), None) => None,
-    };
-    let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
-    fits.extend(
-        (1..CANDIDATES.len())
-            .into_par_iter()
-            .map(|i| (i, identify(data, &with(i, delay))))
-            .collect::<Vec<_>>(),
-    );
+/// Every fit as a row of the table (the failed ones with their error), and the fits.
+type Table = (Vec<Candidate>, Vec<(usize, Identification)>);
+
+fn table(
+    fits: Vec<(usize, Result<Identification>)>,
+    options: &Options,
+    validate: Option<&Data>,
+) -> Result<Table> {
     let best_bic = fits
         .iter()
         .filter_map(|(_, f)| f.as_ref().ok().map(bic))
@@ -138,6 +118,38 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
             }),
         }
     }
+    Ok((candidates, kept))
+}
+
+/// Fit every candidate structure to `data` (with `options` but for the model) and keep the one
+/// the module documentation describes; `validate` adds each candidate's validation fit %.
+pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result<Identification> {
+    // The simplest structure decides the delay (free or none, by BIC, unless given); the
+    // richer ones, which contain it, are fitted with that decision (a delay the simplest
+    // model needs, they need too).
+    let with = |i: usize, delay| Options {
+        model: CANDIDATES[i].1.to_string(),
+        delay,
+        ..options.clone()
+    };
+    let first = identify(data, &with(0, options.delay));
+    let delay = match (&first, options.delay) {
+        (_, Some(d)) => Some(d),
+        (Ok(f), None) => Some(if f.free.iter().any(|n| n == super::model::DELAY) {
+            DelayMode::Free
+        } else {
+            DelayMode::None
+        }),
+        (Err(_), None) => None,
+    };
+    let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
+    fits.extend(
+        (1..CANDIDATES.len())
+            .into_par_iter()
+            .map(|i| (i, identify(data, &with(i, delay))))
+            .collect::<Vec<_>>(),
+    );
+    let (mut candidates, kept) = table(fits, options, validate)?;
     if kept.is_empty() {
         return Err(Error::Numerical(format!(
             "no candidate structure could be fitted: {}",
