@@ -119,7 +119,7 @@ fn sampled_bode(
     omega: Vec<f64>,
 ) -> Result<super::Outcome> {
     use foadrc::analysis::sampled::{Implementation, SampledLoop};
-    use foadrc::analysis::simulate::{Disturbance, SimConfig};
+    use foadrc::analysis::simulate::SimConfig;
     if !(fs.is_finite() && fs > 0.0) {
         return Err(Error::invalid("fs", fs, "a sampling rate > 0 (Hz)"));
     }
@@ -141,19 +141,13 @@ fn sampled_bode(
         ));
     }
     let cfg = SimConfig {
-        controller: a.controller,
         mu: order.mu,
         params,
         fs,
         t_end: 1.0,
         method: foadrc::math::fractional::FracMethod::Gl,
-        reference: 1.0,
-        disturbance: Disturbance::None,
         plant: plant.clone(),
-        actuator: foadrc::model::Actuator::NONE,
-        observer_input: Default::default(),
-        load: Disturbance::None,
-        noise: None,
+        ..SimConfig::paper(a.controller)
     };
     let sampled = SampledLoop::new(&cfg, Implementation::Simulated)?;
     let values: Vec<num_complex::Complex64> = omega

@@ -147,18 +147,7 @@ fn delay_mode(text: Option<&str>) -> Result<Option<DelayMode>> {
 /// Read a data file into [`Data`], the file named in any refusal.
 pub fn read_data(path: &Path) -> Result<Data> {
     let columns = read_columns(path)?;
-    Data::from_columns(columns).map_err(|e| match e {
-        Error::InvalidParameter {
-            name,
-            value,
-            expected,
-        } => Error::InvalidParameter {
-            name,
-            value: format!("{} in {}", value, path.display()),
-            expected,
-        },
-        e => e,
-    })
+    Data::from_columns(columns).map_err(in_file(Some(path)))
 }
 
 fn options(a: &Args) -> Result<Options> {

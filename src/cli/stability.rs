@@ -5,7 +5,7 @@ use super::simulate::MethodArg;
 use clap::ValueEnum;
 use foadrc::analysis::delay::analyze_delayed;
 use foadrc::analysis::sampled::{Implementation, SampledLoop};
-use foadrc::analysis::simulate::{Disturbance, SimConfig};
+use foadrc::analysis::simulate::SimConfig;
 use foadrc::analysis::stability::{self, StabilityReport};
 use foadrc::format::{number, rate};
 use foadrc::math::roots::Method;
@@ -164,7 +164,6 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
     };
     let s = &a.sampled;
     let cfg = SimConfig {
-        controller: a.controller,
         mu: order.mu,
         params,
         fs,
@@ -173,13 +172,8 @@ fn sampled(a: &Args, fs: f64, format: OutputFormat) -> Result<String> {
             s.order.unwrap_or(5),
             s.band.as_deref().unwrap_or("1e-2:1e5"),
         )?,
-        reference: 1.0,
-        disturbance: Disturbance::None,
         plant: a.point.plant()?,
-        actuator: foadrc::model::Actuator::NONE,
-        observer_input: Default::default(),
-        load: Disturbance::None,
-        noise: None,
+        ..SimConfig::paper(a.controller)
     };
     super::export::check_memory(s.memory, a.controller, cfg.method)?;
     let precision = match s.precision {

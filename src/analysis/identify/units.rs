@@ -25,13 +25,10 @@ use nalgebra::{DMatrix, DVector};
 /// than the fraction's common one: the model in other units is another model).
 pub fn generator(model: &Model, values: &[f64]) -> Option<DMatrix<f64>> {
     let free = model.free();
-    let names = model.template.names().len();
-    let free_of = |kind: Kind| -> Vec<usize> {
-        (0..names)
-            .filter(|&i| model.parameters[i].fixed.is_none() && model.parameters[i].kind == kind)
-            .collect()
-    };
-    let (coefficients, exponents) = (free_of(Kind::Coefficient), free_of(Kind::Exponent));
+    let (coefficients, exponents) = (
+        free_of(model, Kind::Coefficient),
+        free_of(model, Kind::Exponent),
+    );
     if coefficients.is_empty() || exponents.is_empty() {
         return None;
     }
@@ -60,16 +57,34 @@ pub fn generator(model: &Model, values: &[f64]) -> Option<DMatrix<f64>> {
     (c.iter().all(|v| v.is_finite()) && c.iter().any(|v| *v != 0.0)).then_some(c)
 }
 
-/// A time scale of the data: the span of a log, `1/sqrt(omega_min omega_max)` of a frequency
-/// response (it moves with the unit the data are written in).
-pub fn time_scale(data: &Data) -> f64 {
+/// The free named parameters of the template of this kind.
+fn free_of(model: &Model, kind: Kind) -> Vec<usize> {
+    (0..model.template.names().len())
+        .filter(|&i| model.parameters[i].fixed.is_none() && model.parameters[i].kind == kind)
+        .collect()
+}
+
+/// The data's finest and coarsest time scales: the sample step and the span of a log, the
+/// inverses of the highest and lowest frequency of a response (they move with the unit the
+/// data are written in).
+fn time_scales(data: &Data) -> (f64, f64) {
     match data {
-        Data::Time(d) => d.span(),
+        Data::Time(d) => (d.span() / (d.t.len() - 1).max(1) as f64, d.span()),
         Data::Frequency(d) => {
             let top = d.omega.iter().cloned().fold(0.0, f64::max);
             let bottom = d.omega.iter().cloned().fold(f64::INFINITY, f64::min);
-            1.0 / (top * bottom).sqrt()
+            (1.0 / top, 1.0 / bottom)
         }
+    }
+}
+
+/// A time scale of the data: the span of a log, `1/sqrt(omega_min omega_max)` of a frequency
+/// response.
+pub fn time_scale(data: &Data) -> f64 {
+    let (fine, coarse) = time_scales(data);
+    match data {
+        Data::Time(_) => coarse,
+        Data::Frequency(_) => (fine * coarse).sqrt(),
     }
 }
 
@@ -146,12 +161,7 @@ impl UnitFree {
             return None;
         }
         let free = model.free();
-        let names = model.template.names().len();
-        let coefficients: Vec<usize> = (0..names)
-            .filter(|&i| {
-                model.parameters[i].fixed.is_none() && model.parameters[i].kind == Kind::Coefficient
-            })
-            .collect();
+        let coefficients = free_of(model, Kind::Coefficient);
         if coefficients.iter().any(|&i| {
             let (lo, hi) = model.parameters[i].bounds;
             lo.is_finite() || hi.is_finite()
@@ -245,14 +255,7 @@ pub fn unit_free(
     data: &Data,
 ) -> Option<f64> {
     let c = generator(model, values)?;
-    let (fine, coarse) = match data {
-        Data::Time(d) => (d.span() / (d.t.len() - 1).max(1) as f64, d.span()),
-        Data::Frequency(d) => {
-            let top = d.omega.iter().cloned().fold(0.0, f64::max);
-            let bottom = d.omega.iter().cloned().fold(f64::INFINITY, f64::min);
-            (1.0 / top, 1.0 / bottom)
-        }
-    };
+    let (fine, coarse) = time_scales(data);
     let range = ((fine / 100.0).ln(), (coarse * 100.0).ln());
     if !(range.0.is_finite() && range.1.is_finite() && range.0 < range.1) {
         return None;
