@@ -415,11 +415,23 @@ fn structure_table(choice: &structure::StructureChoice) -> String {
             c.fit_percent,
             c.bic,
             c.delta_bic,
-            if c.identifiable { "yes" } else { "NO" },
+            match (c.identifiable, c.profiled) {
+                (true, true) => "yes",
+                (false, true) => "NO",
+                (true, false) => "yes*",
+                (false, false) => "NO*",
+            },
             c.validation_fit_percent
                 .map(|v| format!("{v:.3}"))
                 .unwrap_or_else(|| "-".into())
         );
+    }
+    if choice
+        .candidates
+        .iter()
+        .any(|c| !c.profiled && c.error.is_none())
+    {
+        out.push_str("  (* from linear intervals: the structure kept is summarised in full, its exponents' and delay's intervals checked against the likelihood profile)\n");
     }
     let _ = writeln!(out, "kept: {} ({})", choice.chosen, choice.reason);
     out

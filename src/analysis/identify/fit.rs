@@ -72,7 +72,13 @@ pub struct Local {
     pub evaluations: usize,
     /// Why the iteration stopped.
     pub termination: String,
+    /// It stopped on its budget of evaluations, not on a convergence test (it can go on).
+    pub stopped: bool,
 }
+
+/// A local fit's budget: at most `PATIENCE (n + 1)` residual evaluations besides the
+/// Jacobian's (MINPACK's `maxfev`).
+pub const PATIENCE: usize = 60;
 
 /// The value that stands in for a residual the model cannot produce (a rejected trial step).
 const UNEVALUABLE: f64 = 1e100;
@@ -149,6 +155,17 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// One Levenberg–Marquardt run from `start` (external values inside the bounds).
 pub fn local(f: &Residuals, maps: &[Map], start: &[f64], m: usize) -> Option<Local> {
+    local_with(f, maps, start, m, PATIENCE)
+}
+
+/// [`local`] with a budget of `patience` (see [`PATIENCE`]).
+pub fn local_with(
+    f: &Residuals,
+    maps: &[Map],
+    start: &[f64],
+    m: usize,
+    patience: usize,
+) -> Option<Local> {
     let theta = DVector::from_iterator(
         start.len(),
         start.iter().zip(maps).map(|(p, m)| m.internal(*p)),
@@ -166,7 +183,7 @@ pub fn local(f: &Residuals, maps: &[Map], start: &[f64], m: usize) -> Option<Loc
         return None;
     }
     let (problem, report) = LevenbergMarquardt::new()
-        .with_patience(60)
+        .with_patience(patience)
         .with_ftol(1e-12)
         .with_xtol(1e-12)
         .minimize(problem);
@@ -179,6 +196,10 @@ pub fn local(f: &Residuals, maps: &[Map], start: &[f64], m: usize) -> Option<Loc
         values,
         ssr: r.norm_squared(),
         evaluations: problem.evaluations.get(),
+        stopped: matches!(
+            report.termination,
+            levenberg_marquardt::TerminationReason::LostPatience
+        ),
         termination: format!("{:?}", report.termination),
     })
 }
@@ -203,17 +224,15 @@ pub struct Starts {
     pub seed: u64,
 }
 
-/// Multi-start: `draws` seeded starts around the first guess are screened by one evaluation
-/// each, and Levenberg–Marquardt runs from the guess and the `runs - 1` best draws (in
-/// parallel); every run's result is returned, the best first.
-pub fn multi_start(
+/// The starts of a multi-start: the first guess, then the `runs - 1` best of `draws` seeded
+/// draws around it (each screened by one evaluation, in parallel).
+pub fn starts(
     f: &Residuals,
     maps: &[Map],
     guess: &[f64],
     spread: &[Spread],
     starts: Starts,
-    m: usize,
-) -> Vec<Local> {
+) -> Vec<Vec<f64>> {
     let Starts { draws, runs, seed } = starts;
     use rayon::prelude::*;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -247,19 +266,14 @@ pub fn multi_start(
         })
         .collect();
     screened.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut starts = vec![guess.to_vec()];
-    starts.extend(
+    let mut out = vec![guess.to_vec()];
+    out.extend(
         screened
             .into_iter()
             .take(runs.saturating_sub(1))
             .map(|s| s.1),
     );
-    let mut results: Vec<Local> = starts
-        .par_iter()
-        .filter_map(|s| local(f, maps, s, m))
-        .collect();
-    results.sort_by(|a, b| a.ssr.total_cmp(&b.ssr));
-    results
+    out
 }
 
 #[cfg(test)]

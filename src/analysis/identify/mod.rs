@@ -33,6 +33,7 @@
 
 pub mod data;
 mod fit;
+mod hypothesis;
 mod init;
 pub mod model;
 mod profile;
@@ -50,7 +51,6 @@ pub use summary::PlantFlags;
 
 use crate::error::{Error, Result};
 use crate::model::plant::PlantValues;
-use fit::{Local, Map};
 
 /// What to fit and how.
 #[derive(Debug, Clone, PartialEq)]
@@ -193,45 +193,6 @@ impl Identification {
     }
 }
 
-/// The problem a fit solves: residuals of the free parameters.
-struct Objective<'a> {
-    model: &'a Model,
-    data: &'a Data,
-    plan: Option<TimePlan>,
-}
-
-impl Objective<'_> {
-    fn residuals(&self, free: &[f64]) -> Option<Vec<f64>> {
-        let values = self.model.expand(free);
-        match self.data {
-            Data::Time(d) => {
-                let y = self
-                    .model
-                    .time_output(&values, d, self.plan.as_ref()?)
-                    .ok()?;
-                Some(y.iter().zip(&d.y).map(|(m, y)| m - y).collect())
-            }
-            Data::Frequency(d) => {
-                let g = self.model.frequency_output(&values, d).ok()?;
-                let mut r = Vec::with_capacity(2 * g.len());
-                for (m, g) in g.iter().zip(&d.response) {
-                    let e = (m - g) / g.norm();
-                    r.push(e.re);
-                    r.push(e.im);
-                }
-                Some(r)
-            }
-        }
-    }
-
-    fn count(&self) -> usize {
-        match self.data {
-            Data::Time(d) => d.t.len(),
-            Data::Frequency(d) => 2 * d.omega.len(),
-        }
-    }
-}
-
 /// Build the model of `options` for `data`.
 pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
     // (No delay mode given: `identify` fits both; a model built for other uses has the delay
@@ -276,320 +237,215 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
 /// zero input before `t_0`, and at rest at `t_0` with the input `u_0` and an output level
 /// (`offset`) — and the one with the smaller AIC (`n ln(SSR/n) + 2 k`) is kept; its
 /// `initial_state` says which and by how much. (With `u_0 = 0` the two coincide but for the
-/// level, which the at-rest hypothesis fits.)
+/// level, which the at-rest hypothesis fits.) Without a delay mode the delay is chosen the
+/// same way (free or none, by BIC). The hypotheses race ([`hypothesis`]): one far behind after
+/// its first local fits is not fitted further, and only the one kept is summarised.
 pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
+    identify_with(data, options, true)
+}
+
+/// [`identify`]; without `profile` every interval is linear (no likelihood profile: the
+/// summary of a candidate structure that may not be kept).
+fn identify_with(data: &Data, options: &Options, profile: bool) -> Result<Identification> {
     if options.model.trim() == "auto" {
         return structure::choose(data, options, None);
     }
     let names_delay = options.fix.contains_key(model::DELAY)
         || options.init.contains_key(model::DELAY)
         || options.bounds.iter().any(|b| b.0 == model::DELAY);
-    if options.delay.is_some() || names_delay {
-        let free = Options {
-            delay: options.delay.or(Some(DelayMode::Free)),
-            ..options.clone()
-        };
-        return identify_state(data, &free);
-    }
-    let with = |delay| Options {
-        delay: Some(delay),
-        ..options.clone()
+    let modes = if options.delay.is_some() || names_delay {
+        vec![options.delay.unwrap_or(DelayMode::Free)]
+    } else {
+        vec![DelayMode::Free, DelayMode::None]
     };
-    let free = identify_state(data, &with(DelayMode::Free));
-    let none = identify_state(data, &with(DelayMode::None));
+    // Per delay mode, its initial states: the one asked for first.
+    let hypotheses: Vec<Vec<Options>> = modes
+        .iter()
+        .map(|&delay| {
+            let first = Options {
+                delay: Some(delay),
+                ..options.clone()
+            };
+            let mut states = vec![first.clone()];
+            if matches!(data, Data::Time(d) if options.initial_state_from_data && d.u[0] != 0.0) {
+                states.push(Options {
+                    offset: !options.offset,
+                    initial_state_from_data: false,
+                    ..first
+                });
+            }
+            states
+        })
+        .collect();
+    let setups = hypotheses
+        .iter()
+        .flatten()
+        .map(|o| hypothesis::Setup::new(data, o))
+        .collect();
+    let mut fitted = hypothesis::race(setups);
+    let shape: Vec<usize> = hypotheses.iter().map(Vec::len).collect();
+    // A kept hypothesis whose summary fails gives way to the next best.
+    loop {
+        let choice = choose(data, &fitted, &shape, modes.len() > 1)?;
+        let kept = fitted[choice.index]
+            .as_ref()
+            .expect("chosen from the fitted");
+        match kept.summarise(profile) {
+            Ok(mut fit) => {
+                fit.initial_state.push_str(&choice.state_note);
+                fit.delay_choice = choice.delay_note;
+                return Ok(fit);
+            }
+            Err(e) => fitted[choice.index] = Err(e),
+        }
+    }
+}
+
+/// The hypothesis kept, and what the output says of the choice.
+struct Choice {
+    index: usize,
+    state_note: String,
+    delay_note: Option<String>,
+}
+
+/// The initial state per delay mode by AIC, then the delay by BIC (when the data choose it);
+/// `shape` is the hypotheses' count per delay mode, in `fitted`'s order.
+fn choose(
+    data: &Data,
+    fitted: &[Result<hypothesis::Fitted>],
+    shape: &[usize],
+    delay_by_data: bool,
+) -> Result<Choice> {
+    let mut per_mode: Vec<Result<(usize, String)>> = vec![];
+    let mut at = 0;
+    for &count in shape {
+        let kept = match count {
+            1 => fitted[at]
+                .as_ref()
+                .map(|_| (at, String::new()))
+                .map_err(Clone::clone),
+            _ => better(&fitted[at..at + count], |f| (f.stopped.is_some(), f.aic())).map(|(i, other)| {
+                let kept = fitted[at + i].as_ref().expect("kept");
+                let note = match other {
+                    Ok(d) => {
+                        let ((kept_fit, _), (other_fit, other_state)) =
+                            (kept.fit_and_state(), d.fit_and_state());
+                        format!(
+                            "; chosen by the data (the first input is {}, not 0): AIC {:.1} against {:.1} for {} (fit {:.2} % against {:.2} %{})",
+                            crate::format::number(first_input(data)),
+                            kept.aic(),
+                            d.aic(),
+                            other_state,
+                            kept_fit,
+                            other_fit,
+                            d.stopped_note()
+                        )
+                    }
+                    Err(e) => format!("; the other initial state could not be fitted ({e})"),
+                };
+                (at + i, note)
+            }),
+        };
+        per_mode.push(kept);
+        at += count;
+    }
+    if !delay_by_data {
+        let (index, state_note) = per_mode.swap_remove(0)?;
+        return Ok(Choice {
+            index,
+            state_note,
+            delay_note: None,
+        });
+    }
     // Bad input is the user's to hear, not a hypothesis that failed to fit (the free
     // hypothesis's words first: it names every parameter, the delay too).
-    for result in [&free, &none] {
+    for result in &per_mode {
         if let Err(e @ (Error::InvalidParameter { .. } | Error::Parse { .. })) = result {
             return Err(e.clone());
         }
     }
-    let (mut kept, dropped) = better(free, none, bic)?;
-    let has_delay = kept.free.iter().any(|n| n == model::DELAY);
-    kept.delay_choice =
-        Some(match dropped {
-            Ok(d) => {
-                format!(
-            "{}, chosen by the data: BIC {:.1} against {:.1} {} (fit {:.2} % against {:.2} %)",
+    let pick = |r: &Result<(usize, String)>| match r {
+        Ok((i, _)) => fitted[*i].as_ref().map_err(Clone::clone),
+        Err(e) => Err(e.clone()),
+    };
+    let pair = [pick(&per_mode[0]), pick(&per_mode[1])];
+    let (i, other) = better(&pair, |f| (f.stopped.is_some(), f.bic()))?;
+    let (index, state_note) = per_mode[i].clone()?;
+    let kept = fitted[index].as_ref().expect("kept");
+    let has_delay = kept
+        .setup
+        .model
+        .free()
+        .iter()
+        .any(|&p| kept.setup.model.parameters[p].kind == Kind::Delay);
+    let delay_note =
+        match other {
+            Ok(d) => format!(
+            "{}, chosen by the data: BIC {:.1} against {:.1} {} (fit {:.2} % against {:.2} %{})",
             if has_delay { "free" } else { "none" },
-            bic(&kept),
-            bic(&d),
+            kept.bic(),
+            d.bic(),
             if has_delay { "without a delay" } else { "with a free delay" },
-            kept.fit_percent,
-            d.fit_percent
-        )
-            }
+            kept.fit_and_state().0,
+            d.fit_and_state().0,
+            d.stopped_note()
+        ),
             Err(e) => format!(
                 "{} (the other hypothesis could not be fitted: {e})",
                 if has_delay { "free" } else { "none" }
             ),
-        });
-    Ok(kept)
-}
-
-/// Akaike's information criterion of a least-squares fit, `n ln(SSR/n) + 2 k`.
-fn aic(f: &Identification) -> f64 {
-    let n = f.samples as f64;
-    n * (f.rms_residual * f.rms_residual)
-        .max(f64::MIN_POSITIVE)
-        .ln()
-        + 2.0 * f.free.len() as f64
-}
-
-/// Schwarz's Bayesian criterion, `n ln(SSR/n) + k ln n`: for nested models (a delay or none)
-/// it keeps the smaller one unless the data need the larger (AIC keeps a spurious delay about
-/// one time in six).
-fn bic(f: &Identification) -> f64 {
-    let n = f.samples as f64;
-    aic(f) + f.free.len() as f64 * (n.ln() - 2.0)
-}
-
-/// The better of two fits by `criterion` (the first on a tie), and the other (or why it failed).
-fn better(
-    first: Result<Identification>,
-    second: Result<Identification>,
-    criterion: fn(&Identification) -> f64,
-) -> Result<(Identification, Result<Identification>)> {
-    Ok(match (first, second) {
-        (Ok(a), Ok(b)) => {
-            if criterion(&b) < criterion(&a) {
-                (b, Ok(a))
-            } else {
-                (a, Ok(b))
-            }
-        }
-        (Ok(a), Err(e)) | (Err(e), Ok(a)) => (a, Err(e)),
-        (Err(e), Err(_)) => return Err(e),
+        };
+    Ok(Choice {
+        index,
+        state_note,
+        delay_note: Some(delay_note),
     })
 }
 
-/// [`identify`] with the delay mode given: the initial state chosen by the data (see there).
-fn identify_state(data: &Data, options: &Options) -> Result<Identification> {
-    let other = match data {
-        Data::Time(d) if options.initial_state_from_data && d.u[0] != 0.0 => Some(Options {
-            offset: !options.offset,
-            initial_state_from_data: false,
-            ..options.clone()
-        }),
-        _ => None,
-    };
-    let first = identify_one(data, options);
-    let Some(other) = other else {
-        return first;
-    };
-    let second = identify_one(data, &other);
-    let (mut kept, dropped) = better(first, second, aic)?;
-    match dropped {
-        Ok(d) => kept.initial_state.push_str(&format!(
-            "; chosen by the data (the first input is {}, not 0): AIC {:.1} against {:.1} for {} (fit {:.2} % against {:.2} %)",
-            crate::format::number(kept_first_input(data)),
-            aic(&kept),
-            aic(&d),
-            d.initial_state,
-            kept.fit_percent,
-            d.fit_percent
-        )),
-        Err(e) => kept.initial_state.push_str(&format!(
-            "; the other initial state could not be fitted ({e})"
-        )),
-    }
-    Ok(kept)
+/// Akaike's and Schwarz's criteria of a least-squares fit from its sample count, residual rms
+/// and free parameters: `n ln(SSR/n) + 2 k` and `n ln(SSR/n) + k ln n`. For nested models (a
+/// delay or none) BIC keeps the smaller one unless the data need the larger (AIC keeps a
+/// spurious delay about one time in six).
+fn information(samples: f64, rms_residual: f64, parameters: usize) -> (f64, f64) {
+    let aic = samples * (rms_residual * rms_residual).max(f64::MIN_POSITIVE).ln()
+        + 2.0 * parameters as f64;
+    (aic, aic + parameters as f64 * (samples.ln() - 2.0))
 }
 
-fn kept_first_input(data: &Data) -> f64 {
+/// Akaike's information criterion of a summarised fit (see [`information`]).
+fn aic(f: &Identification) -> f64 {
+    information(f.samples as f64, f.rms_residual, f.free.len()).0
+}
+
+/// Schwarz's Bayesian criterion of a summarised fit (see [`information`]).
+fn bic(f: &Identification) -> f64 {
+    information(f.samples as f64, f.rms_residual, f.free.len()).1
+}
+
+/// The better of two fitted hypotheses (the index into `pair`) by `key`: (stopped by the race,
+/// criterion), the smaller wins (the first on a tie: one run to the end always beats one the
+/// race stopped); and the other (or why it failed).
+fn better<T>(pair: &[Result<T>], key: impl Fn(&T) -> (bool, f64)) -> Result<(usize, Result<&T>)> {
+    Ok(match (&pair[0], &pair[1]) {
+        (Ok(a), Ok(b)) => {
+            let (ka, kb) = (key(a), key(b));
+            if (!kb.0 && ka.0) || (kb.0 == ka.0 && kb.1 < ka.1) {
+                (1, Ok(a))
+            } else {
+                (0, Ok(b))
+            }
+        }
+        (Ok(_), Err(e)) => (0, Err(e.clone())),
+        (Err(e), Ok(_)) => (1, Err(e.clone())),
+        (Err(e), Err(_)) => return Err(e.clone()),
+    })
+}
+
+fn first_input(data: &Data) -> f64 {
     match data {
         Data::Time(d) => d.u[0],
         Data::Frequency(_) => 0.0,
     }
-}
-
-/// [`identify`] with the initial state of `options` as given.
-fn identify_one(data: &Data, options: &Options) -> Result<Identification> {
-    let model = model_for(data, options)?;
-    let free = model.free();
-    let plan = match data {
-        Data::Time(d) => Some(TimePlan::new(&model, d)?),
-        Data::Frequency(_) => None,
-    };
-    let objective = Objective {
-        model: &model,
-        data,
-        plan,
-    };
-    let m = objective.count();
-    if m <= free.len() + 1 {
-        return Err(Error::InvalidParameter {
-            name: "data",
-            value: format!("{m} residuals for {} free parameters", free.len()),
-            expected: "more data points than free parameters + 1",
-        });
-    }
-    for name in options.init.keys() {
-        if options.fix.contains_key(name) {
-            return Err(Error::invalid(
-                "init",
-                name,
-                "a parameter given by --init or --fix, not both",
-            ));
-        }
-        if !model.parameters.iter().any(|p| &p.name == name) {
-            return Err(Error::Parse {
-                name: "init",
-                input: name.clone(),
-                reason: format!(
-                    "the model has no parameter {name:?}; its parameters are {}",
-                    model
-                        .parameters
-                        .iter()
-                        .map(|p| p.name.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            });
-        }
-    }
-    let guess = match data {
-        Data::Time(d) => init::time_guess(&model, d, &options.init),
-        Data::Frequency(d) => init::frequency_guess(&model, d, &options.init),
-    };
-    for &i in &free {
-        let p = &model.parameters[i];
-        let v = guess.values[i];
-        if !(v >= p.bounds.0 && v <= p.bounds.1) {
-            return Err(Error::invalid(
-                if options.init.contains_key(&p.name) { "init" } else { "bounds" },
-                format!("{}={} (bounds {}:{})", p.name, crate::format::number(v), p.bounds.0, p.bounds.1),
-                "bounds that contain the start (give --init NAME=VALUE inside them, or widen --bounds)",
-            ));
-        }
-    }
-    let maps: Vec<Map> = free
-        .iter()
-        .map(|&i| Map::new(model.parameters[i].bounds))
-        .collect();
-    let start: Vec<f64> = free.iter().map(|&i| guess.values[i]).collect();
-    let spread: Vec<fit::Spread> = free.iter().map(|&i| guess.spread[i]).collect();
-    let residuals = |p: &[f64]| objective.residuals(p);
-    if residuals(&start).is_none() {
-        // Say why: the model's own error at the first guess (improper, a multiple pole, ...).
-        let why = match (data, &objective.plan) {
-            (Data::Time(d), Some(plan)) => model.time_output(&guess.values, d, plan).err(),
-            (Data::Frequency(d), _) => model.frequency_output(&guess.values, d).err(),
-            _ => None,
-        };
-        return Err(Error::Numerical(format!(
-            "the model cannot be evaluated at the first guess {}{} (give --init values)",
-            model.describe(&guess.values),
-            why.map(|e| format!(": {e}")).unwrap_or_default()
-        )));
-    }
-    let starts = fit::Starts {
-        draws: options.draws,
-        runs: options.runs.max(1),
-        seed: options.seed,
-    };
-    let runs = local_fits(
-        &model,
-        data,
-        &objective,
-        (&maps, &start, &spread),
-        starts,
-        m,
-    );
-    if runs.is_empty() {
-        return Err(Error::Numerical(
-            "no local fit converged (give --init values)".into(),
-        ));
-    }
-    summarise_best(&model, data, &residuals, &runs, &maps, &guess.method)
-}
-
-/// The seeded multi-start, run with time in units of the data's own time scale where the model
-/// allows it ([`units::UnitFree`]: the same path in every unit the log is written in); the
-/// results in the data's parameters, the best first.
-fn local_fits(
-    model: &Model,
-    data: &Data,
-    objective: &Objective,
-    (maps, start, spread): (&[Map], &[f64], &[fit::Spread]),
-    starts: fit::Starts,
-    m: usize,
-) -> Vec<Local> {
-    let residuals = |p: &[f64]| objective.residuals(p);
-    let Some(unit) = units::UnitFree::new(model, units::time_scale(data)) else {
-        return fit::multi_start(&residuals, maps, start, spread, starts, m);
-    };
-    let Some(start_u) = unit.in_fit_units(model, start) else {
-        return fit::multi_start(&residuals, maps, start, spread, starts, m);
-    };
-    let free = model.free();
-    let maps_u: Vec<Map> = free
-        .iter()
-        .enumerate()
-        .map(|(at, &i)| {
-            let (lo, hi) = model.parameters[i].bounds;
-            Map::new((unit.bound(at, lo), unit.bound(at, hi)))
-        })
-        .collect();
-    let spread_u: Vec<fit::Spread> = spread
-        .iter()
-        .enumerate()
-        .map(|(at, s)| match *s {
-            fit::Spread::Decades(c, d) if start[at] != 0.0 => {
-                fit::Spread::Decades(c * start_u[at] / start[at], d)
-            }
-            fit::Spread::Uniform(lo, hi) => {
-                fit::Spread::Uniform(unit.bound(at, lo), unit.bound(at, hi))
-            }
-            other => other,
-        })
-        .collect();
-    let in_unit = |q: &[f64]| objective.residuals(&unit.to_data(model, q)?);
-    let mut runs: Vec<Local> = fit::multi_start(&in_unit, &maps_u, &start_u, &spread_u, starts, m)
-        .into_iter()
-        .filter_map(|mut r| {
-            r.values = unit.to_data(model, &r.values)?;
-            Some(r)
-        })
-        .collect();
-    runs.sort_by(|a, b| a.ssr.total_cmp(&b.ssr));
-    runs
-}
-
-/// The best local fit whose statistics can be formed: one that ended where the model cannot be
-/// evaluated next to it (a degenerate point, e.g. two equal exponents) gives way to the next,
-/// and the result says so.
-fn summarise_best(
-    model: &Model,
-    data: &Data,
-    residuals: &fit::Residuals,
-    runs: &[Local],
-    maps: &[Map],
-    method: &str,
-) -> Result<Identification> {
-    let mut skipped: Vec<(f64, String)> = Vec::new();
-    for best in runs {
-        match summary::summarise(model, data, residuals, best, runs, maps, method.to_string()) {
-            Ok(mut fit) => {
-                if let Some((ssr, why)) = skipped.first() {
-                    fit.warnings.push(format!(
-                        "{} better local fit(s) (the best at {}: residual sum of squares {} against {}) could not be summarised ({why}): the best that could is reported; --init or --bounds away from that point may do better",
-                        skipped.len(),
-                        model.describe(&model.expand(&runs[0].values)),
-                        crate::format::significant(*ssr, 6),
-                        crate::format::significant(best.ssr, 6),
-                    ));
-                }
-                return Ok(fit);
-            }
-            Err(e) => skipped.push((best.ssr, e.to_string())),
-        }
-    }
-    let (_, why) = skipped.swap_remove(0);
-    Err(Error::Numerical(format!(
-        "no local fit of the {} runs could be summarised: {why} (give --init or --bounds)",
-        runs.len()
-    )))
 }
 
 /// Fit % of an identification's model on other time data (`validate` in the CLI): see

@@ -4,6 +4,14 @@
 //! two disagree the linearisation is poor and the profile one is reported.
 
 use super::fit::{local, Map, Residuals};
+use std::cell::{Cell, RefCell};
+
+/// One profile point: parameter `j` held at `value`, and the SSR of the others' best fit.
+struct Point {
+    j: usize,
+    value: f64,
+    ssr: f64,
+}
 
 /// The optimum a profile starts from.
 pub struct Profile<'a> {
@@ -19,14 +27,55 @@ pub struct Profile<'a> {
     pub excess: f64,
     /// Residual count.
     pub m: usize,
+    /// Every profile point fitted so far (each is fitted once, from the optimum: a start from
+    /// a neighbouring profile point can sit in another valley and bend the profile).
+    points: RefCell<Vec<Point>>,
+    /// Model evaluations spent.
+    evaluations: Cell<usize>,
 }
 
-impl Profile<'_> {
-    /// The profile `SSR` with free parameter `j` held at `value`, the others refitted.
+impl<'a> Profile<'a> {
+    /// The profile of the optimum `best` (free parameters, their bound maps) of the residuals
+    /// `f` (`m` of them), with the interval's edge at `SSR_min + excess`.
+    pub fn new(
+        f: &'a Residuals<'a>,
+        maps: &'a [Map],
+        best: &'a [f64],
+        (ssr_min, excess): (f64, f64),
+        m: usize,
+    ) -> Profile<'a> {
+        Profile {
+            f,
+            maps,
+            best,
+            ssr_min,
+            excess,
+            m,
+            points: RefCell::new(vec![]),
+            evaluations: Cell::new(0),
+        }
+    }
+
+    /// Model evaluations spent on the profile so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations.get()
+    }
+
+    /// The profile `SSR` with free parameter `j` held at `value`, the others refitted from the
+    /// optimum.
     pub fn ssr(&self, j: usize, value: f64) -> Option<f64> {
         if self.best.len() == 1 {
+            self.evaluations.set(self.evaluations.get() + 1);
             let r = (self.f)(&[value])?;
             return Some(r.iter().map(|v| v * v).sum());
+        }
+        if let Some(p) = self
+            .points
+            .borrow()
+            .iter()
+            .find(|p| p.j == j && p.value == value)
+        {
+            return Some(p.ssr);
         }
         let insert = |q: &[f64]| -> Vec<f64> {
             let mut p = Vec::with_capacity(self.best.len());
@@ -50,7 +99,15 @@ impl Profile<'_> {
             .filter(|(i, _)| *i != j)
             .map(|(_, v)| *v)
             .collect();
-        local(&g, &without(self.maps), &start, self.m).map(|l| l.ssr)
+        let fitted = local(&g, &without(self.maps), &start, self.m)?;
+        self.evaluations
+            .set(self.evaluations.get() + fitted.evaluations);
+        self.points.borrow_mut().push(Point {
+            j,
+            value,
+            ssr: fitted.ssr,
+        });
+        Some(fitted.ssr)
     }
 
     /// The excess `SSR - SSR_min` at the two ends of the linear interval of `j`, over the

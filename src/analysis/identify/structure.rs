@@ -5,8 +5,12 @@
 //! residual variance with a price per parameter). The structure kept is the simplest among the
 //! identifiable fits within 2 of the best BIC (closer than that, the data do not tell them
 //! apart, and the output says so); a validation log's fit % is shown beside each.
+//!
+//! The candidates are summarised with linear intervals (no likelihood profile, most of a
+//! summary's cost); the one kept is summarised in full, and should that change its verdict
+//! (a profile interval wider than the box allows), the choice is made again with it.
 
-use super::{aic, bic, identify, validation, Data, DelayMode, Identification, Options};
+use super::{aic, bic, identify_with, validation, Data, DelayMode, Identification, Options};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
@@ -49,6 +53,9 @@ pub struct Candidate {
     pub validation_fit_percent: Option<f64>,
     /// Why the candidate could not be fitted, if it could not.
     pub error: Option<String>,
+    /// Summarised in full (intervals of exponents and the delay checked against the likelihood
+    /// profile): the structure kept; the others with linear intervals.
+    pub profiled: bool,
 }
 
 /// The structures tried, ranked, and why the one kept was kept.
@@ -100,6 +107,7 @@ fn table(
                     identifiable: f.identifiable,
                     validation_fit_percent,
                     error: None,
+                    profiled: false,
                 });
                 kept.push((i, f));
             }
@@ -115,6 +123,7 @@ fn table(
                 identifiable: false,
                 validation_fit_percent: None,
                 error: Some(e.to_string()),
+                profiled: false,
             }),
         }
     }
@@ -132,7 +141,7 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         delay,
         ..options.clone()
     };
-    let first = identify(data, &with(0, options.delay));
+    let first = identify_with(data, &with(0, options.delay), false);
     let delay = match (&first, options.delay) {
         (_, Some(d)) => Some(d),
         (Ok(f), None) => Some(if f.free.iter().any(|n| n == super::model::DELAY) {
@@ -142,14 +151,18 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         }),
         (Err(_), None) => None,
     };
+    let options_of = |i: usize| match i {
+        0 => with(0, options.delay),
+        _ => with(i, delay),
+    };
     let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
     fits.extend(
         (1..CANDIDATES.len())
             .into_par_iter()
-            .map(|i| (i, identify(data, &with(i, delay))))
+            .map(|i| (i, identify_with(data, &options_of(i), false)))
             .collect::<Vec<_>>(),
     );
-    let (mut candidates, kept) = table(fits, options, validate)?;
+    let (mut candidates, mut kept) = table(fits, options, validate)?;
     if kept.is_empty() {
         return Err(Error::Numerical(format!(
             "no candidate structure could be fitted: {}",
@@ -160,7 +173,51 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
                 .join("; ")
         )));
     }
+    // The kept structure in full; again while that changes its verdict (at most once each).
+    let mut full = vec![false; CANDIDATES.len()];
+    let (index, reason) = loop {
+        let (index, reason) = pick(&kept);
+        if full[index] {
+            break (index, reason);
+        }
+        full[index] = true;
+        let at = kept.iter().position(|(i, _)| *i == index).expect("picked");
+        let summary = identify_with(data, &options_of(index), true)?;
+        let changed = summary.identifiable != kept[at].1.identifiable;
+        if let Some(row) = candidates
+            .iter_mut()
+            .find(|c| c.name == CANDIDATES[index].0)
+        {
+            row.identifiable = summary.identifiable;
+            row.profiled = true;
+        }
+        kept[at].1 = summary;
+        if !changed {
+            break (index, reason);
+        }
+    };
     candidates.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    let chosen = CANDIDATES[index].0;
+    let mut fit = kept
+        .into_iter()
+        .find(|(i, _)| *i == index)
+        .map(|(_, f)| f)
+        .expect("chosen from the fits");
+    if !fit.identifiable {
+        fit.warnings.push(
+            "no candidate structure is identifiable from these data: the best BIC is kept, with its warnings".into(),
+        );
+    }
+    fit.structure = Some(StructureChoice {
+        candidates,
+        chosen,
+        reason,
+    });
+    Ok(fit)
+}
+
+/// The structure kept among the fits (the module documentation's rule), and why.
+fn pick(kept: &[(usize, Identification)]) -> (usize, String) {
     // The identifiable fits (all of them when none is), the best BIC among them, and the
     // simplest within INDISTINGUISHABLE_BIC of it.
     let pool: Vec<&(usize, Identification)> = if kept.iter().any(|(_, f)| f.identifiable) {
@@ -185,7 +242,6 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
                 .then(bic(&a.1).total_cmp(&bic(&b.1)))
         })
         .expect("the pool is not empty");
-    let chosen = CANDIDATES[index].0;
     let others: Vec<String> = close
         .iter()
         .filter(|(i, _)| *i != index)
@@ -198,20 +254,5 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
             others.join(", ")
         ),
     };
-    let mut fit = kept
-        .into_iter()
-        .find(|(i, _)| *i == index)
-        .map(|(_, f)| f)
-        .expect("chosen from the fits");
-    if !fit.identifiable {
-        fit.warnings.push(
-            "no candidate structure is identifiable from these data: the best BIC is kept, with its warnings".into(),
-        );
-    }
-    fit.structure = Some(StructureChoice {
-        candidates,
-        chosen,
-        reason,
-    });
-    Ok(fit)
+    (index, reason)
 }

@@ -412,21 +412,21 @@ struct Interval {
 }
 
 /// The intervals of the free parameters (linear; profile for exponents and the delay where the
-/// linear one is poor) and the profile's model evaluations.
+/// linear one is poor).
 fn intervals(
     model: &Model,
     data: &Data,
-    profiler: &profile::Profile,
+    best: &[f64],
+    profiler: Option<&profile::Profile>,
     u: &stats::Uncertainty,
     bounds: &[(f64, f64)],
-) -> (Vec<Interval>, usize) {
+) -> Vec<Interval> {
     let free = model.free();
     let t = stats::t_quantile(u.dof);
     let scale2 = data_scale(data);
-    let mut evaluations = 0;
     let mut out = vec![];
     for c in 0..free.len() {
-        let (v, se) = (profiler.best[c], u.standard_errors[c]);
+        let (v, se) = (best[c], u.standard_errors[c]);
         let (lo, hi) = bounds[c];
         let tol = 1e-6 * (hi - lo).min(v.abs().max(1.0));
         let at_bound = (v - lo).abs() <= tol || (hi - v).abs() <= tol;
@@ -445,11 +445,11 @@ fn intervals(
         // checked against the profile.
         let nonlinear = matches!(model.parameters[free[c]].kind, Kind::Exponent | Kind::Delay);
         // (An exact fit has nothing to profile: its SSR is rounding.)
-        if nonlinear && se.is_finite() && se > 0.0 && profiler.ssr_min > 1e-20 * scale2 {
+        let profiler = profiler.filter(|p| p.ssr_min > 1e-20 * scale2);
+        if let (true, Some(profiler)) = (nonlinear && se.is_finite() && se > 0.0, profiler) {
             let ends = (v - t * se, v + t * se);
             let inside = (ends.0.max(lo + tol), ends.1.min(hi - tol));
             if let Some((left, right)) = profiler.linearity(c, inside) {
-                evaluations += 2;
                 // A side counts only where the linear end is inside the bounds (a clipped end
                 // has a smaller excess by construction).
                 let poor_left = ends.0 > lo + tol && (left - 1.0).abs() > 0.2;
@@ -468,7 +468,7 @@ fn intervals(
             at_bound,
         });
     }
-    (out, evaluations)
+    out
 }
 
 /// What the fit's residuals say about the data: fit %, whiteness (time data), the model's
@@ -482,6 +482,12 @@ type Figures = (
     &'static str,
     String,
 );
+
+/// Fit % of the model whose `residuals` these are, and the initial state it was fitted with.
+pub fn fit_and_state(model: &Model, data: &Data, residuals: &[f64]) -> (f64, String) {
+    let (fit, _, _, _, _, _, state) = fit_figures(model, data, residuals);
+    (fit, state)
+}
 
 fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
     match data {
@@ -524,6 +530,16 @@ fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
     }
 }
 
+/// How a fit is summarised.
+#[derive(Debug, Clone, PartialEq)]
+pub struct How {
+    /// How the first guess was made (reported).
+    pub first_guess: String,
+    /// Check the intervals of exponents and the delay against the likelihood profile (a fit
+    /// per profile point: most of a summary's cost); without, every interval is linear.
+    pub profile: bool,
+}
+
 /// Summarise the best fit.
 pub fn summarise(
     model: &Model,
@@ -532,8 +548,12 @@ pub fn summarise(
     best: &Local,
     runs: &[Local],
     maps: &[Map],
-    first_guess: String,
+    how: How,
 ) -> Result<Identification> {
+    let How {
+        first_guess,
+        profile,
+    } = how;
     let free = model.free();
     let names: Vec<String> = free
         .iter()
@@ -549,15 +569,17 @@ pub fn summarise(
     let all = model.expand(&best.values);
     let correlation_time_unit = super::units::unit_free(&mut u, &j, best.ssr, model, &all, data);
     let t = stats::t_quantile(u.dof);
-    let profiler = profile::Profile {
-        f,
-        maps,
-        best: &best.values,
-        ssr_min: best.ssr,
-        excess: best.ssr * t * t / u.dof as f64,
-        m,
-    };
-    let (intervals, profile_evaluations) = intervals(model, data, &profiler, &u, &bounds);
+    let excess = best.ssr * t * t / u.dof as f64;
+    let profiler = profile::Profile::new(f, maps, &best.values, (best.ssr, excess), m);
+    let intervals = intervals(
+        model,
+        data,
+        &best.values,
+        profile.then_some(&profiler),
+        &u,
+        &bounds,
+    );
+    let profile_evaluations = profiler.evaluations();
     let evaluations: usize = runs.iter().map(|r| r.evaluations).sum::<usize>()
         + 2 * free.len()
         + 1
