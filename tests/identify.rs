@@ -57,6 +57,28 @@ fn log(
     (TimeData::new(t, u.to_vec(), y).unwrap(), ideal)
 }
 
+/// Every truth inside its interval, in the labelling the fit chose: the two terms of a two-term
+/// denominator (`a1 s^alpha`, `a2 s^beta`) are one plant either way round.
+fn truth_inside(fit: &Identification, truth: &[(&str, f64)]) -> bool {
+    fn swap(name: &str) -> &str {
+        match name {
+            "a1" => "a2",
+            "a2" => "a1",
+            "alpha" => "beta",
+            "beta" => "alpha",
+            other => other,
+        }
+    }
+    let inside = |relabel: bool| {
+        truth.iter().all(|(name, v)| {
+            let name = if relabel { swap(name) } else { name };
+            fit.estimate(name)
+                .is_none_or(|e| e.interval.0 <= *v && *v <= e.interval.1)
+        })
+    };
+    inside(false) || inside(true)
+}
+
 /// FOMCON's fit %, written out here (the test's own copy).
 fn fit_percent(y: &[f64], model: &[f64]) -> f64 {
     let mean = y.iter().sum::<f64>() / y.len() as f64;
@@ -379,6 +401,53 @@ fn the_initial_state_is_the_datas() {
     assert!(v > 95.0 && state.starts_with("zero state"), "{v} {state}");
 }
 
+/// Issue 38's speed case: the viscoelastic two-term plant with a free delay from a 3000-sample
+/// PRBS log at 500 Hz starting with the input applied (~600 input changes; 143-227 s before the
+/// hypotheses raced, 2-3 s now). The at-rest hypothesis, hopeless on this log, is stopped by the
+/// race and says so; the fit kept is, to the bit, the zero-state hypothesis fitted alone; every
+/// truth is inside its interval.
+#[test]
+fn a_hopeless_hypothesis_is_stopped_and_the_winner_is_unchanged() {
+    let truth = [
+        ("k", 3.2),
+        ("a1", 0.9),
+        ("alpha", 0.7),
+        ("a2", 0.05),
+        ("beta", 1.6),
+    ];
+    let u = prbs(3000, 2, 3);
+    assert_eq!(u[0], 1.0);
+    let plant = "k/(a1*s^alpha + a2*s^beta + 1)";
+    let (d, ideal) = log(plant, &truth, 0.015, &u, 500.0, 0.002, 4);
+    let d = Data::Time(d);
+    let raced = identify(&d, &options("two-term", Some(DelayMode::Free), true)).unwrap();
+    assert!(
+        raced.initial_state.starts_with("zero state")
+            && raced.initial_state.contains("stopped by the race after"),
+        "{}",
+        raced.initial_state
+    );
+    assert!(truth_inside(&raced, &truth), "{:?}", raced.estimates);
+    assert!(
+        raced.fit_percent > ideal - 0.5,
+        "{} {ideal}",
+        raced.fit_percent
+    );
+    let delay = raced.estimate("delay").unwrap();
+    assert!(
+        delay.interval.0 <= 0.015 && 0.015 <= delay.interval.1,
+        "{delay:?}"
+    );
+    let alone = Options {
+        initial_state_from_data: false,
+        ..options("two-term", Some(DelayMode::Free), false)
+    };
+    let alone = identify(&d, &alone).unwrap();
+    for (a, b) in raced.estimates.iter().zip(&alone.estimates) {
+        assert_eq!((a.value, a.interval), (b.value, b.interval), "{}", a.name);
+    }
+}
+
 #[test]
 fn a_fixed_delay_longer_than_the_log_is_refused() {
     let (d, _) = log(
@@ -658,17 +727,27 @@ fn the_delay_is_chosen_by_the_data_for_every_template() {
     check(&fit, &[("k", 0.7), ("T", 2.0), ("alpha", 0.5)], ideal);
 }
 
-/// Issue 38 item 3: `--model auto` on logs of three different structures (seeded PRBS, 0.2 %
-/// noise) keeps the true structure on each, with the table of every candidate ranked by BIC;
-/// structures closer than 2 in BIC would be named as indistinguishable.
+/// Issue 38 item 3: `--model auto` on logs of five different structures (seeded PRBS, 0.2 %
+/// noise): one term, two terms, one term with a numerator term, two terms with one (a longer
+/// log: nine parameters), one term behind a delay (the delay chosen per candidate). The true
+/// structure is kept on each (the issue asks 4 of 5), with the table of every candidate ranked
+/// by BIC, and the truth inside the kept fit's intervals.
 #[test]
 fn the_structure_is_chosen_by_the_data() {
     use foadrc::analysis::identify::structure::CANDIDATES;
-    type Case<'a> = (&'a str, &'a [(&'a str, f64)], &'a str);
-    let cases: [Case; 3] = [
+    type Case<'a> = (
+        &'a str,
+        &'a [(&'a str, f64)],
+        f64,
+        (usize, usize, f64),
+        &'a str,
+    );
+    let cases: [Case; 5] = [
         (
             "k/(T*s^alpha + 1)",
             &[("k", 2.0), ("T", 3.0), ("alpha", 0.8)],
+            0.0,
+            (300, 10, 10.0),
             "ffopdt",
         ),
         (
@@ -680,6 +759,8 @@ fn the_structure_is_chosen_by_the_data() {
                 ("a2", 2.0),
                 ("beta", 0.6),
             ],
+            0.0,
+            (300, 10, 10.0),
             "two-term",
         ),
         (
@@ -691,16 +772,55 @@ fn the_structure_is_chosen_by_the_data() {
                 ("T", 4.0),
                 ("alpha", 1.2),
             ],
+            0.0,
+            (300, 10, 10.0),
             "ffopdt-zero",
         ),
+        (
+            "k*(c*s^gamma + 1)/(a1*s^alpha + a2*s^beta + 1)",
+            &[
+                ("k", 2.0),
+                ("c", 0.5),
+                ("gamma", 0.3),
+                ("a1", 0.3),
+                ("alpha", 1.4),
+                ("a2", 1.5),
+                ("beta", 0.7),
+            ],
+            0.0,
+            (1000, 5, 20.0),
+            "two-term-zero",
+        ),
+        (
+            "k/(T*s^alpha + 1)",
+            &[("k", 2.0), ("T", 3.0), ("alpha", 0.8)],
+            0.5,
+            (300, 10, 10.0),
+            "ffopdt",
+        ),
     ];
-    for (plant, truth, name) in cases {
-        let (d, _) = log(plant, truth, 0.0, &prbs(300, 10, 21), 10.0, 0.002, 22);
-        let o = options("auto", Some(DelayMode::None), false);
-        let fit = identify(&Data::Time(d), &o).unwrap();
+    let mut right = 0;
+    for (plant, truth, delay, (n, hold, fs), name) in cases {
+        let (d, _) = log(plant, truth, delay, &prbs(n, hold, 21), fs, 0.002, 22);
+        // The delay: none given for the one-term logs without one (as fast), chosen otherwise.
+        let mode = (delay == 0.0 && n == 300).then_some(DelayMode::None);
+        let fit = identify(&Data::Time(d), &options("auto", mode, false)).unwrap();
         let choice = fit.structure.as_ref().unwrap();
         assert_eq!(choice.candidates.len(), CANDIDATES.len());
-        assert_eq!(choice.chosen, name, "{plant}: {choice:#?}");
         assert!(choice.candidates.windows(2).all(|w| w[0].bic <= w[1].bic));
+        if choice.chosen != name {
+            eprintln!("{plant}: kept {} ({})", choice.chosen, choice.reason);
+            continue;
+        }
+        right += 1;
+        assert!(fit.identifiable, "{plant}: {:?}", fit.warnings);
+        let with_delay: Vec<(&str, f64)> =
+            truth.iter().copied().chain([("delay", delay)]).collect();
+        assert!(
+            truth_inside(&fit, &with_delay),
+            "{plant}: {:?}",
+            fit.estimates
+        );
     }
+    assert_eq!(right, 5, "the true structure kept on {right} of 5 logs");
 }

@@ -1,16 +1,18 @@
 //! `--model auto`: the structure chosen by the data. One- and two-term fractional denominators,
-//! each with and without a fractional numerator term, are fitted (the delay, unless given,
-//! chosen on the simplest, free or none by BIC, and used for the others, which contain it) and
-//! ranked by BIC (`n ln(SSR/n) + k ln n`: the
-//! residual variance with a price per parameter). The structure kept is the simplest among the
-//! identifiable fits within 2 of the best BIC (closer than that, the data do not tell them
-//! apart, and the output says so); a validation log's fit % is shown beside each.
+//! each with and without a fractional numerator term, are fitted (each with its delay, unless
+//! given, free or none by BIC: a structure that misfits can buy a spurious delay, so the
+//! simplest does not decide for the others), each richer one starting from the fit of one it
+//! contains, and ranked by BIC (`n ln(SSR/n) + k ln n`: the residual variance with a price per
+//! parameter). The structure kept is the simplest among the identifiable fits within 2 of the
+//! best BIC (closer than that, the data do not tell them apart, and the output says so); when
+//! an unidentifiable structure fits better than every identifiable one, a warning says so. A
+//! validation log's fit % is shown beside each.
 //!
 //! The candidates are summarised with linear intervals (no likelihood profile, most of a
 //! summary's cost); the one kept is summarised in full, and should that change its verdict
 //! (a profile interval wider than the box allows), the choice is made again with it.
 
-use super::{aic, bic, identify_with, validation, Data, DelayMode, Identification, Options};
+use super::{aic, bic, identify_with, validation, Data, Identification, Options};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
@@ -133,35 +135,57 @@ fn table(
 /// Fit every candidate structure to `data` (with `options` but for the model) and keep the one
 /// the module documentation describes; `validate` adds each candidate's validation fit %.
 pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result<Identification> {
-    // The simplest structure decides the delay (free or none, by BIC, unless given); the
-    // richer ones, which contain it, are fitted with that decision (a delay the simplest
-    // model needs, they need too).
     let with = |i: usize, delay| Options {
         model: CANDIDATES[i].1.to_string(),
         delay,
         ..options.clone()
     };
     let first = identify_with(data, &with(0, options.delay), false);
-    let delay = match (&first, options.delay) {
-        (_, Some(d)) => Some(d),
-        (Ok(f), None) => Some(if f.free.iter().any(|n| n == super::model::DELAY) {
-            DelayMode::Free
-        } else {
-            DelayMode::None
-        }),
-        (Err(_), None) => None,
+    // A richer structure starts from the fit of one it contains (its estimates, the names
+    // mapped; the rest guessed), so that it never ends worse than that one in a valley of its own.
+    let fit_nested = |o: &Options| match identify_with(data, o, false) {
+        // (A start from the contained fit that cannot be used: the usual guesses instead.)
+        Err(Error::Numerical(_)) if o.init != options.init => {
+            let plain = Options {
+                init: options.init.clone(),
+                ..o.clone()
+            };
+            (identify_with(data, &plain, false), plain)
+        }
+        other => (other, o.clone()),
     };
-    let options_of = |i: usize| match i {
-        0 => with(0, options.delay),
-        _ => with(i, delay),
+    let nested = |i: usize, from: &Result<Identification>| -> Options {
+        let mut o = with(i, options.delay);
+        if let Ok(f) = from {
+            for (name, value) in nested_start(i, f) {
+                if !options.init.contains_key(&name) && !options.fix.contains_key(&name) {
+                    o.init.insert(name, value);
+                }
+            }
+        }
+        o
     };
+    let mut used: Vec<Options> = vec![with(0, options.delay)];
     let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
-    fits.extend(
-        (1..CANDIDATES.len())
-            .into_par_iter()
-            .map(|i| (i, identify_with(data, &options_of(i), false)))
-            .collect::<Vec<_>>(),
-    );
+    let middle: Vec<(Result<Identification>, Options)> = [1, 2]
+        .into_par_iter()
+        .map(|i| fit_nested(&nested(i, &fits[0].1)))
+        .collect();
+    for (i, (fit, o)) in middle.into_iter().enumerate() {
+        fits.push((i + 1, fit));
+        used.push(o);
+    }
+    let richest = {
+        let from = [&fits[1].1, &fits[2].1]
+            .into_iter()
+            .min_by(|a, b| ssr_of(a).total_cmp(&ssr_of(b)))
+            .expect("two fits");
+        nested(3, from)
+    };
+    let (fit, o) = fit_nested(&richest);
+    fits.push((3, fit));
+    used.push(o);
+    let options_of = |i: usize| used[i].clone();
     let (mut candidates, mut kept) = table(fits, options, validate)?;
     if kept.is_empty() {
         return Err(Error::Numerical(format!(
@@ -203,6 +227,21 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         .find(|(i, _)| *i == index)
         .map(|(_, f)| f)
         .expect("chosen from the fits");
+    let best_bic = candidates
+        .iter()
+        .map(|c| c.bic)
+        .fold(f64::INFINITY, f64::min);
+    if let Some(better) = candidates
+        .iter()
+        .find(|c| !c.identifiable && c.bic < bic(&fit) - INDISTINGUISHABLE_BIC && c.bic == best_bic)
+    {
+        fit.warnings.push(format!(
+            "{} fits these data better (BIC {:.1} lower) but is not identifiable from them: {} is kept; a longer log or a richer input may identify the richer structure",
+            better.name,
+            bic(&fit) - better.bic,
+            chosen
+        ));
+    }
     if !fit.identifiable {
         fit.warnings.push(
             "no candidate structure is identifiable from these data: the best BIC is kept, with its warnings".into(),
@@ -255,4 +294,93 @@ fn pick(kept: &[(usize, Identification)]) -> (usize, String) {
         ),
     };
     (index, reason)
+}
+
+/// The residual sum of squares of a fit (infinite for one that failed).
+fn ssr_of(fit: &Result<Identification>) -> f64 {
+    fit.as_ref().map_or(f64::INFINITY, |f| {
+        f.rms_residual * f.rms_residual * f.samples as f64
+    })
+}
+
+/// The start candidate `i` takes from a fit of a structure it contains: the estimates of the
+/// names both have (`T` of a one-term denominator is `a1` of a two-term one).
+fn nested_start(i: usize, from: &Identification) -> Vec<(String, f64)> {
+    let names = match i {
+        1 => &["k", "T", "alpha"][..],
+        2 => &["k", "a1", "alpha"][..],
+        _ => &["k", "c", "gamma", "a1", "alpha", "a2", "beta"][..],
+    };
+    let mut start: Vec<(String, f64)> = names
+        .iter()
+        .filter_map(|&name| {
+            let e = from
+                .estimate(name)
+                .or_else(|| (name == "a1").then(|| from.estimate("T")).flatten())?;
+            e.value.is_finite().then(|| (name.to_string(), e.value))
+        })
+        .collect();
+    // A numerator term the contained fit lacks starts below every denominator exponent (the
+    // model proper), with its coefficient guessed.
+    if i != 2 && from.estimate("gamma").is_none() {
+        let lowest = ["alpha", "beta"]
+            .iter()
+            .filter_map(|n| from.estimate(n).map(|e| e.value))
+            .fold(f64::INFINITY, f64::min);
+        if lowest.is_finite() {
+            start.push(("gamma".into(), 0.5 * lowest));
+        }
+    }
+    start
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::identify::{identify, TimeData};
+
+    /// The rule of the module documentation on fits whose BIC is set by hand (one real fit,
+    /// its residual rms scaled): the simplest identifiable fit within 2 of the best is kept and
+    /// the others within 2 are named as indistinguishable; an unidentifiable better one is not
+    /// kept; beyond 2 the best is kept alone.
+    #[test]
+    fn the_simplest_of_the_indistinguishable_is_kept_and_the_others_named() {
+        let t: Vec<f64> = (0..100).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = t.iter().map(|t| 2.0 * (1.0 - (-t / 3.0).exp())).collect();
+        let data = Data::Time(TimeData::new(t, vec![1.0; 100], y).unwrap());
+        let options = Options {
+            model: "k/(T*s + 1)".into(),
+            delay: Some(crate::analysis::identify::DelayMode::None),
+            offset: false,
+            ..Options::default()
+        };
+        let base = identify(&data, &options).unwrap();
+        // BIC = n ln(rms^2) + k ln n: a fit with `parameters` free and the given BIC.
+        let fit = |parameters: usize, target: f64, identifiable: bool| {
+            let mut f = base.clone();
+            f.free = (0..parameters).map(|i| format!("p{i}")).collect();
+            let n = f.samples as f64;
+            let ln_rms2 = (target - parameters as f64 * n.ln()) / n;
+            f.rms_residual = (0.5 * ln_rms2).exp();
+            f.identifiable = identifiable;
+            assert!((bic(&f) - target).abs() < 1e-6);
+            f
+        };
+        let kept = vec![
+            (0, fit(3, -100.0, true)),
+            (1, fit(5, -101.5, true)),
+            (2, fit(5, -99.0, false)),
+            (3, fit(7, -140.0, false)),
+        ];
+        let (index, reason) = pick(&kept);
+        assert_eq!(index, 0);
+        assert_eq!(
+            reason,
+            "indistinguishable by these data from ffopdt-zero (BIC +0.0) (within 2 in BIC): the simplest is kept"
+        );
+        let apart = vec![(0, fit(3, -100.0, true)), (1, fit(5, -103.0, true))];
+        let (index, reason) = pick(&apart);
+        assert_eq!(index, 1);
+        assert!(reason.starts_with("the smallest BIC"), "{reason}");
+    }
 }
