@@ -33,6 +33,26 @@ def test_arrays_give_the_cli_document_on_the_file():
     assert doc == json.loads(out)
 
 
+def test_model_auto_gives_the_cli_structure_table():
+    if not CLI.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"the foadrc CLI is missing at {CLI}")
+        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}")
+    t, u, y = columns()
+    doc = foadrc.identify(t, u, y, model="auto")
+    out = subprocess.run([str(CLI), "identify", "--data", str(LOG), "--model", "auto",
+                          "--format", "json"], check=True, capture_output=True, text=True).stdout
+    assert doc == json.loads(out)
+    choice = doc["structure"]
+    assert choice["chosen"] == "ffopdt"  # the log's own plant, 2.5 e^(-0.8 s)/(120 s^1.2 + 1)
+    names = [c["name"] for c in choice["candidates"]]
+    assert sorted(names) == ["ffopdt", "ffopdt-zero", "two-term", "two-term-zero"]
+    bics = [c["bic"] for c in choice["candidates"]]
+    assert bics == sorted(bics)
+    kept = [c for c in choice["candidates"] if c["name"] == "ffopdt"][0]
+    assert kept["profiled"] and kept["identifiable"]
+
+
 def test_the_thermal_box_holds_the_truth_and_robust_proves_a_design_over_it():
     t, u, y = columns()
     doc = foadrc.identify(t, u, y)
