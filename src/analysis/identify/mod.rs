@@ -238,7 +238,7 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
 /// (`offset`) — and the one with the smaller AIC (`n ln(SSR/n) + 2 k`) is kept; its
 /// `initial_state` says which and by how much. (With `u_0 = 0` the two coincide but for the
 /// level, which the at-rest hypothesis fits.) Without a delay mode the delay is chosen the
-/// same way (free or none, by BIC). The hypotheses race ([`hypothesis`]): one far behind after
+/// same way (free or none, by BIC). The hypotheses race (module `hypothesis`): one far behind after
 /// its first local fits is not fitted further, and only the one kept is summarised.
 pub fn identify(data: &Data, options: &Options) -> Result<Identification> {
     identify_with(data, options, true)
