@@ -16,16 +16,21 @@ CLI = pathlib.Path(os.environ.get("FOADRC_BIN", ROOT / "target" / "release" / "f
 LOG = ROOT / "examples" / "data" / "thermal_step.csv"
 
 
+def need_cli():
+    """The CLI the documents are compared with: a failure in CI, a loud skip elsewhere."""
+    if not CLI.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"the foadrc CLI is missing at {CLI}")
+        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}")
+
+
 def columns():
     data = np.loadtxt(LOG, delimiter=",", skiprows=2)  # the comment line and the header
     return data[:, 0], data[:, 1], data[:, 2]
 
 
 def test_arrays_give_the_cli_document_on_the_file():
-    if not CLI.exists():
-        if os.environ.get("CI"):
-            pytest.fail(f"the foadrc CLI is missing at {CLI}")
-        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}")
+    need_cli()
     t, u, y = columns()
     doc = foadrc.identify(t, u, y)
     out = subprocess.run([str(CLI), "identify", "--data", str(LOG), "--format", "json"],
@@ -34,10 +39,7 @@ def test_arrays_give_the_cli_document_on_the_file():
 
 
 def test_model_auto_gives_the_cli_structure_table():
-    if not CLI.exists():
-        if os.environ.get("CI"):
-            pytest.fail(f"the foadrc CLI is missing at {CLI}")
-        pytest.skip(f"SKIPPED LOUDLY: no foadrc CLI at {CLI}")
+    need_cli()
     t, u, y = columns()
     doc = foadrc.identify(t, u, y, model="auto")
     out = subprocess.run([str(CLI), "identify", "--data", str(LOG), "--model", "auto",

@@ -166,6 +166,7 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         o
     };
     let mut used: Vec<Options> = vec![with(0, options.delay)];
+    let first_error = first.as_ref().err().cloned();
     let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
     let middle: Vec<(Result<Identification>, Options)> = [1, 2]
         .into_par_iter()
@@ -188,6 +189,10 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
     let options_of = |i: usize| used[i].clone();
     let (mut candidates, mut kept) = table(fits, options, validate)?;
     if kept.is_empty() {
+        // Bad input fails every candidate alike: it is the user's to hear as it is.
+        if let Some(e @ (Error::InvalidParameter { .. } | Error::Parse { .. })) = &first_error {
+            return Err(e.clone());
+        }
         return Err(Error::Numerical(format!(
             "no candidate structure could be fitted: {}",
             candidates
@@ -378,6 +383,13 @@ mod tests {
             reason,
             "indistinguishable by these data from ffopdt-zero (BIC +0.0) (within 2 in BIC): the simplest is kept"
         );
+        let bad = Options {
+            model: "auto".into(),
+            init: [("foo".to_string(), 1.0)].into_iter().collect(),
+            ..options.clone()
+        };
+        let e = crate::analysis::identify::identify(&data, &bad).unwrap_err();
+        assert!(matches!(e, Error::Parse { name: "init", .. }), "{e}");
         let apart = vec![(0, fit(3, -100.0, true)), (1, fit(5, -103.0, true))];
         let (index, reason) = pick(&apart);
         assert_eq!(index, 1);
