@@ -250,6 +250,21 @@ fn identify_with(data: &Data, options: &Options, profile: bool) -> Result<Identi
     if options.model.trim() == "auto" {
         return structure::choose(data, options, None);
     }
+    fit_hypotheses(data, options)?.summarise(profile)
+}
+
+/// Every hypothesis of one model fitted (the race run), ready to be summarised, as often as
+/// asked (a candidate structure first with linear intervals, again in full once kept).
+struct Hypotheses<'a> {
+    data: &'a Data,
+    fitted: Vec<Result<hypothesis::Fitted<'a>>>,
+    /// The hypotheses' count per delay mode, in `fitted`'s order.
+    shape: Vec<usize>,
+}
+
+/// The hypotheses of `options` (delay modes, and per mode its initial states: the one asked for
+/// first), fitted.
+fn fit_hypotheses<'a>(data: &'a Data, options: &Options) -> Result<Hypotheses<'a>> {
     let names_delay = options.fix.contains_key(model::DELAY)
         || options.init.contains_key(model::DELAY)
         || options.bounds.iter().any(|b| b.0 == model::DELAY);
@@ -258,7 +273,6 @@ fn identify_with(data: &Data, options: &Options, profile: bool) -> Result<Identi
     } else {
         vec![DelayMode::Free, DelayMode::None]
     };
-    // Per delay mode, its initial states: the one asked for first.
     let hypotheses: Vec<Vec<Options>> = modes
         .iter()
         .map(|&delay| {
@@ -282,21 +296,35 @@ fn identify_with(data: &Data, options: &Options, profile: bool) -> Result<Identi
         .flatten()
         .map(|o| hypothesis::Setup::new(data, o))
         .collect();
-    let mut fitted = hypothesis::race(setups);
-    let shape: Vec<usize> = hypotheses.iter().map(Vec::len).collect();
-    // A kept hypothesis whose summary fails gives way to the next best.
-    loop {
-        let choice = choose(data, &fitted, &shape, modes.len() > 1)?;
-        let kept = fitted[choice.index]
-            .as_ref()
-            .expect("chosen from the fitted");
-        match kept.summarise(profile) {
-            Ok(mut fit) => {
-                fit.initial_state.push_str(&choice.state_note);
-                fit.delay_choice = choice.delay_note;
-                return Ok(fit);
+    Ok(Hypotheses {
+        data,
+        fitted: hypothesis::race(setups),
+        shape: hypotheses.iter().map(Vec::len).collect(),
+    })
+}
+
+impl Hypotheses<'_> {
+    /// The kept hypothesis summarised (with `profile`, intervals checked against the likelihood
+    /// profile); one whose summary fails gives way to the next best.
+    fn summarise(&self, profile: bool) -> Result<Identification> {
+        let mut fitted: Vec<Result<&hypothesis::Fitted>> = self
+            .fitted
+            .iter()
+            .map(|f| f.as_ref().map_err(Clone::clone))
+            .collect();
+        loop {
+            let choice = choose(self.data, &fitted, &self.shape, self.shape.len() > 1)?;
+            let kept = fitted[choice.index]
+                .as_ref()
+                .expect("chosen from the fitted");
+            match kept.summarise(profile) {
+                Ok(mut fit) => {
+                    fit.initial_state.push_str(&choice.state_note);
+                    fit.delay_choice = choice.delay_note;
+                    return Ok(fit);
+                }
+                Err(e) => fitted[choice.index] = Err(e),
             }
-            Err(e) => fitted[choice.index] = Err(e),
         }
     }
 }
@@ -312,7 +340,7 @@ struct Choice {
 /// `shape` is the hypotheses' count per delay mode, in `fitted`'s order.
 fn choose(
     data: &Data,
-    fitted: &[Result<hypothesis::Fitted>],
+    fitted: &[Result<&hypothesis::Fitted>],
     shape: &[usize],
     delay_by_data: bool,
 ) -> Result<Choice> {

@@ -355,13 +355,10 @@ impl Model {
         let mut y = vec![offset; n];
         match plan.uniform {
             Some(dt) => {
-                let s: Vec<f64> = (0..n).map(|m| step.at(m as f64 * dt - delay)).collect();
-                if plan.changes.len() > DIRECT_CHANGES {
-                    let mut du = vec![0.0; n];
-                    for &(j, d) in &plan.changes {
-                        du[j] = d;
-                    }
-                    for (yi, c) in y.iter_mut().zip(convolve(&du, &s)) {
+                let times: Vec<f64> = (0..n).map(|m| m as f64 * dt - delay).collect();
+                let s = step.at_times(&times);
+                if let Some(convolution) = &plan.convolution {
+                    for (yi, c) in y.iter_mut().zip(convolution.apply(&s)) {
                         *yi += c;
                     }
                 } else {
@@ -374,8 +371,12 @@ impl Model {
             }
             None => {
                 for &(j, d) in &plan.changes {
-                    for (yi, ti) in y[j..].iter_mut().zip(&data.t[j..]) {
-                        *yi += d * step.at(ti - data.t[j] - delay);
+                    let times: Vec<f64> = data.t[j..]
+                        .iter()
+                        .map(|ti| ti - data.t[j] - delay)
+                        .collect();
+                    for (yi, sv) in y[j..].iter_mut().zip(step.at_times(&times)) {
+                        *yi += d * sv;
                     }
                 }
             }
@@ -409,48 +410,102 @@ impl Model {
     }
 }
 
-/// How the model output is formed on time data: the input's changes and the uniform step.
+/// How the model output is formed on time data: the input's changes, the uniform step, and on
+/// a uniform grid with many changes the convolution with them, planned once per log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimePlan {
     /// `(row, change of u)`.
     pub changes: Vec<(usize, f64)>,
     /// The sample interval, when uniform.
     pub uniform: Option<f64>,
+    /// The convolution with the input's changes (uniform grid, more than [`DIRECT_CHANGES`]).
+    pub convolution: Option<Convolution>,
 }
 
 impl TimePlan {
     /// The plan of `data` for `model` (its offset decides the input before the log).
     pub fn new(model: &Model, data: &TimeData) -> Result<TimePlan> {
         let before = if model.has_offset() { data.u[0] } else { 0.0 };
+        let changes = data.input_changes(before)?;
+        let uniform = data.uniform_step();
+        let convolution = (uniform.is_some() && changes.len() > DIRECT_CHANGES).then(|| {
+            let mut du = vec![0.0; data.t.len()];
+            for &(j, d) in &changes {
+                du[j] = d;
+            }
+            Convolution::new(&du)
+        });
         Ok(TimePlan {
-            changes: data.input_changes(before)?,
-            uniform: data.uniform_step(),
+            changes,
+            uniform,
+            convolution,
         })
     }
 }
 
 /// Up to this many input changes the output is summed directly; beyond, by FFT.
-const DIRECT_CHANGES: usize = 48;
+pub const DIRECT_CHANGES: usize = 48;
 
-/// The first `a.len()` values of the linear convolution `a * b` (FFT, zero-padded).
-fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
-    use rustfft::FftPlanner;
-    let n = a.len();
-    let size = (2 * n).next_power_of_two();
-    let mut planner = FftPlanner::<f64>::new();
-    let forward = planner.plan_fft_forward(size);
-    let inverse = planner.plan_fft_inverse(size);
-    let mut fa: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
-    fa.resize(size, C::new(0.0, 0.0));
-    let mut fb: Vec<C> = b.iter().take(n).map(|&x| C::new(x, 0.0)).collect();
-    fb.resize(size, C::new(0.0, 0.0));
-    forward.process(&mut fa);
-    forward.process(&mut fb);
-    for (x, y) in fa.iter_mut().zip(&fb) {
-        *x *= y;
+/// The first `a.len()` values of the linear convolution `a * b` for a fixed `a` and any `b`
+/// (FFT, zero-padded to a power of two at least `2 len(a)`): the plans and the spectrum of `a`
+/// are made once.
+#[derive(Clone)]
+pub struct Convolution {
+    len: usize,
+    spectrum: Vec<C>,
+    forward: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    inverse: std::sync::Arc<dyn rustfft::Fft<f64>>,
+}
+
+impl Convolution {
+    /// Ready to convolve with `a`.
+    pub fn new(a: &[f64]) -> Convolution {
+        let size = (2 * a.len()).next_power_of_two();
+        let mut planner = rustfft::FftPlanner::<f64>::new();
+        let forward = planner.plan_fft_forward(size);
+        let inverse = planner.plan_fft_inverse(size);
+        let mut spectrum: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
+        spectrum.resize(size, C::new(0.0, 0.0));
+        forward.process(&mut spectrum);
+        Convolution {
+            len: a.len(),
+            spectrum,
+            forward,
+            inverse,
+        }
     }
-    inverse.process(&mut fa);
-    fa.iter().take(n).map(|z| z.re / size as f64).collect()
+
+    /// The first `len(a)` values of `a * b`.
+    pub fn apply(&self, b: &[f64]) -> Vec<f64> {
+        let (size, n) = (self.spectrum.len(), self.len);
+        let mut fb: Vec<C> = b.iter().take(n).map(|&x| C::new(x, 0.0)).collect();
+        fb.resize(size, C::new(0.0, 0.0));
+        self.forward.process(&mut fb);
+        let mut fa = self.spectrum.clone();
+        for (x, y) in fa.iter_mut().zip(&fb) {
+            *x *= y;
+        }
+        self.inverse.process(&mut fa);
+        fa.iter().take(n).map(|z| z.re / size as f64).collect()
+    }
+}
+
+impl std::fmt::Debug for Convolution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Convolution({} points)", self.spectrum.len())
+    }
+}
+
+impl PartialEq for Convolution {
+    fn eq(&self, other: &Convolution) -> bool {
+        self.spectrum == other.spectrum
+    }
+}
+
+/// The first `a.len()` values of the linear convolution `a * b`.
+#[cfg(test)]
+fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
+    Convolution::new(a).apply(b)
 }
 
 #[cfg(test)]

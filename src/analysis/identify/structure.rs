@@ -12,7 +12,7 @@
 //! summary's cost); the one kept is summarised in full, and should that change its verdict
 //! (a profile interval wider than the box allows), the choice is made again with it.
 
-use super::{aic, bic, identify_with, validation, Data, Identification, Options};
+use super::{aic, bic, fit_hypotheses, validation, Data, Hypotheses, Identification, Options};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
@@ -132,30 +132,40 @@ fn table(
     Ok((candidates, kept))
 }
 
-/// Fit every candidate structure to `data` (with `options` but for the model) and keep the one
-/// the module documentation describes; `validate` adds each candidate's validation fit %.
-pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result<Identification> {
-    let with = |i: usize, delay| Options {
+/// Every candidate's fit summarised with linear intervals (in [`CANDIDATES`]' order), and its
+/// fitted hypotheses, kept for the full summary should the candidate be kept.
+type Fits<'a> = (
+    Vec<(usize, Result<Identification>)>,
+    Vec<Option<Hypotheses<'a>>>,
+);
+
+/// Fit every candidate structure, each richer one from the fit of one it contains (its
+/// estimates, the names mapped; the rest guessed), so that it never ends worse than that one
+/// in a valley of its own.
+fn fit_candidates<'a>(data: &'a Data, options: &Options) -> Fits<'a> {
+    let with = |i: usize| Options {
         model: CANDIDATES[i].1.to_string(),
-        delay,
         ..options.clone()
     };
-    let first = identify_with(data, &with(0, options.delay), false);
-    // A richer structure starts from the fit of one it contains (its estimates, the names
-    // mapped; the rest guessed), so that it never ends worse than that one in a valley of its own.
-    let fit_nested = |o: &Options| match identify_with(data, o, false) {
+    let fit = |o: &Options| -> (Result<Identification>, Option<Hypotheses<'a>>) {
+        match fit_hypotheses(data, o) {
+            Ok(h) => (h.summarise(false), Some(h)),
+            Err(e) => (Err(e), None),
+        }
+    };
+    let fit_nested = |o: &Options| match fit(o) {
         // (A start from the contained fit that cannot be used: the usual guesses instead.)
-        Err(Error::Numerical(_)) if o.init != options.init => {
+        (Err(Error::Numerical(_)), _) if o.init != options.init => {
             let plain = Options {
                 init: options.init.clone(),
                 ..o.clone()
             };
-            (identify_with(data, &plain, false), plain)
+            fit(&plain)
         }
-        other => (other, o.clone()),
+        other => other,
     };
     let nested = |i: usize, from: &Result<Identification>| -> Options {
-        let mut o = with(i, options.delay);
+        let mut o = with(i);
         if let Ok(f) = from {
             for (name, value) in nested_start(i, f) {
                 if !options.init.contains_key(&name) && !options.fix.contains_key(&name) {
@@ -165,16 +175,16 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         }
         o
     };
-    let mut used: Vec<Options> = vec![with(0, options.delay)];
-    let first_error = first.as_ref().err().cloned();
+    let (first, first_held) = fit(&with(0));
+    let mut held = vec![first_held];
     let mut fits: Vec<(usize, Result<Identification>)> = vec![(0, first)];
-    let middle: Vec<(Result<Identification>, Options)> = [1, 2]
+    let middle: Vec<(Result<Identification>, Option<Hypotheses>)> = [1, 2]
         .into_par_iter()
         .map(|i| fit_nested(&nested(i, &fits[0].1)))
         .collect();
-    for (i, (fit, o)) in middle.into_iter().enumerate() {
+    for (i, (fit, h)) in middle.into_iter().enumerate() {
         fits.push((i + 1, fit));
-        used.push(o);
+        held.push(h);
     }
     let richest = {
         let from = [&fits[1].1, &fits[2].1]
@@ -183,10 +193,17 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
             .expect("two fits");
         nested(3, from)
     };
-    let (fit, o) = fit_nested(&richest);
+    let (fit, h) = fit_nested(&richest);
     fits.push((3, fit));
-    used.push(o);
-    let options_of = |i: usize| used[i].clone();
+    held.push(h);
+    (fits, held)
+}
+
+/// Fit every candidate structure to `data` (with `options` but for the model) and keep the one
+/// the module documentation describes; `validate` adds each candidate's validation fit %.
+pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result<Identification> {
+    let (fits, held) = fit_candidates(data, options);
+    let first_error = fits[0].1.as_ref().err().cloned();
     let (mut candidates, mut kept) = table(fits, options, validate)?;
     if kept.is_empty() {
         // Bad input fails every candidate alike: it is the user's to hear as it is.
@@ -211,7 +228,10 @@ pub fn choose(data: &Data, options: &Options, validate: Option<&Data>) -> Result
         }
         full[index] = true;
         let at = kept.iter().position(|(i, _)| *i == index).expect("picked");
-        let summary = identify_with(data, &options_of(index), true)?;
+        let summary = held[index]
+            .as_ref()
+            .expect("a fitted candidate")
+            .summarise(true)?;
         let changed = summary.identifiable != kept[at].1.identifiable;
         if let Some(row) = candidates
             .iter_mut()
