@@ -118,7 +118,7 @@ def _text(name: str, value: Any) -> str:
 
 
 # Flags that take a range: a (lo, hi) pair, written LO:HI.
-_PAIRS = {"k_range", "omega_o_range", "band"}
+_PAIRS = {"k_range", "omega_o_range", "band", "b_range", "mu_range"}
 
 
 def _pair(name: str, value: Any) -> str:
@@ -504,6 +504,8 @@ def tune(controller: str = "ifadrc", *,
          max_undershoot: Union[float, str, None] = None, u_max: Optional[float] = None,
          u_min: Optional[float] = None, rate_max: Optional[float] = None,
          at_omega_o: Optional[float] = None, quiet: bool = False,
+         b_range: Union[Tuple[float, float], str, None] = None,
+         mu_range: Union[Tuple[float, float], str, None] = None,
          **params: Any) -> Dict[str, Any]:
     """A design one would ship (``foadrc tune``): ``K`` and ``omega_o`` optimising the objective
     (settling, bandwidth, itae, rejection of a unit load step, or the sector margin) over the
@@ -513,8 +515,12 @@ def tune(controller: str = "ifadrc", *,
     ``u_max``, ``u_min``, ``rate_max`` put the actuator's limits in every simulated run;
     ``min_gain_margin`` (dB) bounds the gain margin (a withheld one does not meet it);
     ``at_omega_o``: where the stable K range is reported (default: the best omega_o);
-    ``quiet=True`` silences the progress on stderr (as --quiet)."""
-    return _document("tune", {"controller": _controller(controller), "uncertain": _ranges(uncertain) or None,
+    ``quiet=True`` silences the progress on stderr (as --quiet). ``controller="auto"`` designs
+    each of the three and keeps the best; ``b_range`` (``(lo, hi)`` or ``"auto"``) and
+    ``mu_range`` search the controller's ``b`` and fractional order too (the result's ``space``
+    holds the best design per controller)."""
+    chosen = "auto" if controller == "auto" else _controller(controller)
+    return _document("tune", {"controller": chosen, "uncertain": _ranges(uncertain) or None,
                               "box_points": box_points, "k_range": k_range,
                               "omega_o_range": omega_o_range, "objective": objective,
                               "max_ms": max_ms, "min_phase_margin": min_phase_margin,
@@ -525,6 +531,7 @@ def tune(controller: str = "ifadrc", *,
                               "max_effort": max_effort, "max_overshoot": max_overshoot,
                               "max_undershoot": max_undershoot, "u_max": u_max, "u_min": u_min,
                               "rate_max": rate_max, "at_omega_o": at_omega_o, "quiet": quiet,
+                              "b_range": b_range, "mu_range": mu_range,
                               **_point(params, gains=False)})
 
 

@@ -484,6 +484,19 @@ def test_tune_respects_the_effort_and_rejects_a_load():
     assert r["objective"] == "rejection"
 
 
+def test_tune_searches_the_controller_and_b():
+    # controller="auto" and b_range: the CLI's table of the best design per controller.
+    d = foadrc.tune("auto", b_range=(0.5, 8), objective="itae", grid=6)
+    rows = d["space"]["rows"]
+    assert [r["controller"] for r in rows] == ["iadrc", "fadrc", "ifadrc"]
+    kept = rows[d["space"]["chosen"]]
+    assert d["controller"] == kept["controller"] and d["params"]["b"] == kept["b"]
+    best = min(r["design"]["objective_value"] for r in rows if r["design"])
+    assert kept["design"]["objective_value"] == best
+    with pytest.raises(ValueError, match="mu_range"):
+        foadrc.tune("fadrc", mu_range="auto", objective="itae", grid=6)
+
+
 def test_errors_speak_python_not_the_command_line():
     # Issue 27: export(out=None) and controller='adrc' gave clap's usage text.
     with pytest.raises(TypeError, match="invalid out"):

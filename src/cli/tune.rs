@@ -6,6 +6,7 @@ use super::args::{
     parse_controller, range_arg, to_json, ActuatorArgs, OutputFormat, PointArgs, TEXT_JSON,
 };
 use foadrc::output::contract;
+use foadrc::sweep::design::space::{Space, SpaceSearch};
 use foadrc::sweep::{
     self, Base, Design, DesignSpec, Limits, Objective, Sampling, TuneResult, UncertaintyBox,
 };
@@ -15,9 +16,18 @@ use serde_json::json;
 /// Flags of `tune`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Controller: iadrc, fadrc or ifadrc.
-    #[arg(long, value_parser = parse_controller, default_value = "ifadrc")]
-    controller: Controller,
+    /// Controller: iadrc, fadrc, ifadrc, or auto (each of the three designed, the best worst-case
+    /// objective kept, the best design per controller shown).
+    #[arg(long, value_parser = controller_choice, default_value = "ifadrc")]
+    controller: ControllerChoice,
+    /// Search the controller's gain estimate b too: LO:HI, or auto (a decade either side of
+    /// the default b); the design keeps the best b found (default: b fixed, as --b gives it).
+    #[arg(long, allow_hyphen_values = true)]
+    b_range: Option<String>,
+    /// Search the fractional observers' order mu too: LO:HI inside (0, 2), or auto (0.1:1.9),
+    /// for a --plant that does not contain mu (default: mu fixed, as --mu gives it).
+    #[arg(long)]
+    mu_range: Option<String>,
     /// An uncertain parameter: NAME=LO:HI (NAME: mu a0 b0 b delay, or a named parameter of --plant), e.g. b0=0.5:2 (repeatable).
     #[arg(long = "uncertain", allow_hyphen_values = true)]
     uncertain: Vec<String>,
@@ -99,6 +109,35 @@ pub struct Args {
     quiet: bool,
 }
 
+/// `--controller`: one controller, or `auto` (all three).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ControllerChoice {
+    One(Controller),
+    Auto,
+}
+
+fn controller_choice(s: &str) -> std::result::Result<ControllerChoice, String> {
+    if s == "auto" {
+        return Ok(ControllerChoice::Auto);
+    }
+    parse_controller(s)
+        .map(ControllerChoice::One)
+        .map_err(|e| format!("{e} (or auto: all three, the best kept)"))
+}
+
+/// A search range flag: `LO:HI` or `auto` (`None`: not searched).
+fn space_range(
+    name: &'static str,
+    text: Option<&str>,
+    auto: (f64, f64),
+) -> Result<Option<(f64, f64)>> {
+    match text {
+        None => Ok(None),
+        Some("auto") => Ok(Some(auto)),
+        Some(t) => range_arg(name, t).map(Some),
+    }
+}
+
 /// A limit flag: a number or `none`.
 #[derive(Debug, Clone, Copy)]
 struct Limit(Option<f64>);
@@ -131,9 +170,19 @@ pub fn run(a: Args) -> Result<String> {
             "{flag} applies to the step-response objectives (settling, itae, rejection, bandwidth): --objective margin searches the sector margin alone"
         )));
     }
+    let ControllerChoice::One(controller) = a.controller else {
+        return Err(foadrc::Error::Usage(
+            "--controller auto applies to the step-response objectives (settling, itae, rejection, bandwidth): --objective margin searches one controller's sector margin".into(),
+        ));
+    };
+    if a.b_range.is_some() || a.mu_range.is_some() {
+        return Err(foadrc::Error::Usage(
+            "--b-range/--mu-range apply to the step-response objectives: --objective margin searches (K, omega_o) alone".into(),
+        ));
+    }
     let grid = a.grid.unwrap_or(24);
     let t = sweep::tune(
-        a.controller,
+        controller,
         &base,
         &uncertainty,
         range_arg("k_range", &a.k_range)?,
@@ -144,7 +193,7 @@ pub fn run(a: Args) -> Result<String> {
     match format {
         OutputFormat::Json => {
             let echo = contract::base_params(
-                a.controller,
+                controller,
                 &base,
                 &search_echo(
                     &a,
@@ -240,26 +289,37 @@ fn run_design(
         grid: a.grid.unwrap_or(16),
     };
     let mut spec = spec;
-    let d = settled_design(&a, &base, &uncertainty, &mut spec, derived)?;
+    let (controller, base, searched) =
+        search_space(&a, base, &uncertainty, &spec, derived.as_deref())?;
+    let mut d = settled_design(&a, controller, &base, &uncertainty, &mut spec, derived)?;
+    bound_note(searched.as_ref(), &mut d);
     let sampling = spec.sampling;
     match format {
         OutputFormat::Json => {
+            let mut own = vec![
+                ("objective", json!(objective)),
+                ("limits", json!(limits)),
+                ("sampling", json!(sampling)),
+            ];
+            if let Some(found) = &searched {
+                own.push(("controller_search", json!(found.search)));
+                own.push(("b_range", json!(a.b_range)));
+                own.push(("mu_range", json!(a.mu_range)));
+            }
             let echo = contract::base_params(
-                a.controller,
+                controller,
                 &base,
-                &search_echo(
-                    &a,
-                    &uncertainty,
-                    spec.grid,
-                    [
-                        ("objective", json!(objective)),
-                        ("limits", json!(limits)),
-                        ("sampling", json!(sampling)),
-                    ],
-                ),
+                &search_echo(&a, &uncertainty, spec.grid, own),
             )?;
-            let payload = serde_json::to_value(&d)
+            let mut payload = serde_json::to_value(&d)
                 .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
+            if let (Some(found), Some(map)) = (&searched, payload.as_object_mut()) {
+                map.insert(
+                    "space".into(),
+                    serde_json::to_value(found)
+                        .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?,
+                );
+            }
             to_json(&contract::document(
                 echo,
                 &[
@@ -275,7 +335,8 @@ fn run_design(
             ))
         }
         _ => {
-            let mut text = design_text(&d);
+            let mut text = searched.as_ref().map(space_text).unwrap_or_default();
+            text.push_str(&design_text(&d));
             text.push_str(&design_flags(
                 &d,
                 &base,
@@ -359,33 +420,40 @@ fn tune_horizon(a: &Args, base: &Base) -> Result<(f64, Option<String>)> {
 /// the horizon is refused, with the reason.
 fn settled_design(
     a: &Args,
+    controller: Controller,
     base: &Base,
     uncertainty: &UncertaintyBox,
     spec: &mut DesignSpec,
     derived: Option<String>,
 ) -> Result<Design> {
     let bar = progress_bar(!a.quiet);
+    let d = settled(spec, derived.as_deref(), &|spec| {
+        sweep::certified_design_with(controller, base, uncertainty, spec, &|stage| {
+            show(&bar, stage)
+        })
+    });
+    bar.finish_and_clear();
+    d
+}
+
+/// `design` on `spec`, the horizon doubled as [`settled_design`] says (`derived`: why it was
+/// derived; `None`: given, never doubled).
+fn settled(
+    spec: &mut DesignSpec,
+    derived: Option<&str>,
+    design: &dyn Fn(&DesignSpec) -> Result<Design>,
+) -> Result<Design> {
     let mut doublings = 0;
     loop {
-        let d = sweep::certified_design_with(a.controller, base, uncertainty, spec, &|stage| {
-            show(&bar, stage)
-        });
+        let d = design(spec);
         let Some(sampling) = spec.sampling.as_mut() else {
-            bar.finish_and_clear();
             return d;
         };
-        let mut d = match d {
-            Ok(d) => d,
-            Err(e) => {
-                bar.finish_and_clear();
-                return Err(e);
-            }
-        };
+        let mut d = d?;
         let t_end = sampling.t_end;
         let settled = d.objective != Objective::Settling || d.objective_value <= 0.5 * t_end;
         if settled || derived.is_none() || doublings == 3 {
-            bar.finish_and_clear();
-            if let Some(why) = &derived {
+            if let Some(why) = derived {
                 let extended = if doublings > 0 {
                     format!(", doubled {doublings} time(s) for the worst-case step to settle in half of it")
                 } else {
@@ -448,11 +516,11 @@ fn show(bar: &indicatif::ProgressBar, stage: sweep::Stage) {
 }
 
 /// The search's part of the `params` echo (box and ranges), then the mode's own entries.
-fn search_echo<'a, const N: usize>(
+fn search_echo<'a>(
     a: &Args,
     uncertainty: &UncertaintyBox,
     grid: usize,
-    own: [(&'a str, serde_json::Value); N],
+    own: impl IntoIterator<Item = (&'a str, serde_json::Value)>,
 ) -> Vec<(&'a str, serde_json::Value)> {
     let mut v = vec![
         ("uncertain", json!(uncertainty.ranges)),
@@ -463,6 +531,101 @@ fn search_echo<'a, const N: usize>(
     ];
     v.extend(own);
     v
+}
+
+/// The controller, `b` and `mu` to design with: as given, or the best of the search over
+/// [`Space`] that `--controller auto`, `--b-range`, `--mu-range` ask for (with it).
+fn search_space(
+    a: &Args,
+    base: Base,
+    uncertainty: &UncertaintyBox,
+    spec: &DesignSpec,
+    derived: Option<&str>,
+) -> Result<(Controller, Base, Option<SpaceSearch>)> {
+    let b = space_range("b_range", a.b_range.as_deref(), Space::b_auto(&base))?;
+    let mu = space_range("mu_range", a.mu_range.as_deref(), Space::MU_AUTO)?;
+    let controllers = match a.controller {
+        ControllerChoice::One(c) if b.is_none() && mu.is_none() => return Ok((c, base, None)),
+        ControllerChoice::One(c) => vec![c],
+        ControllerChoice::Auto => vec![Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc],
+    };
+    let space = Space { controllers, b, mu };
+    let bar = progress_bar(!a.quiet);
+    // Each point designed as the design kept will be (its horizon doubled alike), uncertified.
+    let design_at = |controller: Controller, at: &Base| {
+        let mut spec = spec.clone();
+        settled(&mut spec, derived, &|spec| {
+            sweep::design(controller, at, uncertainty, spec)
+        })
+    };
+    let found =
+        sweep::design::space::search_space_with(&base, uncertainty, &space, &design_at, &|stage| {
+            bar.set_message(format!(
+                "{}: {} designs of the (b, mu) search",
+                stage.controller.name(),
+                stage.done
+            ))
+        });
+    bar.finish_and_clear();
+    let found = found?;
+    let chosen = found.rows[found.chosen].controller;
+    Ok((chosen, found.chosen_base(&base), Some(found)))
+}
+
+/// The design kept, with the note that it sits on a bound of the `(b, mu)` search.
+fn bound_note(found: Option<&SpaceSearch>, d: &mut Design) {
+    let Some(row) = found.map(|f| &f.rows[f.chosen]) else {
+        return;
+    };
+    for bound in &row.at_bound {
+        d.notes.push(format!(
+            "the design's {} sits on the search's bound {bound}: a wider --{}-range may do better",
+            if bound.starts_with("b_") { "b" } else { "mu" },
+            if bound.starts_with("b_") { "b" } else { "mu" },
+        ));
+        d.active.push(bound.clone());
+    }
+}
+
+/// The table of the search over [`Space`]: every controller's best design, the one kept.
+fn space_text(found: &SpaceSearch) -> String {
+    let mut s = String::from(
+        "controller  b             mu     K             omega_o        worst-case objective  points\n",
+    );
+    for (i, r) in found.rows.iter().enumerate() {
+        let mu = r.mu.map_or("-".to_string(), |m| format!("{m}"));
+        let (k, w, value) = match &r.design {
+            Some(d) => (
+                num(d.k),
+                num(d.omega_o),
+                format!("{} {}", num(d.objective_value), d.objective.unit()),
+            ),
+            None => (
+                "-".into(),
+                "-".into(),
+                format!("none: {}", r.error.as_deref().unwrap_or("")),
+            ),
+        };
+        s.push_str(&format!(
+            "{:<11} {:<13} {:<6} {:<13} {:<14} {:<21} {}{}{}\n",
+            r.controller.name(),
+            num(r.b),
+            mu,
+            k,
+            w,
+            value,
+            r.points,
+            if r.at_bound.is_empty() {
+                String::new()
+            } else {
+                format!("  (on {})", r.at_bound.join(", "))
+            },
+            if i == found.chosen { "  (kept)" } else { "" }
+        ));
+    }
+    s.push_str(&format!("controller search: {}\n", found.search));
+    s.push_str("the design kept, certified over the box:\n");
+    s
 }
 
 fn design_text(d: &Design) -> String {

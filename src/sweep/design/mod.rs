@@ -29,6 +29,7 @@
 
 mod evaluate;
 mod search;
+pub mod space;
 
 use super::point::Base;
 use super::row::SolverCache;
