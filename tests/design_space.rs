@@ -268,3 +268,20 @@ fn the_command_line_search_and_its_refusals() {
         );
     }
 }
+
+/// Off a terminal (here: a pipe) the progress is a line on stderr at the first report (then at
+/// most one every 5 s: not tested, a test never times); `--quiet` silences it.
+#[test]
+fn progress_is_a_line_off_a_terminal_and_nothing_when_quiet() {
+    let args = ["tune", "--objective", "itae", "--grid", "6"];
+    let out = foadrc(&args);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("tune: grid designs (") && first.contains("/36, "),
+        "{err}"
+    );
+    let quiet = foadrc(&[&args[..], &["--quiet"]].concat());
+    assert!(quiet.status.success() && quiet.stderr.is_empty());
+}

@@ -12,6 +12,7 @@ mod figures;
 mod frequency;
 mod identify;
 mod margins;
+mod progress;
 mod report;
 mod robust;
 mod simulate;

@@ -5,6 +5,7 @@
 use super::args::{
     parse_controller, range_arg, to_json, ActuatorArgs, OutputFormat, PointArgs, TEXT_JSON,
 };
+use super::progress::Progress;
 use foadrc::output::contract;
 use foadrc::sweep::design::space::{Space, SpaceSearch};
 use foadrc::sweep::{
@@ -432,7 +433,7 @@ fn settled_design(
             show(&bar, stage)
         })
     });
-    bar.finish_and_clear();
+    bar.finish();
     d
 }
 
@@ -485,20 +486,12 @@ fn settled(
     }
 }
 
-/// A progress display on stderr (drawn only on a terminal).
-fn progress_bar(show: bool) -> indicatif::ProgressBar {
-    if !show {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("tune {bar:30} {pos}/{len} {msg}, {elapsed}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
+/// The progress of `tune` on stderr (a bar on a terminal, lines every few seconds off one).
+fn progress_bar(show: bool) -> Progress {
+    Progress::new("tune", show, "tune {bar:30} {pos}/{len} {msg}, {elapsed}")
 }
 
-fn show(bar: &indicatif::ProgressBar, stage: sweep::Stage) {
+fn show(bar: &Progress, stage: sweep::Stage) {
     match stage {
         sweep::Stage::Grid { done, total } => {
             bar.set_length(total);
@@ -561,12 +554,12 @@ fn search_space(
     let found =
         sweep::design::space::search_space_with(&base, uncertainty, &space, &design_at, &|stage| {
             bar.set_message(format!(
-                "{}: {} designs of the (b, mu) search",
+                "{}: point {} of the (b, mu) search",
                 stage.controller.name(),
                 stage.done
             ))
         });
-    bar.finish_and_clear();
+    bar.finish();
     let found = found?;
     let chosen = found.rows[found.chosen].controller;
     Ok((chosen, found.chosen_base(&base), Some(found)))
