@@ -285,3 +285,43 @@ fn progress_is_a_line_off_a_terminal_and_nothing_when_quiet() {
     let quiet = foadrc(&[&args[..], &["--quiet"]].concat());
     assert!(quiet.status.success() && quiet.stderr.is_empty());
 }
+
+/// Ctrl-C (SIGINT) during a search prints the best design found so far as a `design:` line (or
+/// that none meets the limits yet) and exits with 130. The signal is sent once the search has
+/// reported its first progress (a 90 000-design grid: minutes of work, so the signal lands
+/// inside it however loaded the machine); either printed outcome passes.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_tune_prints_its_best_design_so_far() {
+    use std::io::{BufRead, Read};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_foadrc"))
+        .args(["tune", "--objective", "itae", "--grid", "300"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run foadrc");
+    let mut err = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut line = String::new();
+    err.read_line(&mut line).unwrap();
+    assert!(line.starts_with("tune: grid designs"), "{line}");
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    assert_eq!(status.code(), Some(130), "{out}");
+    assert!(
+        out.starts_with("interrupted: the best design found so far (ifadrc, worst-case itae ")
+            && out.contains("\ndesign: --controller ifadrc --mu 0.8 --b 1 --k ")
+            || out.starts_with("interrupted: no design meeting every limit found yet"),
+        "{out}"
+    );
+}

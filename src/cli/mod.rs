@@ -20,6 +20,8 @@ mod stability;
 mod sweep;
 mod tune;
 
+pub use tune::interrupted;
+
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;

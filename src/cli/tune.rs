@@ -290,9 +290,22 @@ fn run_design(
         grid: a.grid.unwrap_or(16),
     };
     let mut spec = spec;
+    let recorder = Recorder {
+        objective,
+        fs: sampling.map(|s| s.fs),
+        actuator: &a.actuator,
+    };
+    recorder.start();
     let (controller, base, searched) =
-        search_space(&a, base, &uncertainty, &spec, derived.as_deref())?;
-    let mut d = settled_design(&a, controller, &base, &uncertainty, &mut spec, derived)?;
+        search_space(&a, base, &uncertainty, &spec, derived.as_deref(), &recorder)?;
+    let mut d = settled_design(
+        &a,
+        (controller, &recorder),
+        &base,
+        &uncertainty,
+        &mut spec,
+        derived,
+    )?;
     bound_note(searched.as_ref(), &mut d);
     let sampling = spec.sampling;
     match format {
@@ -349,19 +362,92 @@ fn run_design(
     }
 }
 
+/// The best design so far of the running search: its cost (smaller is better) and what an
+/// interrupted `tune` prints ([`interrupted`]).
+static BEST_SO_FAR: std::sync::Mutex<Option<(f64, String)>> = std::sync::Mutex::new(None);
+
+fn best_so_far() -> std::sync::MutexGuard<'static, Option<(f64, String)>> {
+    BEST_SO_FAR.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// What an interrupted `tune` prints: the best design its search had found (feasible at the
+/// box points it was evaluated at, not refined to the end nor certified), or that it had none.
+/// `None` when no search ran.
+pub fn interrupted() -> Option<String> {
+    best_so_far().as_ref().map(|(_, text)| text.clone())
+}
+
+/// Where a search's best designs are recorded for [`interrupted`].
+struct Recorder<'a> {
+    objective: Objective,
+    fs: Option<f64>,
+    actuator: &'a ActuatorArgs,
+}
+
+impl Recorder<'_> {
+    fn start(&self) {
+        *best_so_far() = Some((
+            f64::INFINITY,
+            "interrupted: no design meeting every limit found yet".into(),
+        ));
+    }
+
+    fn record(&self, stage: sweep::Stage, controller: Controller, base: &Base) {
+        let sweep::Stage::Best {
+            k,
+            omega_o,
+            objective_value,
+        } = stage
+        else {
+            return;
+        };
+        let cost = match self.objective {
+            Objective::Bandwidth => -objective_value,
+            _ => objective_value,
+        };
+        let mut best = best_so_far();
+        if best.as_ref().is_some_and(|(c, _)| *c <= cost) {
+            return;
+        }
+        *best = Some((
+            cost,
+            format!(
+                "interrupted: the best design found so far ({}, worst-case {} {} {} at the box points; the search not finished, the design not certified):\n{}",
+                controller.name(),
+                self.objective.name(),
+                foadrc::format::significant(objective_value, 6),
+                self.objective.unit(),
+                flags_line(controller, base, k, omega_o, self.fs, self.actuator).trim_end()
+            ),
+        ));
+    }
+}
+
 /// The line that carries the whole design to `simulate`, `margins`, `stability` and `export`:
 /// controller, `mu`, `b`, `K`, `omega_o` (full precision: the printed six decimals would be
 /// another design), the rate and the actuator's limits; `mu` and `b` the nominal ones (an
 /// uncertain `b` is the estimate's spread, the design keeps its nominal value). The plant flags
 /// are the user's own.
 fn design_flags(d: &Design, base: &Base, fs: Option<f64>, actuator: &ActuatorArgs) -> String {
+    flags_line(d.controller, base, d.k, d.omega_o, fs, actuator)
+}
+
+/// [`design_flags`] of a controller, base, `K` and `omega_o`.
+fn flags_line(
+    controller: Controller,
+    base: &Base,
+    k: f64,
+    omega_o: f64,
+    fs: Option<f64>,
+    actuator: &ActuatorArgs,
+) -> String {
     let mut s = format!(
         "design: --controller {} --mu {} --b {} --k {} --omega-o {}",
-        d.controller.name(),
+        controller.name(),
         base.mu,
         base.b_value(),
-        d.k,
-        d.omega_o
+        k,
+        omega_o
     );
     if let Some(fs) = fs {
         s.push_str(&format!(" --fs {fs}"));
@@ -421,7 +507,7 @@ fn tune_horizon(a: &Args, base: &Base) -> Result<(f64, Option<String>)> {
 /// the horizon is refused, with the reason.
 fn settled_design(
     a: &Args,
-    controller: Controller,
+    (controller, recorder): (Controller, &Recorder),
     base: &Base,
     uncertainty: &UncertaintyBox,
     spec: &mut DesignSpec,
@@ -430,6 +516,7 @@ fn settled_design(
     let bar = progress_bar(!a.quiet);
     let d = settled(spec, derived.as_deref(), &|spec| {
         sweep::certified_design_with(controller, base, uncertainty, spec, &|stage| {
+            recorder.record(stage, controller, base);
             show(&bar, stage)
         })
     });
@@ -505,6 +592,7 @@ fn show(bar: &Progress, stage: sweep::Stage) {
         sweep::Stage::Proof { round } => {
             bar.set_message(format!("proof over the box (round {})", round + 1))
         }
+        sweep::Stage::Best { .. } => {}
     }
 }
 
@@ -534,6 +622,7 @@ fn search_space(
     uncertainty: &UncertaintyBox,
     spec: &DesignSpec,
     derived: Option<&str>,
+    recorder: &Recorder,
 ) -> Result<(Controller, Base, Option<SpaceSearch>)> {
     let b = space_range("b_range", a.b_range.as_deref(), Space::b_auto(&base))?;
     let mu = space_range("mu_range", a.mu_range.as_deref(), Space::MU_AUTO)?;
@@ -548,7 +637,9 @@ fn search_space(
     let design_at = |controller: Controller, at: &Base| {
         let mut spec = spec.clone();
         settled(&mut spec, derived, &|spec| {
-            sweep::design(controller, at, uncertainty, spec)
+            sweep::design_with(controller, at, uncertainty, spec, &|stage| {
+                recorder.record(stage, controller, at)
+            })
         })
     };
     let found =

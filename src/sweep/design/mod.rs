@@ -312,8 +312,20 @@ pub fn design(
 }
 
 /// Where a design search is, for a progress display.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Stage {
+    /// A feasible design better than every one before it (of the grid, or of a compass
+    /// search): what an interrupted search can still give (evaluated at the box points, not
+    /// yet refined or certified). From the search's threads, the parallel compass searches
+    /// each reporting their own: keep the best of those reported.
+    Best {
+        /// `K`.
+        k: f64,
+        /// `omega_o`.
+        omega_o: f64,
+        /// Its objective's worst value over the box.
+        objective_value: f64,
+    },
     /// `done` of the grid's `total` designs evaluated.
     Grid {
         /// Designs evaluated.
@@ -372,7 +384,10 @@ pub fn design_with(
             let e = ctx.evaluate_within(k, w, false, bound, cache)?;
             if e.feasible {
                 let mut b = lock();
-                *b = b.min(e.cost);
+                if e.cost < *b {
+                    *b = e.cost;
+                    progress(best_stage(spec, &e));
+                }
             }
             let done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(Stage::Grid { done, total });
@@ -455,6 +470,18 @@ pub fn design_with(
         search,
         notes,
     })
+}
+
+/// The [`Stage::Best`] of a feasible evaluation.
+fn best_stage(spec: &DesignSpec, e: &Evaluation) -> Stage {
+    Stage::Best {
+        k: e.k,
+        omega_o: e.omega_o,
+        objective_value: match spec.objective {
+            Objective::Bandwidth => -e.cost,
+            _ => e.cost,
+        },
+    }
 }
 
 /// How many grid designs miss each limit first (an evaluation stops at its first violation),

@@ -194,6 +194,7 @@ fn refine(
             if cand.feasible && cand.cost < best.cost {
                 *best = cand;
                 improved = true;
+                progress(super::best_stage(spec, best));
             }
         }
         if !improved {
