@@ -212,6 +212,13 @@ def test_version_docstrings_and_typing_marker():
             assert obj.__doc__ and len(obj.__doc__) > 40, name
 
 
+def test_the_package_shows_its_public_names_only():
+    # Issue 39: no Any, json, np, re in dir(foadrc): the implementation is foadrc._api.
+    public = {n for n in dir(foadrc) if not n.startswith("_")}
+    assert public == set(foadrc.__all__), public ^ set(foadrc.__all__)
+    assert foadrc.stability.__module__ == "foadrc" and foadrc.Stability.__module__ == "foadrc"
+
+
 # ---------------------------------------------------------------- bad input
 
 
@@ -623,7 +630,7 @@ def test_every_cli_flag_has_its_keyword():
         sig = inspect.signature(fn)
         names = set(sig.parameters)
         if any(p.kind == p.VAR_KEYWORD for p in sig.parameters.values()):
-            names |= set(foadrc._POINT)
+            names |= set(foadrc._api._POINT)
         covered.setdefault(match.group(1), set()).update(names)
     assert {"tune", "robust", "margins", "simulate", "stability", "bode", "export"} <= set(covered)
     for command, names in covered.items():
