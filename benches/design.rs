@@ -4,6 +4,9 @@
 //! `identify` returns for the README's thermal log (issue 37: `k/(T s^alpha + 1)`, four uncertain
 //! ranges at the default 3 points, 81 box points; goal <= 30 s). The memos of kernels and held
 //! plants are warm after the first iteration: the whole cold command is timed in the README.
+//! And the search of issue 40 over the controller type and `b` (`--controller auto --b-range
+//! 0.1:10`, ITAE, the paper's plant at 8 kHz, a 6 x 6 (K, omega_o) grid per point): its cost
+//! against one design of the same kind, the ratio being the points it designs.
 use criterion::{criterion_group, criterion_main, Criterion};
 use foadrc::sweep::design::{DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{certified_design, Base, UncertaintyBox};
@@ -63,6 +66,43 @@ fn bench(c: &mut Criterion) {
     g.bench_function("thermal_identified_box_81_points_20hz", |bench| {
         bench.iter(|| {
             certified_design(Controller::Ifadrc, &identified, &identified_box, &spec).unwrap()
+        })
+    });
+    let paper_spec = DesignSpec {
+        objective: Objective::Itae,
+        limits: Limits::engineering(Some(8000.0)),
+        sampling: Some(Sampling {
+            fs: 8000.0,
+            t_end: 0.1,
+            sampled_margin: 2.0,
+            actuator: Default::default(),
+        }),
+        k_range: (1.0, 1000.0),
+        omega_o_range: (1.0, 10000.0),
+        grid: 6,
+    };
+    let nominal = UncertaintyBox::parse(&[], 2).unwrap();
+    g.bench_function("paper_one_design_itae_grid_6", |bench| {
+        bench.iter(|| {
+            foadrc::sweep::design(Controller::Iadrc, &Base::default(), &nominal, &paper_spec)
+                .unwrap()
+        })
+    });
+    let space = foadrc::sweep::design::space::Space {
+        controllers: vec![Controller::Iadrc, Controller::Fadrc, Controller::Ifadrc],
+        b: Some((0.1, 10.0)),
+        mu: None,
+    };
+    g.bench_function("paper_controller_auto_b_range_itae_grid_6", |bench| {
+        bench.iter(|| {
+            foadrc::sweep::design::space::search_space(
+                &Base::default(),
+                &nominal,
+                &paper_spec,
+                &space,
+                &|_| {},
+            )
+            .unwrap()
         })
     });
     g.finish();
