@@ -630,7 +630,7 @@ def test_every_cli_flag_has_its_keyword():
         sig = inspect.signature(fn)
         names = set(sig.parameters)
         if any(p.kind == p.VAR_KEYWORD for p in sig.parameters.values()):
-            names |= set(foadrc._api._POINT)
+            names |= set(foadrc._flags._POINT)
         covered.setdefault(match.group(1), set()).update(names)
     assert {"tune", "robust", "margins", "simulate", "stability", "bode", "export"} <= set(covered)
     for command, names in covered.items():
