@@ -56,6 +56,32 @@ impl PointFigures {
         self.noise_gain = noise_gain;
     }
 
+    /// How far the figure behind limit `name` is past `limits` (the ratio to the limit, or
+    /// the excess in percentage points for overshoot and undershoot; infinite for a loop that
+    /// is not stable or a figure that is not known): the active set's measure of the worst
+    /// point.
+    pub(super) fn excess(&self, name: &str, limits: &super::Limits) -> f64 {
+        let ratio = |x: f64, limit: Option<f64>, larger_worse: bool| -> f64 {
+            match limit {
+                Some(_) if x.is_nan() => f64::INFINITY,
+                Some(l) if larger_worse => x / l,
+                Some(l) => l / x,
+                None => 0.0,
+            }
+        };
+        match name {
+            "ms" => ratio(self.ms, limits.max_ms, true),
+            "phase_margin_deg" => ratio(self.phase_margin, limits.min_phase_margin, false),
+            "gain_margin_db" => ratio(self.gain_margin, limits.min_gain_margin, false),
+            "delay_margin" => ratio(self.delay_margin, limits.min_delay_margin, false),
+            "noise_gain" => ratio(self.noise_gain, limits.max_noise_gain, true),
+            "effort" => ratio(self.effort, limits.max_effort, true),
+            "overshoot" => limits.max_overshoot.map_or(0.0, |l| self.overshoot - l),
+            "undershoot" => limits.max_undershoot.map_or(0.0, |l| self.undershoot - l),
+            _ => f64::INFINITY,
+        }
+    }
+
     fn new() -> PointFigures {
         PointFigures {
             stable: false,

@@ -27,6 +27,7 @@
 //! range bound the design sits on. A design on no active constraint is a local optimum of the
 //! objective itself.
 
+mod active;
 mod evaluate;
 mod search;
 pub mod space;
@@ -37,6 +38,7 @@ use super::tune::UncertaintyBox;
 use crate::error::{Error, Result};
 use crate::math::grid::log_space;
 use crate::model::{Actuator, Controller};
+use active::active_set_search;
 use evaluate::{Bound, Context, Evaluation};
 use rayon::prelude::*;
 use search::{multi_start, DIRECTIONS};
@@ -357,6 +359,50 @@ pub fn design_with(
 ) -> Result<Design> {
     validate(base, uncertainty, spec)?;
     let points = uncertainty.grid_points(&base.with_b_fixed());
+    let (best, evaluations, search) = if points.len() > ACTIVE_SET_ABOVE {
+        active_set_search(controller, &points, spec, progress)?
+    } else {
+        search_on(controller, &points, spec, progress)?
+    };
+    let ctx = Context {
+        controller,
+        points: &points,
+        spec,
+    };
+    report(&ctx, best, evaluations, search, progress)
+}
+
+/// [`design`] searched on every box point, however many: the reference the active set of a
+/// large box is tested against (and a user's way to compare).
+pub fn design_on_every_point(
+    controller: Controller,
+    base: &Base,
+    uncertainty: &UncertaintyBox,
+    spec: &DesignSpec,
+) -> Result<Design> {
+    validate(base, uncertainty, spec)?;
+    let points = uncertainty.grid_points(&base.with_b_fixed());
+    let (best, evaluations, search) = search_on(controller, &points, spec, &|_| {})?;
+    let ctx = Context {
+        controller,
+        points: &points,
+        spec,
+    };
+    report(&ctx, best, evaluations, search, &|_| {})
+}
+
+/// Boxes of more grid points than this are searched on an active set of them (see
+/// [`active_set_search`]); smaller ones on every point.
+pub const ACTIVE_SET_ABOVE: usize = 16;
+
+/// The search of the module documentation on the box points `points`: the best design, the
+/// designs evaluated and the search in words.
+fn search_on(
+    controller: Controller,
+    points: &[Base],
+    spec: &DesignSpec,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<(Evaluation, u64, String)> {
     let ks = log_space(spec.k_range.0, spec.k_range.1, spec.grid);
     let ws = log_space(spec.omega_o_range.0, spec.omega_o_range.1, spec.grid);
     let designs: Vec<(f64, f64)> = ks
@@ -365,7 +411,7 @@ pub fn design_with(
         .collect();
     let ctx = Context {
         controller,
-        points: &points,
+        points,
         spec,
     };
     // The best feasible cost so far: a design whose objective exceeds it at some point cannot
@@ -394,7 +440,7 @@ pub fn design_with(
             Ok(e)
         })
         .collect::<Result<_>>()?;
-    let mut evaluations = results.len() as u64;
+    let evaluations = results.len() as u64;
     let stops = first_violations(&results);
     let Some(grid_best) = results
         .iter()
@@ -405,7 +451,19 @@ pub fn design_with(
         return Err(infeasible(spec, &stops));
     };
     let (best, more, search) = multi_start(&ctx, results, grid_best, progress)?;
-    evaluations += more;
+    Ok((best, evaluations + more, search))
+}
+
+/// The design `best` over the whole box of `ctx`: its figures at every point, the active
+/// constraints (its neighbours 1 % away), the notes.
+fn report(
+    ctx: &Context<'_>,
+    best: Evaluation,
+    mut evaluations: u64,
+    search: String,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Design> {
+    let (controller, spec) = (ctx.controller, ctx.spec);
     let mut cache = SolverCache::default();
     progress(Stage::Neighbours);
     // The design over the whole box, and its neighbours 1 % away for the active constraints.
