@@ -6,7 +6,11 @@
 //! plants are warm after the first iteration: the whole cold command is timed in the README.
 //! And the search of issue 40 over the controller type and `b` (`--controller auto --b-range
 //! 0.1:10`, ITAE, the paper's plant at 8 kHz, a 6 x 6 (K, omega_o) grid per point): its cost
-//! against one design of the same kind, the ratio being the points it designs.
+//! against one design of the same kind, the ratio being the points it designs. And issue 40's
+//! six-parameter box: the actuator `3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7 + 1)` as
+//! `identify` returned it from a 3000-sample PRBS log (its 95 % box, 64 corners), IFADRC at
+//! 500 Hz, `|u| <= 2`, overshoot <= 5 %, the default limits and grid (goal 60 s on 2 cores; it
+//! did not finish in 30 min before the active set of box points).
 use criterion::{criterion_group, criterion_main, Criterion};
 use foadrc::sweep::design::{DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{certified_design, Base, UncertaintyBox};
@@ -103,6 +107,53 @@ fn bench(c: &mut Criterion) {
                 &|_| {},
             )
             .unwrap()
+        })
+    });
+    let actuator = Base {
+        b: Some(65.1178861788618),
+        delay: 0.01499,
+        plant: Some("k/(a1*s^alpha + a2*s^beta + 1)".into()),
+        plant_params: [
+            ("k", 3.2038),
+            ("a1", 0.9032),
+            ("alpha", 0.7),
+            ("a2", 0.0492),
+            ("beta", 1.6),
+        ]
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect(),
+        ..Base::default()
+    };
+    let six = [
+        "k=3.1948:3.2128",
+        "a1=0.8996:0.9067",
+        "alpha=0.69:0.71",
+        "a2=0.0462:0.0523",
+        "beta=1.58:1.63",
+        "delay=0.01459:0.01538",
+    ]
+    .map(String::from);
+    let six_box = UncertaintyBox::parse(&six, 2).unwrap();
+    let actuator_spec = DesignSpec {
+        objective: Objective::Settling,
+        limits: Limits {
+            max_overshoot: Some(5.0),
+            ..Limits::engineering(Some(500.0))
+        },
+        sampling: Some(Sampling {
+            fs: 500.0,
+            t_end: 1.56,
+            sampled_margin: 2.0,
+            actuator: foadrc::model::Actuator::new(Some(2.0), None, None).unwrap(),
+        }),
+        k_range: (1.0, 1000.0),
+        omega_o_range: (1.0, 10000.0),
+        grid: 16,
+    };
+    g.bench_function("actuator_identified_box_64_corners_500hz", |bench| {
+        bench.iter(|| {
+            certified_design(Controller::Ifadrc, &actuator, &six_box, &actuator_spec).unwrap()
         })
     });
     g.finish();
