@@ -9,8 +9,8 @@
 //! against one design of the same kind, the ratio being the points it designs. And issue 40's
 //! six-parameter box: the actuator `3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7 + 1)` as
 //! `identify` returned it from a 3000-sample PRBS log (its 95 % box, 64 corners), IFADRC at
-//! 500 Hz, `|u| <= 2`, overshoot <= 5 %, the default limits and grid (goal 60 s on 2 cores; it
-//! did not finish in 30 min before the active set of box points).
+//! 500 Hz, `|u| <= 2`, overshoot <= 5 %, the default limits and grid (goal 60 s on 2 cores;
+//! 41.8 s on every box point, 14.1 s on the active set, one run of the command each).
 use criterion::{criterion_group, criterion_main, Criterion};
 use foadrc::sweep::design::{DesignSpec, Limits, Objective, Sampling};
 use foadrc::sweep::{certified_design, Base, UncertaintyBox};
