@@ -391,8 +391,9 @@ pub fn design_on_every_point(
     report(&ctx, best, evaluations, search, &|_| {})
 }
 
-/// Boxes of more grid points than this are searched on an active set of them (see
-/// [`active_set_search`]); smaller ones on every point.
+/// Boxes of more grid points than this are searched on an active set of them (the search on
+/// the points found worst so far, its design checked at every point, the worst added, until
+/// none is violated: `tune`'s README section); smaller ones on every point.
 pub const ACTIVE_SET_ABOVE: usize = 16;
 
 /// The search of the module documentation on the box points `points`: the best design, the
