@@ -325,28 +325,7 @@ fn run_design(
                 &base,
                 &search_echo(&a, &uncertainty, spec.grid, own),
             )?;
-            let mut payload = serde_json::to_value(&d)
-                .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?;
-            if let (Some(found), Some(map)) = (&searched, payload.as_object_mut()) {
-                map.insert(
-                    "space".into(),
-                    serde_json::to_value(found)
-                        .map_err(|e| foadrc::Error::Numerical(format!("JSON output: {e}")))?,
-                );
-            }
-            to_json(&contract::document(
-                echo,
-                &[
-                    "omega_o",
-                    "fs",
-                    "t_end",
-                    "settling_time",
-                    "bandwidth",
-                    "delay_margin",
-                    "phase_margin_deg",
-                ],
-                payload,
-            ))
+            design_document(echo, &d, searched.as_ref())
         }
         _ => {
             let mut text = searched.as_ref().map(space_text).unwrap_or_default();
@@ -360,6 +339,36 @@ fn run_design(
             Ok(text)
         }
     }
+}
+
+/// The JSON document of a design: `echo` as its `params`, the design, and the search over
+/// [`Space`] (`space`) when there was one.
+fn design_document(
+    echo: serde_json::Value,
+    d: &Design,
+    searched: Option<&SpaceSearch>,
+) -> Result<String> {
+    let json_error = |e: serde_json::Error| foadrc::Error::Numerical(format!("JSON output: {e}"));
+    let mut payload = serde_json::to_value(d).map_err(json_error)?;
+    if let (Some(found), Some(map)) = (searched, payload.as_object_mut()) {
+        map.insert(
+            "space".into(),
+            serde_json::to_value(found).map_err(json_error)?,
+        );
+    }
+    to_json(&contract::document(
+        echo,
+        &[
+            "omega_o",
+            "fs",
+            "t_end",
+            "settling_time",
+            "bandwidth",
+            "delay_margin",
+            "phase_margin_deg",
+        ],
+        payload,
+    ))
 }
 
 /// The best design so far of the running search: its cost (smaller is better) and what an
