@@ -11,27 +11,6 @@ import numpy as np
 
 from . import _foadrc
 
-__all__ = [
-    "CONTROLLERS",
-    "OUTPUTS",
-    "Stability",
-    "boundary",
-    "bode",
-    "derive",
-    "export",
-    "grid",
-    "identify",
-    "margins",
-    "mse",
-    "plant_kwargs",
-    "report",
-    "robust",
-    "sampled_stability",
-    "simulate",
-    "stability",
-    "sweep",
-    "tune",
-]
 
 __version__: str = _foadrc.library_version()
 

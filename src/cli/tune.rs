@@ -410,10 +410,7 @@ impl Recorder<'_> {
         else {
             return;
         };
-        let cost = match self.objective {
-            Objective::Bandwidth => -objective_value,
-            _ => objective_value,
-        };
+        let cost = self.objective.cost(objective_value);
         let mut best = best_so_far();
         if best.as_ref().is_some_and(|(c, _)| *c <= cost) {
             return;

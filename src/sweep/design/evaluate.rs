@@ -399,11 +399,7 @@ impl Context<'_> {
             .iter()
             .max_by(|a, b| a.1.objective.total_cmp(&b.1.objective))
             .expect("a box has points");
-        let v = match self.spec.objective {
-            Objective::Bandwidth => -f.objective,
-            _ => f.objective,
-        };
-        (v, b.clone())
+        (self.spec.objective.cost(f.objective), b.clone())
     }
 
     pub(super) fn reports(&self, e: &Evaluation, active: &[String]) -> Vec<ConstraintReport> {

@@ -81,6 +81,15 @@ impl Objective {
         }
     }
 
+    /// The search's cost of an objective value, smaller better (`-bandwidth`, the others as
+    /// they are); its own inverse (the value of a cost).
+    pub fn cost(self, value: f64) -> f64 {
+        match self {
+            Objective::Bandwidth => -value,
+            _ => value,
+        }
+    }
+
     fn needs_simulation(self) -> bool {
         !matches!(self, Objective::Bandwidth)
     }
@@ -536,10 +545,7 @@ fn best_stage(spec: &DesignSpec, e: &Evaluation) -> Stage {
     Stage::Best {
         k: e.k,
         omega_o: e.omega_o,
-        objective_value: match spec.objective {
-            Objective::Bandwidth => -e.cost,
-            _ => e.cost,
-        },
+        objective_value: spec.objective.cost(e.cost),
     }
 }
 

@@ -16,7 +16,7 @@
 //! design chosen. What is claimed is what was searched: the best found on that grid and its
 //! compass search, not a global optimum over `(b, mu)`.
 
-use super::{design, Design, DesignSpec, Objective};
+use super::{design, Design, DesignSpec};
 use crate::error::{Error, Result};
 use crate::math::grid::log_space;
 use crate::sweep::{Base, Param, UncertaintyBox};
@@ -171,8 +171,7 @@ fn at(base: &Base, b: f64, mu: Option<f64>) -> Base {
 /// A design's cost (smaller is better), `inf` without one.
 fn cost(d: &Result<Design>) -> f64 {
     match d {
-        Ok(d) if d.objective == Objective::Bandwidth => -d.objective_value,
-        Ok(d) => d.objective_value,
+        Ok(d) => d.objective.cost(d.objective_value),
         Err(_) => f64::INFINITY,
     }
 }
@@ -225,9 +224,10 @@ pub fn search_space_with(
     for &controller in &space.controllers {
         rows.push(search_one(controller, base, space, design_at, progress)?);
     }
-    let key = |r: &SpaceRow| match &r.design {
-        Some(d) => cost(&Ok(d.clone())),
-        None => f64::INFINITY,
+    let key = |r: &SpaceRow| {
+        r.design
+            .as_ref()
+            .map_or(f64::INFINITY, |d| d.objective.cost(d.objective_value))
     };
     let chosen = (0..rows.len())
         .min_by(|&a, &b| key(&rows[a]).total_cmp(&key(&rows[b])).then(a.cmp(&b)))
