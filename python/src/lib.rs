@@ -187,7 +187,7 @@ fn identify<'py>(
             use foadrc::analysis::identify::Data;
             let data = Data::from_columns(data)?;
             let other = other.map(Data::from_columns).transpose()?;
-            foadrc::cli::identify_document(data, other, words)
+            foadrc::cli::identify_document(vec![data], other, words)
         })
     })
 }

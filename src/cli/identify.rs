@@ -5,7 +5,8 @@
 use super::args::{to_json, OutputFormat, PictureArgs, TEXT_JSON};
 use super::Outcome;
 use foadrc::analysis::identify::{
-    identify, structure, validation, Data, DelayMode, Identification, Options, TEMPLATES,
+    identify, identify_joint, structure, validation, Data, DelayMode, Identification, Options,
+    TimeData, TEMPLATES,
 };
 use foadrc::format::number;
 use foadrc::io::table::read_columns;
@@ -20,8 +21,10 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// The data: CSV or Parquet with columns t, u, y (a logged experiment: u held between
     /// samples), or omega, magnitude_db, phase_deg, or omega, re, im (a frequency response).
-    #[arg(long)]
-    data: PathBuf,
+    /// Repeated (time logs): one model fitted to every log jointly, each log with its own
+    /// initial state.
+    #[arg(long, required = true)]
+    data: Vec<PathBuf>,
     /// The model: a plant expression with named parameters ("k/(T*s^alpha + 1)"), a
     /// template: ffopdt = k e^(-delay s)/(T s^alpha + 1), two-term = k/(a1 s^alpha + a2 s^beta + 1),
     /// or auto: one- and two-term denominators with and without a numerator term, each fitted
@@ -177,31 +180,31 @@ fn options(a: &Args) -> Result<Options> {
 /// Run `identify`.
 pub fn run(a: Args) -> Result<Outcome> {
     a.pictures.check()?;
-    let data = read_data(&a.data)?;
+    let data = a
+        .data
+        .iter()
+        .map(|path| read_data(path))
+        .collect::<Result<Vec<_>>>()?;
     let validate = a.validate.as_deref().map(read_data).transpose()?;
     run_with(a, data, validate)
 }
 
-/// Run `identify` on data already read (`--data` and `--validate` then only name them).
-pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> {
+/// Run `identify` on data already read (`--data` and `--validate` then only name them): one
+/// data set, or several time logs fitted jointly.
+pub fn run_with(a: Args, data: Vec<Data>, validate: Option<Data>) -> Result<Outcome> {
     let format = a.format.require(TEXT_JSON)?;
     if let Some(then) = &a.then {
         then_words(then, &[])?;
     }
     let options = options(&a)?;
-    if matches!(data, Data::Frequency(_)) && a.offset.trim() != "auto" {
+    if data.iter().any(|d| matches!(d, Data::Frequency(_))) && a.offset.trim() != "auto" {
         return Err(Error::invalid(
             "offset",
             a.offset.trim(),
             "auto (the default) for frequency data: a frequency response has no initial state",
         ));
     }
-    let mut fit = if options.model.trim() == "auto" {
-        structure::choose(&data, &options, validate.as_ref())
-    } else {
-        identify(&data, &options)
-    }
-    .map_err(in_file(Some(&a.data)))?;
+    let (mut fit, data) = fit_data(&a, &options, data, validate.as_ref())?;
     if let Some(other) = &validate {
         let chosen = Options {
             model: fit.model.clone(),
@@ -230,6 +233,60 @@ pub fn run_with(a: Args, data: Data, validate: Option<Data>) -> Result<Outcome> 
     }
     let figure = figure(&fit, &data);
     Ok(Outcome::with_figure(out, a.pictures, figure))
+}
+
+/// The fit of one data set, or the joint fit of several time logs (with the joint data, for
+/// the text and the figure).
+fn fit_data(
+    a: &Args,
+    options: &Options,
+    mut data: Vec<Data>,
+    validate: Option<&Data>,
+) -> Result<(Identification, Data)> {
+    if data.len() == 1 {
+        let data = data.swap_remove(0);
+        let fit = if options.model.trim() == "auto" {
+            structure::choose(&data, options, validate)
+        } else {
+            identify(&data, options)
+        }
+        .map_err(in_file(a.data.first().map(PathBuf::as_path)))?;
+        return Ok((fit, data));
+    }
+    let mut logs = vec![];
+    for (d, path) in data.into_iter().zip(&a.data) {
+        match d {
+            Data::Time(d) => logs.push(d),
+            Data::Frequency(_) => {
+                return Err(Error::invalid(
+                    "data",
+                    format!("{} (a frequency response)", path.display()),
+                    "time logs (t, u, y) when --data is repeated: a joint fit is of logged experiments",
+                ))
+            }
+        }
+    }
+    let name_logs = |e: Error| match e {
+        Error::InvalidParameter {
+            name,
+            mut value,
+            expected,
+        } => {
+            for (i, path) in a.data.iter().enumerate() {
+                let log = format!("log {} of the joint fit", i + 1);
+                value = value.replace(&log, &format!("{log} ({})", path.display()));
+            }
+            Error::InvalidParameter {
+                name,
+                value,
+                expected,
+            }
+        }
+        other => other,
+    };
+    let fit = identify_joint(&logs, options, validate).map_err(name_logs)?;
+    let parts = logs.into_iter().zip(fit.logs.iter().map(|l| l.at_rest)).collect();
+    Ok((fit, Data::Time(TimeData::joint(parts)?)))
 }
 
 /// A refusal of the data that names the file it came from (a constant input is found only
@@ -380,6 +437,7 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
             number(round_significant(w.band, 3))
         );
     }
+    out.push_str(&logs_table(fit, a));
     if let Some(v) = fit.validation_fit_percent {
         let _ = writeln!(
             out,
@@ -393,6 +451,53 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
         );
     }
     out.push_str(&verdicts(fit));
+    out
+}
+
+/// A joint fit's logs: the joint model's fit on each, its own fit, its initial state, and
+/// whether one plant explains them all.
+fn logs_table(fit: &Identification, a: &Args) -> String {
+    let mut out = String::new();
+    if fit.logs.is_empty() {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "\nlogs (one plant and one delay for every log, each log its own initial state; each log's residuals weighted by the inverse of its own noise's rms):"
+    );
+    for (i, log) in fit.logs.iter().enumerate() {
+        let path = a.data.get(i).map(|p| p.display().to_string()).unwrap_or_default();
+        let own = match (&log.own, &log.own_error) {
+            (Some(own), _) => format!(
+                "; fitted on its own {} % (rms {}{})",
+                number(round_significant(own.fit_percent, 5)),
+                short(own.rms_residual),
+                if own.identifiable { "" } else { ", not identifiable alone" }
+            ),
+            (None, Some(e)) => format!("; it cannot be fitted on its own: {e}"),
+            (None, None) => String::new(),
+        };
+        let _ = writeln!(
+            out,
+            "  log {} ({path}, {} samples, weight {}): fit {} % (rms {}){own}\n    initial state: {}",
+            i + 1,
+            log.samples,
+            number(round_significant(log.weight, 4)),
+            number(round_significant(log.fit_percent, 5)),
+            short(log.rms_residual),
+            log.initial_state
+        );
+    }
+    if let Some(c) = &fit.consistency {
+        let _ = writeln!(
+            out,
+            "one plant for every log: {} (likelihood ratio {} on {} degrees of freedom against each log fitted on its own, p = {})",
+            if c.consistent { "consistent" } else { "REJECTED" },
+            short(c.likelihood_ratio),
+            c.degrees_of_freedom,
+            number(round_significant(c.p_value, 3))
+        );
+    }
     out
 }
 
@@ -505,6 +610,7 @@ fn verdicts(fit: &Identification) -> String {
 
 fn figure(fit: &Identification, data: &Data) -> Figure {
     match data {
+        Data::Time(d) if d.is_joint() => joint_figure(fit, d),
         Data::Time(d) => {
             let residuals: Vec<f64> =
                 d.y.iter()
@@ -574,5 +680,45 @@ fn figure(fit: &Identification, data: &Data) -> Figure {
                 height: 800,
             }
         }
+    }
+}
+
+/// A joint fit's figure: each log's data and model, then every log's residuals.
+fn joint_figure(fit: &Identification, d: &TimeData) -> Figure {
+    let mut panels = vec![];
+    let mut residuals = vec![];
+    for (i, part) in d.parts().iter().enumerate() {
+        let log = d.part(i);
+        let model = fit.model_output[part.rows.clone()].to_vec();
+        let r: Vec<f64> = log.y.iter().zip(&model).map(|(y, m)| y - m).collect();
+        residuals.push(Series::new(&format!("log {}", i + 1), log.t.clone(), r));
+        panels.push(Panel {
+            title: format!(
+                "identify {} (joint), log {}: fit {:.2} %",
+                fit.model,
+                i + 1,
+                fit.logs.get(i).map_or(f64::NAN, |l| l.fit_percent)
+            ),
+            x_label: "t (s)".into(),
+            y_label: "y".into(),
+            series: vec![
+                Series::markers("data", log.t.clone(), log.y),
+                Series::new("model", log.t, model),
+            ],
+            ..Panel::default()
+        });
+    }
+    panels.push(Panel {
+        title: "residuals y - y_model".into(),
+        x_label: "t (s)".into(),
+        y_label: "residual".into(),
+        series: residuals,
+        ..Panel::default()
+    });
+    let height = 300 * panels.len() as u32;
+    Figure {
+        panels,
+        width: 1000,
+        height,
     }
 }

@@ -164,9 +164,10 @@ where
 }
 
 /// `identify` on data in memory (the Python package's arrays): `words` are the flags after
-/// `foadrc identify` without `--data`; `validate` replaces `--validate`'s file. Returns stdout.
+/// `foadrc identify` without `--data`; `data` is one data set or several time logs (a joint
+/// fit); `validate` replaces `--validate`'s file. Returns stdout.
 pub fn identify_document<I, T>(
-    data: foadrc::analysis::identify::Data,
+    data: Vec<foadrc::analysis::identify::Data>,
     validate: Option<foadrc::analysis::identify::Data>,
     words: I,
 ) -> foadrc::Result<String>
@@ -174,7 +175,15 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let head = ["foadrc", "identify", "--data", "(arrays)"].map(OsString::from);
+    let mut head: Vec<OsString> = ["foadrc", "identify"].map(OsString::from).into();
+    for i in 0..data.len().max(1) {
+        head.push("--data".into());
+        head.push(if data.len() > 1 {
+            format!("(arrays {})", i + 1).into()
+        } else {
+            "(arrays)".into()
+        });
+    }
     let words = head.into_iter().chain(words.into_iter().map(Into::into));
     let cli = Cli::try_parse_from(words)
         .map_err(|e| foadrc::Error::Usage(e.render().to_string().trim().to_string()))?;

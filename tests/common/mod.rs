@@ -7,6 +7,8 @@ use foadrc::Controller;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
+pub mod logs;
+
 type C = Complex64;
 
 /// Run the `foadrc` binary with `args`.

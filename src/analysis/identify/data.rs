@@ -17,6 +17,20 @@ pub struct TimeData {
     pub u: Vec<f64>,
     /// The measured output at `t_i`.
     pub y: Vec<f64>,
+    /// The experiments of a joint log ([`TimeData::joint`]), in order; empty for one log.
+    parts: Vec<Part>,
+}
+
+/// One experiment of a joint log ([`TimeData::joint`]): its rows and its own initial state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// Its rows in the joint columns.
+    pub rows: std::ops::Range<usize>,
+    /// At rest at its `t_0` with its input `u_0` and an output level of its own (the
+    /// parameter `offset_N`, `N` its place from 1), or zero state and zero input before `t_0`.
+    pub at_rest: bool,
+    /// Its residuals' weight in the fit (1 unless [`TimeData::weighted`]).
+    pub weight: f64,
 }
 
 /// A measured frequency response.
@@ -111,12 +125,122 @@ impl TimeData {
                 expected: "an output that moves (there is nothing to fit)",
             });
         }
-        Ok(TimeData { t, u, y })
+        Ok(TimeData {
+            t,
+            u,
+            y,
+            parts: vec![],
+        })
+    }
+
+    /// Several experiments on one plant as one data set: their columns one after the other,
+    /// each log keeping its own time base and its own initial state (`at_rest`, see [`Part`]).
+    /// A model fitted to it has one plant and one delay for every log, and a level of its own
+    /// for every log at rest; its residuals are every log's.
+    ///
+    /// ```
+    /// use foadrc::analysis::identify::TimeData;
+    /// let t: Vec<f64> = (0..20).map(|i| i as f64).collect();
+    /// let y: Vec<f64> = t.iter().map(|t| 1.0 - (-t).exp()).collect();
+    /// let one = TimeData::new(t.clone(), vec![1.0; 20], y.clone()).unwrap();
+    /// let joint = TimeData::joint(vec![(one.clone(), false), (one, true)]).unwrap();
+    /// assert_eq!(joint.t.len(), 40);
+    /// assert_eq!(joint.parts().len(), 2);
+    /// assert_eq!(joint.part(1).t, t);
+    /// ```
+    pub fn joint(logs: Vec<(TimeData, bool)>) -> Result<TimeData> {
+        if logs.len() < 2 || logs.iter().any(|(l, _)| l.is_joint()) {
+            return Err(Error::invalid(
+                "data",
+                format!("{} logs", logs.len()),
+                "two or more single logs to fit jointly",
+            ));
+        }
+        let mut joint = TimeData {
+            t: vec![],
+            u: vec![],
+            y: vec![],
+            parts: vec![],
+        };
+        for (log, at_rest) in logs {
+            let start = joint.t.len();
+            joint.t.extend(log.t);
+            joint.u.extend(log.u);
+            joint.y.extend(log.y);
+            joint.parts.push(Part {
+                rows: start..joint.t.len(),
+                at_rest,
+                weight: 1.0,
+            });
+        }
+        Ok(joint)
+    }
+
+    /// A joint log whose experiments' residuals are weighted (`weights[i]` for experiment `i`:
+    /// the inverse of its noise's standard deviation, up to a common factor, makes the fit
+    /// the maximum-likelihood one for logs of unequal noise).
+    pub fn weighted(mut self, weights: &[f64]) -> Result<TimeData> {
+        if weights.len() != self.parts.len() || weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+            return Err(Error::invalid(
+                "weights",
+                format!("{weights:?}"),
+                "one positive finite weight per log of the joint fit",
+            ));
+        }
+        for (p, &w) in self.parts.iter_mut().zip(weights) {
+            p.weight = w;
+        }
+        Ok(self)
+    }
+
+    /// Residuals in the rows' order scaled by their experiment's weight (unchanged for one
+    /// log), or, `inverse`, scaled back.
+    pub fn weigh(&self, residuals: &mut [f64], inverse: bool) {
+        for p in &self.parts {
+            let w = if inverse { 1.0 / p.weight } else { p.weight };
+            if w != 1.0 {
+                residuals[p.rows.clone()].iter_mut().for_each(|r| *r *= w);
+            }
+        }
+    }
+
+    /// Whether this is a joint log of several experiments.
+    pub fn is_joint(&self) -> bool {
+        !self.parts.is_empty()
+    }
+
+    /// The experiments of a joint log (empty for one log).
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// Experiment `i` of a joint log as a log of its own (the log itself for one log).
+    pub fn part(&self, i: usize) -> TimeData {
+        match self.parts.get(i) {
+            None => self.clone(),
+            Some(p) => TimeData {
+                t: self.t[p.rows.clone()].to_vec(),
+                u: self.u[p.rows.clone()].to_vec(),
+                y: self.y[p.rows.clone()].to_vec(),
+                parts: vec![],
+            },
+        }
     }
 
     /// The common sample interval when the times are uniform (every `t_i` within `1e-6` of a
-    /// step of `t_0 + i T`), else `None`.
+    /// step of `t_0 + i T`; a joint log: every experiment, at one step), else `None`.
     pub fn uniform_step(&self) -> Option<f64> {
+        if self.is_joint() {
+            // Every experiment uniform, at the first one's step.
+            let steps: Option<Vec<f64>> = (0..self.parts.len())
+                .map(|i| self.part(i).uniform_step())
+                .collect();
+            let steps = steps?;
+            return steps
+                .iter()
+                .all(|s| (s - steps[0]).abs() <= 1e-6 * steps[0])
+                .then_some(steps[0]);
+        }
         let n = self.t.len();
         let dt = (self.t[n - 1] - self.t[0]) / (n - 1) as f64;
         let uniform = self
@@ -149,9 +273,24 @@ impl TimeData {
         Ok(out)
     }
 
-    /// The experiment's length `t_last - t_0`.
+    /// The experiment's length `t_last - t_0` (a joint log: its longest experiment's).
     pub fn span(&self) -> f64 {
+        if self.is_joint() {
+            return (0..self.parts.len())
+                .map(|i| self.part(i).span())
+                .fold(0.0, f64::max);
+        }
         self.t[self.t.len() - 1] - self.t[0]
+    }
+
+    /// The mean sample interval (a joint log: its finest experiment's).
+    pub fn mean_step(&self) -> f64 {
+        if self.is_joint() {
+            return (0..self.parts.len())
+                .map(|i| self.part(i).mean_step())
+                .fold(f64::INFINITY, f64::min);
+        }
+        self.span() / (self.t.len() - 1).max(1) as f64
     }
 }
 

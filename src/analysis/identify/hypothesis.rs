@@ -40,7 +40,9 @@ impl Objective<'_> {
         match self.data {
             Data::Time(d) => {
                 let y = self.model.time_output(&values, d, self.plan?).ok()?;
-                Some(y.iter().zip(&d.y).map(|(m, y)| m - y).collect())
+                let mut r: Vec<f64> = y.iter().zip(&d.y).map(|(m, y)| m - y).collect();
+                d.weigh(&mut r, false);
+                Some(r)
             }
             Data::Frequency(d) => {
                 let g = self.model.frequency_output(&values, d).ok()?;

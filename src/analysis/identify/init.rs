@@ -147,16 +147,38 @@ fn start(model: &Model, init: &PlantValues) -> (Vec<f64>, Vec<bool>) {
 }
 
 /// The first guess on time data (`init` values kept as given).
+///
+/// A joint log: the plant's guess from its first experiment, each experiment's level from its
+/// own rows before its first input change.
 pub fn time_guess(model: &Model, data: &TimeData, init: &PlantValues) -> Guess {
+    if !data.is_joint() {
+        return guess_on(model, data, model.has_offset(), init);
+    }
+    let mut guess = guess_on(model, &data.part(0), model.at_rest(0), init);
+    let (_, given) = start(model, init);
+    for i in 0..data.parts().len() {
+        if let Some(at) = model.level_index(i).filter(|&at| !given[at]) {
+            let part = data.part(i);
+            guess.values[at] = level_before(&part, part.u[0]).1;
+        }
+    }
+    guess
+}
+
+/// The first input change's row and the output's mean before it (at rest at `u_0 = before`).
+fn level_before(data: &TimeData, before: f64) -> (usize, f64) {
+    let first = data.u.iter().position(|&u| u != before).unwrap_or(0);
+    let y0 = data.y[..first.max(1)].iter().sum::<f64>() / first.max(1) as f64;
+    (first, y0)
+}
+
+/// The first guess on one log, at rest at `t_0` (with a level) or from zero state.
+fn guess_on(model: &Model, data: &TimeData, at_rest: bool, init: &PlantValues) -> Guess {
     let (mut values, given) = start(model, init);
     let n = data.t.len();
-    let before = if model.has_offset() { data.u[0] } else { 0.0 };
-    let first = data.u.iter().position(|&u| u != before).unwrap_or(0);
-    let y0 = if model.has_offset() {
-        data.y[..first.max(1)].iter().sum::<f64>() / first.max(1) as f64
-    } else {
-        0.0
-    };
+    let before = if at_rest { data.u[0] } else { 0.0 };
+    let (first, y0) = level_before(data, before);
+    let y0 = if at_rest { y0 } else { 0.0 };
     let tail = &data.y[n - (n / 10).max(1)..];
     let y_end = tail.iter().sum::<f64>() / tail.len() as f64;
     let (mut num, mut den) = (0.0, 0.0);

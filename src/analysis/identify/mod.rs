@@ -35,6 +35,7 @@ pub mod data;
 mod fit;
 mod hypothesis;
 mod init;
+mod joint;
 pub mod model;
 mod profile;
 pub mod response;
@@ -43,7 +44,8 @@ pub mod structure;
 mod summary;
 mod units;
 
-pub use data::{Data, FrequencyData, TimeData};
+pub use data::{Data, FrequencyData, Part, TimeData};
+pub use joint::{identify_joint, Consistency, LogFit, OwnFit, CONSISTENCY_P};
 pub use model::{DelayMode, Kind, Model, Parameter, TimePlan, TEMPLATES};
 pub use response::{Fraction, StepResponse, Term};
 pub use stats::Whiteness;
@@ -166,6 +168,13 @@ pub struct Identification {
     pub validation_fit_percent: Option<f64>,
     /// The validation data's own initial state (chosen by that data, see [`validation`]).
     pub validation_initial_state: Option<String>,
+    /// A joint fit of several logs ([`identify_joint`]): each log, in order, and how the joint
+    /// model and its own fit do on it (empty for one log).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub logs: Vec<LogFit>,
+    /// A joint fit: whether one plant explains every log.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub consistency: Option<Consistency>,
     /// The first guess and how it was found.
     pub first_guess: String,
     /// Local fits run, and how many reached the best cost (within 1e-6 relative).
@@ -218,14 +227,27 @@ pub fn model_for(data: &Data, options: &Options) -> Result<Model> {
             (false, std::f64::consts::PI / w_min)
         }
     };
-    Model::new(
-        &options.model,
-        delay,
-        offset,
-        &options.fix,
-        &options.bounds,
-        max_delay,
-    )
+    match data {
+        Data::Time(d) if d.is_joint() => {
+            let at_rest: Vec<bool> = d.parts().iter().map(|p| p.at_rest).collect();
+            Model::joint(
+                &options.model,
+                delay,
+                &at_rest,
+                &options.fix,
+                &options.bounds,
+                max_delay,
+            )
+        }
+        _ => Model::new(
+            &options.model,
+            delay,
+            offset,
+            &options.fix,
+            &options.bounds,
+            max_delay,
+        ),
+    }
 }
 
 /// Fit `options.model` to `data`: estimates, standard errors, 95 % intervals, correlations,
@@ -281,7 +303,7 @@ fn fit_hypotheses<'a>(data: &'a Data, options: &Options) -> Result<Hypotheses<'a
                 ..options.clone()
             };
             let mut states = vec![first.clone()];
-            if matches!(data, Data::Time(d) if options.initial_state_from_data && d.u[0] != 0.0) {
+            if matches!(data, Data::Time(d) if options.initial_state_from_data && !d.is_joint() && d.u[0] != 0.0) {
                 states.push(Options {
                     offset: !options.offset,
                     initial_state_from_data: false,

@@ -75,6 +75,23 @@ pub struct Model {
     delay: Option<usize>,
     fixed_delay: f64,
     offset: Option<usize>,
+    /// A joint log's experiments: each one's level parameter (`None`: zero state); empty for
+    /// one log.
+    levels: Vec<Option<usize>>,
+}
+
+/// The initial levels a model has: one log's (an offset or none) or a joint log's.
+enum Levels<'a> {
+    One(bool),
+    Each(&'a [bool]),
+}
+
+/// `offset`, or a joint log's `offset_N`.
+fn is_level_name(name: &str) -> bool {
+    name == OFFSET
+        || name
+            .strip_prefix("offset_")
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
 }
 
 /// Default bounds of exponents: `s^0.05` to `s^2.5`.
@@ -89,6 +106,31 @@ impl Model {
         expression: &str,
         delay: DelayMode,
         offset: bool,
+        fix: &PlantValues,
+        bounds: &[(String, f64, f64)],
+        max_delay: f64,
+    ) -> Result<Model> {
+        Model::build(expression, delay, Levels::One(offset), fix, bounds, max_delay)
+    }
+
+    /// The model of a joint log ([`TimeData::joint`]): one plant and one delay for every
+    /// experiment, and for each experiment at rest (`at_rest[i]`) an output level of its own,
+    /// the parameter `offset_N` (`N = i + 1`).
+    pub fn joint(
+        expression: &str,
+        delay: DelayMode,
+        at_rest: &[bool],
+        fix: &PlantValues,
+        bounds: &[(String, f64, f64)],
+        max_delay: f64,
+    ) -> Result<Model> {
+        Model::build(expression, delay, Levels::Each(at_rest), fix, bounds, max_delay)
+    }
+
+    fn build(
+        expression: &str,
+        delay: DelayMode,
+        levels: Levels,
         fix: &PlantValues,
         bounds: &[(String, f64, f64)],
         max_delay: f64,
@@ -136,11 +178,11 @@ impl Model {
                 }
             })
             .collect();
-        if parameters.iter().any(|p| p.name == OFFSET) {
+        if parameters.iter().any(|p| is_level_name(&p.name)) {
             return Err(Error::invalid(
                 "model",
                 template.text.clone(),
-                "parameter names other than offset (the output's initial level is the offset)",
+                "parameter names other than offset and offset_N (the output's initial level is the offset; offset_N that of a joint fit's N-th log)",
             ));
         }
         let mut fixed_delay = 0.0;
@@ -167,21 +209,33 @@ impl Model {
                 Some(parameters.len() - 1)
             }
         };
-        let offset_index = offset.then(|| {
+        let mut level = |name: String| {
             parameters.push(Parameter {
-                name: OFFSET.into(),
+                name,
                 kind: Kind::Offset,
                 fixed: None,
                 bounds: (f64::NEG_INFINITY, f64::INFINITY),
             });
             parameters.len() - 1
-        });
+        };
+        let (offset_index, levels) = match levels {
+            Levels::One(offset) => (offset.then(|| level(OFFSET.into())), vec![]),
+            Levels::Each(at_rest) => (
+                None,
+                at_rest
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &rest)| rest.then(|| level(format!("{OFFSET}_{}", i + 1))))
+                    .collect(),
+            ),
+        };
         let mut model = Model {
             template,
             parameters,
             delay: delay_index,
             fixed_delay,
             offset: offset_index,
+            levels,
         };
         model.restrict(fix, bounds)?;
         Ok(model)
@@ -325,9 +379,24 @@ impl Model {
         self.offset.map(|i| values[i]).unwrap_or(0.0)
     }
 
-    /// Whether the model has an offset (the loop at rest at `t_0` with input `u_0`).
+    /// Whether the model has an offset (the loop at rest at `t_0` with input `u_0`; one log).
     pub fn has_offset(&self) -> bool {
         self.offset.is_some()
+    }
+
+    /// Whether the model is a joint log's ([`Model::joint`]).
+    pub fn is_joint(&self) -> bool {
+        !self.levels.is_empty()
+    }
+
+    /// The index of a joint log's experiment `part`'s level parameter, if it has one.
+    pub fn level_index(&self, part: usize) -> Option<usize> {
+        self.levels.get(part).copied().flatten()
+    }
+
+    /// A joint log's experiment `part` is at rest at its `t_0` (it has a level of its own).
+    pub fn at_rest(&self, part: usize) -> bool {
+        self.levels.get(part).is_some_and(Option::is_some)
     }
 
     /// `name=value, ...` for messages.
@@ -350,37 +419,16 @@ impl Model {
     ) -> Result<Vec<f64>> {
         let step = StepResponse::new(&self.fraction(values)?)?;
         let delay = self.delay(values);
-        let offset = self.offset(values);
-        let n = data.t.len();
-        let mut y = vec![offset; n];
-        match plan.uniform {
-            Some(dt) => {
-                let times: Vec<f64> = (0..n).map(|m| m as f64 * dt - delay).collect();
-                let s = step.at_times(&times);
-                if let Some(convolution) = &plan.convolution {
-                    for (yi, c) in y.iter_mut().zip(convolution.apply(&s)) {
-                        *yi += c;
-                    }
-                } else {
-                    for &(j, d) in &plan.changes {
-                        for (yi, sv) in y[j..].iter_mut().zip(&s) {
-                            *yi += d * sv;
-                        }
-                    }
-                }
+        let y = if plan.parts.is_empty() {
+            output_of(&step, delay, self.offset(values), data, plan)
+        } else {
+            let mut y = Vec::with_capacity(data.t.len());
+            for (i, (part, part_plan)) in plan.parts.iter().enumerate() {
+                let level = self.levels[i].map_or(0.0, |at| values[at]);
+                y.extend(output_of(&step, delay, level, part, part_plan));
             }
-            None => {
-                for &(j, d) in &plan.changes {
-                    let times: Vec<f64> = data.t[j..]
-                        .iter()
-                        .map(|ti| ti - data.t[j] - delay)
-                        .collect();
-                    for (yi, sv) in y[j..].iter_mut().zip(step.at_times(&times)) {
-                        *yi += d * sv;
-                    }
-                }
-            }
-        }
+            y
+        };
         if y.iter().any(|v| !v.is_finite()) {
             return Err(Error::Numerical(format!(
                 "the model's output is not finite at {}",
@@ -410,6 +458,47 @@ impl Model {
     }
 }
 
+/// One log's output: `offset + sum_j (u_j - u_(j-1)) S(t_i - t_j - delay)`.
+fn output_of(
+    step: &StepResponse,
+    delay: f64,
+    offset: f64,
+    data: &TimeData,
+    plan: &TimePlan,
+) -> Vec<f64> {
+    let n = data.t.len();
+    let mut y = vec![offset; n];
+    match plan.uniform {
+        Some(dt) => {
+            let times: Vec<f64> = (0..n).map(|m| m as f64 * dt - delay).collect();
+            let s = step.at_times(&times);
+            if let Some(convolution) = &plan.convolution {
+                for (yi, c) in y.iter_mut().zip(convolution.apply(&s)) {
+                    *yi += c;
+                }
+            } else {
+                for &(j, d) in &plan.changes {
+                    for (yi, sv) in y[j..].iter_mut().zip(&s) {
+                        *yi += d * sv;
+                    }
+                }
+            }
+        }
+        None => {
+            for &(j, d) in &plan.changes {
+                let times: Vec<f64> = data.t[j..]
+                    .iter()
+                    .map(|ti| ti - data.t[j] - delay)
+                    .collect();
+                for (yi, sv) in y[j..].iter_mut().zip(step.at_times(&times)) {
+                    *yi += d * sv;
+                }
+            }
+        }
+    }
+    y
+}
+
 /// How the model output is formed on time data: the input's changes, the uniform step, and on
 /// a uniform grid with many changes the convolution with them, planned once per log.
 #[derive(Debug, Clone, PartialEq)]
@@ -420,12 +509,35 @@ pub struct TimePlan {
     pub uniform: Option<f64>,
     /// The convolution with the input's changes (uniform grid, more than [`DIRECT_CHANGES`]).
     pub convolution: Option<Convolution>,
+    /// A joint log's experiments, each a log with its own plan (the fields above then empty).
+    pub parts: Vec<(TimeData, TimePlan)>,
 }
 
 impl TimePlan {
     /// The plan of `data` for `model` (its offset decides the input before the log).
     pub fn new(model: &Model, data: &TimeData) -> Result<TimePlan> {
+        if data.is_joint() {
+            let parts = (0..data.parts().len())
+                .map(|i| {
+                    let part = data.part(i);
+                    let before = if model.at_rest(i) { part.u[0] } else { 0.0 };
+                    let plan = TimePlan::of(&part, before).map_err(|e| in_part(e, i))?;
+                    Ok((part, plan))
+                })
+                .collect::<Result<_>>()?;
+            return Ok(TimePlan {
+                changes: vec![],
+                uniform: None,
+                convolution: None,
+                parts,
+            });
+        }
         let before = if model.has_offset() { data.u[0] } else { 0.0 };
+        TimePlan::of(data, before)
+    }
+
+    /// One log's plan, the input before it `before`.
+    fn of(data: &TimeData, before: f64) -> Result<TimePlan> {
         let changes = data.input_changes(before)?;
         let uniform = data.uniform_step();
         let convolution = (uniform.is_some() && changes.len() > DIRECT_CHANGES).then(|| {
@@ -439,7 +551,24 @@ impl TimePlan {
             changes,
             uniform,
             convolution,
+            parts: vec![],
         })
+    }
+}
+
+/// A refusal of a joint log's experiment `i`, saying which.
+fn in_part(e: Error, i: usize) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            expected,
+        } => Error::InvalidParameter {
+            name,
+            value: format!("log {} of the joint fit: {value}", i + 1),
+            expected,
+        },
+        other => other,
     }
 }
 

@@ -492,8 +492,12 @@ pub fn fit_and_state(model: &Model, data: &Data, residuals: &[f64]) -> (f64, Str
 fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
     match data {
         Data::Time(d) => {
-            let y: Vec<f64> = residuals.iter().zip(&d.y).map(|(r, y)| r + y).collect();
-            let state = if model.has_offset() {
+            let mut unweighted = residuals.to_vec();
+            d.weigh(&mut unweighted, true);
+            let y: Vec<f64> = unweighted.iter().zip(&d.y).map(|(r, y)| r + y).collect();
+            let state = if d.is_joint() {
+                joint_state(model, d)
+            } else if model.has_offset() {
                 format!("at rest at t = {} with u = {}: the output's level there is the parameter offset", crate::format::number(d.t[0]), crate::format::number(d.u[0]))
             } else {
                 format!(
@@ -528,6 +532,26 @@ fn fit_figures(model: &Model, data: &Data, residuals: &[f64]) -> Figures {
             )
         }
     }
+}
+
+/// A joint log's initial states, log by log.
+fn joint_state(model: &Model, d: &super::TimeData) -> String {
+    let each: Vec<String> = (0..d.parts().len())
+        .map(|i| {
+            let part = d.part(i);
+            let t0 = crate::format::number(part.t[0]);
+            match model.level_index(i) {
+                Some(at) => format!(
+                    "log {}: at rest at t = {t0} with u = {} (its level is {})",
+                    i + 1,
+                    crate::format::number(part.u[0]),
+                    model.parameters[at].name
+                ),
+                None => format!("log {}: zero state and zero input before t = {t0}", i + 1),
+            }
+        })
+        .collect();
+    format!("each log its own ({})", each.join("; "))
 }
 
 /// How a fit is summarised.
@@ -636,6 +660,8 @@ pub fn summarise(
         whiteness,
         validation_fit_percent: None,
         validation_initial_state: None,
+        logs: vec![],
+        consistency: None,
         first_guess,
         runs: runs.len(),
         agreeing_runs,

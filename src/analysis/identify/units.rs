@@ -69,7 +69,7 @@ fn free_of(model: &Model, kind: Kind) -> Vec<usize> {
 /// data are written in).
 fn time_scales(data: &Data) -> (f64, f64) {
     match data {
-        Data::Time(d) => (d.span() / (d.t.len() - 1).max(1) as f64, d.span()),
+        Data::Time(d) => (d.mean_step(), d.span()),
         Data::Frequency(d) => {
             let top = d.omega.iter().cloned().fold(0.0, f64::max);
             let bottom = d.omega.iter().cloned().fold(f64::INFINITY, f64::min);

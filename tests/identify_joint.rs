@@ -1,0 +1,165 @@
+//! The joint fit of several logs (`identify --data a --data b`, issue 40 item 11) against known
+//! plants: logs made by the simulator's exact sampled plant (`common::logs`, a route
+//! independent of the fit's Talbot evaluation), each with its own initial state.
+
+use common::logs::{log, prbs};
+use foadrc::analysis::identify::{identify, identify_joint, Data, Identification, Options, TimeData};
+
+mod common;
+
+/// Issue 40's viscoelastic actuator, `3.2 e^{-0.015 s}/(0.05 s^1.6 + 0.9 s^0.7 + 1)`.
+const PLANT: &str = "k/(a1*s^alpha + a2*s^beta + 1)";
+const TRUTH: [(&str, f64); 5] = [
+    ("k", 3.2),
+    ("a1", 0.05),
+    ("alpha", 1.6),
+    ("a2", 0.9),
+    ("beta", 0.7),
+];
+const DELAY: f64 = 0.015;
+const FS: f64 = 500.0;
+
+/// A step log from rest with the input applied in its first row (zero state), 1 % noise.
+fn step_log(truth: &[(&str, f64)], seed: u64) -> (TimeData, f64) {
+    log(PLANT, truth, DELAY, &[1.0; 1000], FS, 0.01, seed)
+}
+
+/// A PRBS log at an operating point: at rest at `u = 0.5` with the output at 3.0 for its
+/// first 0.2 s, then the PRBS between 0.5 and 1.0.
+fn operating_point_log(truth: &[(&str, f64)], seed: u64) -> (TimeData, f64) {
+    let mut deviation = vec![0.0; 100];
+    deviation.extend(prbs(1400, 25, seed).iter().map(|v| 0.5 * v));
+    let (d, ideal) = log(PLANT, truth, DELAY, &deviation, FS, 0.01, seed);
+    let u = deviation.iter().map(|v| v + 0.5).collect();
+    let y = d.y.iter().map(|v| v + 3.0).collect();
+    (TimeData::new(d.t, u, y).unwrap(), ideal)
+}
+
+fn options() -> Options {
+    Options {
+        model: "two-term".into(),
+        ..Options::default()
+    }
+}
+
+/// Every truth inside its interval in one of the template's two labellings.
+fn truth_inside(fit: &Identification, truth: &[(&str, f64)]) {
+    let inside = |relabel: bool| {
+        truth.iter().all(|(name, v)| {
+            let name = if relabel { other_label(name) } else { name };
+            let e = fit.estimate(name).unwrap();
+            e.interval.0 <= *v && *v <= e.interval.1
+        })
+    };
+    assert!(inside(false) || inside(true), "{:#?}", fit.estimates);
+}
+
+#[test]
+fn two_logs_with_their_own_initial_states_give_one_plant() {
+    let (step, step_ideal) = step_log(&TRUTH, 3);
+    let (prbs, prbs_ideal) = operating_point_log(&TRUTH, 4);
+    let fit = identify_joint(&[step.clone(), prbs.clone()], &options(), None).unwrap();
+    assert_eq!(fit.samples, 2500);
+    // Each log's state is its own: the step from zero state, the PRBS at rest with its level.
+    assert!(!fit.logs[0].at_rest && fit.logs[1].at_rest, "{:?}", fit.logs);
+    assert!(fit.logs[0].initial_state.starts_with("zero state"), "{}", fit.logs[0].initial_state);
+    let level = fit.estimate("offset_2").unwrap();
+    assert!(level.interval.0 <= 3.0 && 3.0 <= level.interval.1, "{level:?}");
+    assert!(fit.estimate("offset_1").is_none() && fit.estimate("offset").is_none());
+    // One plant and its delay, the truth inside every interval.
+    truth_inside(&fit, &TRUTH);
+    let delay = fit.estimate("delay").expect("the delay is chosen free");
+    assert!(delay.interval.0 <= DELAY && DELAY <= delay.interval.1, "{delay:?}");
+    // The joint model on each log within 0.5 % of the true plant's own fit there.
+    for (log, ideal) in fit.logs.iter().zip([step_ideal, prbs_ideal]) {
+        assert!(log.fit_percent > ideal - 0.5, "{} vs {ideal}", log.fit_percent);
+    }
+    // Information adds up: no plant parameter is known worse jointly than from either log
+    // alone (5 % for the linearisation at three different optima).
+    for own in fit.logs.iter().map(|l| l.own.as_ref().unwrap()) {
+        let value = |name: &str| own.estimates.iter().find(|e| e.name == name).unwrap();
+        // The own fit's labelling against the joint one's: its alpha nearer the joint beta.
+        let joint_alpha = fit.estimate("alpha").unwrap().value;
+        let relabel = (value("beta").value - joint_alpha).abs() < (value("alpha").value - joint_alpha).abs();
+        for (name, _) in TRUTH {
+            let joint = fit.estimate(name).unwrap().standard_error.unwrap();
+            let name = if relabel { other_label(name) } else { name };
+            let alone = value(name).standard_error.unwrap();
+            assert!(joint <= 1.05 * alone, "{name}: joint {joint} alone {alone}");
+        }
+    }
+    let c = fit.consistency.as_ref().unwrap();
+    assert!(c.consistent && c.degrees_of_freedom == 6, "{c:?}");
+    assert!(fit.identifiable, "{:?}", fit.warnings);
+    // Each log weighted by the inverse of its own noise: the noise is 1 % of each log's range
+    // (the step's range is twice the PRBS's), and the weights' ratio is the ratio of the
+    // logs' own rms residuals.
+    let ratio = fit.logs[1].weight / fit.logs[0].weight;
+    let own_ratio = fit.logs[0].own.as_ref().unwrap().rms_residual
+        / fit.logs[1].own.as_ref().unwrap().rms_residual;
+    assert!((ratio / own_ratio - 1.0).abs() < 1e-12, "{ratio} {own_ratio}");
+    // The joint fit is the fit of the joint data: the same numbers by the plain entry point.
+    let weights: Vec<f64> = fit.logs.iter().map(|l| l.weight).collect();
+    let data = TimeData::joint(vec![(step, false), (prbs, true)])
+        .and_then(|d| d.weighted(&weights))
+        .unwrap();
+    let direct = Options {
+        initial_state_from_data: false,
+        init: fit
+            .estimates
+            .iter()
+            .filter(|e| e.name != "delay")
+            .map(|e| (e.name.clone(), e.value))
+            .collect(),
+        ..options()
+    };
+    let again = identify(&Data::Time(data), &direct).unwrap();
+    assert!(
+        (again.rms_residual / fit.rms_residual - 1.0).abs() < 1e-6,
+        "{} vs {}",
+        again.rms_residual,
+        fit.rms_residual
+    );
+}
+
+fn other_label(name: &str) -> &str {
+    match name {
+        "a1" => "a2",
+        "a2" => "a1",
+        "alpha" => "beta",
+        "beta" => "alpha",
+        other => other,
+    }
+}
+
+#[test]
+fn logs_of_two_plants_are_said_to_disagree() {
+    let (step, _) = step_log(&TRUTH, 5);
+    let mut heavier = TRUTH;
+    heavier[0].1 = 2.6;
+    let (prbs, _) = operating_point_log(&heavier, 6);
+    let fit = identify_joint(&[step, prbs], &options(), None).unwrap();
+    let c = fit.consistency.as_ref().unwrap();
+    assert!(!c.consistent && c.p_value < 1e-6, "{c:?}");
+    assert!(
+        fit.warnings.iter().any(|w| w.starts_with("the logs disagree")),
+        "{:?}",
+        fit.warnings
+    );
+    // Each log's own gain is its plant's.
+    for (log, k) in fit.logs.iter().zip([3.2, 2.6]) {
+        let own = log.own.as_ref().unwrap();
+        let e = own.estimates.iter().find(|e| e.name == "k").unwrap();
+        assert!(e.interval.0 <= k && k <= e.interval.1, "{e:?}");
+    }
+}
+
+#[test]
+fn a_joint_fit_needs_two_time_logs_and_names_the_bad_one() {
+    let (step, _) = step_log(&TRUTH, 7);
+    let e = identify_joint(&[step.clone()], &options(), None).unwrap_err();
+    assert!(e.to_string().contains("two or more logs"), "{e}");
+    let flat = TimeData::new(step.t.clone(), vec![0.0; 1000], step.y.clone()).unwrap();
+    let e = identify_joint(&[step, flat], &options(), None).unwrap_err();
+    assert!(e.to_string().contains("log 2 of the joint fit"), "{e}");
+}
