@@ -2,11 +2,11 @@
 //! (`plant_samples`: companion roots in `w` and its own kernel inversion, a route independent of
 //! the fit's Talbot evaluation at real exponents), with seeded Gaussian noise.
 
+use common::logs::{log, prbs};
 use foadrc::analysis::identify::{
     identify, validation, validation_fit, Data, DelayMode, FrequencyData, Identification, Kind,
     Options, TimeData,
 };
-use common::logs::{log, prbs};
 use foadrc::analysis::simulate::plant_samples;
 use foadrc::model::plant::PlantValues;
 use foadrc::model::Plant;

@@ -3,7 +3,9 @@
 //! independent of the fit's Talbot evaluation), each with its own initial state.
 
 use common::logs::{log, prbs};
-use foadrc::analysis::identify::{identify, identify_joint, Data, Identification, Options, TimeData};
+use foadrc::analysis::identify::{
+    identify, identify_joint, Data, Identification, Options, TimeData,
+};
 
 mod common;
 
@@ -61,18 +63,36 @@ fn two_logs_with_their_own_initial_states_give_one_plant() {
     let fit = identify_joint(&[step.clone(), prbs.clone()], &options(), None).unwrap();
     assert_eq!(fit.samples, 2500);
     // Each log's state is its own: the step from zero state, the PRBS at rest with its level.
-    assert!(!fit.logs[0].at_rest && fit.logs[1].at_rest, "{:?}", fit.logs);
-    assert!(fit.logs[0].initial_state.starts_with("zero state"), "{}", fit.logs[0].initial_state);
+    assert!(
+        !fit.logs[0].at_rest && fit.logs[1].at_rest,
+        "{:?}",
+        fit.logs
+    );
+    assert!(
+        fit.logs[0].initial_state.starts_with("zero state"),
+        "{}",
+        fit.logs[0].initial_state
+    );
     let level = fit.estimate("offset_2").unwrap();
-    assert!(level.interval.0 <= 3.0 && 3.0 <= level.interval.1, "{level:?}");
+    assert!(
+        level.interval.0 <= 3.0 && 3.0 <= level.interval.1,
+        "{level:?}"
+    );
     assert!(fit.estimate("offset_1").is_none() && fit.estimate("offset").is_none());
     // One plant and its delay, the truth inside every interval.
     truth_inside(&fit, &TRUTH);
     let delay = fit.estimate("delay").expect("the delay is chosen free");
-    assert!(delay.interval.0 <= DELAY && DELAY <= delay.interval.1, "{delay:?}");
+    assert!(
+        delay.interval.0 <= DELAY && DELAY <= delay.interval.1,
+        "{delay:?}"
+    );
     // The joint model on each log within 0.5 % of the true plant's own fit there.
     for (log, ideal) in fit.logs.iter().zip([step_ideal, prbs_ideal]) {
-        assert!(log.fit_percent > ideal - 0.5, "{} vs {ideal}", log.fit_percent);
+        assert!(
+            log.fit_percent > ideal - 0.5,
+            "{} vs {ideal}",
+            log.fit_percent
+        );
     }
     // Information adds up: no plant parameter is known worse jointly than from either log
     // alone (5 % for the linearisation at three different optima).
@@ -80,7 +100,8 @@ fn two_logs_with_their_own_initial_states_give_one_plant() {
         let value = |name: &str| own.estimates.iter().find(|e| e.name == name).unwrap();
         // The own fit's labelling against the joint one's: its alpha nearer the joint beta.
         let joint_alpha = fit.estimate("alpha").unwrap().value;
-        let relabel = (value("beta").value - joint_alpha).abs() < (value("alpha").value - joint_alpha).abs();
+        let relabel =
+            (value("beta").value - joint_alpha).abs() < (value("alpha").value - joint_alpha).abs();
         for (name, _) in TRUTH {
             let joint = fit.estimate(name).unwrap().standard_error.unwrap();
             let name = if relabel { other_label(name) } else { name };
@@ -97,7 +118,10 @@ fn two_logs_with_their_own_initial_states_give_one_plant() {
     let ratio = fit.logs[1].weight / fit.logs[0].weight;
     let own_ratio = fit.logs[0].own.as_ref().unwrap().rms_residual
         / fit.logs[1].own.as_ref().unwrap().rms_residual;
-    assert!((ratio / own_ratio - 1.0).abs() < 1e-12, "{ratio} {own_ratio}");
+    assert!(
+        (ratio / own_ratio - 1.0).abs() < 1e-12,
+        "{ratio} {own_ratio}"
+    );
     // The joint fit is the fit of the joint data: the same numbers by the plain entry point.
     let weights: Vec<f64> = fit.logs.iter().map(|l| l.weight).collect();
     let data = TimeData::joint(vec![(step, false), (prbs, true)])
@@ -142,7 +166,9 @@ fn logs_of_two_plants_are_said_to_disagree() {
     let c = fit.consistency.as_ref().unwrap();
     assert!(!c.consistent && c.p_value < 1e-6, "{c:?}");
     assert!(
-        fit.warnings.iter().any(|w| w.starts_with("the logs disagree")),
+        fit.warnings
+            .iter()
+            .any(|w| w.starts_with("the logs disagree")),
         "{:?}",
         fit.warnings
     );
@@ -162,4 +188,74 @@ fn a_joint_fit_needs_two_time_logs_and_names_the_bad_one() {
     let flat = TimeData::new(step.t.clone(), vec![0.0; 1000], step.y.clone()).unwrap();
     let e = identify_joint(&[step, flat], &options(), None).unwrap_err();
     assert!(e.to_string().contains("log 2 of the joint fit"), "{e}");
+}
+
+fn write_csv(name: &str, d: &TimeData) -> String {
+    let dir = std::env::temp_dir().join(format!("foadrc-joint-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let mut text = String::from("t,u,y\n");
+    for i in 0..d.t.len() {
+        text.push_str(&format!("{:?},{:?},{:?}\n", d.t[i], d.u[i], d.y[i]));
+    }
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+/// The command line: `--data` twice, the logs in text and JSON, the plant flags for `robust`
+/// and `tune`, a figure per log; a frequency response among the logs is refused by name.
+#[test]
+fn the_command_line_fits_every_log_given() {
+    let truth = [("k", 2.0), ("T", 3.0), ("alpha", 0.8)];
+    let plant = "k/(T*s^alpha + 1)";
+    let (a, _) = log(plant, &truth, 0.5, &[1.0; 400], 20.0, 0.01, 8);
+    let mut u = vec![0.0; 50];
+    u.extend(prbs(550, 20, 9).iter().map(|v| 2.0 * v));
+    let (b, _) = log(plant, &truth, 0.5, &u, 20.0, 0.01, 10);
+    let (a, b) = (write_csv("a.csv", &a), write_csv("b.csv", &b));
+    let png = std::env::temp_dir().join(format!("foadrc-joint-{}.png", std::process::id()));
+    let out = common::foadrc(&[
+        "identify",
+        "--data",
+        &a,
+        "--data",
+        &b,
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for needle in [
+        "1000 samples",
+        "initial state: each log its own (log 1: zero state",
+        "log 2: at rest at t = 0 with u = 0 (its level is offset_2)",
+        &format!("log 1 ({a}, 400 samples, weight "),
+        &format!("log 2 ({b}, 600 samples, weight "),
+        "one plant for every log: consistent",
+        "(weighted; each log's below)",
+        "--plant \"k/(T*s^alpha + 1)\" --set k=",
+    ] {
+        assert!(text.contains(needle), "{needle}\n{text}");
+    }
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    let doc = common::json(&["identify", "--data", &a, "--data", &b, "--format", "json"]);
+    assert_eq!(doc["logs"].as_array().unwrap().len(), 2);
+    assert_eq!(doc["consistency"]["consistent"], true);
+    let k = doc["estimates"][0]["interval"].as_array().unwrap();
+    assert!(
+        k[0].as_f64().unwrap() <= 2.0 && 2.0 <= k[1].as_f64().unwrap(),
+        "{k:?}"
+    );
+    let freq = std::env::temp_dir().join(format!("foadrc-joint-{}-f.csv", std::process::id()));
+    std::fs::write(&freq, "omega,re,im\n0.1,1,0\n0.2,0.9,-0.1\n0.3,0.8,-0.2\n0.4,0.7,-0.3\n0.5,0.6,-0.3\n0.6,0.5,-0.3\n0.7,0.4,-0.3\n0.8,0.35,-0.3\n0.9,0.3,-0.3\n1.0,0.25,-0.3\n").unwrap();
+    let out = common::foadrc(&["identify", "--data", &a, "--data", freq.to_str().unwrap()]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        !out.status.success() && err.contains("a frequency response") && err.contains("-f.csv"),
+        "{err}"
+    );
 }

@@ -398,7 +398,8 @@ def _columns(where: str, **arrays: Any) -> List[Tuple[str, np.ndarray]]:
 
 
 def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
-             response: Any = None, model: str = "ffopdt", delay: Union[str, float, None] = None,
+             response: Any = None, logs: Optional[Sequence[Tuple[Any, Any, Any]]] = None,
+             model: str = "ffopdt", delay: Union[str, float, None] = None,
              offset: str = "auto", init: Optional[Dict[str, float]] = None,
              fix: Optional[Dict[str, float]] = None,
              bounds: Optional[Dict[str, Tuple[float, float]]] = None,
@@ -407,7 +408,11 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
     """A fractional-order plant and its 95 % intervals from data (``foadrc identify``).
 
     Time data: arrays ``t, u, y`` (``u`` held between samples). Frequency data: ``omega`` and the
-    complex ``response`` ``G(j omega)``. ``model`` is a plant expression with named parameters
+    complex ``response`` ``G(j omega)``. Several experiments on one plant: ``logs``, a list of
+    ``(t, u, y)`` logs fitted jointly (one plant and delay, each log its own initial state and
+    level ``offset_N``, each log's residuals weighted by its own noise; ``doc["logs"]`` and
+    ``doc["consistency"]`` say how each log is fitted and whether one plant explains them all).
+    ``model`` is a plant expression with named parameters
     (``"k/(T*s^alpha + 1)"``), a template (``"ffopdt"``, ``"two-term"``) or ``"auto"`` (four
     structures fitted and ranked by BIC: ``doc["structure"]``); ``delay`` is
     ``"auto"`` (fitted free and without, the smaller BIC kept: ``doc["delay_choice"]`` says
@@ -423,17 +428,27 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
     validation log's own) and ``plant`` (``args``: the ``--plant``,
     ``--set``, ``--delay`` and ``--uncertain`` words; ``plant_kwargs(doc)`` gives them as the
     keyword arguments of ``robust`` and ``tune``)."""
-    if omega is not None or response is not None:
+    tables = []
+    if logs is not None:
+        if t is not None or u is not None or y is not None or omega is not None or response is not None:
+            raise TypeError("identify: give logs (a joint fit) or t, u, y or omega, response, not both")
+        if isinstance(logs, (str, bytes)) or not isinstance(logs, Sequence) or len(logs) < 2:
+            raise TypeError("invalid logs: expected a list of two or more (t, u, y) tuples of arrays")
+        for i, one in enumerate(logs):
+            if not isinstance(one, (tuple, list)) or len(one) != 3:
+                raise TypeError(f"invalid logs[{i}]: expected a (t, u, y) tuple of arrays")
+            tables.append(_columns(f"logs[{i}] ", t=one[0], u=one[1], y=one[2]))
+    elif omega is not None or response is not None:
         if t is not None or u is not None or y is not None:
             raise TypeError("identify: give t, u, y (time data) or omega, response (frequency data), not both")
         if omega is None or response is None:
             raise TypeError("identify: frequency data needs both omega and response")
         g = np.asarray(response)
-        columns = _columns("", omega=omega, re=np.real(g), im=np.imag(g))
+        tables.append(_columns("", omega=omega, re=np.real(g), im=np.imag(g)))
     else:
         if t is None or u is None or y is None:
-            raise TypeError("identify: time data needs t, u and y (or give omega and response)")
-        columns = _columns("", t=t, u=u, y=y)
+            raise TypeError("identify: time data needs t, u and y (or give omega and response, or logs)")
+        tables.append(_columns("", t=t, u=u, y=y))
     other = None
     if validate is not None:
         if not isinstance(validate, (tuple, list)) or len(validate) != 3:
@@ -451,7 +466,7 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
         words.append(f"--delay={delay}")
     words.append("--format=json")
     try:
-        out = _foadrc.identify(columns, other, words)
+        out = _foadrc.identify(tables, other, words)
     except ValueError as e:
         message = str(e)
         if "Usage:" in message or "try '--help'" in message:

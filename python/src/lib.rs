@@ -169,25 +169,32 @@ fn table(columns: &[(String, PyReadonlyArray1<'_, f64>)]) -> PyResult<Vec<(Strin
         .collect()
 }
 
-/// `foadrc identify` on arrays: `columns` are `(name, array)` pairs (`t, u, y`, or `omega` with
-/// `re, im` or `magnitude_db, phase_deg`), `validate` the same for a second log, `words` the
-/// command's flags after `--data`. Returns the command's stdout (its JSON with `--format json`).
+/// `foadrc identify` on arrays: `data` is one table or several (a joint fit of time logs),
+/// each `(name, array)` pairs (`t, u, y`, or `omega` with `re, im` or `magnitude_db,
+/// phase_deg`), `validate` the same for a second log, `words` the command's flags after
+/// `--data`. Returns the command's stdout (its JSON with `--format json`).
 #[pyfunction]
-#[pyo3(signature = (columns, validate, words))]
+#[pyo3(signature = (data, validate, words))]
 fn identify<'py>(
     py: Python<'py>,
-    columns: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    data: Vec<Vec<(String, PyReadonlyArray1<'py, f64>)>>,
     validate: Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>,
     words: Vec<String>,
 ) -> PyResult<String> {
-    let data = table(&columns)?;
+    let data = data
+        .iter()
+        .map(|columns| table(columns))
+        .collect::<PyResult<Vec<_>>>()?;
     let other = validate.as_deref().map(table).transpose()?;
     py.detach(|| {
         guarded(|| {
             use foadrc::analysis::identify::Data;
-            let data = Data::from_columns(data)?;
+            let data = data
+                .into_iter()
+                .map(Data::from_columns)
+                .collect::<foadrc::Result<Vec<_>>>()?;
             let other = other.map(Data::from_columns).transpose()?;
-            foadrc::cli::identify_document(vec![data], other, words)
+            foadrc::cli::identify_document(data, other, words)
         })
     })
 }

@@ -102,3 +102,39 @@ def test_bad_input_is_named():
         foadrc.identify(t, np.ones_like(t), y, offset="free")
     with pytest.raises(ValueError, match="column u is constant"):
         foadrc.identify(t, np.zeros_like(t), y)
+
+
+def test_a_joint_fit_of_a_log_with_itself_halves_the_variance():
+    """Two copies of one log: the joint fit is the log's own fit (the same estimates), and
+    every plant parameter's variance is halved, but for the residual variance's degrees of
+    freedom: se_joint = se_alone sqrt((n - p) / (2 n - p - 1)), p the free parameters alone
+    (the joint fit has one level more)."""
+    need_cli()
+    t, u, y = columns()
+    alone = foadrc.identify(t, u, y, delay="free")
+    doc = foadrc.identify(logs=[(t, u, y), (t, u, y)], delay="free")
+    out = subprocess.run([str(CLI), "identify", "--data", str(LOG), "--data", str(LOG),
+                          "--delay", "free", "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout
+    assert doc == json.loads(out)
+    assert [log["weight"] for log in doc["logs"]] == [1.0, 1.0]
+    assert doc["consistency"]["consistent"]
+    n, p = alone["samples"], len(alone["free"])
+    factor = np.sqrt((n - p) / (2 * n - p - 1))
+    by_name = {e["name"]: e for e in doc["estimates"]}
+    for e in alone["estimates"]:
+        if e["name"] == "offset":
+            continue
+        joint = by_name[e["name"]]
+        assert joint["value"] == pytest.approx(e["value"], rel=1e-5)
+        assert joint["standard_error"] == pytest.approx(e["standard_error"] * factor, rel=1e-3)
+    for name in ("offset_1", "offset_2"):
+        assert by_name[name]["value"] == pytest.approx(by_name_alone(alone, "offset"), abs=1e-6)
+    with pytest.raises(TypeError, match="logs"):
+        foadrc.identify(logs=[(t, u, y)])
+    with pytest.raises(TypeError, match=r"logs\[1\]"):
+        foadrc.identify(logs=[(t, u, y), (t, u)])
+
+
+def by_name_alone(doc, name):
+    return [e for e in doc["estimates"] if e["name"] == name][0]["value"]

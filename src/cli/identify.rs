@@ -257,13 +257,11 @@ fn fit_data(
     for (d, path) in data.into_iter().zip(&a.data) {
         match d {
             Data::Time(d) => logs.push(d),
-            Data::Frequency(_) => {
-                return Err(Error::invalid(
-                    "data",
-                    format!("{} (a frequency response)", path.display()),
-                    "time logs (t, u, y) when --data is repeated: a joint fit is of logged experiments",
-                ))
-            }
+            Data::Frequency(_) => return Err(Error::invalid(
+                "data",
+                format!("{} (a frequency response)", path.display()),
+                "time logs (t, u, y) when --data is repeated: a joint fit is of logged experiments",
+            )),
         }
     }
     let name_logs = |e: Error| match e {
@@ -285,7 +283,10 @@ fn fit_data(
         other => other,
     };
     let fit = identify_joint(&logs, options, validate).map_err(name_logs)?;
-    let parts = logs.into_iter().zip(fit.logs.iter().map(|l| l.at_rest)).collect();
+    let parts = logs
+        .into_iter()
+        .zip(fit.logs.iter().map(|l| l.at_rest))
+        .collect();
     Ok((fit, Data::Time(TimeData::joint(parts)?)))
 }
 
@@ -419,7 +420,13 @@ fn text(fit: &Identification, a: &Args, data: &Data) -> String {
         "\nfit {} % (FOMCON: 100 (1 - |y - y_model| / |y - mean(y)|)); rms residual {}{}; {} residual degrees of freedom",
         number(round_significant(fit.fit_percent, 5)),
         short(fit.rms_residual),
-        if fit.data_kind == "frequency" { " (relative)" } else { "" },
+        if fit.data_kind == "frequency" {
+            " (relative)"
+        } else if !fit.logs.is_empty() {
+            " (weighted; each log's below)"
+        } else {
+            ""
+        },
         fit.dof
     );
     if let Some(w) = &fit.whiteness {
@@ -466,13 +473,21 @@ fn logs_table(fit: &Identification, a: &Args) -> String {
         "\nlogs (one plant and one delay for every log, each log its own initial state; each log's residuals weighted by the inverse of its own noise's rms):"
     );
     for (i, log) in fit.logs.iter().enumerate() {
-        let path = a.data.get(i).map(|p| p.display().to_string()).unwrap_or_default();
+        let path = a
+            .data
+            .get(i)
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
         let own = match (&log.own, &log.own_error) {
             (Some(own), _) => format!(
                 "; fitted on its own {} % (rms {}{})",
                 number(round_significant(own.fit_percent, 5)),
                 short(own.rms_residual),
-                if own.identifiable { "" } else { ", not identifiable alone" }
+                if own.identifiable {
+                    ""
+                } else {
+                    ", not identifiable alone"
+                }
             ),
             (None, Some(e)) => format!("; it cannot be fitted on its own: {e}"),
             (None, None) => String::new(),

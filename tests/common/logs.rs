@@ -60,4 +60,3 @@ pub fn fit_percent(y: &[f64], model: &[f64]) -> f64 {
     let s: f64 = y.iter().map(|a| (a - mean).powi(2)).sum();
     100.0 * (1.0 - (e / s).sqrt())
 }
-

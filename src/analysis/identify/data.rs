@@ -180,7 +180,8 @@ impl TimeData {
     /// the inverse of its noise's standard deviation, up to a common factor, makes the fit
     /// the maximum-likelihood one for logs of unequal noise).
     pub fn weighted(mut self, weights: &[f64]) -> Result<TimeData> {
-        if weights.len() != self.parts.len() || weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+        if weights.len() != self.parts.len() || weights.iter().any(|w| !(w.is_finite() && *w > 0.0))
+        {
             return Err(Error::invalid(
                 "weights",
                 format!("{weights:?}"),

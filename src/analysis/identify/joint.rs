@@ -98,7 +98,11 @@ pub fn identify_joint(
     }
     let auto = options.model.trim() == "auto";
     let first = Options {
-        model: if auto { "ffopdt".into() } else { options.model.clone() },
+        model: if auto {
+            "ffopdt".into()
+        } else {
+            options.model.clone()
+        },
         ..options.clone()
     };
     let single: Vec<Result<Identification>> = logs
@@ -184,6 +188,9 @@ fn weights(logs: &[TimeData], single: &[Result<Identification>]) -> Vec<f64> {
         (known.iter().map(|s| s.ln()).sum::<f64>() / known.len() as f64).exp()
     };
     let sigma: Vec<f64> = sigma.iter().map(|s| s.unwrap_or(typical)).collect();
+    if sigma.iter().all(|&s| s == sigma[0]) {
+        return vec![1.0; sigma.len()];
+    }
     let n: f64 = logs.iter().map(|l| l.t.len() as f64).sum();
     let mean_square = logs
         .iter()
@@ -191,7 +198,10 @@ fn weights(logs: &[TimeData], single: &[Result<Identification>]) -> Vec<f64> {
         .map(|(l, s)| l.t.len() as f64 / (s * s))
         .sum::<f64>()
         / n;
-    sigma.iter().map(|s| 1.0 / (s * mean_square.sqrt())).collect()
+    sigma
+        .iter()
+        .map(|s| 1.0 / (s * mean_square.sqrt()))
+        .collect()
 }
 
 /// The joint fit's start: the plant (and delay, when its mode is given) of the log fitted best
@@ -217,7 +227,11 @@ fn joint_init(single: &[Result<Identification>], options: &Options) -> PlantValu
         }
     }
     for (i, fit) in single.iter().enumerate() {
-        if let Some(level) = fit.as_ref().ok().and_then(|f| f.estimate(super::model::OFFSET)) {
+        if let Some(level) = fit
+            .as_ref()
+            .ok()
+            .and_then(|f| f.estimate(super::model::OFFSET))
+        {
             if !level.fixed {
                 init.insert(format!("{}_{}", super::model::OFFSET, i + 1), level.value);
             }
@@ -240,12 +254,18 @@ fn own_fits(
     joint: &Identification,
     options: &Options,
 ) -> Vec<Result<Identification>> {
-    let joint_delay = joint.estimate(super::model::DELAY).filter(|e| !e.fixed).is_some();
+    let joint_delay = joint
+        .estimate(super::model::DELAY)
+        .filter(|e| !e.fixed)
+        .is_some();
     logs.par_iter()
         .enumerate()
         .map(|(i, log)| {
             if let Ok(f) = &single[i] {
-                let delay = f.estimate(super::model::DELAY).filter(|e| !e.fixed).is_some();
+                let delay = f
+                    .estimate(super::model::DELAY)
+                    .filter(|e| !e.fixed)
+                    .is_some();
                 if f.model == joint.model && delay == joint_delay {
                     return Ok(f.clone());
                 }
@@ -258,7 +278,9 @@ fn own_fits(
             let mut init: PlantValues = joint
                 .estimates
                 .iter()
-                .filter(|e| !e.fixed && matches!(e.kind, Kind::Coefficient | Kind::Exponent | Kind::Delay))
+                .filter(|e| {
+                    !e.fixed && matches!(e.kind, Kind::Coefficient | Kind::Exponent | Kind::Delay)
+                })
                 .map(|e| (e.name.clone(), e.value))
                 .collect();
             if delay != super::DelayMode::Free {
@@ -328,7 +350,9 @@ fn consistency(
 ) -> Option<Consistency> {
     let own: Vec<&Identification> = own.iter().map(|f| f.as_ref().ok()).collect::<Option<_>>()?;
     let own_parameters: usize = own.iter().map(|f| f.free.len()).sum();
-    let degrees_of_freedom = own_parameters.checked_sub(fit.free.len()).filter(|&d| d > 0)?;
+    let degrees_of_freedom = own_parameters
+        .checked_sub(fit.free.len())
+        .filter(|&d| d > 0)?;
     // Each own fit's residual sum of squares weighted as the joint fit weighs that log's.
     let own_ssr: f64 = own
         .iter()

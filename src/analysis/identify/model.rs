@@ -110,7 +110,14 @@ impl Model {
         bounds: &[(String, f64, f64)],
         max_delay: f64,
     ) -> Result<Model> {
-        Model::build(expression, delay, Levels::One(offset), fix, bounds, max_delay)
+        Model::build(
+            expression,
+            delay,
+            Levels::One(offset),
+            fix,
+            bounds,
+            max_delay,
+        )
     }
 
     /// The model of a joint log ([`TimeData::joint`]): one plant and one delay for every
@@ -124,7 +131,14 @@ impl Model {
         bounds: &[(String, f64, f64)],
         max_delay: f64,
     ) -> Result<Model> {
-        Model::build(expression, delay, Levels::Each(at_rest), fix, bounds, max_delay)
+        Model::build(
+            expression,
+            delay,
+            Levels::Each(at_rest),
+            fix,
+            bounds,
+            max_delay,
+        )
     }
 
     fn build(
