@@ -183,7 +183,7 @@ fn logs_of_two_plants_are_said_to_disagree() {
 #[test]
 fn a_joint_fit_needs_two_time_logs_and_names_the_bad_one() {
     let (step, _) = step_log(&TRUTH, 7);
-    let e = identify_joint(&[step.clone()], &options(), None).unwrap_err();
+    let e = identify_joint(std::slice::from_ref(&step), &options(), None).unwrap_err();
     assert!(e.to_string().contains("two or more logs"), "{e}");
     let flat = TimeData::new(step.t.clone(), vec![0.0; 1000], step.y.clone()).unwrap();
     let e = identify_joint(&[step, flat], &options(), None).unwrap_err();

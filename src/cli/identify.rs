@@ -706,7 +706,7 @@ fn joint_figure(fit: &Identification, d: &TimeData) -> Figure {
         let log = d.part(i);
         let model = fit.model_output[part.rows.clone()].to_vec();
         let r: Vec<f64> = log.y.iter().zip(&model).map(|(y, m)| y - m).collect();
-        residuals.push(Series::new(&format!("log {}", i + 1), log.t.clone(), r));
+        residuals.push(Series::new(format!("log {}", i + 1), log.t.clone(), r));
         panels.push(Panel {
             title: format!(
                 "identify {} (joint), log {}: fit {:.2} %",
