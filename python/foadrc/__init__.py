@@ -47,6 +47,7 @@ from ._api import (  # noqa: F401 (the package's public names)
     stability,
     Stability,
     sweep,
+    Table,
     tune,
     __version__,
 )
@@ -71,11 +72,12 @@ __all__ = [
     "stability",
     "Stability",
     "sweep",
+    "Table",
     "tune",
 ]
 
 for _name in __all__:
     _public = globals()[_name]
-    if hasattr(_public, "__module__") and getattr(_public, "__module__", None) == "foadrc._api":
+    if hasattr(_public, "__module__") and getattr(_public, "__module__", None) in ("foadrc._api", "foadrc._table"):
         _public.__module__ = "foadrc"
 del _name, _public

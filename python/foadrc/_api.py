@@ -9,6 +9,8 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._table import Table
+
 from . import _foadrc
 
 
@@ -510,8 +512,8 @@ def _values(name: str, value: Any) -> np.ndarray:
     return array.astype(np.float64, order="C", copy=False)
 
 
-def _table(columns: Dict[str, Any]) -> Dict[str, np.ndarray]:
-    out: Dict[str, np.ndarray] = {}
+def _table(columns: Dict[str, Any]) -> Table:
+    out = Table()
     for name, column in columns.items():
         if isinstance(column, tuple):
             codes, categories = column
@@ -524,7 +526,7 @@ def _table(columns: Dict[str, Any]) -> Dict[str, np.ndarray]:
 
 def _evaluate(controller: Any, threads: Optional[int], outputs: Optional[Sequence[str]],
               params: Dict[str, Any], outer: bool, uncertain: Any = None,
-              named: Optional[Dict[str, Any]] = None) -> Dict[str, np.ndarray]:
+              named: Optional[Dict[str, Any]] = None) -> Table:
     for name in ("beta1", "beta2"):
         if name in params:
             raise ValueError(f"invalid {name}: sweeps use the bandwidth form beta1 = 2 omega_o, "
@@ -611,7 +613,7 @@ def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional
           outputs: Optional[Sequence[str]] = None,
           uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
           params: Optional[Dict[str, ArrayLike]] = None,
-          **kwargs: ArrayLike) -> Dict[str, np.ndarray]:
+          **kwargs: ArrayLike) -> Table:
     """Verdicts at many points, element-wise: each of ``mu, a0, b0, b, k, omega_o, delay`` a
     scalar or a 1-D array, and so each named parameter of ``plant`` in ``params`` (a dict),
     arrays broadcast together (not an outer product; see ``grid``); ``plant`` and ``q_max``
@@ -624,7 +626,9 @@ def sweep(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional
     ``controller``, the array parameters (``K`` for ``k``), ``p``, ``q`` and ``outputs``
     (default ``DEFAULT_OUTPUTS``; ``OUTPUTS`` lists all): floats with NaN where a row has no
     value, counts as int64, ``certified`` as bool, ``verdict`` as strings (``"error"`` where a
-    point was rejected). ``pandas.DataFrame(result)`` makes a table of it.
+    point was rejected), as a ``Table`` (a dict of those arrays): ``.to_pandas()`` and
+    ``.to_polars()`` make a DataFrame of it (text columns as categoricals), and a notebook
+    shows it as a table with the verdicts coloured.
 
     >>> r = sweep("ifadrc", k=[50.0, 150.0, 450.0], omega_o=400.0)
     >>> list(r["verdict"]), r["margin"].dtype
@@ -640,7 +644,7 @@ def grid(controller: Union[str, Sequence[str]] = "ifadrc", *, threads: Optional[
          outputs: Optional[Sequence[str]] = None,
          uncertain: Union[str, Sequence[str], Dict[str, Tuple[float, float]], None] = None,
          params: Optional[Dict[str, ArrayLike]] = None, fs: Optional[float] = None,
-         **kwargs: ArrayLike) -> Dict[str, np.ndarray]:
+         **kwargs: ArrayLike) -> Table:
     """Like ``sweep`` but over the outer product of the array parameters, in the order given
     (the first slowest; the named parameters of ``params`` first), row for row the table of
     ``foadrc sweep`` with one ``--axis`` per array parameter in that order.
@@ -670,7 +674,7 @@ _SAMPLED_COLUMNS = ("ms", "phase_margin_deg", "gain_margin_db", "delay_margin")
 
 
 def _sampled_grid(controller: Any, threads: Optional[int], kwargs: Dict[str, Any],
-                  named: Dict[str, Any], fs: float) -> Dict[str, np.ndarray]:
+                  named: Dict[str, Any], fs: float) -> Table:
     """``grid(..., fs=)``: the certified sampled verdict at every point of the outer product
     (the named parameters' axes first, then the others in the order given)."""
     from concurrent.futures import ThreadPoolExecutor
@@ -705,7 +709,7 @@ def _sampled_grid(controller: Any, threads: Optional[int], kwargs: Dict[str, Any
 
     with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
         docs = list(pool.map(one, points))
-    out: Dict[str, np.ndarray] = {}
+    out = Table()
     for i, (in_plant, n, _) in enumerate(axes):
         out[n if in_plant else _SWEEPABLE[n]] = np.array([p[i] for p in points], dtype=float)
     out["verdict"] = np.array([d["verdict"] for d in docs])

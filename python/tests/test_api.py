@@ -642,3 +642,39 @@ def test_every_cli_flag_has_its_keyword():
     # The issue's case: tune(min_gain_margin=...) reaches --min-gain-margin.
     with pytest.raises(ValueError, match="min_gain_margin"):
         foadrc.tune("ifadrc", min_gain_margin=-1.0, k_range=(1, 2), omega_o_range=(1, 2))
+
+
+# ---------------------------------------------------------------- tables and DataFrames
+
+
+def test_sweep_and_grid_tables_become_dataframes_with_the_same_columns():
+    """Issue 39: ``sweep``/``grid`` results as pandas and polars DataFrames, the columns equal to
+    the arrays (text as categoricals), and a notebook's HTML view with the verdicts coloured."""
+    pd = pytest.importorskip("pandas") if not os.environ.get("CI") else __import__("pandas")
+    pl = pytest.importorskip("polars") if not os.environ.get("CI") else __import__("polars")
+    g = foadrc.grid("ifadrc", k=[50.0, 150.0], omega_o=[100.0, 400.0], delay=[1e-3, 1e-2])
+    assert isinstance(g, dict) and isinstance(g, foadrc.Table) and g.rows == 8
+    assert repr(g).startswith("Table(8 rows: index, controller, K, omega_o, delay")
+    frame = g.to_pandas()
+    assert list(frame.columns) == list(g)
+    for name, column in g.items():
+        if column.dtype.kind in "UO":
+            assert isinstance(frame[name].dtype, pd.CategoricalDtype)
+            assert frame[name].astype(str).tolist() == [str(v) for v in column]
+        else:
+            np.testing.assert_array_equal(frame[name].to_numpy(), column)  # NaN == NaN here
+            assert frame[name].dtype == column.dtype
+    polars = g.to_polars()
+    assert polars.columns == list(g)
+    assert polars["verdict"].dtype == pl.Categorical
+    assert polars["verdict"].cast(pl.Utf8).to_list() == list(g["verdict"])
+    np.testing.assert_array_equal(polars["K"].to_numpy(), g["K"])
+    page = g._repr_html_()
+    assert page.count("<tr>") == 9 and "8 rows" in page
+    verdicts = list(g["verdict"])
+    assert "unstable" in verdicts and "stable" in verdicts
+    assert page.count('style="color:#1a7f37') == verdicts.count("stable")
+    assert page.count('style="color:#cf222e') == verdicts.count("unstable")
+    sampled = foadrc.grid("ifadrc", k=[1000.0], omega_o=[320.043, 402.91], fs=8000)
+    assert isinstance(sampled, foadrc.Table)
+    assert sampled.to_pandas()["ms"].round(3).tolist() == [1.599, 1.908]
