@@ -51,8 +51,19 @@ from ._api import (  # noqa: F401 (the package's public names)
     tune,
     __version__,
 )
+from ._loop import Loop, Plant  # noqa: F401
+from ._results import Bode, Design, Identified, Margins, Nyquist, Response, Robust  # noqa: F401
 
 __all__ = [
+    "Bode",
+    "Design",
+    "Identified",
+    "Loop",
+    "Margins",
+    "Nyquist",
+    "Plant",
+    "Response",
+    "Robust",
     "bode",
     "boundary",
     "CONTROLLERS",
@@ -78,6 +89,6 @@ __all__ = [
 
 for _name in __all__:
     _public = globals()[_name]
-    if hasattr(_public, "__module__") and getattr(_public, "__module__", None) in ("foadrc._api", "foadrc._table"):
+    if hasattr(_public, "__module__") and getattr(_public, "__module__", None) in ("foadrc._api", "foadrc._table", "foadrc._loop", "foadrc._results"):
         _public.__module__ = "foadrc"
 del _name, _public

@@ -9,6 +9,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._results import Bode, Design, Identified, Margins, Response, Result, Robust
 from ._table import Table
 
 from . import _foadrc
@@ -110,6 +111,13 @@ class Stability:
             self.delay_free_margin = self.margin
         self.notes: List[str] = list(doc.get("notes", []))
 
+    def plot(self, ax: Any = None) -> Any:
+        """The roots in ``w`` and Matignon's sector ``|arg w| <= pi/(2q)`` shaded (matplotlib);
+        returns the axes."""
+        from . import _plot
+
+        return _plot.roots(self, ax)
+
     def to_dict(self) -> Dict[str, Any]:
         """The document ``foadrc stability --format json`` prints for the same inputs."""
         return json.loads(json.dumps(self._doc))
@@ -154,10 +162,10 @@ def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method:
     >>> v["verdict"], v["unstable_count"]
     ('unstable', 1)
     """
-    return _document("stability", {"controller": _controller(controller), **_point(params),
-                                   "fs": fs, "method": method, "order": order, "band": band,
-                                   "memory": memory, "precision": precision,
-                                   "as_simulated": as_simulated})
+    return Result(_document("stability", {"controller": _controller(controller), **_point(params),
+                                          "fs": fs, "method": method, "order": order, "band": band,
+                                          "memory": memory, "precision": precision,
+                                          "as_simulated": as_simulated}))
 
 
 def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[float] = None,
@@ -196,8 +204,8 @@ def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, hold: boo
     """
     if hold and fs is None:
         raise ValueError("invalid hold: the hold's T/2 needs a sampling rate fs")
-    return _document("margins", {"controller": _controller(controller), **_point(params), "fs": fs,
-                                 "hold": bool(hold)})
+    return Margins(_document("margins", {"controller": _controller(controller), **_point(params),
+                                         "fs": fs, "hold": bool(hold)}))
 
 
 def _arrays(doc: Dict[str, Any], names: Iterable[str]) -> Dict[str, Any]:
@@ -229,8 +237,7 @@ def bode(controller: str = "ifadrc", object: str = "compensated", *, omega: Any 
     doc = _document("bode", {"controller": _controller(controller), "object": object,
                              **_point(params), "omega": _omega(omega), "fs": fs,
                              "png": png, "svg": svg})
-    keys = ("omega", "magnitude_db", "phase_deg") + (("re", "im") if fs is not None else ())
-    return _arrays(doc, keys)
+    return Bode(doc)
 
 
 def mse(controller: str = "ifadrc", *, omega: Any = None, target: Optional[str] = None,
@@ -286,8 +293,7 @@ def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: O
                                  "continuous": continuous, "u_max": u_max, "u_min": u_min,
                                  "rate_max": rate_max, "observer_input": observer_input,
                                  "load": load, "noise": _noise(noise), "png": png, "svg": svg})
-    return _arrays(doc, ("t", "y", "u", "z1", "z2", "q_hat", "f_true", "y_continuous",
-                         "u_computed"))
+    return Response(doc)
 
 
 def boundary(controller: str = "ifadrc", *, vary: str, from_: float, to: float,
@@ -330,7 +336,7 @@ def tune(controller: str = "ifadrc", *,
     ``mu_range`` search the controller's ``b`` and fractional order too (the result's ``space``
     holds the best design per controller)."""
     chosen = "auto" if controller == "auto" else _controller(controller)
-    return _document("tune", {"controller": chosen, "uncertain": _ranges(uncertain) or None,
+    return Design(_document("tune", {"controller": chosen, "uncertain": _ranges(uncertain) or None,
                               "box_points": box_points, "k_range": k_range,
                               "omega_o_range": omega_o_range, "objective": objective,
                               "max_ms": max_ms, "min_phase_margin": min_phase_margin,
@@ -342,7 +348,7 @@ def tune(controller: str = "ifadrc", *,
                               "max_undershoot": max_undershoot, "u_max": u_max, "u_min": u_min,
                               "rate_max": rate_max, "at_omega_o": at_omega_o, "quiet": quiet,
                               "b_range": b_range, "mu_range": mu_range,
-                              **_point(params, gains=False)})
+                              **_point(params, gains=False)}))
 
 
 def robust(controller: str = "ifadrc", *,
@@ -359,11 +365,11 @@ def robust(controller: str = "ifadrc", *,
     the margins at every point of the box (``phase_margin``, ``delay_margin`` in the result); ``grow`` finds the largest proven scaling of the box. Returns the
     command's JSON document (``verdict``: ``"robustly stable"``, ``"not robustly stable"`` or
     ``"undecided"``)."""
-    return _document("robust", {"controller": _controller(controller), "uncertain": _ranges(uncertain),
+    return Robust(_document("robust", {"controller": _controller(controller), "uncertain": _ranges(uncertain),
                                 "max_ms": max_ms, "min_phase_margin": min_phase_margin,
                                 "min_delay_margin": min_delay_margin,
                                 "max_cells": max_cells, "grow": grow,
-                                **_point(params)})
+                                **_point(params)}))
 
 
 def _named(name: str, value: Any, pairs: bool = False) -> Optional[str]:
@@ -474,7 +480,7 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
         if "Usage:" in message or "try '--help'" in message:
             raise ValueError(_pythonic(message)) from None
         raise
-    return json.loads(out)
+    return Identified(json.loads(out))
 
 
 def plant_kwargs(identified: Dict[str, Any]) -> Dict[str, Any]:

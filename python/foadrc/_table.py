@@ -47,6 +47,14 @@ class Table(Dict[str, np.ndarray]):
         return pl.DataFrame([pl.Series(name, c.tolist(), dtype=pl.Categorical) if _is_text(c)
                              else pl.Series(name, c) for name, c in self.items()])
 
+    def plot(self, x: str, y: str, column: str = "verdict", ax: Any = None, log: bool = True) -> Any:
+        """A map of the rows: each at ``(x, y)`` (column names, e.g. ``"K"``, ``"omega_o"``)
+        coloured by ``column`` (verdicts by their meaning: a stability or robust map; numbers by a
+        colour map), log axes where the values are positive (matplotlib); returns the axes."""
+        from . import _plot
+
+        return _plot.stability_map(self, x, y, column, ax, log)
+
     def __repr__(self) -> str:
         return f"Table({self.rows} rows: {', '.join(self)})"
 
