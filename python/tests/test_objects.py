@@ -193,3 +193,30 @@ def test_bad_objects_are_named():
     with pytest.raises(ValueError, match="controller"):
         foadrc.Loop("pid")
     assert repr(foadrc.Plant("k/(s+1)", params={"k": 2.0})) == "Plant('k/(s+1)', params={'k': 2.0})"
+
+
+def test_the_design_notebook_runs_against_the_installed_package():
+    """``python/examples/design.ipynb`` executed with nbclient (a kernel of this interpreter);
+    its outputs stripped in git (checked here)."""
+    try:
+        import nbclient
+        import nbformat
+    except ImportError:
+        if os.environ.get("CI"):
+            pytest.fail("nbclient/nbformat are missing (pip install nbclient nbformat ipykernel)")
+        pytest.skip("SKIPPED LOUDLY: no nbclient")
+    path = ROOT / "python" / "examples" / "design.ipynb"
+    notebook = nbformat.read(path, as_version=4)
+    assert all(not c.get("outputs") and c.get("execution_count") is None
+               for c in notebook.cells if c.cell_type == "code"), "outputs stripped in git"
+    os.environ["FOADRC_ROOT"] = str(ROOT)
+    os.environ.pop("MPLBACKEND", None)  # the kernel's own inline backend: figures as outputs
+    client = nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3",
+                                     resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
+    text = "".join(o.get("text", "") for c in notebook.cells if c.cell_type == "code"
+                   for o in c.outputs)
+    assert "robustly stable" in text and "controller.c" in text, text
+    images = [o for c in notebook.cells if c.cell_type == "code" for o in c.outputs
+              if "image/png" in o.get("data", {})]
+    assert len(images) >= 2
