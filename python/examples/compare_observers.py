@@ -5,12 +5,14 @@ by side.
 
 Run: pip install ./python && python3 python/examples/compare_observers.py
 """
+from typing import Any, Dict
+
 import foadrc
 
 # A three-term fractional plant the controller's design model (b0 / (s^mu + a0)) only
 # approximates, with a small input delay.
 PLANT = "1/(0.8 s^1.6 + 2 s^0.8 + 10)"
-LOOP = {"plant": PLANT, "mu": 0.8, "b0": 1.0, "a0": 10.0, "k": 150.0, "omega_o": 400.0}
+LOOP: Dict[str, Any] = {"plant": PLANT, "mu": 0.8, "b0": 1.0, "a0": 10.0, "k": 150.0, "omega_o": 400.0}
 
 print(f"plant {PLANT}; design model b0/(s^0.8 + 10), K = 150, omega_o = 400")
 print(f"{'':8s} {'verdict':9s} {'margin':>8s} {'Ms':>6s} {'PM':>7s} {'DM (ms)':>8s} {'settling':>9s} "

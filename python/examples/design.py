@@ -6,15 +6,16 @@ Run: pip install ./python && python3 python/examples/design.py [--plot out.png]
 (the plot needs matplotlib; without it the script prints only).
 """
 import sys
+from typing import Any, Dict
 
 import numpy as np
 
 import foadrc
 
-PLANT = {"mu": 0.8, "a0": -10.0}  # an unstable fractional plant, b0 / (s^0.8 - 10)
+PLANT: Dict[str, Any] = {"mu": 0.8, "a0": -10.0}  # an unstable fractional plant, b0 / (s^0.8 - 10)
 
 
-def main():
+def main() -> None:
     design = foadrc.tune("ifadrc", uncertain="b0=0.5:1.5", **PLANT)
     k, omega_o = design["K"], design["omega_o"]
     print(f"design: K = {k:.4g}, omega_o = {omega_o:.4g} rad/s "

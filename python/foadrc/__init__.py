@@ -47,11 +47,11 @@ from ._api import (  # noqa: F401 (the package's public names)
     stability,
     Stability,
     sweep,
-    Table,
     tune,
     __version__,
 )
 from ._loop import Loop, Plant  # noqa: F401
+from ._table import Table  # noqa: F401
 from ._results import Bode, Design, Identified, Margins, Nyquist, Response, Robust  # noqa: F401
 
 __all__ = [

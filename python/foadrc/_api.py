@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 import numbers
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+from typing import cast, Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -36,6 +36,7 @@ from ._flags import (  # noqa: F401 (the names the functions use)
     _SWEEPABLE,
     _bound,
     _document,
+    _output,
     _point,
     _pythonic,
     _ranges,
@@ -120,7 +121,7 @@ class Stability:
 
     def to_dict(self) -> Dict[str, Any]:
         """The document ``foadrc stability --format json`` prints for the same inputs."""
-        return json.loads(json.dumps(self._doc))
+        return cast(Dict[str, Any], json.loads(json.dumps(self._doc)))
 
     def __repr__(self) -> str:
         margin = "n/a" if self.margin is None else f"{self.margin:.6g} rad"
@@ -149,7 +150,7 @@ def stability(controller: str = "ifadrc", *, method: Optional[str] = None, **par
 def sampled_stability(controller: str = "ifadrc", *, fs: float = 8000.0, method: str = "gl",
                       order: Optional[int] = None, band: Union[Tuple[float, float], str, None] = None,
                       memory: Optional[int] = None, precision: Optional[str] = None,
-                      as_simulated: bool = False, **params: Any) -> Dict[str, Any]:
+                      as_simulated: bool = False, **params: Any) -> Result:
     """The certified verdict of the *sampled* loop (``foadrc stability --fs``): the exported
     controller (``method`` ``"gl"``, ``"oustaloup"`` or ``"cfe"``, its ``order``, ``band``, GL
     ``memory`` and ``precision`` ``"f64"``/``"f32"``; or ``as_simulated=True`` for ``simulate``'s
@@ -191,7 +192,7 @@ def export(controller: str = "ifadrc", out: str = "controller", *, fs: Optional[
 
 
 def margins(controller: str = "ifadrc", *, fs: Optional[float] = None, hold: bool = False,
-            **params: Any) -> Dict[str, Any]:
+            **params: Any) -> Margins:
     """Gain, phase and delay margins at every crossing, Ms, Mt, bandwidth and noise gain of the
     continuous loop (``foadrc margins``), as its JSON document. ``fs`` adds the noise gain at the
     Nyquist frequency and leaves the margins alone; with ``hold=True`` the zero-order hold's
@@ -226,7 +227,7 @@ def _omega(omega: Any) -> Optional[str]:
 
 def bode(controller: str = "ifadrc", object: str = "compensated", *, omega: Any = None,
          fs: Optional[float] = None, png: Optional[str] = None, svg: Optional[str] = None,
-         **params: Any) -> Dict[str, Any]:
+         **params: Any) -> Bode:
     """Frequency response of a derived transfer function (``foadrc bode``): ``omega`` (rad/s),
     ``magnitude_db``, ``phase_deg`` (unwrapped) as numpy arrays. ``omega``: an array, a
     ``"lo:hi:n"`` log grid, or ``None`` for the CLI's default. ``fs``: the sampled loop at that
@@ -271,7 +272,7 @@ def simulate(controller: str = "ifadrc", *, t_end: Optional[float] = None, fs: O
              observer_input: Optional[str] = None, load: Optional[str] = None,
              noise: Union[float, Tuple[float, int], str, None] = None,
              png: Optional[str] = None, svg: Optional[str] = None,
-             **params: Any) -> Dict[str, Any]:
+             **params: Any) -> Response:
     """Step response of the sampled loop (exact plant, discrete controller) or of the continuous
     one (``foadrc simulate``): ``t``, ``y``, ``u`` as numpy arrays and the metrics.
 
@@ -322,7 +323,7 @@ def tune(controller: str = "ifadrc", *,
          at_omega_o: Optional[float] = None, quiet: bool = False,
          b_range: Union[Tuple[float, float], str, None] = None,
          mu_range: Union[Tuple[float, float], str, None] = None,
-         **params: Any) -> Dict[str, Any]:
+         **params: Any) -> Design:
     """A design one would ship (``foadrc tune``): ``K`` and ``omega_o`` optimising the objective
     (settling, bandwidth, itae, rejection of a unit load step, or the sector margin) over the
     uncertainty box under the limits (Ms, phase margin, delay margin, noise gain; on the sampled
@@ -356,7 +357,7 @@ def robust(controller: str = "ifadrc", *,
            max_ms: Optional[float] = None, min_phase_margin: Optional[float] = None,
            min_delay_margin: Optional[float] = None,
            max_cells: Optional[int] = None, grow: bool = False,
-           **params: Any) -> Dict[str, Any]:
+           **params: Any) -> Robust:
     """Stability proven over a box of uncertain plant parameters (``foadrc robust``), or a
     certified-unstable point of it: ``uncertain`` holds ``NAME=LO:HI`` ranges (``a0``, ``b0``,
     ``delay``, the controller's ``b``, or a named plant parameter of ``plant`` given in
@@ -412,7 +413,7 @@ def identify(t: Any = None, u: Any = None, y: Any = None, *, omega: Any = None,
              fix: Optional[Dict[str, float]] = None,
              bounds: Optional[Dict[str, Tuple[float, float]]] = None,
              validate: Optional[Tuple[Any, Any, Any]] = None, starts: Optional[int] = None,
-             seed: Optional[int] = None) -> Dict[str, Any]:
+             seed: Optional[int] = None) -> Identified:
     """A fractional-order plant and its 95 % intervals from data (``foadrc identify``).
 
     Time data: arrays ``t, u, y`` (``u`` held between samples). Frequency data: ``omega`` and the
@@ -501,8 +502,8 @@ def report(out: str = "reports", *, analysis: Optional[str] = None, map_points: 
            boundary_samples: Optional[int] = None, quiet: bool = False) -> str:
     """The main job (``foadrc report``): the paper reproduced and audited as a Markdown report
     with figures and datasets in ``out``; returns the command's summary text."""
-    return _document("report", {"out": out, "analysis": analysis, "map_points": map_points,
-                                "boundary_samples": boundary_samples, "quiet": quiet}, fmt="")
+    return _output("report", {"out": out, "analysis": analysis, "map_points": map_points,
+                              "boundary_samples": boundary_samples, "quiet": quiet}, fmt="")
 
 
 def _values(name: str, value: Any) -> np.ndarray:

@@ -8,7 +8,7 @@ import json
 import numbers
 import re
 import warnings
-from typing import Any, Dict, List
+from typing import cast, Any, Dict, List
 
 import numpy as np
 
@@ -107,7 +107,14 @@ def _pythonic(message: str) -> str:
     return text
 
 
-def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Any:
+def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Dict[str, Any]:
+    """The command's JSON document (``fmt="json"``)."""
+    out = _output(command, options, fmt)
+    return cast(Dict[str, Any], json.loads(out))
+
+
+def _output(command: str, options: Dict[str, Any], fmt: str) -> str:
+    """The command's standard output (``--format fmt`` unless ``fmt`` is empty)."""
     words = _words(command, options)
     if fmt:
         words.append(f"--format={fmt}")
@@ -118,7 +125,7 @@ def _document(command: str, options: Dict[str, Any], fmt: str = "json") -> Any:
         if "Usage:" in message or "try '--help'" in message:
             raise ValueError(_pythonic(message)) from None
         raise
-    return json.loads(out) if fmt == "json" else out
+    return out
 
 
 def _bound(where: str, value: Any) -> str:

@@ -33,11 +33,12 @@ def evaluate(
     """The sweep engine's rows at the given points, element-wise, as numpy arrays."""
 
 def identify(
-    columns: Sequence[Tuple[str, npt.NDArray[np.float64]]],
+    data: Sequence[Sequence[Tuple[str, npt.NDArray[np.float64]]]],
     validate: Optional[Sequence[Tuple[str, npt.NDArray[np.float64]]]],
     words: Sequence[str],
 ) -> str:
-    """``foadrc identify`` on named 1-D columns (``words``: its flags after ``--data``)."""
+    """``foadrc identify`` on tables of named 1-D columns, one per log (several: a joint fit;
+    ``words``: its flags after ``--data``)."""
 
 def library_version() -> str:
     """The version of the Rust library the extension was built from."""

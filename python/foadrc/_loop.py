@@ -20,10 +20,10 @@ def _real(name: str, value: Any, positive: bool = False) -> Optional[float]:
         return None
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"invalid {name}: expected a number, got {type(value).__name__}")
-    value = float(value)
-    if not math.isfinite(value) or (positive and value <= 0):
-        raise ValueError(f"invalid {name} = {value}: expected a finite number{' > 0' if positive else ''}")
-    return value
+    number = float(value)
+    if not math.isfinite(number) or (positive and number <= 0):
+        raise ValueError(f"invalid {name} = {number}: expected a finite number{' > 0' if positive else ''}")
+    return number
 
 
 @dataclasses.dataclass(frozen=True)
@@ -131,7 +131,8 @@ class Loop:
 
     def replace(self, **changes: Any) -> "Loop":
         """A copy with ``changes`` (``loop.replace(K=200)``)."""
-        return dataclasses.replace(self, **changes)
+        copy: Loop = dataclasses.replace(self, **changes)
+        return copy
 
     def stability(self, method: Optional[str] = None) -> Any:
         """The certified continuous verdict (``foadrc stability``): a ``Stability``."""
@@ -193,12 +194,13 @@ class Loop:
         point = {k: v for k, v in self.kwargs().items() if k not in ("k", "omega_o")}
         design = _api.tune(self.controller, **{**self._limits(), **options}, **point)
         params = design.get("params", {})
-        design._loop = self.replace(controller=design.get("controller", self.controller),
-                                    K=design.get("K"), omega_o=design.get("omega_o"),
-                                    b=params.get("b", self.b), mu=params.get("mu", self.mu))
+        designed = self.replace(controller=design.get("controller", self.controller),
+                                K=design.get("K"), omega_o=design.get("omega_o"),
+                                b=params.get("b", self.b), mu=params.get("mu", self.mu))
+        setattr(design, "_loop", designed)
         return design
 
-    def export(self, out: str = "controller", **options: Any) -> Result:
+    def export(self, out: str = "controller", **options: Any) -> Dict[str, Any]:
         """The discrete controller for a target written into ``out`` (``foadrc export``), with
         the loop's rate and actuator limits."""
         return _api.export(self.controller, out, fs=self._fs(options.pop("fs", None)),
@@ -208,7 +210,7 @@ class Loop:
 def _design_loop(self: Design) -> Loop:
     """The designed loop."""
     loop = getattr(self, "_loop", None)
-    if loop is None:
+    if not isinstance(loop, Loop):
         raise ValueError("this design was not made by Loop.tune: build Loop(...) from its K and omega_o")
     return loop
 

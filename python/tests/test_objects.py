@@ -220,3 +220,24 @@ def test_the_design_notebook_runs_against_the_installed_package():
     images = [o for c in notebook.cells if c.cell_type == "code" for o in c.outputs
               if "image/png" in o.get("data", {})]
     assert len(images) >= 2
+
+
+def test_the_examples_type_check_strictly_against_the_installed_package():
+    """``mypy --strict`` on ``python/examples`` (the package's stubs and ``py.typed``), run from
+    outside the repository so that ``import foadrc`` is the installed package."""
+    import shutil
+    import sys
+    import tempfile
+
+    if shutil.which("mypy") is None and subprocess.run([sys.executable, "-m", "mypy", "--version"],
+                                                       capture_output=True).returncode != 0:
+        if os.environ.get("CI"):
+            pytest.fail("mypy is missing (pip install mypy)")
+        pytest.skip("SKIPPED LOUDLY: no mypy")
+    examples = sorted(str(p) for p in (ROOT / "python" / "examples").glob("*.py"))
+    assert len(examples) >= 2
+    with tempfile.TemporaryDirectory() as cache:
+        done = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir", cache,
+                               "--config-file", str(ROOT / "python" / "pyproject.toml"), *examples],
+                              capture_output=True, text=True, cwd=cache)
+    assert done.returncode == 0, done.stdout + done.stderr
