@@ -1,11 +1,13 @@
 //! Bounded nonlinear least squares: the `levenberg-marquardt` crate (MINPACK's trust-region
 //! Levenberg–Marquardt on nalgebra) on an unconstrained internal vector, bounds by MINUIT's
-//! transformations, a forward-difference Jacobian, and seeded multi-start.
+//! transformations, an analytic or forward-difference Jacobian, and seeded multi-start.
 //!
 //! Bounds: `p = lo + (hi - lo)(1 + sin theta)/2` for two finite bounds, `p = lo - 1 +
 //! sqrt(theta^2 + 1)` (or its mirror) for one, `p = theta` for none (James & Roos, MINUIT).
-//! The Jacobian in `theta` is by forward differences with step `sqrt(eps) max(|theta|, scale)`;
-//! the statistics at the optimum use central differences in `p` (see [`super::stats`]).
+//! The Jacobian in `theta` is the residuals' own derivatives times `dp/dtheta` where they are
+//! given (time data: [`super::sensitivity`]; one pass, counted as one evaluation), else forward
+//! differences with step `sqrt(eps) max(|theta|, scale)`; the statistics at the optimum use
+//! central differences in `p` (see [`super::stats`]).
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -15,6 +17,10 @@ use std::cell::Cell;
 
 /// Residuals of the free parameters, or `None` where the model cannot be evaluated.
 pub type Residuals<'a> = dyn Fn(&[f64]) -> Option<Vec<f64>> + Sync + 'a;
+
+/// The residuals' derivatives in the free parameters (one column per parameter), or `None`
+/// where they cannot be formed (the fit then takes forward differences).
+pub type Jacobian<'a> = dyn Fn(&[f64]) -> Option<Vec<Vec<f64>>> + Sync + 'a;
 
 /// The map of one parameter between the internal (unconstrained) and external value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +53,16 @@ impl Map {
             Map::Lower(lo) => lo - 1.0 + (theta * theta + 1.0).sqrt(),
             Map::Upper(hi) => hi + 1.0 - (theta * theta + 1.0).sqrt(),
             Map::Both(lo, hi) => lo + (hi - lo) * 0.5 * (1.0 + theta.sin()),
+        }
+    }
+
+    /// `d external / d theta` at `theta`.
+    pub fn slope(self, theta: f64) -> f64 {
+        match self {
+            Map::Free => 1.0,
+            Map::Lower(_) => theta / (theta * theta + 1.0).sqrt(),
+            Map::Upper(_) => -theta / (theta * theta + 1.0).sqrt(),
+            Map::Both(lo, hi) => (hi - lo) * 0.5 * theta.cos(),
         }
     }
 
@@ -85,6 +101,7 @@ const UNEVALUABLE: f64 = 1e100;
 
 struct Problem<'a> {
     f: &'a Residuals<'a>,
+    derivatives: Option<&'a Jacobian<'a>>,
     maps: &'a [Map],
     theta: DVector<f64>,
     residuals: Option<DVector<f64>>,
@@ -136,6 +153,23 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         }
         let n = self.theta.len();
         let mut j = DMatrix::zeros(self.m, n);
+        if let Some(derivatives) = self.derivatives {
+            self.evaluations.set(self.evaluations.get() + 1);
+            let columns = derivatives(&self.external(&self.theta));
+            if let Some(columns) =
+                columns.filter(|c| c.len() == n && c.iter().all(|c| c.len() == self.m))
+            {
+                for (c, column) in columns.iter().enumerate() {
+                    let slope = self.maps[c].slope(self.theta[c]);
+                    for (row, v) in column.iter().enumerate() {
+                        j[(row, c)] = v * slope;
+                    }
+                }
+                if j.iter().all(|v| v.is_finite()) {
+                    return Some(j);
+                }
+            }
+        }
         for c in 0..n {
             let h = f64::EPSILON.sqrt() * self.theta[c].abs().max(1e-3);
             let mut moved = self.theta.clone();
@@ -155,12 +189,14 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// One Levenberg–Marquardt run from `start` (external values inside the bounds).
 pub fn local(f: &Residuals, maps: &[Map], start: &[f64], m: usize) -> Option<Local> {
-    local_with(f, maps, start, m, PATIENCE)
+    local_with(f, None, maps, start, m, PATIENCE)
 }
 
-/// [`local`] with a budget of `patience` (see [`PATIENCE`]).
+/// [`local`] with the residuals' `derivatives` (analytic; `None`: forward differences) and a
+/// budget of `patience` (see [`PATIENCE`]).
 pub fn local_with(
     f: &Residuals,
+    derivatives: Option<&Jacobian>,
     maps: &[Map],
     start: &[f64],
     m: usize,
@@ -172,6 +208,7 @@ pub fn local_with(
     );
     let mut problem = Problem {
         f,
+        derivatives,
         maps,
         theta: theta.clone(),
         residuals: None,

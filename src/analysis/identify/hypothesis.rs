@@ -57,6 +57,22 @@ impl Objective<'_> {
         }
     }
 
+    /// The residuals' derivatives in the free parameters (time data: analytic, see
+    /// [`Model::time_jacobian`]; frequency data: `None`, forward differences).
+    pub fn jacobian(&self, free: &[f64]) -> Option<Vec<Vec<f64>>> {
+        match self.data {
+            Data::Time(d) => {
+                let values = self.model.expand(free);
+                let mut columns = self.model.time_jacobian(&values, d, self.plan?).ok()?;
+                for column in &mut columns {
+                    d.weigh(column, false);
+                }
+                Some(columns)
+            }
+            Data::Frequency(_) => None,
+        }
+    }
+
     fn count(&self) -> usize {
         match self.data {
             Data::Time(d) => d.t.len(),
@@ -213,9 +229,45 @@ impl<'a> Setup<'a> {
         fit::starts(&f, &self.fit_maps, &self.fit_guess, &self.fit_spread, how)
     }
 
+    /// The residuals' derivatives in the units the fit runs in: the model's (in the data's
+    /// units) times the derivatives of the map from the fit's units (central differences of
+    /// that map, which is arithmetic: no model evaluation).
+    fn fit_jacobian(&self, q: &[f64]) -> Option<Vec<Vec<f64>>> {
+        let Some(unit) = &self.unit else {
+            return self.objective().jacobian(q);
+        };
+        let p = unit.to_data(&self.model, q)?;
+        let columns = self.objective().jacobian(&p)?;
+        let mut out = vec![vec![0.0; self.m]; q.len()];
+        for (c, column) in out.iter_mut().enumerate() {
+            let h = 1e-6 * q[c].abs().max(1e-3);
+            let (mut up, mut down) = (q.to_vec(), q.to_vec());
+            up[c] += h;
+            down[c] -= h;
+            let (up, down) = (
+                unit.to_data(&self.model, &up)?,
+                unit.to_data(&self.model, &down)?,
+            );
+            for (k, data_column) in columns.iter().enumerate() {
+                let slope = (up[k] - down[k]) / (2.0 * h);
+                if slope != 0.0 {
+                    for (v, d) in column.iter_mut().zip(data_column) {
+                        *v += slope * d;
+                    }
+                }
+            }
+        }
+        Some(out)
+    }
+
     fn run(&self, start: &[f64], patience: usize) -> Option<Local> {
         let f = |q: &[f64]| self.fit_residuals(q);
-        fit::local_with(&f, &self.fit_maps, start, self.m, patience)
+        let j = |q: &[f64]| self.fit_jacobian(q);
+        let derivatives: Option<&fit::Jacobian> = match self.data {
+            Data::Time(_) => Some(&j),
+            Data::Frequency(_) => None,
+        };
+        fit::local_with(&f, derivatives, &self.fit_maps, start, self.m, patience)
     }
 
     /// Go on from a run that ran out of its first budget, with the rest of the full one.

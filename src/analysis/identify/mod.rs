@@ -9,6 +9,8 @@
 //!   principal-sheet poles removed);
 //! - `init`, `fit`: first guesses (heuristics; Levy's linear step for frequency data), bounded
 //!   Levenberg–Marquardt, seeded multi-start;
+//! - [`sensitivity`]: the step response's derivatives in the model's parameters (the fit's
+//!   Jacobian on time data, [`Model::time_jacobian`]);
 //! - `stats`: covariance, intervals, correlations, rank, fit %, residual whiteness.
 //!
 //! ```
@@ -39,6 +41,7 @@ mod joint;
 pub mod model;
 mod profile;
 pub mod response;
+pub mod sensitivity;
 mod stats;
 pub mod structure;
 mod summary;
@@ -181,7 +184,7 @@ pub struct Identification {
     pub runs: usize,
     /// See [`Identification::runs`].
     pub agreeing_runs: usize,
-    /// Model evaluations in all.
+    /// Model evaluations in all (an analytic Jacobian, one pass over the data, counts as one).
     pub evaluations: usize,
     /// How the Jacobians were formed.
     pub jacobian: &'static str,

@@ -403,6 +403,11 @@ impl Model {
         !self.levels.is_empty()
     }
 
+    /// The index of one log's offset parameter, if it has one.
+    pub fn offset_index(&self) -> Option<usize> {
+        self.offset
+    }
+
     /// The index of a joint log's experiment `part`'s level parameter, if it has one.
     pub fn level_index(&self, part: usize) -> Option<usize> {
         self.levels.get(part).copied().flatten()

@@ -122,13 +122,13 @@ const D: f64 = 0.25;
 
 /// The upper half of the contour: nodes `z_k`, `ln z_k` and weights `W_k` (doubled for the
 /// conjugate node), shared by every model.
-struct Contour {
-    z: Vec<C>,
-    ln_z: Vec<C>,
-    weight: Vec<C>,
+pub(super) struct Contour {
+    pub z: Vec<C>,
+    pub ln_z: Vec<C>,
+    pub weight: Vec<C>,
 }
 
-fn contour() -> &'static Contour {
+pub(super) fn contour() -> &'static Contour {
     static CONTOUR: std::sync::OnceLock<Contour> = std::sync::OnceLock::new();
     CONTOUR.get_or_init(|| {
         let n = NODES as f64;
@@ -147,7 +147,7 @@ fn contour() -> &'static Contour {
 }
 
 /// Samples per block of [`StepResponse::at_times`].
-const BLOCK: usize = 32;
+pub(super) const BLOCK: usize = 32;
 
 /// Poles closer than this (relative) to the negative real axis stay inside the contour.
 const CUT_TOLERANCE: f64 = 1e-9;
@@ -231,9 +231,8 @@ impl StepResponse {
                 });
             }
         }
-        let poles = remembered_poles(&g.denominator)?
+        let poles = principal_pole_set(&g.denominator)?
             .into_iter()
-            .filter(|p| p.norm() > 0.0 && !(p.re < 0.0 && p.im.abs() <= CUT_TOLERANCE * p.norm()))
             .map(|p| {
                 let derivative: C = g
                     .denominator
@@ -410,6 +409,15 @@ fn side(
         }
     }
     (re, im)
+}
+
+/// The poles of `G(s)/s` the step response removes from the contour's sum: the principal-sheet
+/// zeros of the denominator off the origin and off the negative real axis.
+pub(super) fn principal_pole_set(denominator: &[Term]) -> Result<Vec<C>> {
+    Ok(remembered_poles(denominator)?
+        .into_iter()
+        .filter(|p| p.norm() > 0.0 && !(p.re < 0.0 && p.im.abs() <= CUT_TOLERANCE * p.norm()))
+        .collect())
 }
 
 /// Denominators (as the bits of their terms) and their poles, the last few per thread.

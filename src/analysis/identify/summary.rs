@@ -666,7 +666,10 @@ pub fn summarise(
         runs: runs.len(),
         agreeing_runs,
         evaluations,
-        jacobian: "forward differences in the internal (bound-transformed) parameters for the fit; central differences (step 1e-5 relative) at the optimum for the statistics",
+        jacobian: match data {
+            Data::Time(_) => "analytic for the fit (the step response's derivatives by its own Talbot sum, through the bound transformations); central differences (step 1e-5 relative) at the optimum for the statistics",
+            Data::Frequency(_) => "forward differences in the internal (bound-transformed) parameters for the fit; central differences (step 1e-5 relative) at the optimum for the statistics",
+        },
         model_output,
         model_response,
     })
