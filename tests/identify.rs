@@ -2,7 +2,7 @@
 //! (`plant_samples`: companion roots in `w` and its own kernel inversion, a route independent of
 //! the fit's Talbot evaluation at real exponents), with seeded Gaussian noise.
 
-use common::logs::{log, prbs};
+use common::logs::{log, other_label as swap, prbs};
 use foadrc::analysis::identify::{
     identify, validation, validation_fit, Data, DelayMode, FrequencyData, Identification, Kind,
     Options, TimeData,
@@ -21,15 +21,6 @@ mod common;
 /// Every truth inside its interval, in the labelling the fit chose: the two terms of a two-term
 /// denominator (`a1 s^alpha`, `a2 s^beta`) are one plant either way round.
 fn truth_inside(fit: &Identification, truth: &[(&str, f64)]) -> bool {
-    fn swap(name: &str) -> &str {
-        match name {
-            "a1" => "a2",
-            "a2" => "a1",
-            "alpha" => "beta",
-            "beta" => "alpha",
-            other => other,
-        }
-    }
     let inside = |relabel: bool| {
         truth.iter().all(|(name, v)| {
             let name = if relabel { swap(name) } else { name };

@@ -2,7 +2,7 @@
 //! plants: logs made by the simulator's exact sampled plant (`common::logs`, a route
 //! independent of the fit's Talbot evaluation), each with its own initial state.
 
-use common::logs::{log, prbs};
+use common::logs::{log, other_label, prbs};
 use foadrc::analysis::identify::{
     identify, identify_joint, Data, Identification, Options, TimeData,
 };
@@ -144,16 +144,6 @@ fn two_logs_with_their_own_initial_states_give_one_plant() {
         again.rms_residual,
         fit.rms_residual
     );
-}
-
-fn other_label(name: &str) -> &str {
-    match name {
-        "a1" => "a2",
-        "a2" => "a1",
-        "alpha" => "beta",
-        "beta" => "alpha",
-        other => other,
-    }
 }
 
 #[test]

@@ -60,3 +60,15 @@ pub fn fit_percent(y: &[f64], model: &[f64]) -> f64 {
     let s: f64 = y.iter().map(|a| (a - mean).powi(2)).sum();
     100.0 * (1.0 - (e / s).sqrt())
 }
+
+/// The other labelling of the two-term denominator `a1 s^alpha + a2 s^beta`: the same plant
+/// either way round.
+pub fn other_label(name: &str) -> &str {
+    match name {
+        "a1" => "a2",
+        "a2" => "a1",
+        "alpha" => "beta",
+        "beta" => "alpha",
+        other => other,
+    }
+}

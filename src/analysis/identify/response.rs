@@ -146,6 +146,49 @@ pub(super) fn contour() -> &'static Contour {
     })
 }
 
+/// The distinct exponents of a model's terms, each term pointing at its own.
+#[derive(Default)]
+pub(super) struct Exponents {
+    pub values: Vec<f64>,
+}
+
+impl Exponents {
+    /// The index of exponent `e` (added when new).
+    pub fn index(&mut self, e: f64) -> usize {
+        match self.values.iter().position(|&x| x == e) {
+            Some(i) => i,
+            None => {
+                self.values.push(e);
+                self.values.len() - 1
+            }
+        }
+    }
+
+    /// `(coefficient, exponent index)` of a side's terms.
+    pub fn side(&mut self, terms: &[Term]) -> Vec<(f64, usize)> {
+        terms
+            .iter()
+            .map(|t| (t.coefficient, self.index(t.exponent)))
+            .collect()
+    }
+
+    /// `z_k^e` for node `k`, exponent `e`: `[k * values.len() + e]`.
+    pub fn node_powers(&self) -> Vec<C> {
+        let c = contour();
+        let mut out = Vec::with_capacity(c.z.len() * self.values.len());
+        for ln_z in &c.ln_z {
+            for &e in &self.values {
+                out.push(if e == 0.0 {
+                    C::new(1.0, 0.0)
+                } else {
+                    (ln_z * e).exp()
+                });
+            }
+        }
+        out
+    }
+}
+
 /// Samples per block of [`StepResponse::at_times`].
 pub(super) const BLOCK: usize = 32;
 
@@ -202,35 +245,11 @@ impl StepResponse {
                 "a proper model (its step response has no impulses)",
             ));
         }
-        let mut exponents: Vec<f64> = vec![];
-        let mut index = |e: f64| match exponents.iter().position(|&x| x == e) {
-            Some(i) => i,
-            None => {
-                exponents.push(e);
-                exponents.len() - 1
-            }
-        };
-        let numerator: Vec<(f64, usize)> = g
-            .numerator
-            .iter()
-            .map(|t| (t.coefficient, index(t.exponent)))
-            .collect();
-        let denominator: Vec<(f64, usize)> = g
-            .denominator
-            .iter()
-            .map(|t| (t.coefficient, index(t.exponent)))
-            .collect();
-        let c = contour();
-        let mut node_powers = Vec::with_capacity(c.z.len() * exponents.len());
-        for ln_z in &c.ln_z {
-            for &e in &exponents {
-                node_powers.push(if e == 0.0 {
-                    C::new(1.0, 0.0)
-                } else {
-                    (ln_z * e).exp()
-                });
-            }
-        }
+        let mut exponents = Exponents::default();
+        let numerator = exponents.side(&g.numerator);
+        let denominator = exponents.side(&g.denominator);
+        let node_powers = exponents.node_powers();
+        let exponents = exponents.values;
         let poles = principal_pole_set(&g.denominator)?
             .into_iter()
             .map(|p| {

@@ -16,7 +16,7 @@
 
 use super::data::TimeData;
 use super::model::{Kind, Model, TimePlan};
-use super::response::{contour, principal_pole_set, Fraction, BLOCK};
+use super::response::{contour, principal_pole_set, Exponents, Fraction, BLOCK};
 use crate::error::{Error, Result};
 use crate::math::branch::principal_pow;
 use crate::model::plant::TemplatePower;
@@ -165,44 +165,22 @@ impl PoleSums {
 impl StepSensitivity {
     /// Ready to evaluate `g`'s step response and its derivatives in `directions`.
     pub fn new(g: &Fraction, directions: &[Direction]) -> Result<StepSensitivity> {
-        let mut exponents: Vec<f64> = vec![];
-        let mut index = |e: f64| match exponents.iter().position(|&x| x == e) {
-            Some(i) => i,
-            None => {
-                exponents.push(e);
-                exponents.len() - 1
-            }
-        };
-        let numerator: Vec<(f64, usize)> = g
-            .numerator
-            .iter()
-            .map(|t| (t.coefficient, index(t.exponent)))
-            .collect();
-        let denominator: Vec<(f64, usize)> = g
-            .denominator
-            .iter()
-            .map(|t| (t.coefficient, index(t.exponent)))
-            .collect();
+        let mut table = Exponents::default();
+        let numerator = table.side(&g.numerator);
+        let denominator = table.side(&g.denominator);
         let directions: Vec<(Moves, Moves, bool)> = directions
             .iter()
             .map(|d| {
                 let mut moves = |side: &[(f64, f64, f64)]| -> Moves {
-                    side.iter().map(|&(a, b, e)| (a, b, index(e))).collect()
+                    side.iter()
+                        .map(|&(a, b, e)| (a, b, table.index(e)))
+                        .collect()
                 };
                 (moves(&d.numerator), moves(&d.denominator), d.delay)
             })
             .collect();
-        let c = contour();
-        let mut node_powers = Vec::with_capacity(c.z.len() * exponents.len());
-        for ln_z in &c.ln_z {
-            for &e in &exponents {
-                node_powers.push(if e == 0.0 {
-                    C::new(1.0, 0.0)
-                } else {
-                    (ln_z * e).exp()
-                });
-            }
-        }
+        let node_powers = table.node_powers();
+        let exponents = table.values;
         let mut poles = vec![];
         for p in principal_pole_set(&g.denominator)? {
             let n = sum_at(&numerator, &exponents, p);
