@@ -240,6 +240,44 @@ fn the_command_line_fits_every_log_given() {
         k[0].as_f64().unwrap() <= 2.0 && 2.0 <= k[1].as_f64().unwrap(),
         "{k:?}"
     );
+    // A joint model's own names (offset_2: the second log's level) in --fix and --init, and
+    // one it does not have refused with the names it has.
+    let fixed = common::json(&[
+        "identify",
+        "--data",
+        &a,
+        "--data",
+        &b,
+        "--fix",
+        "offset_2=0",
+        "--format",
+        "json",
+    ]);
+    let level = fixed["estimates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["name"] == "offset_2")
+        .unwrap()
+        .clone();
+    assert_eq!(
+        (level["value"].as_f64(), level["fixed"].as_bool()),
+        (Some(0.0), Some(true))
+    );
+    let out = common::foadrc(&[
+        "identify",
+        "--data",
+        &a,
+        "--data",
+        &b,
+        "--init",
+        "offset_9=1",
+    ]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        !out.status.success() && err.contains("offset_9") && err.contains("offset_2"),
+        "{err}"
+    );
     let freq = std::env::temp_dir().join(format!("foadrc-joint-{}-f.csv", std::process::id()));
     std::fs::write(&freq, "omega,re,im\n0.1,1,0\n0.2,0.9,-0.1\n0.3,0.8,-0.2\n0.4,0.7,-0.3\n0.5,0.6,-0.3\n0.6,0.5,-0.3\n0.7,0.4,-0.3\n0.8,0.35,-0.3\n0.9,0.3,-0.3\n1.0,0.25,-0.3\n").unwrap();
     let out = common::foadrc(&["identify", "--data", &a, "--data", freq.to_str().unwrap()]);

@@ -107,7 +107,8 @@ pub fn identify_joint(
     };
     let single: Vec<Result<Identification>> = logs
         .par_iter()
-        .map(|log| identify(&Data::Time(log.clone()), &first))
+        .enumerate()
+        .map(|(i, log)| identify(&Data::Time(log.clone()), &for_log(&first, i)))
         .collect();
     // Bad flags are the user's to hear at once (every log would say the same).
     for fit in &single {
@@ -204,6 +205,36 @@ fn weights(logs: &[TimeData], single: &[Result<Identification>]) -> Vec<f64> {
         .collect()
 }
 
+/// `options` for log `i` fitted alone: the joint model's level of that log (`offset_N`,
+/// `N = i + 1`) is the log's `offset`; the other logs' levels are not its parameters.
+fn for_log(options: &Options, i: usize) -> Options {
+    let own = format!("{}_{}", super::model::OFFSET, i + 1);
+    let rename = |name: &str| -> Option<String> {
+        if name == own {
+            Some(super::model::OFFSET.to_string())
+        } else if name.starts_with("offset_") {
+            None
+        } else {
+            Some(name.to_string())
+        }
+    };
+    let values = |v: &PlantValues| -> PlantValues {
+        v.iter()
+            .filter_map(|(n, &x)| rename(n).map(|n| (n, x)))
+            .collect()
+    };
+    Options {
+        init: values(&options.init),
+        fix: values(&options.fix),
+        bounds: options
+            .bounds
+            .iter()
+            .filter_map(|(n, lo, hi)| rename(n).map(|n| (n, *lo, *hi)))
+            .collect(),
+        ..options.clone()
+    }
+}
+
 /// The joint fit's start: the plant (and delay, when its mode is given) of the log fitted best
 /// on its own, every log's own level, the user's `--init` over them.
 fn joint_init(single: &[Result<Identification>], options: &Options) -> PlantValues {
@@ -291,8 +322,11 @@ fn own_fits(
                 delay: Some(delay),
                 offset: at_rest[i],
                 initial_state_from_data: false,
-                init,
-                ..options.clone()
+                ..for_log(options, i)
+            };
+            let own = Options {
+                init: own.init.into_iter().chain(init).collect(),
+                ..own
             };
             identify(&Data::Time(log.clone()), &own)
         })
